@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.22)
+project(cellplan VERSION 0.1.0 LANGUAGES CXX)
+
+option(CELLPLAN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(CELLPLAN_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(CELLPLAN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+
+# Warnings on our own targets only.
+function(cellplan_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+  if(CELLPLAN_SANITIZE)
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# ---- core: Eigen only (model, kinematics, ELMO, MINPATH) -------------------
+add_library(cellplan_core
+  src/core/error.cpp
+  src/core/joint_limits.cpp
+  src/core/robot_model.cpp
+  src/core/forward_kinematics.cpp
+  src/core/support_points.cpp
+  src/core/ik_all_solutions.cpp
+  src/core/configuration_graph.cpp
+  src/core/planner.cpp
+)
+add_library(cellplan::core ALIAS cellplan_core)
+target_compile_features(cellplan_core PUBLIC cxx_std_17)
+target_include_directories(cellplan_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cellplan_core PUBLIC Eigen3::Eigen)
+cellplan_warnings(cellplan_core)
+
+# ---- io: URDF (urdfdom), cell files (yaml-cpp), outputs --------------------
+add_library(cellplan_io
+  src/io/urdf_loader.cpp
+  src/io/cell_loader.cpp
+  src/io/json.cpp
+  src/io/plan_output.cpp
+  src/io/atomic_file.cpp
+)
+add_library(cellplan::io ALIAS cellplan_io)
+target_compile_features(cellplan_io PUBLIC cxx_std_17)
+target_include_directories(cellplan_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_include_directories(cellplan_io PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(cellplan_io PUBLIC cellplan_core
+  PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML)
+cellplan_warnings(cellplan_io)
+
+# ---- CLI: a thin layer over the library -----------------------------------
+add_executable(cellplan src/cli/main.cpp)
+target_link_libraries(cellplan PRIVATE cellplan_io)
+cellplan_warnings(cellplan)
+
+if(CELLPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CELLPLAN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS cellplan_core cellplan_io cellplan EXPORT cellplanTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/cellplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT cellplanTargets NAMESPACE cellplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cellplan)

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+add_executable(cellplan_bench core_bench.cpp)
+target_link_libraries(cellplan_bench PRIVATE cellplan_io benchmark::benchmark)
+target_compile_definitions(cellplan_bench PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(cellplan_bench)

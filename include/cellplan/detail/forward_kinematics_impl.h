@@ -1,0 +1,42 @@
+#pragma once
+// Template body of tool_pose_and_jacobian; included by forward_kinematics.h.
+
+namespace cellplan {
+
+template <typename JacobianMatrix>
+void tool_pose_and_jacobian(const RobotModel& model, const PlanningGroup& group,
+                            const Eigen::VectorXd& q, Pose& X_WT, JacobianMatrix& J) {
+  // Pass 1: pose of each chain joint frame; remember axis and origin in W.
+  constexpr int kMax = kMaxGroupDof;
+  Eigen::Vector3d axis_W[kMax];
+  Eigen::Vector3d origin_W[kMax];
+  bool prismatic[kMax];
+  Pose X = Pose::Identity();
+  int g = 0;
+  for (int j : group.chain_joints) {
+    const Joint& joint = model.joints[j];
+    if (joint.q_index < 0) {
+      X = X * joint.X_PJ;
+      continue;
+    }
+    const Pose X_WJ = X * joint.X_PJ;
+    axis_W[g] = X_WJ.linear() * joint.axis;
+    origin_W[g] = X_WJ.translation();
+    prismatic[g] = joint.type == JointType::kPrismatic;
+    X = X * joint_transform(joint, q[g]);
+    ++g;
+  }
+  X_WT = X;
+  const Eigen::Vector3d p_WT = X_WT.translation();
+  for (int a = 0; a < g; ++a) {
+    if (prismatic[a]) {
+      J.template block<3, 1>(0, a) = axis_W[a];
+      J.template block<3, 1>(3, a).setZero();
+    } else {
+      J.template block<3, 1>(0, a) = axis_W[a].cross(p_WT - origin_W[a]);
+      J.template block<3, 1>(3, a) = axis_W[a];
+    }
+  }
+}
+
+}  // namespace cellplan

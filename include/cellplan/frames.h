@@ -1,0 +1,39 @@
+// Frame and naming conventions used throughout cellplan.
+//
+// Monogram notation (as in Drake and FCL's tests):
+//   X_AB     pose (Eigen::Isometry3d) of frame B measured in frame A, so that
+//            X_WC = X_WB * X_BC reads right to left without surprises.
+//   R_AB     rotation of B in A (Eigen::Matrix3d).
+//   p_AB_C   position vector from A's origin to B's origin, expressed in C
+//            (p_AB when C == A).
+// Frames that recur:
+//   W  the world (the paper's inertial frame {0, e_(i)}), z up.
+//   L  a link frame as defined by the URDF.
+//   J  a joint frame (child link frame at q = 0).
+//   T  the guided frame ("tool_link" of the cell): its origin is the guided point
+//      (the paper's Q or P), its z axis the hand's approach direction.
+// Units: SI throughout (m, rad, s, kg, N, N·m).
+#pragma once
+
+#include <Eigen/Geometry>
+
+namespace cellplan {
+
+using Pose = Eigen::Isometry3d;
+
+/// URDF's fixed-axis roll-pitch-yaw: R = Rz(yaw) * Ry(pitch) * Rx(roll).
+inline Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+inline Pose pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
+  Pose X = Pose::Identity();
+  X.linear() = rotation_from_rpy(rpy.x(), rpy.y(), rpy.z());
+  X.translation() = xyz;
+  return X;
+}
+
+}  // namespace cellplan

@@ -1,0 +1,87 @@
+// ELMO: every inverse-kinematics solution (configuration) of one support point.
+//
+// Solving x(λ_k) = f(q) is posed as minimising (1.9)
+//   F(q) = Σ_i (p_i − f_i(q))² + Σ_ij (R_ij − f_ij(q))²   over q ∈ D_q
+// (position and rotation-matrix residuals of the guided frame). As in the paper,
+// D_q is split into sub-regions D'_q, local searches start from seeded Monte-Carlo
+// points in each, descend (Levenberg–Marquardt here, the paper used Gauss–Seidel),
+// are polished by Gauss–Newton (Newton's method on the zero-residual problem) and
+// are accepted at F < ε. Distinct solutions are numbered j = 1, 2, ... in
+// lexicographic order of q. Solutions of the previous support point seed the search
+// (continuation).
+//
+// A revolute joint whose range exceeds 2π yields every in-range 2π copy of each
+// solution, each listed separately. An infinite solution set (redundant arm) comes
+// back as a sample: the distinct points the starts converged to.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellplan/random.h"
+#include "cellplan/robot_model.h"
+#include "cellplan/support_points.h"
+
+namespace cellplan {
+
+struct IkOptions {
+  int regions_per_joint = 2;   ///< the paper's K#, per joint (grid of sub-regions)
+  int max_regions = 64;        ///< only the first joints are split beyond this
+  int starts_per_region = 2;   ///< Monte-Carlo starts per sub-region
+  /// With continuation seeds, random starts per region (new branches may appear).
+  int starts_per_region_continued = 1;
+  double tolerance = 1e-20;     ///< ε: accept F < ε (F is a sum of squares)
+  int max_iterations = 60;      ///< per local search
+  double duplicate_tolerance = 1e-6;   ///< max |Δq| for two solutions to be one
+  double singular_tolerance = 1e-6;    ///< σ_min/σ_max below this flags a singularity
+  bool respect_joint_limits = true;    ///< false: search all of R^n (diagnosis)
+};
+
+/// One configuration q_j(k).
+struct Configuration {
+  Eigen::VectorXd q;
+  double residual = 0.0;   ///< F(q) at acceptance
+  bool singular = false;   ///< rank-deficient tool Jacobian (bifurcation point)
+  double sigma_ratio = 0;  ///< σ_min/σ_max of the tool Jacobian
+};
+
+struct IkResult {
+  std::vector<Configuration> configurations;  ///< L_k, sorted
+  double best_residual = 0.0;  ///< smallest F met by any search (diagnosis)
+  Eigen::VectorXd best_q;      ///< where it was met
+  int local_searches = 0;
+  int iterations = 0;
+};
+
+/// ELMO for one target. `seeds` (may be empty) are tried first. Deterministic
+/// for a given rng state.
+IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
+                          const PoseTarget& target, const IkOptions& options,
+                          const std::vector<Eigen::VectorXd>& seeds, Rng& rng);
+
+/// F(q) of (1.9) for a target.
+double goal_function(const RobotModel& model, const PlanningGroup& group,
+                     const PoseTarget& target, const Eigen::VectorXd& q);
+
+/// Why a support point has no configuration.
+enum class Unreachability {
+  kReachable,
+  kOutsideWorkspace,    ///< no q in R^n reaches the target
+  kOutsideJointLimits,  ///< some q reaches it, none within the joint limits
+};
+
+struct ReachabilityDiagnosis {
+  Unreachability reason = Unreachability::kReachable;
+  double best_residual = 0.0;   ///< F of the best search within limits
+  Eigen::VectorXd q_unlimited;  ///< a solution ignoring limits (kOutsideJointLimits)
+  std::string message;          ///< one readable sentence
+};
+
+/// Re-runs the search without joint limits to tell "outside the workspace" from
+/// "only outside the joint limits".
+ReachabilityDiagnosis diagnose_unreachable(const RobotModel& model, const PlanningGroup& group,
+                                           const PoseTarget& target, const IkOptions& options,
+                                           const IkResult& limited, Rng& rng);
+
+}  // namespace cellplan

@@ -1,0 +1,22 @@
+// The outputs of a plan: plan.json (see the README for its fields) and the
+// readable summary printed by the CLI.
+#pragma once
+
+#include <string>
+
+#include "cellplan/json.h"
+#include "cellplan/planner.h"
+
+namespace cellplan {
+
+/// plan.json as a document. "timings_ms" is the last member, the only one that
+/// differs between two runs of the same cell and seed.
+Json plan_to_json(const Cell& cell, const Plan& plan);
+
+/// Writes DIR/plan.json atomically, creating DIR if needed.
+void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& plan);
+
+/// Per support point the configurations found, the chosen sequence and the cost.
+std::string plan_summary(const Cell& cell, const Plan& plan);
+
+}  // namespace cellplan

@@ -1,0 +1,99 @@
+// The robot as a kinematic tree: an immutable model (Pinocchio's model/data split).
+// Built by the URDF loader (io) or by hand; read-only once built, so threads can
+// share it. Results of algorithms go into data objects (see forward_kinematics.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "cellplan/frames.h"
+#include "cellplan/joint_limits.h"
+
+namespace cellplan {
+
+enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
+
+const char* to_string(JointType type);
+
+/// Mass properties of a link: mass, centre of mass and the inertia tensor about
+/// the centre of mass, both expressed in the link frame.
+struct Inertial {
+  double mass = 0.0;
+  Eigen::Vector3d p_LCom = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_Com_L = Eigen::Matrix3d::Zero();
+};
+
+/// Collision geometry of a link, kept for the collision stage.
+struct Geometry {
+  enum class Shape { kBox, kCylinder, kSphere, kMesh };
+  Shape shape = Shape::kBox;
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< kBox: full edge lengths
+  double radius = 0.0;                                 ///< kCylinder, kSphere
+  double length = 0.0;                                 ///< kCylinder (along local z)
+  std::string mesh_path;                               ///< kMesh: absolute path
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  Pose X_LG = Pose::Identity();  ///< geometry frame in the link frame
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< -1 for the root link
+  Inertial inertial;
+  std::vector<Geometry> collision;
+};
+
+/// A joint between parent and child link. The child frame at configuration q is
+/// X_PC(q) = X_PJ * motion(axis, q).
+struct Joint {
+  std::string name;
+  JointType type = JointType::kFixed;
+  int parent_link = -1;
+  int child_link = -1;
+  Pose X_PJ = Pose::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, in the joint frame
+  int q_index = -1;  ///< index into the model's q, -1 for fixed joints
+};
+
+/// Immutable kinematic tree. Joints are ordered so that every joint's parent link
+/// is the root or the child of an earlier joint (forward kinematics is one pass).
+struct RobotModel {
+  std::string name;
+  std::vector<Link> links;
+  std::vector<Joint> joints;
+  int root_link = 0;
+  int dof = 0;           ///< number of movable joints (size of q)
+  JointLimits limits;    ///< of the movable joints, in q order
+  std::vector<int> joint_of_q;  ///< joint index of each q entry
+
+  int link_index(const std::string& link_name) const;  ///< -1 if absent
+};
+
+/// The joints that move the guided frame: the path from the root link to the tool
+/// link. ELMO, MINPATH and time scaling work on these "group" coordinates; movable
+/// joints off the path are held at their home value.
+struct PlanningGroup {
+  int tool_link = -1;
+  std::vector<int> chain_joints;  ///< joint indices from root to tool (fixed included)
+  std::vector<int> q_indices;     ///< model q index of each group coordinate
+  std::vector<std::string> joint_names;
+  JointLimits limits;             ///< limits of the group coordinates
+  Eigen::VectorXd q_home;         ///< full model q used for joints off the path
+
+  int dof() const { return static_cast<int>(q_indices.size()); }
+  /// Full model configuration from group coordinates.
+  Eigen::VectorXd to_full(const Eigen::VectorXd& q_group) const;
+};
+
+/// Max group dof supported by the fixed-size ELMO workspace.
+constexpr int kMaxGroupDof = 12;
+
+/// Builds the planning group of tool_link. Returns std::nullopt if the link does
+/// not exist. Throws InputError if the chain has more than kMaxGroupDof joints.
+std::optional<PlanningGroup> make_planning_group(const RobotModel& model,
+                                                 const std::string& tool_link);
+
+}  // namespace cellplan

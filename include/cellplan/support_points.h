@@ -1,0 +1,63 @@
+// The gripper curve C and its support points λ_k (the paper's section 1).
+//
+// A task gives the support points in cylindrical (r, ζ, ϑ) or Cartesian (x, y, z)
+// coordinates with an optional hand orientation. Each becomes a PoseTarget for the
+// guided frame T. C between support points is the straight interpolation of the
+// task coordinates in λ (the paper's remark on straight pieces), so points can be
+// inserted at any λ.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace cellplan {
+
+enum class TaskCoordinates { kCylindrical, kCartesian };
+enum class TaskOrientation { kHandAngle, kRpy, kNone };
+
+/// What the guided frame T must reach at one support point.
+struct PoseTarget {
+  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Matrix3d> R_WT;  ///< none: position only
+};
+
+/// One support point as written in the task: coordinates in the task's system.
+/// cylindrical: c = (r, ζ, ϑ); cartesian: c = (x, y, z).
+/// hand_angle: o = (χ); rpy: o = (roll, pitch, yaw); none: o empty.
+struct TaskPoint {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::VectorXd o;
+  int source_line = 0;  ///< line in the cell file, for messages (0 if inserted)
+};
+
+struct SupportPoint {
+  double lambda = 0.0;  ///< curve parameter in [0, 1]; given points at k/M
+  TaskPoint point;
+  PoseTarget target;
+  bool inserted = false;
+  std::string label;    ///< "P1", "P2", ... for given points; "P3.5"-style when inserted
+};
+
+/// Hand orientation of the paper's example: R_WT = Rz(ϑ)·Ry(π − χ). The tool's
+/// z axis is sin χ·e_r(ϑ) − cos χ·e_3, its y axis e_ϑ; χ = 0 points the hand
+/// straight down, χ = π/2 horizontally outward.
+Eigen::Matrix3d hand_angle_rotation(double theta, double chi);
+
+/// Position in W of task coordinates.
+Eigen::Vector3d task_position(TaskCoordinates coords, const Eigen::Vector3d& c);
+
+/// The target of the guided frame for one task point.
+PoseTarget make_target(TaskCoordinates coords, TaskOrientation orient, const TaskPoint& p);
+
+/// Support points λ_k = k/M, k = 0..M, labelled P1..P(M+1) as in the paper.
+std::vector<SupportPoint> make_support_points(TaskCoordinates coords, TaskOrientation orient,
+                                              const std::vector<TaskPoint>& points);
+
+/// The point of C at λ between two support points a and b (linear in the task
+/// coordinates, the hand angle or rpy angles included).
+TaskPoint interpolate(const TaskPoint& a, const TaskPoint& b, double s);
+
+}  // namespace cellplan

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian packages cellplan needs (only those missing) and builds it
+# (Release) in build/. Sourced by run.sh and test.sh; safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev
+  libyaml-cpp-dev
+  liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml-dev
+  libfcl-dev libccd-dev
+  libassimp-dev
+  libompl-dev libboost-filesystem-dev libboost-system-dev
+  libginac-dev
+  liborocos-kdl-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+BUILD_DIR=${BUILD_DIR:-build}
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$BUILD_DIR" -j "$(nproc)"

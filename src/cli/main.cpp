@@ -1,0 +1,104 @@
+// cellplan command line: a thin layer over the library.
+//   cellplan plan CELL --out DIR [--metric time|energy] [--seed N] [--quiet]
+// Exit status: 0 success, 1 no feasible plan, 2 bad input.
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cellplan/cell_loader.h"
+#include "cellplan/error.h"
+#include "cellplan/plan_output.h"
+#include "cellplan/planner.h"
+
+namespace {
+
+constexpr int kOk = 0, kNotPlanned = 1, kBadInput = 2;
+
+const char* kUsage =
+    "usage: cellplan <command> CELL [options]\n"
+    "commands:\n"
+    "  plan CELL --out DIR   plan the cell; writes DIR/plan.json\n"
+    "options:\n"
+    "  --metric time|energy  MINPATH criterion (overrides planner.metric)\n"
+    "  --seed N              random seed for ELMO's Monte-Carlo starts\n"
+    "  --quiet               print nothing but errors\n"
+    "exit status: 0 planned, 1 no feasible plan (diagnosis printed), 2 bad input\n";
+
+struct Args {
+  std::string command, cell, out;
+  std::optional<std::string> metric;
+  std::optional<std::uint64_t> seed;
+  bool quiet = false;
+};
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&](const std::string& flag) {
+      if (i + 1 >= argc) throw cellplan::InputError("", 0, flag, "expects a value");
+      return std::string(argv[++i]);
+    };
+    if (s == "--out") a.out = value(s);
+    else if (s == "--metric") a.metric = value(s);
+    else if (s == "--seed") {
+      const std::string v = value(s);
+      char* end = nullptr;
+      const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end || v[0] == '-') throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got '" + v + "'");
+      a.seed = x;
+    } else if (s == "--quiet") a.quiet = true;
+    else if (s == "-h" || s == "--help") {
+      std::cout << kUsage;
+      std::exit(kOk);
+    } else if (!s.empty() && s[0] == '-') throw cellplan::InputError("", 0, s, "unknown option");
+    else positional.push_back(s);
+  }
+  if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file");
+  a.command = positional[0];
+  a.cell = positional[1];
+  if (a.command != "plan") throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
+  if (a.command == "plan" && a.out.empty()) throw cellplan::InputError("", 0, "--out", "plan needs --out DIR");
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse_args(argc, argv);
+  } catch (const cellplan::InputError& e) {
+    std::cerr << "cellplan: error: " << e.what() << "\n" << kUsage;
+    return kBadInput;
+  }
+  try {
+    cellplan::Cell cell = cellplan::load_cell(args.cell);
+    if (args.metric) {
+      try {
+        cell.planner.metric = cellplan::parse_metric(*args.metric);
+      } catch (const cellplan::InputError& e) {
+        throw cellplan::InputError("", 0, "--metric", e.message());
+      }
+    }
+    if (args.seed) cell.planner.seed = *args.seed;
+
+    const cellplan::Plan plan = cellplan::plan_cell(cell);
+    cellplan::write_plan_outputs(args.out, cell, plan);
+    if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan);
+    if (plan.status != cellplan::PlanStatus::kSuccess) {
+      for (const std::string& d : plan.diagnosis) std::cerr << "cellplan: not planned: " << d << "\n";
+      return kNotPlanned;
+    }
+    return kOk;
+  } catch (const cellplan::InputError& e) {
+    std::cerr << "cellplan: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "cellplan: error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}

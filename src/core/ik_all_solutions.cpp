@@ -1,0 +1,406 @@
+// ELMO: multi-start Levenberg–Marquardt on the goal function (1.9).
+#include "cellplan/ik_all_solutions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+#include "cellplan/forward_kinematics.h"
+
+namespace cellplan {
+namespace detail {
+namespace {
+
+constexpr double kTwoPi = 2.0 * M_PI;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using MatJ = Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, kMaxGroupDof>;
+using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxGroupDof, kMaxGroupDof>;
+using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxGroupDof, 1>;
+using Jac6 = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxGroupDof>;
+
+/// How a coordinate is kept inside D_q during the search.
+enum class Domain { kWrapped, kBounded, kRevoluteBounded };
+
+struct Coordinate {
+  Domain domain;
+  double lo, hi;              ///< D_q bounds (kBounded, kRevoluteBounded)
+  double start_lo, start_hi;  ///< where Monte-Carlo starts are drawn
+  bool periodic;              ///< revolute or continuous: compare modulo 2π
+  bool copies;                ///< revolute range > 2π: list every in-range copy
+};
+
+double wrap_pi(double x) { return x - kTwoPi * std::floor((x + M_PI) / kTwoPi); }
+
+std::vector<Coordinate> make_coordinates(const RobotModel& model, const PlanningGroup& group,
+                                         bool respect_limits) {
+  std::vector<Coordinate> coords;
+  int g = 0;
+  for (int j : group.chain_joints) {
+    const Joint& joint = model.joints[j];
+    if (joint.q_index < 0) continue;
+    const double lo = group.limits.lower()[g], hi = group.limits.upper()[g];
+    ++g;
+    Coordinate c{};
+    const bool rotary = joint.type != JointType::kPrismatic;
+    c.periodic = rotary;
+    if (rotary && (!respect_limits || !std::isfinite(lo) || !std::isfinite(hi))) {
+      c.domain = Domain::kWrapped;
+      c.lo = -M_PI;
+      c.hi = M_PI;
+    } else if (rotary) {
+      c.domain = Domain::kRevoluteBounded;
+      c.lo = lo;
+      c.hi = hi;
+      c.copies = hi - lo > kTwoPi + 1e-12;
+    } else {
+      c.domain = Domain::kBounded;
+      c.lo = respect_limits ? lo : -HUGE_VAL;
+      c.hi = respect_limits ? hi : HUGE_VAL;
+    }
+    // One 2π window suffices for rotary joints: copies are added afterwards.
+    c.start_lo = std::isfinite(c.lo) ? c.lo : (rotary ? -M_PI : -1.0);
+    c.start_hi = std::isfinite(c.hi) ? c.hi : (rotary ? M_PI : 1.0);
+    if (!std::isfinite(c.lo) && std::isfinite(lo)) c.start_lo = lo;
+    if (!std::isfinite(c.hi) && std::isfinite(hi)) c.start_hi = hi;
+    if (rotary) c.start_hi = std::min(c.start_hi, c.start_lo + kTwoPi);
+    coords.push_back(c);
+  }
+  return coords;
+}
+
+/// Brings q into D_q: wraps angles, shifts revolute joints by 2π into their range
+/// where possible, else clamps to the nearer bound.
+void project(const std::vector<Coordinate>& coords, Eigen::VectorXd& q) {
+  for (std::size_t a = 0; a < coords.size(); ++a) {
+    const Coordinate& c = coords[a];
+    double& x = q[static_cast<Eigen::Index>(a)];
+    switch (c.domain) {
+      case Domain::kWrapped:
+        x = wrap_pi(x);
+        break;
+      case Domain::kBounded:
+        x = std::clamp(x, c.lo, c.hi);
+        break;
+      case Domain::kRevoluteBounded: {
+        if (x >= c.lo && x <= c.hi) break;
+        const double shifted = x - kTwoPi * std::floor((x - c.lo) / kTwoPi);  // [lo, lo+2π)
+        if (shifted <= c.hi) {
+          x = shifted;
+        } else {
+          x = (shifted - c.hi < c.lo + kTwoPi - shifted) ? c.hi : c.lo;
+        }
+        break;
+      }
+    }
+  }
+}
+
+/// Largest coordinate difference, angles compared modulo 2π where periodic.
+double distance(const std::vector<Coordinate>& coords, const Eigen::VectorXd& a,
+                const Eigen::VectorXd& b, bool modulo) {
+  double d = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    double di = a[i] - b[i];
+    if (modulo && coords[static_cast<std::size_t>(i)].periodic) di = wrap_pi(di);
+    d = std::max(d, std::abs(di));
+  }
+  return d;
+}
+
+/// Residual r(q) of (1.9) and its Jacobian dr/dq. Returns F = |r|².
+double residual(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
+                const Eigen::VectorXd& q, Vec12& r, MatJ* Jr, Jac6& J) {
+  Pose X_WT;
+  tool_pose_and_jacobian(model, group, q, X_WT, J);
+  r.head<3>() = target.p_WT - X_WT.translation();
+  if (Jr) Jr->topRows<3>() = -J.topRows<3>();
+  if (!target.R_WT) return r.head<3>().squaredNorm();
+  const Eigen::Matrix3d& R_target = *target.R_WT;
+  const Eigen::Matrix3d R = X_WT.linear();
+  for (int col = 0; col < 3; ++col) r.segment<3>(3 + 3 * col) = R_target.col(col) - R.col(col);
+  if (Jr) {
+    // dR/dq_a = [ω_a]× R for a rotary joint, 0 for a prismatic one.
+    for (int a = 0; a < group.dof(); ++a) {
+      const Eigen::Vector3d w = J.block<3, 1>(3, a);
+      for (int col = 0; col < 3; ++col) {
+        Jr->block<3, 1>(3 + 3 * col, a) = -w.cross(R.col(col));
+      }
+    }
+  }
+  return r.squaredNorm();
+}
+
+struct Search {
+  const RobotModel& model;
+  const PlanningGroup& group;
+  const PoseTarget& target;
+  const IkOptions& options;
+  const std::vector<Coordinate>& coords;
+  int m;  ///< residual rows
+  int n;
+  // Workspace, sized once.
+  Vec12 r, r_trial;
+  MatJ Jr;
+  Jac6 J;
+  MatN A;
+  VecN g, delta;
+  Eigen::VectorXd q_trial;
+  Eigen::LDLT<MatN> ldlt;
+
+  Search(const RobotModel& mdl, const PlanningGroup& grp, const PoseTarget& tgt,
+         const IkOptions& opt, const std::vector<Coordinate>& cs)
+      : model(mdl), group(grp), target(tgt), options(opt), coords(cs),
+        m(tgt.R_WT ? 12 : 3), n(grp.dof()),
+        Jr(12, grp.dof()), J(6, grp.dof()), A(grp.dof(), grp.dof()), g(grp.dof()),
+        delta(grp.dof()), q_trial(grp.dof()), ldlt(grp.dof()) {
+    Jr.setZero();
+  }
+
+  /// One local search from q (modified in place). Returns F at the end.
+  /// Stops early (returning +inf) when q comes within the merge distance of a
+  /// known solution: it would only find that one again.
+  double descend(Eigen::VectorXd& q, const std::vector<Configuration>& known, int& iterations) {
+    project(coords, q);
+    double F = residual(model, group, target, q, r, &Jr, J);
+    double mu = 1e-3;
+    for (int it = 0; it < options.max_iterations; ++it) {
+      ++iterations;
+      if (F < options.tolerance) break;
+      if (it >= 2 && F < 1e-4) {
+        for (const Configuration& c : known) {
+          if (distance(coords, q, c.q, true) < 1e-3) return HUGE_VAL;
+        }
+      }
+      const auto Jm = Jr.topRows(m);
+      A.noalias() = Jm.transpose() * Jm;
+      g.noalias() = Jm.transpose() * r.head(m);
+      bool improved = false;
+      while (mu < 1e12) {
+        MatN Ad = A;
+        for (int i = 0; i < n; ++i) Ad(i, i) += mu * (A(i, i) + 1e-9);
+        ldlt.compute(Ad);
+        delta = -ldlt.solve(g);
+        q_trial = q + delta;
+        project(coords, q_trial);
+        const double F_trial = residual(model, group, target, q_trial, r_trial, nullptr, J);
+        if (F_trial < F) {
+          q = q_trial;
+          F = residual(model, group, target, q, r, &Jr, J);
+          mu = std::max(mu * 0.2, 1e-15);
+          improved = true;
+          break;
+        }
+        mu *= 8.0;
+      }
+      if (!improved || delta.lpNorm<Eigen::Infinity>() < 1e-15) break;
+    }
+    return F;
+  }
+
+  /// Gauss–Newton polish (Newton's method on the zero-residual problem).
+  double polish(Eigen::VectorXd& q, double F) {
+    for (int it = 0; it < 3; ++it) {
+      const auto Jm = Jr.topRows(m);
+      A.noalias() = Jm.transpose() * Jm;
+      g.noalias() = Jm.transpose() * r.head(m);
+      ldlt.compute(A);
+      delta = -ldlt.solve(g);
+      if (!delta.allFinite()) break;
+      q_trial = q + delta;
+      project(coords, q_trial);
+      const double F_trial = residual(model, group, target, q_trial, r_trial, nullptr, J);
+      if (!(F_trial < F)) break;
+      q = q_trial;
+      F = residual(model, group, target, q, r, &Jr, J);
+    }
+    return F;
+  }
+};
+
+void flag_singularity(const RobotModel& model, const PlanningGroup& group, bool position_only,
+                      double tol, Configuration& c) {
+  Jac6 J(6, group.dof());
+  Pose X_WT;
+  tool_pose_and_jacobian(model, group, c.q, X_WT, J);
+  const Eigen::MatrixXd Jt = position_only ? Eigen::MatrixXd(J.topRows<3>()) : Eigen::MatrixXd(J);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jt);
+  const auto& s = svd.singularValues();
+  const Eigen::Index rank = std::min<Eigen::Index>(Jt.rows(), Jt.cols());
+  c.sigma_ratio = s[0] > 0 ? s[rank - 1] / s[0] : 0.0;
+  c.singular = c.sigma_ratio < tol;
+}
+
+bool lexicographic_less(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (std::abs(a[i] - b[i]) > 1e-9) return a[i] < b[i];
+  }
+  return false;
+}
+
+/// Every in-range 2π copy of q for revolute joints with a range over 2π.
+void add_copies(const std::vector<Coordinate>& coords, const Configuration& base,
+                std::vector<Configuration>& out) {
+  std::vector<Configuration> acc{base};
+  for (std::size_t a = 0; a < coords.size(); ++a) {
+    if (!coords[a].copies) continue;
+    std::vector<Configuration> next;
+    for (const Configuration& c : acc) {
+      const auto i = static_cast<Eigen::Index>(a);
+      double x = c.q[i] - kTwoPi * std::floor((c.q[i] - coords[a].lo + 1e-12) / kTwoPi);
+      for (; x <= coords[a].hi + 1e-12; x += kTwoPi) {
+        Configuration copy = c;
+        copy.q[i] = x;
+        next.push_back(copy);
+      }
+    }
+    acc = std::move(next);
+  }
+  out.insert(out.end(), acc.begin(), acc.end());
+}
+
+}  // namespace
+}  // namespace detail
+
+double goal_function(const RobotModel& model, const PlanningGroup& group,
+                     const PoseTarget& target, const Eigen::VectorXd& q) {
+  detail::Vec12 r;
+  detail::Jac6 J(6, group.dof());
+  return detail::residual(model, group, target, q, r, nullptr, J);
+}
+
+IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
+                          const PoseTarget& target, const IkOptions& options,
+                          const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
+  using namespace detail;
+  const auto coords = make_coordinates(model, group, options.respect_joint_limits);
+  const int n = group.dof();
+  Search search(model, group, target, options, coords);
+  IkResult result;
+  result.best_residual = HUGE_VAL;
+  std::vector<Configuration> found;  // canonical representatives (one 2π window)
+
+  Eigen::VectorXd q(n);
+  auto run = [&](const Eigen::VectorXd& start) {
+    q = start;
+    ++result.local_searches;
+    double F = search.descend(q, found, result.iterations);
+    if (!std::isfinite(F)) return;  // merged into a known solution
+    if (F < options.tolerance * 1e4) F = search.polish(q, F);
+    if (F < result.best_residual) {
+      result.best_residual = F;
+      result.best_q = q;
+    }
+    if (!(F < options.tolerance)) return;
+    for (const Configuration& c : found) {
+      if (distance(coords, q, c.q, true) < options.duplicate_tolerance) return;
+    }
+    Configuration c;
+    c.q = q;
+    c.residual = F;
+    found.push_back(c);
+  };
+
+  for (const Eigen::VectorXd& s : seeds) run(s);
+
+  // Grid of sub-regions D'_q over the first joints, Monte-Carlo starts in each.
+  int split = 0, regions = 1;
+  while (split < n && regions * options.regions_per_joint <= options.max_regions) {
+    regions *= options.regions_per_joint;
+    ++split;
+  }
+  const int per_region = seeds.empty() ? options.starts_per_region
+                                       : options.starts_per_region_continued;
+  Eigen::VectorXd start(n);
+  for (int region = 0; region < regions; ++region) {
+    for (int s = 0; s < per_region; ++s) {
+      int digits = region;
+      for (int a = 0; a < n; ++a) {
+        const auto& c = coords[static_cast<std::size_t>(a)];
+        double lo = c.start_lo, hi = c.start_hi;
+        if (a < split) {
+          const int cell = digits % options.regions_per_joint;
+          digits /= options.regions_per_joint;
+          const double w = (hi - lo) / options.regions_per_joint;
+          lo += cell * w;
+          hi = lo + w;
+        }
+        start[a] = rng.uniform(lo, hi);
+      }
+      run(start);
+    }
+  }
+
+  for (Configuration& c : found) {
+    flag_singularity(model, group, !target.R_WT, options.singular_tolerance, c);
+    add_copies(coords, c, result.configurations);
+  }
+  std::sort(result.configurations.begin(), result.configurations.end(),
+            [](const Configuration& a, const Configuration& b) {
+              return lexicographic_less(a.q, b.q);
+            });
+  // Copies of distinct solutions never coincide, but guard boundary cases
+  // (a solution exactly on a 2π-periodic seam) against double listing.
+  std::vector<Configuration> unique;
+  for (const Configuration& c : result.configurations) {
+    if (!unique.empty() && distance(coords, unique.back().q, c.q, false) <
+                               options.duplicate_tolerance) {
+      continue;
+    }
+    unique.push_back(c);
+  }
+  result.configurations = std::move(unique);
+  return result;
+}
+
+ReachabilityDiagnosis diagnose_unreachable(const RobotModel& model, const PlanningGroup& group,
+                                           const PoseTarget& target, const IkOptions& options,
+                                           const IkResult& limited, Rng& rng) {
+  ReachabilityDiagnosis d;
+  d.best_residual = limited.best_residual;
+  if (!limited.configurations.empty()) return d;
+  IkOptions free = options;
+  free.respect_joint_limits = false;
+  const IkResult unlimited = ik_all_solutions(model, group, target, free, {}, rng);
+  std::ostringstream msg;
+  msg.precision(4);
+  if (unlimited.configurations.empty()) {
+    d.reason = Unreachability::kOutsideWorkspace;
+    msg << "outside the workspace: no configuration reaches the target even without joint "
+           "limits (smallest residual F = "
+        << unlimited.best_residual << ", i.e. " << std::sqrt(unlimited.best_residual)
+        << " in position/rotation units)";
+  } else {
+    d.reason = Unreachability::kOutsideJointLimits;
+    const Configuration& c = unlimited.configurations.front();
+    d.q_unlimited = c.q;
+    msg << "only outside the joint limits: the configuration q = [";
+    for (Eigen::Index i = 0; i < c.q.size(); ++i) msg << (i ? ", " : "") << c.q[i];
+    msg << "] reaches it, but";
+    bool first = true;
+    int a = 0;
+    for (int j : group.chain_joints) {
+      const Joint& joint = model.joints[j];
+      if (joint.q_index < 0) continue;
+      const double lo = group.limits.lower()[a], hi = group.limits.upper()[a];
+      double x = c.q[a];
+      // A rotary joint violates its range only if no 2π copy of the angle fits.
+      if (joint.type != JointType::kPrismatic && std::isfinite(lo)) {
+        x -= 2 * M_PI * std::floor((x - lo) / (2 * M_PI));
+      }
+      if (x < lo - 1e-9 || x > hi + 1e-9) {
+        msg << (first ? " " : ", ") << joint.name << " = " << c.q[a] << " is outside [" << lo
+            << ", " << hi << "]";
+        first = false;
+      }
+      ++a;
+    }
+    if (first) msg << " the search within the limits found none";
+  }
+  d.message = msg.str();
+  return d;
+}
+
+}  // namespace cellplan

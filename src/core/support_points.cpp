@@ -1,0 +1,63 @@
+#include "cellplan/support_points.h"
+
+#include <cmath>
+
+#include "cellplan/frames.h"
+
+namespace cellplan {
+
+Eigen::Matrix3d hand_angle_rotation(double theta, double chi) {
+  return (Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(M_PI - chi, Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d task_position(TaskCoordinates coords, const Eigen::Vector3d& c) {
+  if (coords == TaskCoordinates::kCartesian) return c;
+  // r(x) = r·e_r(ϑ) + ζ·e_3 with e_r = cos ϑ e_1 + sin ϑ e_2.
+  const double r = c[0], zeta = c[1], theta = c[2];
+  return {r * std::cos(theta), r * std::sin(theta), zeta};
+}
+
+PoseTarget make_target(TaskCoordinates coords, TaskOrientation orient, const TaskPoint& p) {
+  PoseTarget target;
+  target.p_WT = task_position(coords, p.c);
+  switch (orient) {
+    case TaskOrientation::kHandAngle: {
+      const double theta =
+          coords == TaskCoordinates::kCylindrical ? p.c[2] : std::atan2(p.c[1], p.c[0]);
+      target.R_WT = hand_angle_rotation(theta, p.o[0]);
+      break;
+    }
+    case TaskOrientation::kRpy:
+      target.R_WT = rotation_from_rpy(p.o[0], p.o[1], p.o[2]);
+      break;
+    case TaskOrientation::kNone:
+      break;
+  }
+  return target;
+}
+
+std::vector<SupportPoint> make_support_points(TaskCoordinates coords, TaskOrientation orient,
+                                              const std::vector<TaskPoint>& points) {
+  std::vector<SupportPoint> out;
+  const int M = static_cast<int>(points.size()) - 1;
+  for (int k = 0; k <= M; ++k) {
+    SupportPoint sp;
+    sp.lambda = M > 0 ? static_cast<double>(k) / M : 0.0;
+    sp.point = points[k];
+    sp.target = make_target(coords, orient, points[k]);
+    sp.label = "P" + std::to_string(k + 1);
+    out.push_back(std::move(sp));
+  }
+  return out;
+}
+
+TaskPoint interpolate(const TaskPoint& a, const TaskPoint& b, double s) {
+  TaskPoint p;
+  p.c = (1 - s) * a.c + s * b.c;
+  p.o = (1 - s) * a.o + s * b.o;
+  return p;
+}
+
+}  // namespace cellplan

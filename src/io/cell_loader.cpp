@@ -1,0 +1,370 @@
+#include "cellplan/cell_loader.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "cellplan/error.h"
+#include "cellplan/urdf_loader.h"
+
+namespace cellplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Reads one cell file; every error names the file, the line and the field.
+class CellReader {
+ public:
+  explicit CellReader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& field,
+                         const std::string& message) const {
+    const int line = node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
+    throw InputError(path_, line, field, message);
+  }
+
+  static std::string describe(const YAML::Node& node) {
+    if (node.IsScalar()) return "'" + node.Scalar() + "'";
+    if (node.IsSequence()) return "a list";
+    if (node.IsMap()) return "a mapping";
+    return "nothing";
+  }
+
+  void expect_map(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsMap()) fail(node, field, "expected a mapping, got " + describe(node));
+  }
+
+  /// Unknown keys are errors: a typo must not silently fall back to a default.
+  void check_keys(const YAML::Node& node, const std::string& field,
+                  const std::set<std::string>& allowed) const {
+    expect_map(node, field);
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, join(field, key), "unknown key; expected one of: " + list);
+      }
+    }
+  }
+
+  static std::string join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
+
+  YAML::Node require(const YAML::Node& parent, const std::string& field,
+                     const std::string& key) const {
+    const YAML::Node n = parent[key];
+    if (!n.IsDefined() || n.IsNull()) fail(parent, join(field, key), "missing required key");
+    return n;
+  }
+
+  double number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected a number, got " + describe(node));
+    const std::string& s = node.Scalar();
+    char* end = nullptr;
+    const double x = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(x)) {
+      fail(node, field, "expected a finite number, got '" + s + "'");
+    }
+    return x;
+  }
+
+  long long integer(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected an integer, got " + describe(node));
+    const std::string& s = node.Scalar();
+    char* end = nullptr;
+    const long long x = std::strtoll(s.c_str(), &end, 10);
+    if (s.empty() || end != s.c_str() + s.size()) {
+      fail(node, field, "expected an integer, got '" + s + "'");
+    }
+    return x;
+  }
+
+  std::string text(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected a string, got " + describe(node));
+    return node.Scalar();
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& field) const {
+    const std::string s = text(node, field);
+    if (s == "true") return true;
+    if (s == "false") return false;
+    fail(node, field, "expected true or false, got '" + s + "'");
+  }
+
+  Eigen::VectorXd vector(const YAML::Node& node, const std::string& field, int size) const {
+    if (!node.IsSequence()) fail(node, field, "expected a list of numbers, got " + describe(node));
+    if (size >= 0 && static_cast<int>(node.size()) != size) {
+      fail(node, field, "expected " + std::to_string(size) + " values, got " +
+                            std::to_string(node.size()));
+    }
+    Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      v[static_cast<Eigen::Index>(i)] = number(node[i], field + "[" + std::to_string(i) + "]");
+    }
+    return v;
+  }
+
+  Eigen::VectorXd positive_vector(const YAML::Node& node, const std::string& field,
+                                  int size) const {
+    Eigen::VectorXd v = vector(node, field, size);
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(v[i] > 0)) {
+        fail(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
+             "must be positive, got " + format(v[i]));
+      }
+    }
+    return v;
+  }
+
+  static std::string format(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  }
+
+  std::string file_path(const YAML::Node& node, const std::string& field,
+                        const std::string& what) const {
+    fs::path p(text(node, field));
+    if (p.is_relative()) p = fs::path(path_).parent_path() / p;
+    if (!fs::exists(p)) fail(node, field, what + " not found: " + p.lexically_normal().string());
+    return fs::absolute(p).lexically_normal().string();
+  }
+
+  Pose pose(const YAML::Node& node, const std::string& field) const {
+    check_keys(node, field, {"xyz", "rpy"});
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
+    if (node["xyz"]) xyz = vector(node["xyz"], join(field, "xyz"), 3);
+    if (node["rpy"]) rpy = vector(node["rpy"], join(field, "rpy"), 3);
+    return pose_from_xyz_rpy(xyz, rpy);
+  }
+
+  WorldObject object(const YAML::Node& node, const std::string& field) const {
+    check_keys(node, field, {"name", "mesh", "scale", "box", "cylinder", "sphere", "pose"});
+    WorldObject o;
+    o.source_line = node.Mark().line + 1;
+    o.name = text(require(node, field, "name"), join(field, "name"));
+    int shapes = 0;
+    for (const char* k : {"mesh", "box", "cylinder", "sphere"}) shapes += node[k] ? 1 : 0;
+    if (shapes != 1) {
+      fail(node, field, "expected exactly one of mesh, box, cylinder, sphere; got " +
+                            std::to_string(shapes));
+    }
+    Geometry& g = o.geometry;
+    if (node["mesh"]) {
+      g.shape = Geometry::Shape::kMesh;
+      g.mesh_path = file_path(node["mesh"], join(field, "mesh"), "mesh file");
+      if (node["scale"]) {
+        const YAML::Node s = node["scale"];
+        g.mesh_scale = s.IsSequence() ? Eigen::Vector3d(positive_vector(s, join(field, "scale"), 3))
+                                      : Eigen::Vector3d::Constant(number(s, join(field, "scale")));
+      }
+    } else if (node["scale"]) {
+      fail(node["scale"], join(field, "scale"), "scale applies to meshes only");
+    }
+    if (node["box"]) {
+      g.shape = Geometry::Shape::kBox;
+      g.box_size = positive_vector(node["box"], join(field, "box"), 3);
+    }
+    if (node["cylinder"]) {
+      const std::string f = join(field, "cylinder");
+      check_keys(node["cylinder"], f, {"radius", "length"});
+      g.shape = Geometry::Shape::kCylinder;
+      g.radius = positive(require(node["cylinder"], f, "radius"), join(f, "radius"));
+      g.length = positive(require(node["cylinder"], f, "length"), join(f, "length"));
+    }
+    if (node["sphere"]) {
+      const std::string f = join(field, "sphere");
+      check_keys(node["sphere"], f, {"radius"});
+      g.shape = Geometry::Shape::kSphere;
+      g.radius = positive(require(node["sphere"], f, "radius"), join(f, "radius"));
+    }
+    if (node["pose"]) o.X_WO = pose(node["pose"], join(field, "pose"));
+    return o;
+  }
+
+  double positive(const YAML::Node& node, const std::string& field) const {
+    const double x = number(node, field);
+    if (!(x > 0)) fail(node, field, "must be positive, got " + format(x));
+    return x;
+  }
+
+  TaskPoint point(const YAML::Node& node, const std::string& field, TaskCoordinates coords,
+                  TaskOrientation orient) const {
+    std::set<std::string> keys;
+    std::vector<std::string> position =
+        coords == TaskCoordinates::kCylindrical ? std::vector<std::string>{"r", "zeta", "theta"}
+                                                : std::vector<std::string>{"x", "y", "z"};
+    keys.insert(position.begin(), position.end());
+    if (orient == TaskOrientation::kHandAngle) keys.insert("chi");
+    if (orient == TaskOrientation::kRpy) keys.insert("rpy");
+    check_keys(node, field, keys);
+    TaskPoint p;
+    p.source_line = node.Mark().line + 1;
+    for (int i = 0; i < 3; ++i) {
+      p.c[i] = number(require(node, field, position[static_cast<std::size_t>(i)]),
+                      join(field, position[static_cast<std::size_t>(i)]));
+    }
+    if (orient == TaskOrientation::kHandAngle) {
+      p.o = Eigen::VectorXd::Constant(1, number(require(node, field, "chi"), join(field, "chi")));
+    } else if (orient == TaskOrientation::kRpy) {
+      p.o = vector(require(node, field, "rpy"), join(field, "rpy"), 3);
+    } else {
+      p.o = Eigen::VectorXd(0);
+    }
+    return p;
+  }
+
+  Cell read() {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(path_);
+    } catch (const YAML::BadFile&) {
+      throw InputError(path_, 0, "", "cannot open cell file");
+    } catch (const YAML::Exception& e) {
+      throw InputError(path_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                       "malformed YAML: " + e.msg);
+    }
+    check_keys(root, "", {"cellplan", "name", "robot", "objects", "task", "planner"});
+    const YAML::Node version = require(root, "", "cellplan");
+    if (integer(version, "cellplan") != 1) {
+      fail(version, "cellplan", "unsupported schema version '" + version.Scalar() +
+                                    "'; this cellplan reads version 1");
+    }
+
+    Cell cell;
+    cell.file = path_;
+    cell.name = root["name"] ? text(root["name"], "name") : fs::path(path_).stem().string();
+
+    // robot
+    const YAML::Node robot = require(root, "", "robot");
+    check_keys(robot, "robot", {"urdf", "tool_link"});
+    cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
+    cell.robot = load_urdf(cell.urdf_path);
+    const YAML::Node tool = require(robot, "robot", "tool_link");
+    const std::string tool_link = text(tool, "robot.tool_link");
+    std::optional<PlanningGroup> group;
+    try {
+      group = make_planning_group(cell.robot, tool_link);
+    } catch (const InputError& e) {
+      fail(tool, "robot.tool_link", e.message());
+    }
+    if (!group) {
+      std::string links;
+      for (const Link& l : cell.robot.links) links += (links.empty() ? "" : ", ") + l.name;
+      fail(tool, "robot.tool_link", "link '" + tool_link + "' is not in the URDF (links: " +
+                                        links + ")");
+    }
+    cell.group = *group;
+    if (cell.group.dof() == 0) fail(tool, "robot.tool_link", "no movable joint moves this link");
+    const int n = cell.group.dof();
+
+    // objects
+    if (root["objects"] && !root["objects"].IsNull()) {
+      const YAML::Node objs = root["objects"];
+      if (!objs.IsSequence()) fail(objs, "objects", "expected a list, got " + describe(objs));
+      std::set<std::string> names;
+      for (std::size_t i = 0; i < objs.size(); ++i) {
+        const std::string f = "objects[" + std::to_string(i) + "]";
+        WorldObject o = object(objs[i], f);
+        if (!names.insert(o.name).second) fail(objs[i], f + ".name", "duplicate object name '" + o.name + "'");
+        cell.objects.push_back(std::move(o));
+      }
+    }
+
+    // task
+    const YAML::Node task = require(root, "", "task");
+    check_keys(task, "task", {"coordinates", "orientation", "points", "start"});
+    const YAML::Node cn = require(task, "task", "coordinates");
+    const std::string c = text(cn, "task.coordinates");
+    if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
+    else if (c == "cartesian") cell.coordinates = TaskCoordinates::kCartesian;
+    else fail(cn, "task.coordinates", "expected cylindrical or cartesian, got '" + c + "'");
+    const YAML::Node on = require(task, "task", "orientation");
+    const std::string o = text(on, "task.orientation");
+    if (o == "hand_angle") cell.orientation = TaskOrientation::kHandAngle;
+    else if (o == "rpy") cell.orientation = TaskOrientation::kRpy;
+    else if (o == "none") cell.orientation = TaskOrientation::kNone;
+    else fail(on, "task.orientation", "expected hand_angle, rpy or none, got '" + o + "'");
+    const YAML::Node pts = require(task, "task", "points");
+    if (!pts.IsSequence()) fail(pts, "task.points", "expected a list, got " + describe(pts));
+    if (pts.size() == 0) fail(pts, "task.points", "the point list is empty; a task needs at least one support point");
+    std::vector<TaskPoint> points;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      points.push_back(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates,
+                             cell.orientation));
+    }
+    cell.support_points = make_support_points(cell.coordinates, cell.orientation, points);
+    if (task["start"]) cell.start = vector(task["start"], "task.start", n);
+
+    // planner
+    PlannerOptions& p = cell.planner;
+    p.velocity_limits = cell.group.limits.velocity();
+    p.energy_coefficients = Eigen::VectorXd::Ones(n);
+    if (root["planner"]) {
+      const YAML::Node pl = root["planner"];
+      check_keys(pl, "planner", {"metric", "velocity_limits", "energy_coefficients", "seed",
+                                 "continuation", "ik"});
+      if (pl["metric"]) {
+        try {
+          p.metric = parse_metric(text(pl["metric"], "planner.metric"));
+        } catch (const InputError& e) {
+          fail(pl["metric"], "planner.metric", e.message());
+        }
+      }
+      if (pl["velocity_limits"]) p.velocity_limits = positive_vector(pl["velocity_limits"], "planner.velocity_limits", n);
+      if (pl["energy_coefficients"]) p.energy_coefficients = positive_vector(pl["energy_coefficients"], "planner.energy_coefficients", n);
+      if (pl["seed"]) {
+        const long long s = integer(pl["seed"], "planner.seed");
+        if (s < 0) fail(pl["seed"], "planner.seed", "must not be negative");
+        p.seed = static_cast<std::uint64_t>(s);
+      }
+      if (pl["continuation"]) p.continuation = boolean(pl["continuation"], "planner.continuation");
+      if (pl["ik"]) read_ik(pl["ik"], p.ik);
+    }
+    return cell;
+  }
+
+  void read_ik(const YAML::Node& node, IkOptions& ik) const {
+    const std::string f = "planner.ik";
+    check_keys(node, f, {"regions_per_joint", "max_regions", "starts_per_region",
+                         "starts_per_region_continued", "tolerance", "max_iterations"});
+    auto count = [&](const char* key, int& out, int min) {
+      if (!node[key]) return;
+      const long long v = integer(node[key], join(f, key));
+      if (v < min || v > 100000) {
+        fail(node[key], join(f, key), "must be between " + std::to_string(min) + " and 100000");
+      }
+      out = static_cast<int>(v);
+    };
+    count("regions_per_joint", ik.regions_per_joint, 1);
+    count("max_regions", ik.max_regions, 1);
+    count("starts_per_region", ik.starts_per_region, 1);
+    count("starts_per_region_continued", ik.starts_per_region_continued, 0);
+    count("max_iterations", ik.max_iterations, 1);
+    if (node["tolerance"]) ik.tolerance = positive(node["tolerance"], join(f, "tolerance"));
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+Metric parse_metric(const std::string& text) {
+  if (text == "time") return Metric::kTime;
+  if (text == "energy") return Metric::kEnergy;
+  throw InputError("", 0, "", "expected time or energy, got '" + text + "'");
+}
+
+Cell load_cell(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path, 0, "", "cell file not found");
+  return CellReader(path).read();
+}
+
+}  // namespace cellplan

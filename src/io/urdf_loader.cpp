@@ -1,0 +1,268 @@
+#include "cellplan/urdf_loader.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "cellplan/error.h"
+
+namespace cellplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Collects urdfdom's error messages instead of letting it print them.
+class CapturedLog : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+struct ScopedCapture {
+  explicit ScopedCapture(CapturedLog& log) { console_bridge::useOutputHandler(&log); }
+  ~ScopedCapture() { console_bridge::restorePreviousOutputHandler(); }
+};
+
+/// Line numbers of <link> and <joint> elements by name, for messages.
+struct XmlLines {
+  std::map<std::string, int> link, joint;
+};
+
+const std::set<std::string> kNumericAttributes = {
+    "xyz", "rpy", "lower", "upper", "effort", "velocity", "value", "ixx", "ixy", "ixz",
+    "iyy", "iyz", "izz", "radius", "length", "size", "scale", "damping", "friction"};
+
+/// Checks every numeric attribute (urdfdom's own messages do not say where).
+void check_numbers(const TiXmlElement* e, const std::string& path) {
+  for (; e; e = e->NextSiblingElement()) {
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      if (!kNumericAttributes.count(a->Name())) continue;
+      if (std::string(e->Value()) == "mesh" && std::string(a->Name()) != "scale") continue;
+      std::istringstream in(a->Value());
+      std::string token;
+      while (in >> token) {
+        char* end = nullptr;
+        const double x = std::strtod(token.c_str(), &end);
+        if (end == token.c_str() || *end != '\0' || !std::isfinite(x)) {
+          throw InputError(path, e->Row(), std::string("<") + e->Value() + " " + a->Name() + ">",
+                           "expected a finite number, got '" + token + "'");
+        }
+      }
+    }
+    check_numbers(e->FirstChildElement(), path);
+  }
+}
+
+XmlLines scan_xml(const std::string& xml, const std::string& path) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) {
+    throw InputError(path, doc.ErrorRow(), "", std::string("malformed XML: ") + doc.ErrorDesc());
+  }
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw InputError(path, 1, "", "no <robot> element");
+  check_numbers(robot->FirstChildElement(), path);
+  XmlLines lines;
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    if (std::string(e->Value()) == "link") lines.link[name] = e->Row();
+    if (std::string(e->Value()) == "joint") lines.joint[name] = e->Row();
+  }
+  return lines;
+}
+
+Pose to_pose(const urdf::Pose& p) {
+  Pose X = Pose::Identity();
+  X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return X;
+}
+
+std::string resolve_mesh(const std::string& filename, const std::string& urdf_path, int line,
+                         const std::string& link) {
+  std::string f = filename;
+  if (f.rfind("package://", 0) == 0) {
+    throw InputError(urdf_path, line, "link '" + link + "' <mesh filename>",
+                     "package:// paths are not supported; use a path relative to the URDF");
+  }
+  if (f.rfind("file://", 0) == 0) f = f.substr(7);
+  fs::path p(f);
+  if (p.is_relative()) p = fs::path(urdf_path).parent_path() / p;
+  if (!fs::exists(p)) {
+    throw InputError(urdf_path, line, "link '" + link + "' <mesh filename>",
+                     "mesh file not found: " + p.string());
+  }
+  return fs::absolute(p).lexically_normal().string();
+}
+
+Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const std::string& path,
+                     int line, const std::string& link) {
+  Geometry out;
+  out.X_LG = to_pose(origin);
+  switch (g.type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(g);
+      out.shape = Geometry::Shape::kBox;
+      out.box_size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      out.shape = Geometry::Shape::kCylinder;
+      out.radius = c.radius;
+      out.length = c.length;
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      out.shape = Geometry::Shape::kSphere;
+      out.radius = static_cast<const urdf::Sphere&>(g).radius;
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      out.shape = Geometry::Shape::kMesh;
+      out.mesh_path = resolve_mesh(m.filename, path, line, link);
+      out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+RobotModel parse_urdf(const std::string& xml, const std::string& path) {
+  const XmlLines lines = scan_xml(xml, path);
+  CapturedLog log;
+  urdf::ModelInterfaceSharedPtr urdf;
+  {
+    ScopedCapture capture(log);
+    urdf = urdf::parseURDF(xml);
+  }
+  if (!urdf) {
+    throw InputError(path, 0, "", "invalid URDF: " +
+                                      (log.first_error.empty() ? "urdfdom rejected it"
+                                                               : log.first_error));
+  }
+
+  RobotModel model;
+  model.name = urdf->getName();
+  // Breadth-first from the root: every joint comes after its parent link's joint.
+  std::vector<urdf::LinkConstSharedPtr> order{urdf->getRoot()};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    for (const auto& child : order[i]->child_links) order.push_back(child);
+  }
+  std::map<std::string, int> link_index;
+  for (const auto& l : order) {
+    const int idx = static_cast<int>(model.links.size());
+    link_index[l->name] = idx;
+    Link link;
+    link.name = l->name;
+    const int line = lines.link.count(l->name) ? lines.link.at(l->name) : 0;
+    if (l->inertial) {
+      const auto& in = *l->inertial;
+      const Pose X_LI = to_pose(in.origin);
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      link.inertial.mass = in.mass;
+      link.inertial.p_LCom = X_LI.translation();
+      link.inertial.I_Com_L = X_LI.linear() * I * X_LI.linear().transpose();
+      if (in.mass < 0) {
+        throw InputError(path, line, "link '" + l->name + "' <mass value>",
+                         "mass must not be negative, got " + std::to_string(in.mass));
+      }
+    }
+    for (const auto& c : l->collision_array) {
+      if (c && c->geometry) link.collision.push_back(to_geometry(*c->geometry, c->origin, path, line, l->name));
+    }
+    model.links.push_back(std::move(link));
+  }
+  model.root_link = 0;
+
+  std::vector<std::string> names;
+  std::vector<double> lo, hi, vel, eff;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const auto& uj = order[i]->parent_joint;
+    const int line = lines.joint.count(uj->name) ? lines.joint.at(uj->name) : 0;
+    const std::string field = "joint '" + uj->name + "'";
+    Joint joint;
+    joint.name = uj->name;
+    joint.parent_link = link_index.at(uj->parent_link_name);
+    joint.child_link = link_index.at(uj->child_link_name);
+    joint.X_PJ = to_pose(uj->parent_to_joint_origin_transform);
+    joint.axis = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
+    switch (uj->type) {
+      case urdf::Joint::REVOLUTE: joint.type = JointType::kRevolute; break;
+      case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
+      case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
+      case urdf::Joint::FIXED: joint.type = JointType::kFixed; break;
+      default:
+        throw InputError(path, line, field, "unsupported joint type (floating and planar joints "
+                                            "are not supported)");
+    }
+    if (joint.type != JointType::kFixed) {
+      if (joint.axis.norm() < 1e-12) throw InputError(path, line, field + " <axis>", "zero axis");
+      joint.axis.normalize();
+      if (!uj->limits) throw InputError(path, line, field + " <limit>", "missing <limit>");
+      const auto& L = *uj->limits;
+      double lower = L.lower, upper = L.upper;
+      if (joint.type == JointType::kContinuous) {
+        lower = -HUGE_VAL;
+        upper = HUGE_VAL;
+      } else if (lower > upper) {
+        std::ostringstream msg;
+        msg << "inverted position limits: lower " << lower << " > upper " << upper;
+        throw InputError(path, line, field + " <limit>", msg.str());
+      }
+      if (!(L.velocity > 0)) {
+        throw InputError(path, line, field + " <limit velocity>",
+                         "must be positive, got " + std::to_string(L.velocity));
+      }
+      if (!(L.effort > 0)) {
+        throw InputError(path, line, field + " <limit effort>",
+                         "must be positive, got " + std::to_string(L.effort));
+      }
+      joint.q_index = model.dof++;
+      model.joint_of_q.push_back(static_cast<int>(model.joints.size()));
+      names.push_back(joint.name);
+      lo.push_back(lower);
+      hi.push_back(upper);
+      vel.push_back(L.velocity);
+      eff.push_back(L.effort);
+    }
+    model.links[joint.child_link].parent_joint = static_cast<int>(model.joints.size());
+    model.joints.push_back(joint);
+  }
+  auto vec = [](const std::vector<double>& v) {
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())).eval();
+  };
+  try {
+    model.limits = JointLimits(names, vec(lo), vec(hi), vec(vel), vec(eff));
+  } catch (const InputError& e) {
+    throw InputError(path, 0, "", e.message());
+  }
+  return model;
+}
+
+RobotModel load_urdf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open URDF file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return parse_urdf(buf.str(), path);
+}
+
+}  // namespace cellplan

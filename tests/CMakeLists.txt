@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(cellplan_test_support STATIC test_support.cpp)
+target_link_libraries(cellplan_test_support PUBLIC cellplan_io GTest::gtest)
+target_compile_definitions(cellplan_test_support PUBLIC
+  CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CELLPLAN_PAPER_DIR="${PROJECT_SOURCE_DIR}/../shared/paper"
+  CELLPLAN_BINARY="$<TARGET_FILE:cellplan>")
+cellplan_warnings(cellplan_test_support)
+
+set(CELLPLAN_TESTS
+  forward_kinematics_test
+  #urdf_loader_test
+  #cell_loader_test
+  #ik_all_solutions_test
+  #configuration_graph_test
+  #paper_example_test
+  #cli_test
+)
+foreach(t ${CELLPLAN_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE cellplan_test_support GTest::gtest_main)
+  cellplan_warnings(${t})
+  gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
+endforeach()
+#add_dependencies(cli_test cellplan)

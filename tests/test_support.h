@@ -1,0 +1,41 @@
+// Shared helpers of the test suites.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellplan/planner.h"
+
+namespace cellplan::testing {
+
+std::string source_path(const std::string& relative);  ///< path inside the repository
+std::string paper_path(const std::string& file);       ///< ../shared/paper/<file>
+
+/// The paper's cell, loaded from cells/paper_pick_place.yaml.
+const Cell& paper_cell();
+
+/// Link lengths of the paper's arm (cells/robots/paper_arm.urdf).
+constexpr double kL1 = 0.45, kL2 = 0.3, kL3 = 0.2, kL4 = 0.05;
+
+/// Closed-form inverse kinematics of the paper's arm (the paper's (1.8), with atan2
+/// so that it also covers r <= 0), for a tip target in the hand_angle form
+/// (r, zeta, theta, chi): every solution inside the arm's joint ranges.
+std::vector<Eigen::Vector4d> paper_arm_closed_form(double r, double zeta, double theta, double chi);
+
+/// A table read from a CSV file with a header: column name -> values per row.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const;
+};
+CsvTable read_csv(const std::string& path);
+
+/// Runs a shell command; returns its exit status and captures stdout+stderr.
+int run_command(const std::string& command, std::string* output);
+
+/// A fresh empty temporary folder.
+std::string make_temp_dir();
+
+}  // namespace cellplan::testing
