@@ -11,12 +11,12 @@ cellplan_warnings(cellplan_test_support)
 
 set(CELLPLAN_TESTS
   forward_kinematics_test
-  #urdf_loader_test
-  #cell_loader_test
-  #ik_all_solutions_test
-  #configuration_graph_test
-  #paper_example_test
-  #cli_test
+  urdf_loader_test
+  cell_loader_test
+  ik_all_solutions_test
+  configuration_graph_test
+  paper_example_test
+  cli_test
 )
 foreach(t ${CELLPLAN_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -24,4 +24,4 @@ foreach(t ${CELLPLAN_TESTS})
   cellplan_warnings(${t})
   gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 endforeach()
-#add_dependencies(cli_test cellplan)
+add_dependencies(cli_test cellplan)

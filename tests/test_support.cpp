@@ -85,8 +85,13 @@ CsvTable read_csv(const std::string& path) {
   CsvTable t;
   std::string line;
   std::getline(in, line);
+  auto chomp = [](std::string& l) {
+    if (!l.empty() && l.back() == '\r') l.pop_back();  // the paper's tables have CRLF ends
+  };
+  chomp(line);
   t.header = split_csv_line(line);
   while (std::getline(in, line)) {
+    chomp(line);
     if (!line.empty()) t.rows.push_back(split_csv_line(line));
   }
   return t;

@@ -57,6 +57,7 @@ struct MinPathResult {
 struct MinPathData {
   std::vector<double> P;   ///< P(k, j) per node
   std::vector<int> h;      ///< predecessor index within layer k-1, per node
+  std::vector<double> scaled;  ///< q^a · w^a per node, so an edge is a max or a sum
 };
 
 /// Bellman DP over Γ_L. fixed_start: index in layer 0 of the start configuration

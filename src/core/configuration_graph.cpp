@@ -44,31 +44,38 @@ EdgeMetric make_edge_metric(Metric metric, const Eigen::VectorXd& velocity_limit
   return m;
 }
 
-MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
-                       std::optional<int> fixed_start, MinPathData& data) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  MinPathResult result;
-  const int layers = graph.num_layers();
-  if (layers == 0) return result;
-  data.P.assign(static_cast<std::size_t>(graph.num_nodes()), kInf);
-  data.h.assign(static_cast<std::size_t>(graph.num_nodes()), -1);
+namespace detail {
+namespace {
 
-  // P(0, l) = 0 for the start level(s).
-  for (int l = 0; l < graph.layer_size(0); ++l) {
-    if (!fixed_start || *fixed_start == l) data.P[static_cast<std::size_t>(l)] = 0.0;
+/// r_jm(k) on pre-scaled coordinates x = w ⊙ q: max or sum of |x_j − x_m|.
+/// N > 0 fixes the dof at compile time so the loop unrolls and vectorises.
+template <int N, bool kTime>
+inline double scaled_edge(const double* a, const double* b, int n) {
+  const int count = N > 0 ? N : n;
+  double acc = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const double d = std::abs(a[i] - b[i]);
+    acc = kTime ? std::max(acc, d) : acc + d;
   }
-  // Bellman (2.2): P(k+1, m) = min_j { r_jm(k) + P(k, j) }.
-  for (int k = 0; k + 1 < layers; ++k) {
+  return acc;
+}
+
+/// Bellman (2.2) over all layers: P(k+1, m) = min_j { r_jm(k) + P(k, j) }.
+template <int N, bool kTime>
+void bellman_sweep(const ConfigurationGraph& graph, const double* x, MinPathData& data) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int n = graph.dof;
+  for (int k = 0; k + 1 < graph.num_layers(); ++k) {
     const int b0 = graph.layer_begin[k], b1 = graph.layer_begin[k + 1];
     const int s0 = graph.layer_size(k), s1 = graph.layer_size(k + 1);
+    const double* P0 = data.P.data() + b0;
     for (int m = 0; m < s1; ++m) {
-      const double* qm = graph.config(k + 1, m);
+      const double* xm = x + static_cast<std::size_t>(b1 + m) * n;
       double best = kInf;
       int arg = -1;
       for (int j = 0; j < s0; ++j) {
-        const double Pj = data.P[static_cast<std::size_t>(b0 + j)];
-        if (!(Pj < best)) continue;  // cannot improve (also skips unreachable nodes)
-        const double c = Pj + metric(graph.config(k, j), qm);
+        if (!(P0[j] < best)) continue;  // cannot improve; also skips unreachable nodes
+        const double c = P0[j] + scaled_edge<N, kTime>(x + static_cast<std::size_t>(b0 + j) * n, xm, n);
         if (c < best) {
           best = c;
           arg = j;
@@ -77,6 +84,52 @@ MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric
       data.P[static_cast<std::size_t>(b1 + m)] = best;
       data.h[static_cast<std::size_t>(b1 + m)] = arg;
     }
+  }
+}
+
+template <bool kTime>
+void bellman_dispatch(const ConfigurationGraph& graph, const double* x, MinPathData& data) {
+  switch (graph.dof) {
+    case 1: return bellman_sweep<1, kTime>(graph, x, data);
+    case 2: return bellman_sweep<2, kTime>(graph, x, data);
+    case 3: return bellman_sweep<3, kTime>(graph, x, data);
+    case 4: return bellman_sweep<4, kTime>(graph, x, data);
+    case 5: return bellman_sweep<5, kTime>(graph, x, data);
+    case 6: return bellman_sweep<6, kTime>(graph, x, data);
+    case 7: return bellman_sweep<7, kTime>(graph, x, data);
+    default: return bellman_sweep<0, kTime>(graph, x, data);
+  }
+}
+
+}  // namespace
+}  // namespace detail
+
+MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
+                       std::optional<int> fixed_start, MinPathData& data) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  MinPathResult result;
+  const int layers = graph.num_layers();
+  if (layers == 0) return result;
+  const auto nodes = static_cast<std::size_t>(graph.num_nodes());
+  const int n = graph.dof;
+  data.P.assign(nodes, kInf);
+  data.h.assign(nodes, -1);
+  // Scale once, x^a = q^a · w^a, so that an edge is a plain max (τ) or sum (ρ).
+  data.scaled.resize(nodes * static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < nodes; ++i) {
+    for (int a = 0; a < n; ++a) {
+      data.scaled[i * n + a] = graph.q[i * n + a] * metric.weight[a];
+    }
+  }
+
+  // P(0, l) = 0 for the start level(s).
+  for (int l = 0; l < graph.layer_size(0); ++l) {
+    if (!fixed_start || *fixed_start == l) data.P[static_cast<std::size_t>(l)] = 0.0;
+  }
+  if (metric.metric == Metric::kTime) {
+    detail::bellman_dispatch<true>(graph, data.scaled.data(), data);
+  } else {
+    detail::bellman_dispatch<false>(graph, data.scaled.data(), data);
   }
   // Free right end (2.3).
   const int last = layers - 1;

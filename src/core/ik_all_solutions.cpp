@@ -143,7 +143,7 @@ struct Search {
   int n;
   // Workspace, sized once.
   Vec12 r, r_trial;
-  MatJ Jr;
+  MatJ Jr, Jr_trial;
   Jac6 J;
   MatN A;
   VecN g, delta;
@@ -154,9 +154,10 @@ struct Search {
          const IkOptions& opt, const std::vector<Coordinate>& cs)
       : model(mdl), group(grp), target(tgt), options(opt), coords(cs),
         m(tgt.R_WT ? 12 : 3), n(grp.dof()),
-        Jr(12, grp.dof()), J(6, grp.dof()), A(grp.dof(), grp.dof()), g(grp.dof()),
+        Jr(12, grp.dof()), Jr_trial(12, grp.dof()), J(6, grp.dof()), A(grp.dof(), grp.dof()), g(grp.dof()),
         delta(grp.dof()), q_trial(grp.dof()), ldlt(grp.dof()) {
     Jr.setZero();
+    Jr_trial.setZero();
   }
 
   /// One local search from q (modified in place). Returns F at the end.
@@ -169,7 +170,9 @@ struct Search {
     for (int it = 0; it < options.max_iterations; ++it) {
       ++iterations;
       if (F < options.tolerance) break;
-      if (it >= 2 && F < 1e-4) {
+      // Within 1e-3 of a known zero of F the search is inside its quadratic basin
+      // (for a regular Jacobian): it would only find that solution again.
+      if (it >= 1) {
         for (const Configuration& c : known) {
           if (distance(coords, q, c.q, true) < 1e-3) return HUGE_VAL;
         }
@@ -185,10 +188,13 @@ struct Search {
         delta = -ldlt.solve(g);
         q_trial = q + delta;
         project(coords, q_trial);
-        const double F_trial = residual(model, group, target, q_trial, r_trial, nullptr, J);
+        // The trial's Jacobian comes with it: most LM steps are accepted.
+        const double F_trial = residual(model, group, target, q_trial, r_trial, &Jr_trial, J);
         if (F_trial < F) {
-          q = q_trial;
-          F = residual(model, group, target, q, r, &Jr, J);
+          q.swap(q_trial);
+          r.swap(r_trial);
+          Jr.swap(Jr_trial);
+          F = F_trial;
           mu = std::max(mu * 0.2, 1e-15);
           improved = true;
           break;

@@ -1,0 +1,206 @@
+// The command line end to end: exit status, messages, outputs, determinism.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  if (pos == std::string::npos) throw std::runtime_error("no '" + from + "'");
+  return s.replace(pos, from.size(), to);
+}
+
+/// "cell.yaml:N:" for the line of the first occurrence of needle in text.
+std::string at_line_of(const std::string& text, const std::string& needle) {
+  const auto pos = text.find(needle);
+  if (pos == std::string::npos) throw std::runtime_error("no '" + needle + "'");
+  return "cell.yaml:" + std::to_string(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n') + 1) + ":";
+}
+
+/// The paper's cell with absolute paths, so copies can live in a temporary folder.
+std::string paper_cell_text() {
+  std::string t = read_file(testing::source_path("cells/paper_pick_place.yaml"));
+  t = replace(t, "urdf: robots/paper_arm.urdf", "urdf: " + testing::source_path("cells/robots/paper_arm.urdf"));
+  t = replace(t, "mesh: ../meshes/tray.stl", "mesh: " + testing::source_path("meshes/tray.stl"));
+  t = replace(t, "mesh: ../meshes/obstacle.stl", "mesh: " + testing::source_path("meshes/obstacle.stl"));
+  return t;
+}
+
+struct CliRun {
+  int status;
+  std::string output;
+};
+
+CliRun plan(const std::string& cell, const std::string& out, const std::string& extra = "") {
+  CliRun r;
+  r.status = testing::run_command(std::string(CELLPLAN_BINARY) + " plan '" + cell + "' --out '" + out + "' " + extra, &r.output);
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::make_temp_dir(); }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string p = dir_ + "/" + name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  /// Bad input: exit 2, one line naming file, line and field, and no output at all.
+  void expect_bad_input(const std::string& text, const std::string& location, const std::string& field) {
+    const std::string cell = write("cell.yaml", text);
+    const std::string out = dir_ + "/out";
+    const CliRun r = plan(cell, out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(location), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(field), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "output written on bad input";
+  }
+  std::string dir_;
+};
+
+TEST_F(Cli, PlansThePaperCell) {
+  const std::string out = dir_ + "/paper";
+  const CliRun r = plan(testing::source_path("cells/paper_pick_place.yaml"), out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("MINPATH sequence (configuration per point): 1 1 1 1 1 1 1 1 1 1 1"), std::string::npos) << r.output;
+  const std::string json = read_file(out + "/plan.json");
+  for (const char* key : {"\"dof\": 4", "\"joint_names\": [\"q1\", \"q2\", \"q3\", \"q4\"]", "\"support_points\"",
+                          "\"lambda\"", "\"position\"", "\"inserted\": false", "\"configurations\"",
+                          "\"sequence\": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]", "\"metric\": \"time\"",
+                          "\"path_cost\"", "\"timings_ms\"", "\"status\": \"success\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().filename(), "plan.json");
+}
+
+TEST_F(Cli, SameCellAndSeedGiveTheSamePlanBitForBit) {
+  const std::string cell = testing::source_path("cells/paper_pick_place.yaml");
+  ASSERT_EQ(plan(cell, dir_ + "/a", "--seed 5").status, 0);
+  ASSERT_EQ(plan(cell, dir_ + "/b", "--seed 5").status, 0);
+  auto strip = [](std::string s) { return s.substr(0, s.find("\"timings_ms\"")); };
+  const std::string a = read_file(dir_ + "/a/plan.json"), b = read_file(dir_ + "/b/plan.json");
+  ASSERT_NE(a.find("\"timings_ms\""), std::string::npos);
+  EXPECT_EQ(strip(a), strip(b));
+  // Another seed finds the same configurations (to rounding) and the same sequence.
+  ASSERT_EQ(plan(cell, dir_ + "/c", "--seed 6 --quiet").status, 0);
+  const std::string c = read_file(dir_ + "/c/plan.json");
+  const std::string seq = "\"sequence\": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]";
+  EXPECT_NE(a.find(seq), std::string::npos);
+  EXPECT_NE(c.find(seq), std::string::npos);
+}
+
+TEST_F(Cli, MetricOption) {
+  const CliRun r = plan(testing::source_path("cells/paper_pick_place.yaml"), dir_ + "/e", "--metric energy --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(r.output.empty()) << r.output;
+  EXPECT_NE(read_file(dir_ + "/e/plan.json").find("\"metric\": \"energy\""), std::string::npos);
+  const CliRun bad = plan(testing::source_path("cells/paper_pick_place.yaml"), dir_ + "/f", "--metric speed");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--metric"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir_ + "/f"));
+}
+
+TEST_F(Cli, MalformedYaml) {
+  expect_bad_input(replace(paper_cell_text(), "  tool_link: tip\n", "  tool_link: [tip\n"), "cell.yaml:", "malformed YAML");
+}
+
+TEST_F(Cli, UnknownKey) {
+  const std::string t = replace(paper_cell_text(), "  seed: 1\n", "  seed: 1\n  sede: 2\n");
+  expect_bad_input(t, at_line_of(t, "sede"), "planner.sede");
+}
+
+TEST_F(Cli, MissingUrdf) {
+  const std::string t = replace(paper_cell_text(), testing::source_path("cells/robots/paper_arm.urdf"), "robots/none.urdf");
+  expect_bad_input(t, at_line_of(t, "robots/none.urdf"), "robot.urdf");
+}
+
+TEST_F(Cli, MissingMesh) {
+  const std::string t = replace(paper_cell_text(), testing::source_path("meshes/obstacle.stl"), "obstacle.stl");
+  expect_bad_input(t, at_line_of(t, "mesh: obstacle.stl"), "objects[1].mesh");
+}
+
+TEST_F(Cli, NanCoordinate) {
+  const std::string t = replace(paper_cell_text(), "{r: 0.28,  zeta: 0.30", "{r: 0.28,  zeta: .nan");
+  expect_bad_input(t, at_line_of(t, ".nan"), "task.points[4].zeta");
+}
+
+TEST_F(Cli, NonNumericCoordinate) {
+  const std::string t = replace(paper_cell_text(), "{r: 0.28,  zeta: 0.30", "{r: abc,  zeta: 0.30");
+  expect_bad_input(t, at_line_of(t, "abc"), "task.points[4].r");
+}
+
+TEST_F(Cli, InvertedJointLimits) {
+  std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
+  urdf = replace(urdf, R"(<limit lower="0" upper="6.283185307179586" velocity="2.0" effort="40"/>)",
+                 R"(<limit lower="6.283185307179586" upper="0" velocity="2.0" effort="40"/>)");
+  const std::string urdf_path = write("arm.urdf", urdf);
+  expect_bad_input(replace(paper_cell_text(), testing::source_path("cells/robots/paper_arm.urdf"), urdf_path),
+                   "arm.urdf:", "joint 'q3'");
+}
+
+TEST_F(Cli, ToolLinkNotInUrdf) {
+  const std::string t = replace(paper_cell_text(), "  tool_link: tip\n", "  tool_link: gripper\n");
+  expect_bad_input(t, at_line_of(t, "tool_link: gripper"), "robot.tool_link");
+}
+
+TEST_F(Cli, EmptyPointList) {
+  std::string t = paper_cell_text();
+  const auto a = t.find("  points:\n"), b = t.find("  # The robot's current");
+  t = t.substr(0, a) + "  points: []\n" + t.substr(b);
+  t = replace(t, "  start: [1.0472, -0.8321, 3.8322, 1.7121]\n", "");
+  expect_bad_input(t, "cell.yaml:", "task.points");
+}
+
+TEST_F(Cli, UsageErrors) {
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan", &out), 2);
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " fly cell.yaml", &out), 2);
+  EXPECT_NE(out.find("unknown command"), std::string::npos);
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + testing::source_path("cells/paper_pick_place.yaml"), &out), 2);
+  EXPECT_NE(out.find("--out"), std::string::npos);
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan x.yaml --out d --bogus", &out), 2);
+}
+
+TEST_F(Cli, UnreachablePointIsAnOrdinaryOutcome) {
+  // P6 moved to r = 0.9, beyond the arm's reach L2 + L3 + L4 = 0.55 m.
+  const std::string cell = write("far.yaml", replace(paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: 0.90,  zeta: 0.40"));
+  const std::string out = dir_ + "/far";
+  const CliRun r = plan(cell, out);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("support point P6"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("outside the workspace"), std::string::npos) << r.output;
+  const std::string json = read_file(out + "/plan.json");
+  EXPECT_NE(json.find("\"status\": \"unreachable\""), std::string::npos);
+  EXPECT_NE(json.find("\"reason\": \"outside_workspace\""), std::string::npos);
+}
+
+TEST_F(Cli, PointOutsideJointLimitsIsDiagnosedAsSuch) {
+  // Behind the column (r < 0 in the arm's plane): reachable only with |q2| > pi/2.
+  const std::string cell = write("behind.yaml", replace(paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: -0.40,  zeta: 0.40"));
+  const CliRun r = plan(cell, dir_ + "/behind");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("only outside the joint limits"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("q2 = "), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace cellplan

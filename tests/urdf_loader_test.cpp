@@ -1,0 +1,150 @@
+// The URDF loader: joint types, limits, inertials, collision geometry, and errors
+// that name the file, line and field.
+#include "cellplan/urdf_loader.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cellplan/error.h"
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+std::string robot_xml(const std::string& joints_and_links) {
+  return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"base\"/>\n" +
+         joints_and_links + "</robot>\n";
+}
+
+/// Expects parse_urdf to throw an InputError whose message contains every needle.
+void expect_error(const std::string& xml, std::vector<std::string> needles, int line = -1) {
+  try {
+    parse_urdf(xml, "/cells/r.urdf");
+    ADD_FAILURE() << "no error for:\n" << xml;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/cells/r.urdf");
+    if (line >= 0) {
+      EXPECT_EQ(e.line(), line) << e.what();
+    }
+    for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
+  }
+}
+
+TEST(UrdfLoader, ReadsThePaperArm) {
+  const RobotModel m = load_urdf(testing::source_path("cells/robots/paper_arm.urdf"));
+  EXPECT_EQ(m.name, "paper_arm");
+  EXPECT_EQ(m.dof, 4);
+  ASSERT_EQ(m.limits.size(), 4);
+  EXPECT_EQ(m.limits.names(), (std::vector<std::string>{"q1", "q2", "q3", "q4"}));
+  EXPECT_DOUBLE_EQ(m.limits.lower()[3], -M_PI / 2);
+  EXPECT_DOUBLE_EQ(m.limits.upper()[3], 1.5 * M_PI);
+  EXPECT_DOUBLE_EQ(m.limits.upper()[3] - m.limits.lower()[3], 2 * M_PI);
+  EXPECT_DOUBLE_EQ(m.limits.velocity()[0], 2.0);
+  EXPECT_DOUBLE_EQ(m.limits.effort()[1], 80.0);
+  const Link& ua = m.links[static_cast<std::size_t>(m.link_index("upper_arm"))];
+  EXPECT_DOUBLE_EQ(ua.inertial.mass, 3.0);
+  EXPECT_DOUBLE_EQ(ua.inertial.p_LCom.x(), 0.15);
+  ASSERT_EQ(ua.collision.size(), 1u);
+  EXPECT_EQ(ua.collision[0].shape, Geometry::Shape::kBox);
+  const Link& column = m.links[static_cast<std::size_t>(m.link_index("column"))];
+  EXPECT_EQ(column.collision[0].shape, Geometry::Shape::kCylinder);
+  EXPECT_DOUBLE_EQ(column.collision[0].radius, 0.06);
+  EXPECT_EQ(m.joints.back().type, JointType::kFixed);
+}
+
+TEST(UrdfLoader, AllJointTypesInertialsAndGeometry) {
+  const std::string mesh = testing::source_path("meshes/tray.stl");
+  const RobotModel m = parse_urdf(robot_xml(R"(
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/>
+    <axis xyz="0 0 2"/><limit velocity="1.5" effort="20"/></joint>
+  <link name="a">
+    <inertial><origin xyz="0.1 0 0" rpy="0 0 1.5707963267948966"/><mass value="2"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="2" iyz="0" izz="3"/></inertial>
+    <collision><geometry><sphere radius="0.05"/></geometry></collision>
+    <collision><origin xyz="0 0 0.1"/><geometry><mesh filename=")" + mesh + R"(" scale="0.001 0.001 0.001"/></geometry></collision>
+  </link>
+  <joint name="j2" type="prismatic"><parent link="a"/><child link="b"/>
+    <axis xyz="1 0 0"/><limit lower="-0.2" upper="0.3" velocity="0.5" effort="100"/></joint>
+  <link name="b"/>
+  <joint name="j3" type="fixed"><parent link="b"/><child link="c"/></joint>
+  <link name="c"/>
+)"), "/tmp/r.urdf");
+  EXPECT_EQ(m.dof, 2);
+  EXPECT_EQ(m.joints[0].type, JointType::kContinuous);
+  EXPECT_TRUE(std::isinf(m.limits.lower()[0]) && m.limits.lower()[0] < 0);
+  EXPECT_TRUE(std::isinf(m.limits.upper()[0]) && m.limits.upper()[0] > 0);
+  EXPECT_DOUBLE_EQ(m.joints[0].axis.norm(), 1.0);  // normalised
+  EXPECT_EQ(m.joints[1].type, JointType::kPrismatic);
+  EXPECT_DOUBLE_EQ(m.limits.lower()[1], -0.2);
+  EXPECT_DOUBLE_EQ(m.limits.velocity()[1], 0.5);
+  EXPECT_EQ(m.joints[2].type, JointType::kFixed);
+  EXPECT_EQ(m.joints[2].q_index, -1);
+  // The inertia tensor, given in a frame rotated by 90° about z, is expressed in the
+  // link frame: ixx and iyy swap.
+  const Link& a = m.links[1];
+  EXPECT_NEAR(a.inertial.I_Com_L(0, 0), 2.0, 1e-12);
+  EXPECT_NEAR(a.inertial.I_Com_L(1, 1), 1.0, 1e-12);
+  EXPECT_NEAR(a.inertial.I_Com_L(2, 2), 3.0, 1e-12);
+  ASSERT_EQ(a.collision.size(), 2u);
+  EXPECT_EQ(a.collision[0].shape, Geometry::Shape::kSphere);
+  EXPECT_EQ(a.collision[1].shape, Geometry::Shape::kMesh);
+  EXPECT_EQ(a.collision[1].mesh_path, mesh);
+  EXPECT_DOUBLE_EQ(a.collision[1].mesh_scale.x(), 0.001);
+  EXPECT_DOUBLE_EQ(a.collision[1].X_LG.translation().z(), 0.1);
+}
+
+TEST(UrdfLoader, InvertedLimitsNameTheJointAndLine) {
+  expect_error(robot_xml(R"(  <joint name="elbow" type="revolute"><parent link="base"/><child link="a"/>
+    <limit lower="2" upper="1" velocity="1" effort="1"/></joint>
+  <link name="a"/>
+)"), {"r.urdf:4", "joint 'elbow'", "inverted"}, 4);
+}
+
+TEST(UrdfLoader, NanAttributeIsRejectedWithItsLine) {
+  expect_error(robot_xml(R"(  <joint name="j" type="revolute"><parent link="base"/><child link="a"/>
+    <origin xyz="0 nan 0"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <link name="a"/>
+)"), {"r.urdf:5", "<origin xyz>", "'nan'"}, 5);
+  expect_error(robot_xml(R"(  <joint name="j" type="revolute"><parent link="base"/><child link="a"/>
+    <limit lower="-1" upper="one" velocity="1" effort="1"/></joint>
+  <link name="a"/>
+)"), {"<limit upper>", "'one'"}, 5);
+}
+
+TEST(UrdfLoader, MalformedXmlGivesTheLine) {
+  expect_error("<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", {"malformed XML"});
+}
+
+TEST(UrdfLoader, MissingLimitsAndUnsupportedJoints) {
+  expect_error(robot_xml(R"(  <joint name="j" type="floating"><parent link="base"/><child link="a"/></joint>
+  <link name="a"/>
+)"), {"joint 'j'", "unsupported"});
+  expect_error(robot_xml(R"(  <joint name="j" type="continuous"><parent link="base"/><child link="a"/></joint>
+  <link name="a"/>
+)"), {"joint 'j'", "<limit>"});
+  expect_error(robot_xml(R"(  <joint name="j" type="revolute"><parent link="base"/><child link="a"/>
+    <limit lower="-1" upper="1" velocity="0" effort="1"/></joint>
+  <link name="a"/>
+)"), {"joint 'j'", "velocity"});
+}
+
+TEST(UrdfLoader, MissingMeshFileNamesTheLink) {
+  expect_error(robot_xml(R"(  <joint name="j" type="fixed"><parent link="base"/><child link="a"/></joint>
+  <link name="a"><collision><geometry><mesh filename="no_such.stl"/></geometry></collision></link>
+)"), {"link 'a'", "mesh file not found", "no_such.stl"}, 5);
+}
+
+TEST(UrdfLoader, MissingFile) {
+  try {
+    load_urdf("/nonexistent/robot.urdf");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace cellplan
