@@ -5,7 +5,7 @@ add_library(cellplan_test_support STATIC test_support.cpp)
 target_link_libraries(cellplan_test_support PUBLIC cellplan_io GTest::gtest)
 target_compile_definitions(cellplan_test_support PUBLIC
   CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  CELLPLAN_PAPER_DIR="${PROJECT_SOURCE_DIR}/../shared/paper"
+  CELLPLAN_PAPER_DIR="${PROJECT_SOURCE_DIR}/tests/data/paper"
   CELLPLAN_BINARY="$<TARGET_FILE:cellplan>")
 cellplan_warnings(cellplan_test_support)
 

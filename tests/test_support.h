@@ -11,7 +11,7 @@
 namespace cellplan::testing {
 
 std::string source_path(const std::string& relative);  ///< path inside the repository
-std::string paper_path(const std::string& file);       ///< ../shared/paper/<file>
+std::string paper_path(const std::string& file);       ///< tests/data/paper/<file>
 
 /// The paper's cell, loaded from cells/paper_pick_place.yaml.
 const Cell& paper_cell();
