@@ -33,6 +33,8 @@ add_library(cellplan_core
   src/core/support_points.cpp
   src/core/ik_all_solutions.cpp
   src/core/configuration_graph.cpp
+  src/core/time_scaling.cpp
+  src/core/dynamics.cpp
   src/core/planner.cpp
 )
 add_library(cellplan::core ALIAS cellplan_core)

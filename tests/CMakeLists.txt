@@ -16,6 +16,8 @@ set(CELLPLAN_TESTS
   ik_all_solutions_test
   configuration_graph_test
   paper_example_test
+  time_scaling_test
+  dynamics_test
   cli_test
 )
 foreach(t ${CELLPLAN_TESTS})
@@ -25,3 +27,7 @@ foreach(t ${CELLPLAN_TESTS})
   gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 endforeach()
 add_dependencies(cli_test cellplan)
+
+find_package(orocos_kdl REQUIRED)
+target_include_directories(dynamics_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(dynamics_test PRIVATE ${orocos_kdl_LIBRARIES})
