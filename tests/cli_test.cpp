@@ -1,6 +1,7 @@
 // The command line end to end: exit status, messages, outputs, determinism.
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <sstream>
 
@@ -80,7 +81,8 @@ TEST_F(Cli, PlansThePaperCell) {
   const std::string out = dir_ + "/paper";
   const CliRun r = plan(testing::source_path("cells/paper_pick_place.yaml"), out);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("MINPATH sequence (configuration per point): 1 1 1 1 1 1 1 1 1 1 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("planned sequence (configuration per point): 1 1 1 1 1 1 1 1 1 1 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cycle time"), std::string::npos) << r.output;
   const std::string json = read_file(out + "/plan.json");
   for (const char* key : {"\"dof\": 4", "\"joint_names\": [\"q1\", \"q2\", \"q3\", \"q4\"]", "\"support_points\"",
                           "\"lambda\"", "\"position\"", "\"inserted\": false", "\"configurations\"",
@@ -88,8 +90,19 @@ TEST_F(Cli, PlansThePaperCell) {
                           "\"path_cost\"", "\"timings_ms\"", "\"status\": \"success\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
+  for (const char* key : {"\"time_scale\"", "\"duration\"", "\"stretch_iterations\"", "\"peak_torque\"",
+                          "\"velocity_ratio\"", "\"candidates\"", "\"torque_exceedances\": []"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  // trajectory.csv: the SPEC header plus power, N = 10 samples per interval and T.
+  const std::string csv = read_file(out + "/trajectory.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,qdd1,qdd2,qdd3,qdd4,tau1,tau2,tau3,tau4,power1,power2,power3,power4");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 10 * 10 + 1);
   // No temporary file is left behind.
-  for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().filename(), "plan.json");
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(out)) files.insert(e.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"plan.json", "trajectory.csv"}));
 }
 
 TEST_F(Cli, SameCellAndSeedGiveTheSamePlanBitForBit) {

@@ -2,7 +2,9 @@
 #include "cellplan/configuration_graph.h"
 
 #include <cmath>
+#include <algorithm>
 #include <functional>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -77,6 +79,61 @@ TEST(MinPath, EqualsBruteForceOnRandomGraphs) {
     }
   }
   EXPECT_GT(checked, 1000);
+}
+
+/// Every sequence's cost, sorted.
+std::vector<double> all_costs(const ConfigurationGraph& g, const EdgeMetric& m, std::optional<int> start) {
+  std::vector<double> costs;
+  std::vector<int> seq(static_cast<std::size_t>(g.num_layers()));
+  std::function<void(int)> rec = [&](int k) {
+    if (k == g.num_layers()) {
+      costs.push_back(path_cost(g, m, seq));
+      return;
+    }
+    for (int j = 0; j < g.layer_size(k); ++j) {
+      if (k == 0 && start && j != *start) continue;
+      seq[static_cast<std::size_t>(k)] = j;
+      rec(k + 1);
+    }
+  };
+  rec(0);
+  std::sort(costs.begin(), costs.end());
+  return costs;
+}
+
+TEST(KBestPaths, EqualBruteForceEnumerationOnRandomGraphs) {
+  Rng rng(41);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int layers = 1 + static_cast<int>(rng.next() % 5), dof = 1 + static_cast<int>(rng.next() % 3);
+    std::vector<std::vector<Eigen::VectorXd>> q(static_cast<std::size_t>(layers));
+    for (auto& layer : q) {
+      const int s = 1 + static_cast<int>(rng.next() % 4);
+      for (int j = 0; j < s; ++j) {
+        Eigen::VectorXd v(dof);
+        for (int a = 0; a < dof; ++a) v[a] = rng.uniform(-3, 3);
+        layer.push_back(v);
+      }
+    }
+    const ConfigurationGraph g = make_configuration_graph(dof, q);
+    const Metric metric = trial % 2 ? Metric::kTime : Metric::kEnergy;
+    const EdgeMetric m = make_edge_metric(metric, Eigen::VectorXd::Ones(dof), Eigen::VectorXd::Constant(dof, 0.7));
+    const std::optional<int> start = trial % 3 == 0 ? std::optional<int>(0) : std::nullopt;
+    const int k = 1 + static_cast<int>(rng.next() % 12);
+    const auto ranked = k_best_paths(g, m, start, k);
+    const auto costs = all_costs(g, m, start);
+    ASSERT_EQ(ranked.size(), std::min<std::size_t>(static_cast<std::size_t>(k), costs.size()));
+    std::set<std::vector<int>> distinct;
+    for (std::size_t i = 0; i < ranked.size(); ++i) {
+      EXPECT_NEAR(ranked[i].cost, costs[i], 1e-12) << "rank " << i;
+      EXPECT_NEAR(path_cost(g, m, ranked[i].sequence), ranked[i].cost, 1e-12);
+      if (start) {
+        EXPECT_EQ(ranked[i].sequence.front(), *start);
+      }
+      distinct.insert(ranked[i].sequence);
+    }
+    EXPECT_EQ(distinct.size(), ranked.size());
+    EXPECT_NEAR(ranked.front().cost, min_path(g, m, start).cost, 1e-12);
+  }
 }
 
 TEST(MinPath, EdgeLengthsAreTauAndRho) {

@@ -108,24 +108,84 @@ TEST(PaperExample, MinpathFromStartLevel1KeepsConfiguration1_Bild12) {
   }
 }
 
-TEST(PaperExample, FreeStartPicksConfiguration2) {
+TEST(PaperExample, FreeStartPicksConfiguration2UnderTauButConfiguration1IsFaster) {
   // With a free start, MINPATH minimises over both start levels. Configuration 2
   // throughout is the shorter sequence under τ (Σ τ = 4.3786 s against 4.4924 s for
   // configuration 1 throughout): the paper's start level 1 is a constraint, not the
-  // τ optimum. (SOTOS, not τ, decides which is faster in time.)
+  // τ optimum. But τ is only a proxy for time: after SOTOS configuration 1 is the
+  // faster (5.91 s against 7.12 s), and the timed selection plans it.
   Cell cell = testing::paper_cell();
   cell.start.reset();
   const Plan plan = plan_cell(cell);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
   EXPECT_FALSE(plan.start_index);
-  EXPECT_EQ(plan.path.sequence, std::vector<int>(11, 1));
+  EXPECT_EQ(plan.minpath.sequence, std::vector<int>(11, 1));
   const Plan& fixed = paper_plan();
-  EXPECT_NEAR(plan.path.cost, 4.3786, 5e-5);
-  EXPECT_NEAR(fixed.path.cost, 4.4924, 5e-5);
+  EXPECT_NEAR(plan.minpath.cost, 4.3786, 5e-5);
+  EXPECT_NEAR(fixed.minpath.cost, 4.4924, 5e-5);
   const EdgeMetric tau = make_edge_metric(Metric::kTime, cell.planner.velocity_limits,
                                           cell.planner.energy_coefficients);
-  EXPECT_NEAR(plan.path.cost, path_cost(plan.graph, tau, std::vector<int>(11, 1)), 1e-12);
-  EXPECT_NEAR(fixed.path.cost, path_cost(plan.graph, tau, std::vector<int>(11, 0)), 1e-12);
+  EXPECT_NEAR(plan.minpath.cost, path_cost(plan.graph, tau, std::vector<int>(11, 1)), 1e-12);
+  EXPECT_NEAR(fixed.minpath.cost, path_cost(plan.graph, tau, std::vector<int>(11, 0)), 1e-12);
+  // Timed selection: configuration 1 throughout, the fastest candidate.
+  EXPECT_EQ(plan.path.sequence, std::vector<int>(11, 0));
+  ASSERT_TRUE(plan.timing);
+  for (const CandidateTiming& c : plan.candidates) {
+    EXPECT_GE(c.duration, plan.timing->trajectory.duration() - 1e-12) << c.kind;
+  }
+  // Proxy selection keeps MINPATH's choice, and is slower.
+  cell.planner.selection = Selection::kProxy;
+  const Plan proxy = plan_cell(cell);
+  EXPECT_EQ(proxy.path.sequence, std::vector<int>(11, 1));
+  EXPECT_GT(proxy.timing->trajectory.duration(), plan.timing->trajectory.duration());
+}
+
+// The paper's 24.8 % "productivity gain from optimising over the configuration
+// manifold alone" (section 5.7; Bild 13 with the process times is missing from our
+// copy). Durations of configuration 1 and configuration 2 throughout under the
+// readings of SOTOS (docs/paper_reproduction.md has the whole table):
+//   stretch rule    check     checked   T1 [s]  T2 [s]  (T2-T1)/T1  (T2-T1)/T2
+//   fixed α = 1.1   exact     quintic   5.9111  7.1162   20.39 %     16.93 %
+//   fixed α = 1.1   exact     cubic     5.7272  7.0385   22.90 %     18.63 %
+//   own ratio α_k   exact     quintic   5.5376  6.7963   22.73 %     18.52 %
+//   own ratio α_k   exact     cubic     5.4492  6.7997   24.78 %     19.86 %
+//   own ratio α_k   Z = 10    cubic     5.4464  6.7901   24.67 %     19.79 %
+// 24.8 % appears when each violating interval is stretched by its own exceedance
+// ratio (the paper's h_k := h_k·α_k), only the cubic is checked (as the paper does),
+// and the gain is taken relative to the faster time.
+struct Reading {
+  TimingOptions::StretchRule rule;
+  TimingOptions::Check check;
+  bool check_quintic;
+  double T1, T2;
+};
+
+TEST(PaperExample, ProductivityGainOf24_8PercentUnderThePaperReading) {
+  Cell cell = testing::paper_cell();
+  const Plan& plan = paper_plan();
+  using R = TimingOptions::StretchRule;
+  using C = TimingOptions::Check;
+  const Reading readings[] = {{R::kFixed, C::kExact, true, 5.9111, 7.1162},
+                              {R::kFixed, C::kExact, false, 5.7272, 7.0385},
+                              {R::kExceedance, C::kExact, true, 5.5376, 6.7963},
+                              {R::kExceedance, C::kExact, false, 5.4492, 6.7997},
+                              {R::kExceedance, C::kSampled, false, 5.4464, 6.7901}};
+  for (const Reading& r : readings) {
+    cell.planner.timing.rule = r.rule;
+    cell.planner.timing.check = r.check;
+    cell.planner.timing.check_quintic = r.check_quintic;
+    const double T1 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 0)).trajectory.duration();
+    const double T2 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 1)).trajectory.duration();
+    EXPECT_NEAR(T1, r.T1, 5e-5);
+    EXPECT_NEAR(T2, r.T2, 5e-5);
+  }
+  // The paper's reading: 24.78 %, printed as 24.8 % (one decimal: ±0.05 %).
+  cell.planner.timing.rule = R::kExceedance;
+  cell.planner.timing.check = C::kExact;
+  cell.planner.timing.check_quintic = false;
+  const double T1 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 0)).trajectory.duration();
+  const double T2 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 1)).trajectory.duration();
+  EXPECT_NEAR(100 * (T2 - T1) / T1, 24.8, 0.05);
 }
 
 TEST(PaperExample, EnergyMetricAlsoKeepsOneArmConfiguration) {

@@ -67,6 +67,18 @@ MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric
 MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
                        std::optional<int> fixed_start);
 
+/// One of the k best sequences.
+struct RankedPath {
+  std::vector<int> sequence;
+  double cost = 0.0;
+};
+
+/// The k shortest paths through Γ_L (k-best Bellman: every node keeps its k best
+/// labels), best first; ties broken by the predecessor's index, so the order is
+/// deterministic. The first equals min_path's result.
+std::vector<RankedPath> k_best_paths(const ConfigurationGraph& graph, const EdgeMetric& metric,
+                                     std::optional<int> fixed_start, int k);
+
 /// Σ_k r_{j(k) j(k+1)}(k) of a given sequence.
 double path_cost(const ConfigurationGraph& graph, const EdgeMetric& metric,
                  const std::vector<int>& sequence);

@@ -13,7 +13,11 @@ namespace cellplan {
 /// differs between two runs of the same cell and seed.
 Json plan_to_json(const Cell& cell, const Plan& plan);
 
-/// Writes DIR/plan.json atomically, creating DIR if needed.
+/// trajectory.csv: t, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun (drive moments),
+/// power1..powern (joint torque · q̇), one row per output sample.
+std::string trajectory_csv(const Cell& cell, const Plan& plan);
+
+/// Writes DIR/trajectory.csv and DIR/plan.json, each atomically, creating DIR.
 void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& plan);
 
 /// Per support point the configurations found, the chosen sequence and the cost.

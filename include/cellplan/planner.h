@@ -11,9 +11,11 @@
 #include <Eigen/Core>
 
 #include "cellplan/configuration_graph.h"
+#include "cellplan/dynamics.h"
 #include "cellplan/ik_all_solutions.h"
 #include "cellplan/robot_model.h"
 #include "cellplan/support_points.h"
+#include "cellplan/time_scaling.h"
 
 namespace cellplan {
 
@@ -25,13 +27,27 @@ struct WorldObject {
   int source_line = 0;
 };
 
+/// Which sequence is planned: MINPATH's τ/ρ optimum (the paper), or the fastest
+/// after SOTOS among the k best of Γ_L and the pure configuration sequences.
+enum class Selection { kTimed, kProxy };
+
+struct DynamicsOptions {
+  Eigen::Vector3d gravity = standard_gravity();
+  Eigen::VectorXd gear_ratios;  ///< z = diag(ratios); default all 1 (direct drives)
+  int peak_samples = 50;        ///< samples per interval for the peak torque
+};
+
 struct PlannerOptions {
   Metric metric = Metric::kTime;
+  Selection selection = Selection::kTimed;
+  int candidates = 16;  ///< k of the k-best sequences ranked by SOTOS duration
   Eigen::VectorXd velocity_limits;      ///< v^a_max per group joint
   Eigen::VectorXd energy_coefficients;  ///< d^a per group joint
   std::uint64_t seed = 1;
   bool continuation = true;  ///< seed ELMO at λ_{k+1} with the solutions at λ_k
   IkOptions ik;
+  TimingOptions timing;       ///< SOTOS; acceleration limits live here
+  DynamicsOptions dynamics;
 };
 
 /// Everything a plan needs, loaded and validated (see cell_loader.h).
@@ -58,6 +74,42 @@ struct SupportPointResult {
   std::optional<ReachabilityDiagnosis> diagnosis;  ///< set when ik found nothing
 };
 
+/// A sequence evaluated by SOTOS (the chosen one and its alternatives).
+struct CandidateTiming {
+  std::vector<int> sequence;
+  std::string kind;         ///< "k-best #i" or "pure configuration j"
+  double path_cost = 0.0;   ///< Σ τ or Σ ρ
+  double time_scale_duration = 0.0;  ///< T of (3.1)
+  double duration = 0.0;    ///< after SOTOS
+  int stretch_iterations = 0;
+  bool respects_start = true;  ///< false: violates task.start (reported, never chosen)
+  double gain = 0.0;        ///< (T_this − T_chosen) / T_chosen
+};
+
+/// A drive torque above its effort limit.
+struct TorqueExceedance {
+  int joint = 0;
+  double time = 0.0;      ///< of the largest exceedance
+  double torque = 0.0;
+  double limit = 0.0;
+};
+
+/// The timed trajectory with its dynamics, at the output samples.
+struct TrajectorySamples {
+  std::vector<double> t;
+  std::vector<Eigen::VectorXd> q, qd, qdd;
+  std::vector<Eigen::VectorXd> torque;  ///< drive moments M^s (= joint torques for direct drives)
+  std::vector<Eigen::VectorXd> power;   ///< joint torque · q̇, W
+};
+
+struct DynamicsSummary {
+  Eigen::VectorXd peak_torque;        ///< max |τ_a| (joint side) on the dense grid
+  std::vector<double> peak_time;
+  Eigen::VectorXd peak_drive_moment;  ///< max |M^s|
+  Eigen::VectorXd peak_power;
+  std::vector<TorqueExceedance> exceedances;
+};
+
 struct StageTiming {
   std::string stage;
   double ms = 0.0;
@@ -68,7 +120,14 @@ struct Plan {
   std::vector<SupportPointResult> points;
   ConfigurationGraph graph;
   std::optional<int> start_index;   ///< fixed start configuration in layer 0
-  MinPathResult path;
+  MinPathResult minpath;             ///< MINPATH's τ/ρ optimum (the paper's result)
+  MinPathResult path;                ///< the planned sequence (timed selection or minpath)
+  std::vector<CandidateTiming> candidates;  ///< sequences evaluated by SOTOS
+  int chosen_candidate = -1;
+  std::optional<TimeScalingResult> timing;  ///< SOTOS of the planned sequence
+  TrajectorySamples samples;
+  DynamicsSummary dynamics;
+  std::vector<std::string> warnings;   ///< torque exceedances, merged knots, ...
   std::vector<std::string> diagnosis;  ///< readable reasons when status != kSuccess
   std::vector<StageTiming> timings;    ///< per stage, then "total"
 };
@@ -76,6 +135,15 @@ struct Plan {
 /// Runs ELMO on every support point and MINPATH over Γ_L. Unreachable points are
 /// an ordinary outcome (status kUnreachable with a diagnosis per point).
 Plan plan_cell(const Cell& cell);
+
+/// SOTOS of one configuration sequence of the plan's graph.
+TimeScalingResult time_scale_sequence(const Cell& cell, const ConfigurationGraph& graph,
+                                      const std::vector<int>& sequence);
+
+/// Drive torques and power along a timed trajectory (RNEA, equal to the Lagrange
+/// form (4.1)-(4.3)), at the output samples; peaks on a denser grid.
+void trajectory_dynamics(const Cell& cell, const TimeScalingResult& timing, TrajectorySamples& samples,
+                         DynamicsSummary& summary);
 
 /// All configurations of every support point (ELMO over the whole curve), with
 /// continuation when enabled. Exposed for benchmarks and tests.

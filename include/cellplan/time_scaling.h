@@ -24,7 +24,8 @@ namespace cellplan {
 struct TimingOptions {
   double stretch = 1.1;  ///< α > 1
   /// kFixed: h_k *= α (the paper); kExceedance: h_k *= the interval's own
-  /// exceedance ratio max(v-ratio, √a-ratio), at least 1.01: fewer iterations.
+  /// exceedance ratio α_k = max(v-ratio, √a-ratio) (at least 1 + 1e-6): the
+  /// paper's "h_k := h_k·α_k", fewer iterations.
   enum class StretchRule { kFixed, kExceedance } rule = StretchRule::kFixed;
   /// kExact: extrema from polynomial roots; kSampled: the paper's Z-step search.
   enum class Check { kExact, kSampled } check = Check::kExact;

@@ -1,6 +1,7 @@
 #include "cellplan/configuration_graph.h"
 
 #include <cassert>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -160,6 +161,65 @@ MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric
                        std::optional<int> fixed_start) {
   MinPathData data;
   return min_path(graph, metric, fixed_start, data);
+}
+
+std::vector<RankedPath> k_best_paths(const ConfigurationGraph& graph, const EdgeMetric& metric,
+                                     std::optional<int> fixed_start, int k) {
+  struct Label {
+    double cost;
+    int pred_node;   ///< global node index in the previous layer, -1 at layer 0
+    int pred_rank;   ///< which of its labels
+  };
+  std::vector<RankedPath> out;
+  const int layers = graph.num_layers();
+  if (layers == 0 || k <= 0) return out;
+  const auto K = static_cast<std::size_t>(k);
+  std::vector<std::vector<Label>> labels(static_cast<std::size_t>(graph.num_nodes()));
+  for (int l = 0; l < graph.layer_size(0); ++l) {
+    if (!fixed_start || *fixed_start == l) labels[static_cast<std::size_t>(l)].push_back({0.0, -1, -1});
+  }
+  auto better = [](const Label& a, const Label& b) {
+    if (a.cost != b.cost) return a.cost < b.cost;
+    if (a.pred_node != b.pred_node) return a.pred_node < b.pred_node;
+    return a.pred_rank < b.pred_rank;
+  };
+  std::vector<Label> candidates;
+  for (int layer = 0; layer + 1 < layers; ++layer) {
+    const int b0 = graph.layer_begin[layer], b1 = graph.layer_begin[layer + 1];
+    for (int m = 0; m < graph.layer_size(layer + 1); ++m) {
+      candidates.clear();
+      for (int j = 0; j < graph.layer_size(layer); ++j) {
+        const auto& lj = labels[static_cast<std::size_t>(b0 + j)];
+        if (lj.empty()) continue;
+        const double r = metric(graph.config(layer, j), graph.config(layer + 1, m));
+        for (std::size_t i = 0; i < lj.size(); ++i) candidates.push_back({lj[i].cost + r, b0 + j, static_cast<int>(i)});
+      }
+      const std::size_t keep = std::min(K, candidates.size());
+      std::partial_sort(candidates.begin(), candidates.begin() + static_cast<long>(keep), candidates.end(), better);
+      labels[static_cast<std::size_t>(b1 + m)].assign(candidates.begin(), candidates.begin() + static_cast<long>(keep));
+    }
+  }
+  const int last = layers - 1, bl = graph.layer_begin[last];
+  candidates.clear();
+  for (int j = 0; j < graph.layer_size(last); ++j) {
+    const auto& lj = labels[static_cast<std::size_t>(bl + j)];
+    for (std::size_t i = 0; i < lj.size(); ++i) candidates.push_back({lj[i].cost, bl + j, static_cast<int>(i)});
+  }
+  std::sort(candidates.begin(), candidates.end(), better);
+  for (std::size_t c = 0; c < std::min(K, candidates.size()); ++c) {
+    RankedPath p;
+    p.cost = candidates[c].cost;
+    p.sequence.assign(static_cast<std::size_t>(layers), -1);
+    int node = candidates[c].pred_node, rank = candidates[c].pred_rank;
+    for (int layer = last; layer >= 0; --layer) {
+      p.sequence[static_cast<std::size_t>(layer)] = node - graph.layer_begin[layer];
+      const Label& lab = labels[static_cast<std::size_t>(node)][static_cast<std::size_t>(rank)];
+      node = lab.pred_node;
+      rank = lab.pred_rank;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 double path_cost(const ConfigurationGraph& graph, const EdgeMetric& metric,

@@ -300,7 +300,7 @@ TimeScalingResult time_scale(const std::vector<Eigen::VectorXd>& configurations,
       const double factor =
           opt.rule == TimingOptions::StretchRule::kFixed
               ? opt.stretch
-              : std::max({1.01, ratio.velocity[k], std::sqrt(ratio.acceleration[k])});
+              : std::max({1.0 + 1e-6, ratio.velocity[k], std::sqrt(ratio.acceleration[k])});
       h[k] *= factor;
     }
     for (std::size_t k = 0; k + 1 < t.size(); ++k) t[k + 1] = t[k] + h[k];

@@ -309,7 +309,8 @@ class CellReader {
     if (root["planner"]) {
       const YAML::Node pl = root["planner"];
       check_keys(pl, "planner", {"metric", "velocity_limits", "energy_coefficients", "seed",
-                                 "continuation", "ik"});
+                                 "continuation", "ik", "selection", "candidates",
+                                 "acceleration_limits", "timing", "dynamics"});
       if (pl["metric"]) {
         try {
           p.metric = parse_metric(text(pl["metric"], "planner.metric"));
@@ -326,8 +327,76 @@ class CellReader {
       }
       if (pl["continuation"]) p.continuation = boolean(pl["continuation"], "planner.continuation");
       if (pl["ik"]) read_ik(pl["ik"], p.ik);
+      if (pl["selection"]) {
+        const std::string v = text(pl["selection"], "planner.selection");
+        if (v == "timed") p.selection = Selection::kTimed;
+        else if (v == "proxy") p.selection = Selection::kProxy;
+        else fail(pl["selection"], "planner.selection", "expected timed or proxy, got '" + v + "'");
+      }
+      if (pl["candidates"]) p.candidates = static_cast<int>(bounded_integer(pl["candidates"], "planner.candidates", 1, 10000));
+      if (pl["acceleration_limits"]) {
+        p.timing.acceleration_limits = positive_vector(pl["acceleration_limits"], "planner.acceleration_limits", n);
+      }
+      if (pl["timing"]) read_timing(pl["timing"], p.timing);
+      if (pl["dynamics"]) read_dynamics(pl["dynamics"], p.dynamics, n);
     }
+    if (p.dynamics.gear_ratios.size() == 0) p.dynamics.gear_ratios = Eigen::VectorXd::Ones(n);
     return cell;
+  }
+
+  long long bounded_integer(const YAML::Node& node, const std::string& field, long long lo, long long hi) const {
+    const long long v = integer(node, field);
+    if (v < lo || v > hi) {
+      fail(node, field, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
+                            std::to_string(v));
+    }
+    return v;
+  }
+
+  void read_timing(const YAML::Node& node, TimingOptions& t) const {
+    const std::string f = "planner.timing";
+    check_keys(node, f, {"stretch", "rule", "check", "z_steps", "quintic_ends", "mode", "output_samples",
+                         "max_iterations"});
+    if (node["stretch"]) {
+      t.stretch = number(node["stretch"], join(f, "stretch"));
+      if (!(t.stretch > 1.0)) fail(node["stretch"], join(f, "stretch"), "must be greater than 1, got " + format(t.stretch));
+    }
+    if (node["rule"]) {
+      const std::string v = text(node["rule"], join(f, "rule"));
+      if (v == "fixed") t.rule = TimingOptions::StretchRule::kFixed;
+      else if (v == "exceedance") t.rule = TimingOptions::StretchRule::kExceedance;
+      else fail(node["rule"], join(f, "rule"), "expected fixed or exceedance, got '" + v + "'");
+    }
+    if (node["check"]) {
+      const std::string v = text(node["check"], join(f, "check"));
+      if (v == "exact") t.check = TimingOptions::Check::kExact;
+      else if (v == "sampled") t.check = TimingOptions::Check::kSampled;
+      else fail(node["check"], join(f, "check"), "expected exact or sampled, got '" + v + "'");
+    }
+    if (node["mode"]) {
+      const std::string v = text(node["mode"], join(f, "mode"));
+      if (v == "default") t.check_quintic = true;
+      else if (v == "paper") t.check_quintic = false;
+      else fail(node["mode"], join(f, "mode"), "expected default or paper, got '" + v + "'");
+    }
+    if (node["z_steps"]) t.z_steps = static_cast<int>(bounded_integer(node["z_steps"], join(f, "z_steps"), 1, 100000));
+    if (node["quintic_ends"]) t.quintic_ends = boolean(node["quintic_ends"], join(f, "quintic_ends"));
+    if (node["output_samples"]) {
+      t.output_samples = static_cast<int>(bounded_integer(node["output_samples"], join(f, "output_samples"), 1, 100000));
+    }
+    if (node["max_iterations"]) {
+      t.max_iterations = static_cast<int>(bounded_integer(node["max_iterations"], join(f, "max_iterations"), 0, 1000000));
+    }
+  }
+
+  void read_dynamics(const YAML::Node& node, DynamicsOptions& d, int n) const {
+    const std::string f = "planner.dynamics";
+    check_keys(node, f, {"gravity", "gear_ratios", "peak_samples"});
+    if (node["gravity"]) d.gravity = vector(node["gravity"], join(f, "gravity"), 3);
+    if (node["gear_ratios"]) d.gear_ratios = positive_vector(node["gear_ratios"], join(f, "gear_ratios"), n);
+    if (node["peak_samples"]) {
+      d.peak_samples = static_cast<int>(bounded_integer(node["peak_samples"], join(f, "peak_samples"), 1, 100000));
+    }
   }
 
   void read_ik(const YAML::Node& node, IkOptions& ik) const {

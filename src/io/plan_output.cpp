@@ -60,6 +60,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
   }
   if (plan.start_index) j.set("start_configuration", *plan.start_index);
   else j.set("start_configuration", Json());
+  j.set("selection", cell.planner.selection == Selection::kTimed ? "timed" : "proxy");
   if (plan.path.found) {
     j.set("sequence", Json::array_of(plan.path.sequence));
     j.set("path_cost", plan.path.cost);
@@ -69,10 +70,76 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       qs.push(Json(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q, plan.graph.dof))));
     }
     j.set("sequence_configurations", qs);
+    Json mp = Json::object();
+    mp.set("sequence", Json::array_of(plan.minpath.sequence));
+    mp.set("path_cost", plan.minpath.cost);
+    j.set("minpath", mp);
   } else {
     j.set("sequence", Json());
     j.set("path_cost", Json());
   }
+  if (plan.timing) {
+    const TimeScalingResult& ts = *plan.timing;
+    j.set("time_scale", Json::array_of(ts.knot_of_support_point));
+    j.set("initial_time_scale", Json::array_of(ts.initial_time_scale));
+    j.set("duration", ts.trajectory.duration());
+    j.set("stretch_iterations", ts.stretch_iterations);
+    const TimingOptions& to = cell.planner.timing;
+    Json timing = Json::object();
+    timing.set("stretch", to.stretch);
+    timing.set("rule", to.rule == TimingOptions::StretchRule::kFixed ? "fixed" : "exceedance");
+    timing.set("check", to.check == TimingOptions::Check::kExact ? "exact" : "sampled");
+    timing.set("quintic_ends", to.quintic_ends);
+    timing.set("mode", to.check_quintic ? "default" : "paper");
+    timing.set("rescaled", ts.rescaled);
+    j.set("timing", timing);
+    Json limits = Json::object();
+    limits.set("max_velocity", Json(ts.max_velocity));
+    limits.set("velocity_ratio", Json(Eigen::VectorXd(ts.max_velocity.cwiseQuotient(cell.planner.velocity_limits))));
+    limits.set("max_acceleration", Json(ts.max_acceleration));
+    if (to.acceleration_limits) {
+      limits.set("acceleration_limits", Json(*to.acceleration_limits));
+      limits.set("acceleration_ratio", Json(Eigen::VectorXd(ts.max_acceleration.cwiseQuotient(*to.acceleration_limits))));
+    } else {
+      limits.set("acceleration_limits", Json());
+    }
+    j.set("limits", limits);
+    Json cands = Json::array();
+    for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
+      const CandidateTiming& c = plan.candidates[i];
+      Json o = Json::object();
+      o.set("kind", c.kind);
+      o.set("chosen", static_cast<int>(i) == plan.chosen_candidate);
+      o.set("sequence", Json::array_of(c.sequence));
+      o.set("path_cost", c.path_cost);
+      o.set("time_scale_duration", c.time_scale_duration);
+      o.set("duration", c.duration);
+      o.set("stretch_iterations", c.stretch_iterations);
+      o.set("respects_start", c.respects_start);
+      o.set("gain", c.gain);
+      cands.push(o);
+    }
+    j.set("candidates", cands);
+    const DynamicsSummary& d = plan.dynamics;
+    j.set("peak_torque", Json(d.peak_torque));
+    j.set("peak_torque_time", Json::array_of(d.peak_time));
+    j.set("effort_limits", Json(cell.group.limits.effort()));
+    j.set("torque_ratio", Json(Eigen::VectorXd(d.peak_torque.cwiseQuotient(cell.group.limits.effort()))));
+    j.set("peak_drive_moment", Json(d.peak_drive_moment));
+    j.set("peak_power", Json(d.peak_power));
+    Json ex = Json::array();
+    for (const TorqueExceedance& e : d.exceedances) {
+      Json o = Json::object();
+      o.set("joint", cell.group.joint_names[static_cast<std::size_t>(e.joint)]);
+      o.set("time", e.time);
+      o.set("torque", e.torque);
+      o.set("limit", e.limit);
+      o.set("excess", std::abs(e.torque) / e.limit - 1.0);
+      ex.push(o);
+    }
+    j.set("torque_exceedances", ex);
+  }
+  j.set("warnings", Json::array_of(plan.warnings));
   j.set("diagnosis", Json::array_of(plan.diagnosis));
 
   Json t = Json::object();
@@ -81,10 +148,30 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
   return j;
 }
 
+std::string trajectory_csv(const Cell& cell, const Plan& plan) {
+  const int n = cell.group.dof();
+  std::string out = "t";
+  for (const char* prefix : {"q", "qd", "qdd", "tau", "power"}) {
+    for (int a = 1; a <= n; ++a) out += std::string(",") + prefix + std::to_string(a);
+  }
+  out += "\n";
+  const TrajectorySamples& s = plan.samples;
+  for (std::size_t i = 0; i < s.t.size(); ++i) {
+    out += format_number(s.t[i]);
+    for (const auto* v : {&s.q[i], &s.qd[i], &s.qdd[i], &s.torque[i], &s.power[i]}) {
+      for (int a = 0; a < n; ++a) out += "," + format_number((*v)[a]);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
 void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& plan) {
   std::filesystem::create_directories(dir);
-  write_file_atomically((std::filesystem::path(dir) / "plan.json").string(),
-                        plan_to_json(cell, plan).dump());
+  const std::filesystem::path d(dir);
+  // The trajectory first: plan.json, written last, marks a complete set.
+  if (plan.timing) write_file_atomically((d / "trajectory.csv").string(), trajectory_csv(cell, plan));
+  write_file_atomically((d / "plan.json").string(), plan_to_json(cell, plan).dump());
 }
 
 std::string plan_summary(const Cell& cell, const Plan& plan) {
@@ -111,15 +198,38 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
     }
   }
   if (plan.path.found) {
-    out << "MINPATH sequence (configuration per point):";
-    for (int j : plan.path.sequence) out << " " << j + 1;
-    out << "\npath cost " << plan.path.cost
-        << (cell.planner.metric == Metric::kTime ? " s (tau, sum of max |dq|/v_max)"
-                                                 : " (rho, sum of |dq|/d)")
+    out << "MINPATH (" << to_string(cell.planner.metric) << "):";
+    for (int j : plan.minpath.sequence) out << " " << j + 1;
+    out << "  cost " << plan.minpath.cost
+        << (cell.planner.metric == Metric::kTime ? " s (tau)" : " (rho)")
         << (plan.start_index ? ", start fixed at configuration " + std::to_string(*plan.start_index + 1)
                              : std::string(", free start"))
         << "\n";
+    out << "planned sequence (configuration per point):";
+    for (int j : plan.path.sequence) out << " " << j + 1;
+    out << "\n";
   }
+  if (plan.timing) {
+    out << "SOTOS candidates (" << (cell.planner.selection == Selection::kTimed ? "timed" : "proxy")
+        << " selection):\n";
+    for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
+      const CandidateTiming& c = plan.candidates[i];
+      out << "  " << (static_cast<int>(i) == plan.chosen_candidate ? "*" : " ") << " " << std::left
+          << std::setw(22) << c.kind << std::right << " T(3.1) " << std::setw(7) << c.time_scale_duration
+          << " s  T " << std::setw(7) << c.duration << " s  gain " << std::setw(6) << 100 * c.gain << " %"
+          << (c.respects_start ? "" : "  (violates task.start)") << "\n";
+    }
+    out << "cycle time " << plan.timing->trajectory.duration() << " s after " << plan.timing->stretch_iterations
+        << " stretch iterations\n";
+    out << "peak |qd| / v_max:";
+    for (int a = 0; a < n; ++a) out << " " << plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
+    out << "\npeak torque [N·m] (limit):";
+    for (int a = 0; a < n; ++a) {
+      out << " " << std::setprecision(2) << plan.dynamics.peak_torque[a] << " (" << cell.group.limits.effort()[a] << ")";
+    }
+    out << std::setprecision(4) << "\n";
+  }
+  for (const std::string& w : plan.warnings) out << "WARNING: " << w << "\n";
   for (const std::string& d : plan.diagnosis) out << "NOT PLANNED: " << d << "\n";
   return out.str();
 }
