@@ -5,6 +5,9 @@
 
 #include "cellplan/cell_loader.h"
 #include "cellplan/configuration_graph.h"
+#include "cellplan/dynamics.h"
+#include "cellplan/time_scaling.h"
+#include "cellplan/urdf_loader.h"
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/ik_all_solutions.h"
 #include "cellplan/planner.h"
@@ -100,6 +103,97 @@ void BM_Minpath(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Minpath)->Args({1000, 8, 6})->Unit(benchmark::kMicrosecond);
+
+// SOTOS on the paper's cell: configuration 1 throughout (the planned sequence).
+void BM_SotosPaperCell(benchmark::State& state) {
+  const Cell& cell = paper_cell();
+  std::vector<Eigen::VectorXd> q;
+  for (const auto& p : elmo(cell)) q.push_back(p.ik.configurations.front().q);
+  int iterations = 0;
+  for (auto _ : state) {
+    const TimeScalingResult r = time_scale(q, cell.planner.velocity_limits, cell.planner.timing);
+    iterations = r.stretch_iterations;
+    benchmark::DoNotOptimize(r.trajectory.duration());
+  }
+  state.counters["stretch_iterations"] = iterations;
+}
+BENCHMARK(BM_SotosPaperCell)->Unit(benchmark::kMicrosecond);
+
+// SOTOS on M support points × 6 joints of a smooth random joint path.
+void BM_SotosLong(benchmark::State& state) {
+  const int M = static_cast<int>(state.range(0));
+  Rng rng(9);
+  std::vector<Eigen::VectorXd> q;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(6), v = Eigen::VectorXd::Zero(6);
+  for (int k = 0; k < M; ++k) {
+    for (int a = 0; a < 6; ++a) {
+      v[a] = 0.9 * v[a] + rng.uniform(-0.01, 0.01);
+      x[a] += v[a];
+    }
+    q.push_back(x);
+  }
+  TimingOptions opt;
+  opt.rule = state.range(1) ? TimingOptions::StretchRule::kExceedance : TimingOptions::StretchRule::kFixed;
+  int iterations = 0;
+  for (auto _ : state) {
+    const TimeScalingResult r = time_scale(q, Eigen::VectorXd::Ones(6), opt);
+    iterations = r.stretch_iterations;
+    benchmark::DoNotOptimize(r.trajectory.duration());
+  }
+  state.counters["stretch_iterations"] = iterations;
+}
+BENCHMARK(BM_SotosLong)->Args({1000, 0})->Args({1000, 1})->Unit(benchmark::kMicrosecond);
+
+// Drive torques (RNEA) along a 10 000-sample trajectory of a 6-joint arm.
+const char* kSixJointArm = R"(<?xml version="1.0"?>
+<robot name="six">
+  <link name="base"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.4"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="2" effort="100"/></joint>
+  <link name="l1"><inertial><origin xyz="0 0 0.1"/><mass value="5"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.02"/></inertial></link>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.03 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" velocity="2" effort="100"/></joint>
+  <link name="l2"><inertial><origin xyz="0 0 0.15"/><mass value="4"/><inertia ixx="0.04" ixy="0" ixz="0" iyy="0.04" iyz="0" izz="0.01"/></inertial></link>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0 0 0.32"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" velocity="2" effort="60"/></joint>
+  <link name="l3"><inertial><origin xyz="0.1 0 0"/><mass value="3"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/><origin xyz="0.3 0 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" velocity="3" effort="20"/></joint>
+  <link name="l4"><inertial><origin xyz="0.02 0 0"/><mass value="1"/><inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/></inertial></link>
+  <joint name="j5" type="revolute"><parent link="l4"/><child link="l5"/><origin xyz="0.05 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" velocity="3" effort="20"/></joint>
+  <link name="l5"><inertial><origin xyz="0.02 0 0"/><mass value="0.5"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial></link>
+  <joint name="j6" type="revolute"><parent link="l5"/><child link="l6"/><origin xyz="0.08 0 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" velocity="3" effort="10"/></joint>
+  <link name="l6"><inertial><origin xyz="0.02 0 0"/><mass value="0.3"/><inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.0005"/></inertial></link>
+</robot>)";
+
+void BM_TorquesAlongTrajectory(benchmark::State& state) {
+  const RobotModel model = parse_urdf(kSixJointArm, "/tmp/six.urdf");
+  const int samples = static_cast<int>(state.range(0));
+  std::vector<Eigen::VectorXd> q(static_cast<std::size_t>(samples)), qd = q, qdd = q;
+  Rng rng(3);
+  for (int i = 0; i < samples; ++i) {
+    q[static_cast<std::size_t>(i)] = Eigen::VectorXd::NullaryExpr(6, [&] { return rng.uniform(-2, 2); });
+    qd[static_cast<std::size_t>(i)] = Eigen::VectorXd::NullaryExpr(6, [&] { return rng.uniform(-2, 2); });
+    qdd[static_cast<std::size_t>(i)] = Eigen::VectorXd::NullaryExpr(6, [&] { return rng.uniform(-5, 5); });
+  }
+  RneaData data(model);
+  for (auto _ : state) {
+    double acc = 0;
+    for (int i = 0; i < samples; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      acc += inverse_dynamics_rnea(model, q[k], qd[k], qdd[k], standard_gravity(), data)[1];
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+}
+BENCHMARK(BM_TorquesAlongTrajectory)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// The Lagrange form at one state (metric, exact Christoffel symbols, gravity).
+void BM_LagrangeTerms(benchmark::State& state) {
+  const RobotModel model = parse_urdf(kSixJointArm, "/tmp/six.urdf");
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(6, 0.3);
+  for (auto _ : state) {
+    const LagrangeTerms L = lagrange_terms(model, q, standard_gravity());
+    benchmark::DoNotOptimize(L.metric(0, 0));
+  }
+}
+BENCHMARK(BM_LagrangeTerms)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

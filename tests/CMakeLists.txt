@@ -17,6 +17,7 @@ set(CELLPLAN_TESTS
   configuration_graph_test
   paper_example_test
   time_scaling_test
+  planner_test
   dynamics_test
   cli_test
 )

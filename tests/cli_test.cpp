@@ -183,6 +183,24 @@ TEST_F(Cli, EmptyPointList) {
   expect_bad_input(t, "cell.yaml:", "task.points");
 }
 
+TEST_F(Cli, ZeroOrNegativeLimits) {
+  std::string t = replace(paper_cell_text(), "velocity_limits: [1, 1, 1, 1]", "velocity_limits: [1, 0, 1, 1]");
+  expect_bad_input(t, at_line_of(t, "velocity_limits: [1, 0"), "planner.velocity_limits[1]");
+  t = replace(paper_cell_text(), "  seed: 1\n", "  seed: 1\n  acceleration_limits: [1, 1, -2, 1]\n");
+  expect_bad_input(t, at_line_of(t, "acceleration_limits"), "planner.acceleration_limits[2]");
+  t = replace(paper_cell_text(), "  seed: 1\n", "  seed: 1\n  timing: {stretch: 1.0}\n");
+  expect_bad_input(t, at_line_of(t, "stretch: 1.0"), "planner.timing.stretch");
+}
+
+TEST_F(Cli, RepeatedSupportPointIsMergedWithANote) {
+  std::string t = paper_cell_text();
+  const std::string p2 = "    - {r: 0.40,  zeta: 0.20, theta: 1.0471975511965976, chi: 0}                   # P2\n";
+  t = replace(t, p2, p2 + p2);
+  const CliRun r = plan(write("repeat.yaml", t), dir_ + "/repeat");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("same configuration; merged into one knot"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, UsageErrors) {
   std::string out;
   EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan", &out), 2);

@@ -52,6 +52,7 @@ struct RneaData {
   std::vector<Pose> X_WL;
   std::vector<Eigen::Vector3d> w, dw, a;   ///< per link: ω, ω̇, acceleration of the origin (W)
   std::vector<Eigen::Vector3d> f, n;       ///< per link: force and moment about its origin
+  std::vector<Eigen::Vector3d> axis, origin;  ///< per joint, in W
   Eigen::VectorXd tau;
 };
 

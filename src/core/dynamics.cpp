@@ -176,7 +176,8 @@ Eigen::VectorXd inverse_dynamics_lagrange(const RobotModel& model, const Eigen::
 RneaData::RneaData(const RobotModel& model)
     : X_WL(model.links.size(), Pose::Identity()),
       w(model.links.size()), dw(model.links.size()), a(model.links.size()),
-      f(model.links.size()), n(model.links.size()), tau(model.dof) {}
+      f(model.links.size()), n(model.links.size()),
+      axis(model.joints.size()), origin(model.joints.size()), tau(model.dof) {}
 
 const Eigen::VectorXd& inverse_dynamics_rnea(const RobotModel& model, const Eigen::VectorXd& q,
                                              const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
@@ -187,55 +188,66 @@ const Eigen::VectorXd& inverse_dynamics_rnea(const RobotModel& model, const Eige
   d.dw[root].setZero();
   d.a[root] = -gravity;  // gravity as an upward acceleration of the base
   // Forward: velocities and accelerations, parents before children.
-  for (const Joint& j : model.joints) {
+  for (std::size_t ji = 0; ji < model.joints.size(); ++ji) {
+    const Joint& j = model.joints[ji];
     const auto p = static_cast<std::size_t>(j.parent_link), c = static_cast<std::size_t>(j.child_link);
-    const double qj = j.q_index >= 0 ? q[j.q_index] : 0.0;
-    d.X_WL[c] = d.X_WL[p] * joint_transform(j, qj);
-    const Eigen::Vector3d r = d.X_WL[c].translation() - d.X_WL[p].translation();
-    // Acceleration of the child origin as a point of the parent.
-    const Eigen::Vector3d a_fixed = d.a[p] + d.dw[p].cross(r) + d.w[p].cross(d.w[p].cross(r));
-    d.w[c] = d.w[p];
-    d.dw[c] = d.dw[p];
-    d.a[c] = a_fixed;
-    if (j.q_index < 0) continue;
-    const Eigen::Vector3d z = (d.X_WL[p].linear() * j.X_PJ.linear()) * j.axis;
-    const double v = qd[j.q_index], acc = qdd[j.q_index];
+    const Eigen::Matrix3d R_WJ = d.X_WL[p].linear() * j.X_PJ.linear();
+    const Eigen::Vector3d o = d.X_WL[p].linear() * j.X_PJ.translation() + d.X_WL[p].translation();
+    // The joint origin o is fixed in the parent (and, for a rotary joint, in the child).
+    const Eigen::Vector3d ro = o - d.X_WL[p].translation();
+    const Eigen::Vector3d a_o = d.a[p] + d.dw[p].cross(ro) + d.w[p].cross(d.w[p].cross(ro));
+    d.origin[ji] = o;
+    if (j.q_index < 0) {
+      d.X_WL[c].linear() = R_WJ;
+      d.X_WL[c].translation() = o;
+      d.w[c] = d.w[p];
+      d.dw[c] = d.dw[p];
+      d.a[c] = a_o;
+      continue;
+    }
+    const Eigen::Vector3d z = R_WJ * j.axis;
+    d.axis[ji] = z;
+    const double x = q[j.q_index], v = qd[j.q_index], acc = qdd[j.q_index];
     if (j.type == JointType::kPrismatic) {
-      d.a[c] += 2.0 * d.w[p].cross(z * v) + z * acc;
+      d.X_WL[c].linear() = R_WJ;
+      d.X_WL[c].translation() = o + z * x;
+      const Eigen::Vector3d r = d.X_WL[c].translation() - o;
+      d.w[c] = d.w[p];
+      d.dw[c] = d.dw[p];
+      d.a[c] = a_o + d.dw[p].cross(r) + d.w[p].cross(d.w[p].cross(r)) + 2.0 * d.w[p].cross(z * v) + z * acc;
     } else {
-      // The joint origin o is fixed in both links; the child origin rotates about it.
-      const Eigen::Vector3d o = (d.X_WL[p] * j.X_PJ).translation();
-      const Eigen::Vector3d ro = o - d.X_WL[p].translation();
-      const Eigen::Vector3d a_o = d.a[p] + d.dw[p].cross(ro) + d.w[p].cross(d.w[p].cross(ro));
+      d.X_WL[c].linear() = R_WJ * Eigen::AngleAxisd(x, j.axis).toRotationMatrix();
+      d.X_WL[c].translation() = o;
       d.w[c] = d.w[p] + z * v;
       d.dw[c] = d.dw[p] + z * acc + d.w[p].cross(z * v);
-      const Eigen::Vector3d rc = d.X_WL[c].translation() - o;
-      d.a[c] = a_o + d.dw[c].cross(rc) + d.w[c].cross(d.w[c].cross(rc));
+      d.a[c] = a_o;  // the child origin is the joint origin
     }
   }
-  // Net wrench of each link about its origin.
+  // Net wrench of each link about its origin (inertia applied in the link frame).
   for (std::size_t l = 0; l < model.links.size(); ++l) {
     const Inertial& in = model.links[l].inertial;
+    if (in.mass == 0.0 && in.I_Com_L.isZero(0.0)) {
+      d.f[l].setZero();
+      d.n[l].setZero();
+      continue;
+    }
     const Eigen::Matrix3d& R = d.X_WL[l].linear();
     const Eigen::Vector3d rc = R * in.p_LCom;
-    const Eigen::Matrix3d I = R * in.I_Com_L * R.transpose();
     const Eigen::Vector3d a_com = d.a[l] + d.dw[l].cross(rc) + d.w[l].cross(d.w[l].cross(rc));
+    const Eigen::Vector3d w_L = R.transpose() * d.w[l], dw_L = R.transpose() * d.dw[l];
+    const Eigen::Vector3d n_L = in.I_Com_L * dw_L + w_L.cross(in.I_Com_L * w_L);
     const Eigen::Vector3d F = in.mass * a_com;
     d.f[l] = F;
-    d.n[l] = I * d.dw[l] + d.w[l].cross(I * d.w[l]) + rc.cross(F);
+    d.n[l] = R * n_L + rc.cross(F);
   }
   // Backward: children pass their wrench to the parent.
-  for (auto it = model.joints.rbegin(); it != model.joints.rend(); ++it) {
-    const Joint& j = *it;
+  for (std::size_t ji = model.joints.size(); ji-- > 0;) {
+    const Joint& j = model.joints[ji];
     const auto p = static_cast<std::size_t>(j.parent_link), c = static_cast<std::size_t>(j.child_link);
     if (j.q_index >= 0) {
-      const Eigen::Vector3d z = (d.X_WL[p].linear() * j.X_PJ.linear()) * j.axis;
-      if (j.type == JointType::kPrismatic) {
-        d.tau[j.q_index] = z.dot(d.f[c]);
-      } else {
-        const Eigen::Vector3d o = (d.X_WL[p] * j.X_PJ).translation();
-        d.tau[j.q_index] = z.dot(d.n[c] + (d.X_WL[c].translation() - o).cross(d.f[c]));
-      }
+      d.tau[j.q_index] = j.type == JointType::kPrismatic
+                             ? d.axis[ji].dot(d.f[c])
+                             : d.axis[ji].dot(d.n[c] + (d.X_WL[c].translation() - d.origin[ji]).cross(d.f[c]));
     }
     const Eigen::Vector3d r = d.X_WL[c].translation() - d.X_WL[p].translation();
     d.f[p] += d.f[c];

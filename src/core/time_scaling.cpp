@@ -14,29 +14,33 @@ double horner(const double* c, int degree, double u) {
   return v;
 }
 
-/// Real roots of Σ c_i u^i (degree ≤ 5) in (lo, hi): the roots of the derivative
-/// split [lo, hi] into monotone pieces, each holding at most one root, found by
-/// bisection to machine precision.
-void real_roots(const double* c, int degree, double lo, double hi, std::vector<double>& out) {
+/// Real roots of Σ c_i u^i (degree ≤ 5) in (lo, hi), ascending, into out (at most
+/// 5): the roots of the derivative split [lo, hi] into monotone pieces, each
+/// holding at most one root, found by bisection to machine precision.
+int real_roots(const double* c, int degree, double lo, double hi, double* out) {
   while (degree > 0 && c[degree] == 0.0) --degree;
-  if (degree <= 0) return;
+  if (degree <= 0) return 0;
   if (degree == 1) {
     const double r = -c[0] / c[1];
-    if (r > lo && r < hi) out.push_back(r);
-    return;
+    if (r > lo && r < hi) {
+      out[0] = r;
+      return 1;
+    }
+    return 0;
   }
   double dc[5];
   for (int i = 1; i <= degree; ++i) dc[i - 1] = i * c[i];
-  std::vector<double> crit;
-  real_roots(dc, degree - 1, lo, hi, crit);
-  std::vector<double> edges{lo};
-  edges.insert(edges.end(), crit.begin(), crit.end());
-  edges.push_back(hi);
-  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+  double edges[7];
+  edges[0] = lo;
+  const int crit = real_roots(dc, degree - 1, lo, hi, edges + 1);
+  edges[crit + 1] = hi;
+  int count = 0;
+  for (int i = 0; i <= crit; ++i) {
     double a = edges[i], b = edges[i + 1];
-    double fa = horner(c, degree, a), fb = horner(c, degree, b);
+    double fa = horner(c, degree, a);
+    const double fb = horner(c, degree, b);
     if (fa == 0.0) {
-      if (a > lo) out.push_back(a);
+      if (a > lo) out[count++] = a;
       continue;
     }
     if ((fa < 0) == (fb < 0)) continue;
@@ -50,17 +54,18 @@ void real_roots(const double* c, int degree, double lo, double hi, std::vector<d
         b = m;
       }
     }
-    out.push_back(0.5 * (a + b));
+    out[count++] = 0.5 * (a + b);
   }
+  return count;
 }
 
 /// Polynomial coefficients (in u = t − t_k) of the cubic piece of (3.3) on
 /// [t_k, t_k + h] from the knot values and moments.
-void cubic_piece(double q0, double q1, double M0, double M1, double h, double* c) {
+void cubic_piece(double q0, double q1, double M0, double M1, double h, double inv_h, double* c) {
   c[0] = q0;
-  c[1] = (q1 - q0) / h - h * (2 * M0 + M1) / 6;
-  c[2] = M0 / 2;
-  c[3] = (M1 - M0) / (6 * h);
+  c[1] = (q1 - q0) * inv_h - h * (2 * M0 + M1) * (1.0 / 6);
+  c[2] = M0 * 0.5;
+  c[3] = (M1 - M0) * (1.0 / 6) * inv_h;
   c[4] = 0;
   c[5] = 0;
 }
@@ -101,11 +106,19 @@ double max_abs_derivative(const double* c, double h, int d) {
     dc[5] = 0;
   }
   double m = std::max(std::abs(dc[0]), std::abs(detail::horner(dc, 5, h)));
+  if (dc[3] == 0.0 && dc[4] == 0.0 && dc[5] == 0.0) {
+    // Quadratic (the velocity of a cubic piece): one extremum, in closed form.
+    if (dc[2] != 0.0) {
+      const double u = -dc[1] / (2 * dc[2]);
+      if (u > 0 && u < h) m = std::max(m, std::abs(dc[0] + u * (dc[1] + u * dc[2])));
+    }
+    return m;
+  }
   double ddc[5];
   for (int i = 0; i < 5; ++i) ddc[i] = (i + 1) * dc[i + 1];
-  std::vector<double> roots;
-  detail::real_roots(ddc, 4, 0.0, h, roots);
-  for (double u : roots) m = std::max(m, std::abs(detail::horner(dc, 5, u)));
+  double roots[5];
+  const int count = detail::real_roots(ddc, 4, 0.0, h, roots);
+  for (int i = 0; i < count; ++i) m = std::max(m, std::abs(detail::horner(dc, 5, roots[i])));
   return m;
 }
 
@@ -118,38 +131,83 @@ std::vector<double> initial_time_scale(const std::vector<Eigen::VectorXd>& q,
   return t;
 }
 
-std::vector<double> spline_moments(const std::vector<double>& t, const std::vector<double>& y) {
-  const int M = static_cast<int>(t.size()) - 1;
-  assert(M >= 1);
-  auto h = [&](int k) { return t[k] - t[k - 1]; };  // h_k, k = 1..M
-  std::vector<double> a(static_cast<std::size_t>(M + 1)), b(static_cast<std::size_t>(M + 1));
-  double a_prev = 0, b_prev = 0;  // a_{-1} = b_{-1} = 0
-  for (int k = 0; k <= M; ++k) {
-    double lambda, mu, d;
-    if (k == 0) {
-      lambda = 1;
-      mu = 0;
-      d = 6 * (y[1] - y[0]) / (h(1) * h(1));
-    } else if (k == M) {
-      lambda = 0;  // the paper sets λ_M = 0, so a_M = 0
-      mu = 1;
-      d = 6 * (y[M - 1] - y[M]) / (h(M) * h(M));
-    } else {
-      mu = h(k) / (h(k) + h(k + 1));
-      lambda = 1 - mu;
-      d = 6 * ((y[k + 1] - y[k]) / h(k + 1) - (y[k] - y[k - 1]) / h(k)) / (h(k) + h(k + 1));
+namespace detail {
+namespace {
+
+/// The joint-independent part of the paper's recursion for (3.3): μ_k, λ_k, 1/h_k
+/// and the forward factors a_k = −λ_k/(2 + μ_k a_{k−1}) depend on the time scale
+/// only, so they are computed once per time scale and shared by all joints.
+struct SplineFactors {
+  std::vector<double> mu, inv_h, six_over_sum, a, inv_den;
+
+  void compute(const std::vector<double>& t) {
+    const int M = static_cast<int>(t.size()) - 1;
+    const auto size = static_cast<std::size_t>(M + 1);
+    mu.resize(size);
+    inv_h.resize(size);
+    six_over_sum.resize(size);
+    a.resize(size);
+    inv_den.resize(size);
+    for (int k = 1; k <= M; ++k) inv_h[static_cast<std::size_t>(k)] = 1.0 / (t[static_cast<std::size_t>(k)] - t[static_cast<std::size_t>(k - 1)]);
+    double a_prev = 0;  // a_{-1} = 0
+    for (int k = 0; k <= M; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      double lambda;
+      if (k == 0) {
+        lambda = 1;
+        mu[kk] = 0;
+      } else if (k == M) {
+        lambda = 0;  // the paper sets λ_M = 0, so a_M = 0
+        mu[kk] = 1;
+      } else {
+        const double hk = t[kk] - t[kk - 1], hk1 = t[kk + 1] - t[kk];
+        mu[kk] = hk / (hk + hk1);
+        lambda = 1 - mu[kk];
+        six_over_sum[kk] = 6.0 / (hk + hk1);
+      }
+      inv_den[kk] = 1.0 / (2 + mu[kk] * a_prev);
+      a[kk] = -lambda * inv_den[kk];
+      a_prev = a[kk];
     }
-    const double den = 2 + mu * a_prev;
-    a[static_cast<std::size_t>(k)] = -lambda / den;
-    b[static_cast<std::size_t>(k)] = (d - mu * b_prev) / den;
-    a_prev = a[static_cast<std::size_t>(k)];
-    b_prev = b[static_cast<std::size_t>(k)];
   }
-  std::vector<double> Mk(static_cast<std::size_t>(M + 1));
-  Mk[static_cast<std::size_t>(M)] = b[static_cast<std::size_t>(M)];
-  for (int k = M - 1; k >= 0; --k) {
-    Mk[static_cast<std::size_t>(k)] = a[static_cast<std::size_t>(k)] * Mk[static_cast<std::size_t>(k + 1)] + b[static_cast<std::size_t>(k)];
+
+  /// Backward part for one joint: b_k = (d_k − μ_k b_{k−1}) / (2 + μ_k a_{k−1}),
+  /// M_M = b_M, M_k = a_k M_{k+1} + b_k.
+  void moments(const std::vector<double>& y, std::vector<double>& b, std::vector<double>& Mk) const {
+    const int M = static_cast<int>(y.size()) - 1;
+    b.resize(y.size());
+    Mk.resize(y.size());
+    double b_prev = 0;  // b_{-1} = 0
+    for (int k = 0; k <= M; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      double d;
+      if (k == 0) {
+        d = 6 * (y[1] - y[0]) * inv_h[1] * inv_h[1];
+      } else if (k == M) {
+        d = 6 * (y[kk - 1] - y[kk]) * inv_h[kk] * inv_h[kk];
+      } else {
+        d = ((y[kk + 1] - y[kk]) * inv_h[kk + 1] - (y[kk] - y[kk - 1]) * inv_h[kk]) * six_over_sum[kk];
+      }
+      b[kk] = (d - mu[kk] * b_prev) * inv_den[kk];
+      b_prev = b[kk];
+    }
+    Mk[static_cast<std::size_t>(M)] = b[static_cast<std::size_t>(M)];
+    for (int k = M - 1; k >= 0; --k) {
+      const auto kk = static_cast<std::size_t>(k);
+      Mk[kk] = a[kk] * Mk[kk + 1] + b[kk];
+    }
   }
+};
+
+}  // namespace
+}  // namespace detail
+
+std::vector<double> spline_moments(const std::vector<double>& t, const std::vector<double>& y) {
+  assert(t.size() >= 2 && t.size() == y.size());
+  detail::SplineFactors f;
+  f.compute(t);
+  std::vector<double> b, Mk;
+  f.moments(y, b, Mk);
   return Mk;
 }
 
@@ -195,41 +253,70 @@ struct PieceRatios {
   double worst(std::size_t k) const { return std::max(velocity[k], acceleration[k]); }
 };
 
-/// Splines through the knots at times t: fills traj and checks each piece (what is
-/// checked, and how, follows the options).
-PieceRatios build_and_check(const std::vector<Eigen::VectorXd>& q, const std::vector<double>& t,
-                            const Eigen::VectorXd& v, const TimingOptions& opt, Trajectory& traj) {
+/// Knot values per joint, contiguous (the spline is solved joint by joint).
+std::vector<std::vector<double>> per_joint(const std::vector<Eigen::VectorXd>& q, int n) {
+  std::vector<std::vector<double>> y(static_cast<std::size_t>(n), std::vector<double>(q.size()));
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    for (int a = 0; a < n; ++a) y[static_cast<std::size_t>(a)][k] = q[k][a];
+  }
+  return y;
+}
+
+/// max |ṗ| of a cubic piece (c0..c3) on [0, h]: ends and the vertex of the quadratic.
+inline double cubic_peak_velocity(const double* c, double h) {
+  double m = std::max(std::abs(c[1]), std::abs(c[1] + h * (2 * c[2] + 3 * c[3] * h)));
+  if (c[3] != 0.0) {
+    const double u = -c[2] / (3 * c[3]);
+    if (u > 0 && u < h) m = std::max(m, std::abs(c[1] + u * (2 * c[2] + 3 * c[3] * u)));
+  }
+  return m;
+}
+
+/// Splines through the knots at times t; checks each piece as the options say.
+/// With traj != nullptr also stores the delivered polynomials.
+PieceRatios build_and_check(const std::vector<std::vector<double>>& y, const std::vector<double>& t,
+                            const Eigen::VectorXd& v, const TimingOptions& opt, Trajectory* traj) {
   const int n = static_cast<int>(v.size());
   const int pieces = static_cast<int>(t.size()) - 1;
-  traj.dof = n;
-  traj.t = t;
-  traj.coefficients.assign(static_cast<std::size_t>(pieces) * n * 6, 0.0);
+  if (traj) {
+    traj->dof = n;
+    traj->t = t;
+    traj->coefficients.assign(static_cast<std::size_t>(pieces) * n * 6, 0.0);
+  }
   PieceRatios ratio;
   ratio.velocity.assign(static_cast<std::size_t>(pieces), 0.0);
   ratio.acceleration.assign(static_cast<std::size_t>(pieces), 0.0);
-  std::vector<double> y(t.size());
+  thread_local detail::SplineFactors factors;
+  thread_local std::vector<double> sb, Mk;
+  factors.compute(t);
+  const bool exact = opt.check == TimingOptions::Check::kExact;
   for (int a = 0; a < n; ++a) {
-    for (std::size_t k = 0; k < t.size(); ++k) y[k] = q[k][a];
-    const std::vector<double> Mk = spline_moments(t, y);
+    const std::vector<double>& ya = y[static_cast<std::size_t>(a)];
+    factors.moments(ya, sb, Mk);
+    const double inv_v = 1.0 / v[a];
     for (int k = 0; k < pieces; ++k) {
-      const double h = t[static_cast<std::size_t>(k + 1)] - t[static_cast<std::size_t>(k)];
-      double* c = &traj.coefficients[(static_cast<std::size_t>(k) * n + a) * 6];
-      detail::cubic_piece(y[static_cast<std::size_t>(k)], y[static_cast<std::size_t>(k + 1)],
-                          Mk[static_cast<std::size_t>(k)], Mk[static_cast<std::size_t>(k + 1)], h, c);
-      double cubic[6];
-      std::copy(c, c + 6, cubic);
+      const auto kk = static_cast<std::size_t>(k);
+      const double h = t[kk + 1] - t[kk];
+      double cubic[6], c[6];
+      detail::cubic_piece(ya[kk], ya[kk + 1], Mk[kk], Mk[kk + 1], h, factors.inv_h[kk + 1], cubic);
+      std::copy(cubic, cubic + 6, c);
+      const bool quintic = opt.quintic_ends && (k == 0 || k == pieces - 1);
       if (opt.quintic_ends && k == 0) detail::add_quintic_start(Mk.front(), h, c);
       if (opt.quintic_ends && k == pieces - 1) detail::add_quintic_end(Mk.back(), h, c);
-      const double* checked = opt.check_quintic ? c : cubic;
-      auto peak = [&](int d) {
-        return opt.check == TimingOptions::Check::kExact
-                   ? max_abs_derivative(checked, h, d)
-                   : detail::sampled_max_abs_derivative(checked, h, d, opt.z_steps);
-      };
-      const auto kk = static_cast<std::size_t>(k);
-      ratio.velocity[kk] = std::max(ratio.velocity[kk], peak(1) / v[a]);
+      if (traj) std::copy(c, c + 6, &traj->coefficients[(kk * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)) * 6]);
+      const bool check_cubic = !quintic || !opt.check_quintic;
+      const double* checked = check_cubic ? cubic : c;
+      double peak_v;
+      if (!exact) peak_v = detail::sampled_max_abs_derivative(checked, h, 1, opt.z_steps);
+      else if (check_cubic) peak_v = cubic_peak_velocity(cubic, h);
+      else peak_v = max_abs_derivative(checked, h, 1);
+      ratio.velocity[kk] = std::max(ratio.velocity[kk], peak_v * inv_v);
       if (opt.acceleration_limits) {
-        ratio.acceleration[kk] = std::max(ratio.acceleration[kk], peak(2) / (*opt.acceleration_limits)[a]);
+        // The cubic's q̈ is linear: its peak is at an end.
+        const double peak_a = !exact ? detail::sampled_max_abs_derivative(checked, h, 2, opt.z_steps)
+                              : check_cubic ? std::max(std::abs(Mk[kk]), std::abs(Mk[kk + 1]))
+                                            : max_abs_derivative(checked, h, 2);
+        ratio.acceleration[kk] = std::max(ratio.acceleration[kk], peak_a / (*opt.acceleration_limits)[a]);
       }
     }
   }
@@ -272,9 +359,10 @@ TimeScalingResult time_scale(const std::vector<Eigen::VectorXd>& configurations,
   }
 
   std::vector<double> t = initial_time_scale(q, v);
+  const std::vector<std::vector<double>> y = per_joint(q, n);
   const double tol = 1e-12;
   for (;;) {
-    const PieceRatios ratio = build_and_check(q, t, v, opt, res.trajectory);
+    const PieceRatios ratio = build_and_check(y, t, v, opt, nullptr);
     double worst = 0.0;
     for (std::size_t k = 0; k < ratio.velocity.size(); ++k) worst = std::max(worst, ratio.worst(k));
     if (worst <= 1 + tol) break;
@@ -287,7 +375,6 @@ TimeScalingResult time_scale(const std::vector<Eigen::VectorXd>& configurations,
       }
       s *= 1 + 1e-9;
       for (double& x : t) x *= s;
-      build_and_check(q, t, v, opt, res.trajectory);
       res.rescaled = true;
       break;
     }
@@ -305,6 +392,7 @@ TimeScalingResult time_scale(const std::vector<Eigen::VectorXd>& configurations,
     }
     for (std::size_t k = 0; k + 1 < t.size(); ++k) t[k + 1] = t[k] + h[k];
   }
+  build_and_check(y, t, v, opt, &res.trajectory);
 
   // The delivered trajectory's peaks, exact, whatever was checked.
   for (int k = 0; k < res.trajectory.num_pieces(); ++k) {
