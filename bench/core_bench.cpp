@@ -72,14 +72,35 @@ void BM_ElmoOnePoint(benchmark::State& state) {
 }
 BENCHMARK(BM_ElmoOnePoint)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// ELMO at all 11 points (with continuation), Γ_L and MINPATH.
 void BM_ElmoMinpathPaperCell(benchmark::State& state) {
+  const Cell& cell = paper_cell();
+  const EdgeMetric metric = make_edge_metric(cell.planner.metric, cell.planner.velocity_limits,
+                                             cell.planner.energy_coefficients);
+  for (auto _ : state) {
+    const auto points = elmo(cell);
+    std::vector<std::vector<Eigen::VectorXd>> layers;
+    for (const auto& p : points) {
+      std::vector<Eigen::VectorXd> layer;
+      for (const auto& c : p.ik.configurations) layer.push_back(c.q);
+      layers.push_back(std::move(layer));
+    }
+    const ConfigurationGraph g = make_configuration_graph(cell.group.dof(), layers);
+    const MinPathResult r = min_path(g, metric, 0);
+    benchmark::DoNotOptimize(r.cost);
+  }
+}
+BENCHMARK(BM_ElmoMinpathPaperCell)->Unit(benchmark::kMicrosecond);
+
+// The whole plan: ELMO, MINPATH, SOTOS on 16 k-best + pure candidates, dynamics.
+void BM_FullPlanPaperCell(benchmark::State& state) {
   const Cell& cell = paper_cell();
   for (auto _ : state) {
     const Plan plan = plan_cell(cell);
     benchmark::DoNotOptimize(plan.path.cost);
   }
 }
-BENCHMARK(BM_ElmoMinpathPaperCell)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FullPlanPaperCell)->Unit(benchmark::kMicrosecond);
 
 // MINPATH alone: M support points × S configurations × n joints.
 void BM_Minpath(benchmark::State& state) {

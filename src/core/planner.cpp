@@ -232,6 +232,16 @@ Plan plan_cell(const Cell& cell) {
   plan.path.cost = plan.candidates[static_cast<std::size_t>(chosen)].path_cost;
   plan.timing = std::move(timings[static_cast<std::size_t>(chosen)]);
   for (const std::string& note : plan.timing->notes) plan.warnings.push_back(note);
+  for (int a = 0; a < cell.group.dof(); ++a) {
+    const double ratio = plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
+    if (ratio > 1 + 1e-9) {
+      std::ostringstream msg;
+      msg << "the delivered trajectory exceeds v_max of " << cell.group.joint_names[static_cast<std::size_t>(a)]
+          << " by " << 100 * (ratio - 1) << " %"
+          << (cell.planner.timing.check_quintic ? "" : " (timing mode 'paper' checks only the cubic spline)");
+      plan.warnings.push_back(msg.str());
+    }
+  }
   if (plan.timing->rescaled) {
     plan.warnings.push_back("SOTOS reached its iteration cap; a uniform rescale met the limits");
   }
