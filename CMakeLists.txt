@@ -12,6 +12,8 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+find_package(fcl REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 
@@ -31,6 +33,7 @@ add_library(cellplan_core
   src/core/robot_model.cpp
   src/core/forward_kinematics.cpp
   src/core/support_points.cpp
+  src/core/triangle_mesh.cpp
   src/core/ik_all_solutions.cpp
   src/core/configuration_graph.cpp
   src/core/time_scaling.cpp
@@ -52,6 +55,8 @@ add_library(cellplan_io
   src/io/json.cpp
   src/io/plan_output.cpp
   src/io/atomic_file.cpp
+  src/io/mesh_loader.cpp
+  src/io/check_report.cpp
 )
 add_library(cellplan::io ALIAS cellplan_io)
 target_compile_features(cellplan_io PUBLIC cxx_std_17)
@@ -60,12 +65,24 @@ target_include_directories(cellplan_io PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_include_directories(cellplan_io PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(cellplan_io PUBLIC cellplan_core
-  PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML)
+  PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp)
 cellplan_warnings(cellplan_io)
+
+# ---- collision: FCL ------------------------------------------------------
+add_library(cellplan_collision
+  src/collision/collision_scene.cpp
+)
+add_library(cellplan::collision ALIAS cellplan_collision)
+target_compile_features(cellplan_collision PUBLIC cxx_std_17)
+target_include_directories(cellplan_collision PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cellplan_collision PUBLIC cellplan_core PRIVATE fcl)
+cellplan_warnings(cellplan_collision)
 
 # ---- CLI: a thin layer over the library -----------------------------------
 add_executable(cellplan src/cli/main.cpp)
-target_link_libraries(cellplan PRIVATE cellplan_io)
+target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision)
 cellplan_warnings(cellplan)
 
 if(CELLPLAN_BUILD_TESTS)
@@ -77,7 +94,7 @@ if(CELLPLAN_BUILD_BENCHMARKS)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS cellplan_core cellplan_io cellplan EXPORT cellplanTargets
+install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan EXPORT cellplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,7 +6,12 @@ The outputs are committed; the build never runs this script.
 tray.stl      open tray 0.16 x 0.16 m, 0.04 m deep, 0.01 m walls; its frame is the
               centre of the underside of the floor.
 obstacle.stl  a closed block 0.14 x 0.12 x 0.45 m; its frame is the centre of its base.
+paper_arm/*.stl  collision meshes of the paper arm's links, each in its URDF link frame
+              (cells/robots/paper_arm.urdf): column (24-gon prism, r = 0.06, z 0..0.40),
+              upper_arm (0.24 x 0.05 x 0.05 along +x from 0.03), forearm (0.15 x 0.04 x
+              0.04 along -x from -0.025), hand (0.03 x 0.05 x 0.03 from 0.015 to 0.045).
 """
+import math
 import os
 
 
@@ -41,6 +46,19 @@ def write_stl(path, name, triangles):
         f.write(f"endsolid {name}\n")
 
 
+def prism_triangles(radius, z0, z1, sides=24):
+    r = radius / math.cos(math.pi / sides)  # circumscribed: contains the cylinder
+    ring = [(r * math.cos(2 * math.pi * i / sides), r * math.sin(2 * math.pi * i / sides)) for i in range(sides)]
+    tris = []
+    for i in range(sides):
+        (xa, ya), (xb, yb) = ring[i], ring[(i + 1) % sides]
+        tris.append(((xa, ya, z0), (xb, yb, z0), (xa, ya, z1)))
+        tris.append(((xb, yb, z0), (xb, yb, z1), (xa, ya, z1)))
+        tris.append(((0, 0, z0), (xb, yb, z0), (xa, ya, z0)))
+        tris.append(((0, 0, z1), (xa, ya, z1), (xb, yb, z1)))
+    return tris
+
+
 def main():
     out = os.path.join(os.path.dirname(__file__), "..", "meshes")
     os.makedirs(out, exist_ok=True)
@@ -53,6 +71,12 @@ def main():
     write_stl(os.path.join(out, "tray.stl"), "tray", tray)
     write_stl(os.path.join(out, "obstacle.stl"), "obstacle",
               box_triangles((-0.07, -0.06, 0), (0.07, 0.06, 0.45)))
+    arm = os.path.join(out, "paper_arm")
+    os.makedirs(arm, exist_ok=True)
+    write_stl(os.path.join(arm, "column.stl"), "column", prism_triangles(0.06, 0.0, 0.40))
+    write_stl(os.path.join(arm, "upper_arm.stl"), "upper_arm", box_triangles((0.03, -0.025, -0.025), (0.27, 0.025, 0.025)))
+    write_stl(os.path.join(arm, "forearm.stl"), "forearm", box_triangles((-0.175, -0.02, -0.02), (-0.025, 0.02, 0.02)))
+    write_stl(os.path.join(arm, "hand.stl"), "hand", box_triangles((0.015, -0.025, -0.015), (0.045, 0.025, 0.015)))
 
 
 if __name__ == "__main__":

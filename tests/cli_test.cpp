@@ -163,6 +163,9 @@ TEST_F(Cli, NonNumericCoordinate) {
 
 TEST_F(Cli, InvertedJointLimits) {
   std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
+  for (auto pos = urdf.find("../../meshes/"); pos != std::string::npos; pos = urdf.find("../../meshes/")) {
+    urdf.replace(pos, 13, testing::source_path("meshes/"));  // the copy lives elsewhere
+  }
   urdf = replace(urdf, R"(<limit lower="0" upper="6.283185307179586" velocity="2.0" effort="40"/>)",
                  R"(<limit lower="6.283185307179586" upper="0" velocity="2.0" effort="40"/>)");
   const std::string urdf_path = write("arm.urdf", urdf);

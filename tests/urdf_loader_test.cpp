@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "cellplan/error.h"
+#include "cellplan/triangle_mesh.h"
 #include "test_support.h"
 
 namespace cellplan {
@@ -47,10 +48,13 @@ TEST(UrdfLoader, ReadsThePaperArm) {
   EXPECT_DOUBLE_EQ(ua.inertial.mass, 3.0);
   EXPECT_DOUBLE_EQ(ua.inertial.p_LCom.x(), 0.15);
   ASSERT_EQ(ua.collision.size(), 1u);
-  EXPECT_EQ(ua.collision[0].shape, Geometry::Shape::kBox);
+  EXPECT_EQ(ua.collision[0].shape, Geometry::Shape::kMesh);
+  EXPECT_EQ(ua.collision[0].mesh_path, testing::source_path("meshes/paper_arm/upper_arm.stl"));
+  ASSERT_TRUE(ua.collision[0].mesh);
+  EXPECT_EQ(ua.collision[0].mesh->triangles.size(), 12u);  // a box
   const Link& column = m.links[static_cast<std::size_t>(m.link_index("column"))];
-  EXPECT_EQ(column.collision[0].shape, Geometry::Shape::kCylinder);
-  EXPECT_DOUBLE_EQ(column.collision[0].radius, 0.06);
+  ASSERT_TRUE(column.collision[0].mesh);
+  EXPECT_EQ(column.collision[0].mesh->triangles.size(), 4u * 24u);  // a 24-gon prism
   EXPECT_EQ(m.joints.back().type, JointType::kFixed);
 }
 

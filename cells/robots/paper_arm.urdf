@@ -21,6 +21,11 @@
   for the hand), m r^2 / 2 along it; r = 0.03 m, column r = 0.06 m. Column 8 kg, upper arm 3 kg, forearm 2 kg, hand (with gripper)
   0.5 kg. Velocity limits are drive ratings (2 rad/s); the paper's cell limits them to
   1 rad/s in the cell file. Efforts are the rated drive torques.
+
+  Collision meshes (meshes/paper_arm/, from scripts/make_meshes.py) are slim shells of the
+  links, kept short of the joints so that links two joints apart do not touch when the
+  arm is stretched: column r = 0.06 m up to z = 0.40, upper arm and forearm 5 and 4 cm
+  square, hand 3 x 5 x 3 cm ending 5 mm short of the tip Q.
 -->
 <robot name="paper_arm">
   <link name="base_link"/>
@@ -40,8 +45,7 @@
       <inertia ixx="0.14220" ixy="0" ixz="0" iyy="0.14220" iyz="0" izz="0.01440"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.4"/></geometry>
+      <geometry><mesh filename="../../meshes/paper_arm/column.stl"/></geometry>
     </collision>
   </link>
 
@@ -60,8 +64,7 @@
       <inertia ixx="0.00135" ixy="0" ixz="0" iyy="0.02250" iyz="0" izz="0.02250"/>
     </inertial>
     <collision>
-      <origin xyz="0.15 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.24 0.05 0.05"/></geometry>
+      <geometry><mesh filename="../../meshes/paper_arm/upper_arm.stl"/></geometry>
     </collision>
   </link>
 
@@ -80,8 +83,7 @@
       <inertia ixx="0.00090" ixy="0" ixz="0" iyy="0.00667" iyz="0" izz="0.00667"/>
     </inertial>
     <collision>
-      <origin xyz="-0.1 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.15 0.04 0.04"/></geometry>
+      <geometry><mesh filename="../../meshes/paper_arm/forearm.stl"/></geometry>
     </collision>
   </link>
 
@@ -100,8 +102,7 @@
       <inertia ixx="0.000225" ixy="0" ixz="0" iyy="0.000217" iyz="0" izz="0.000217"/>
     </inertial>
     <collision>
-      <origin xyz="0.03 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.03 0.05 0.03"/></geometry>
+      <geometry><mesh filename="../../meshes/paper_arm/hand.stl"/></geometry>
     </collision>
   </link>
 

@@ -10,6 +10,7 @@
 // Storage is flat: configurations node-major in one array, P and h per node.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -32,6 +33,22 @@ struct ConfigurationGraph {
 /// Builds Γ_L from the configurations of each support point (layer k = point k).
 ConfigurationGraph make_configuration_graph(int dof,
                                             const std::vector<std::vector<Eigen::VectorXd>>& layers);
+
+/// Feasibility of the nodes and edges of Γ_L (from collision checking). Edge
+/// (k, j, m) = [(k, j), (k+1, m)] has index edge_begin[k] + j·s_{k+1} + m.
+struct GraphMask {
+  std::vector<std::uint8_t> node_blocked;  ///< per node
+  std::vector<std::uint8_t> edge_blocked;  ///< per edge
+  std::vector<std::size_t> edge_begin;     ///< per layer pair, size layers
+
+  explicit GraphMask(const ConfigurationGraph& graph);
+  GraphMask() = default;
+  std::size_t edge_index(const ConfigurationGraph& g, int k, int j, int m) const {
+    return edge_begin[static_cast<std::size_t>(k)] + static_cast<std::size_t>(j) * static_cast<std::size_t>(g.layer_size(k + 1)) +
+           static_cast<std::size_t>(m);
+  }
+  std::size_t num_edges() const { return edge_blocked.size(); }
+};
 
 enum class Metric { kTime, kEnergy };
 const char* to_string(Metric metric);
@@ -62,10 +79,12 @@ struct MinPathData {
 
 /// Bellman DP over Γ_L. fixed_start: index in layer 0 of the start configuration
 /// (the paper's "start level"), or nullopt to minimise over l ∈ J_0.
+/// With a mask, blocked nodes and edges are left out (feasible subgraph).
 MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
-                       std::optional<int> fixed_start, MinPathData& data);
+                       std::optional<int> fixed_start, MinPathData& data,
+                       const GraphMask* mask = nullptr);
 MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
-                       std::optional<int> fixed_start);
+                       std::optional<int> fixed_start, const GraphMask* mask = nullptr);
 
 /// One of the k best sequences.
 struct RankedPath {
@@ -77,7 +96,8 @@ struct RankedPath {
 /// labels), best first; ties broken by the predecessor's index, so the order is
 /// deterministic. The first equals min_path's result.
 std::vector<RankedPath> k_best_paths(const ConfigurationGraph& graph, const EdgeMetric& metric,
-                                     std::optional<int> fixed_start, int k);
+                                     std::optional<int> fixed_start, int k,
+                                     const GraphMask* mask = nullptr);
 
 /// Σ_k r_{j(k) j(k+1)}(k) of a given sequence.
 double path_cost(const ConfigurationGraph& graph, const EdgeMetric& metric,

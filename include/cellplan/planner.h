@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 
 #include "cellplan/configuration_graph.h"
 #include "cellplan/dynamics.h"
+#include "cellplan/feasibility.h"
 #include "cellplan/ik_all_solutions.h"
 #include "cellplan/robot_model.h"
 #include "cellplan/support_points.h"
@@ -48,6 +50,17 @@ struct PlannerOptions {
   IkOptions ik;
   TimingOptions timing;       ///< SOTOS; acceleration limits live here
   DynamicsOptions dynamics;
+  // Collision-aware planning (used when a FeasibilityChecker is given).
+  bool collision_checking = true;  ///< check robot and objects when there is geometry
+  double clearance = 0.0;     ///< m: closer than this counts as a collision
+  bool self_collision = true;
+  std::vector<std::pair<std::string, std::string>> allowed_collisions;  ///< pairs never checked
+  bool lazy_edges = true;     ///< check only the edges of candidate paths (same optimum)
+  /// Support-point insertion: the guided point's largest distance from C (m) and
+  /// the hand's largest orientation error (rad) along an elementary motion.
+  double max_deviation = std::numeric_limits<double>::infinity();
+  double max_orientation_deviation = std::numeric_limits<double>::infinity();
+  int max_insertions = 32;    ///< inserted points at most, then the plan fails
 };
 
 /// Everything a plan needs, loaded and validated (see cell_loader.h).
@@ -72,6 +85,35 @@ struct SupportPointResult {
   SupportPoint point;
   IkResult ik;
   std::optional<ReachabilityDiagnosis> diagnosis;  ///< set when ik found nothing
+  /// Per configuration: collision with the clearance margin (empty without checker).
+  std::vector<ContactReport> contacts;
+};
+
+/// An elementary motion found infeasible.
+struct BlockedEdge {
+  int k = 0, j = 0, m = 0;  ///< [(k, j), (k+1, m)]
+  double s = 0.0;           ///< where along the motion
+  ContactReport contact;
+};
+
+/// Where the planned motion departs from C.
+struct DeviationReport {
+  double position = 0.0;     ///< m, largest distance of the guided point from C
+  double orientation = 0.0;  ///< rad, largest orientation error
+};
+
+struct CollisionSummary {
+  bool checked = false;
+  double clearance = 0.0;
+  long long node_checks = 0;
+  long long edge_checks = 0;       ///< elementary motions checked
+  long long edges_in_graph = 0;    ///< what eager checking of the last graph would check
+  long long path_checks = 0;       ///< spline pieces of the timed trajectory checked
+  long long distance_queries = 0;
+  int infeasible_nodes = 0;
+  std::vector<BlockedEdge> blocked_edges;  ///< of the last graph
+  ContactReport min_clearance;     ///< closest approach along the planned trajectory
+  double min_clearance_time = 0.0;
 };
 
 /// A sequence evaluated by SOTOS (the chosen one and its alternatives).
@@ -124,17 +166,44 @@ struct Plan {
   MinPathResult path;                ///< the planned sequence (timed selection or minpath)
   std::vector<CandidateTiming> candidates;  ///< sequences evaluated by SOTOS
   int chosen_candidate = -1;
+  int candidates_pruned = 0;  ///< k-best sequences whose (3.1) time ≥ the best duration
   std::optional<TimeScalingResult> timing;  ///< SOTOS of the planned sequence
   TrajectorySamples samples;
   DynamicsSummary dynamics;
+  CollisionSummary collision;
+  std::vector<DeviationReport> deviation;  ///< per planned elementary motion (k → k+1)
+  DeviationReport trajectory_deviation;    ///< of the timed spline motion
+  int insertions = 0;
   std::vector<std::string> warnings;   ///< torque exceedances, merged knots, ...
   std::vector<std::string> diagnosis;  ///< readable reasons when status != kSuccess
   std::vector<StageTiming> timings;    ///< per stage, then "total"
 };
 
-/// Runs ELMO on every support point and MINPATH over Γ_L. Unreachable points are
-/// an ordinary outcome (status kUnreachable with a diagnosis per point).
-Plan plan_cell(const Cell& cell);
+/// Runs the pipeline: ELMO on every support point, node feasibility, MINPATH over
+/// the feasible Γ_L (lazy edge checks), support-point insertion where the motion
+/// deviates from C or every motion of a stretch collides, SOTOS on the fastest
+/// candidate, a continuous check of the timed motion, and the drive torques.
+/// Without a checker nothing is collision-checked. Unreachable points and missing
+/// sequences are ordinary outcomes (status and diagnosis).
+Plan plan_cell(const Cell& cell, FeasibilityChecker* checker = nullptr);
+
+/// The guided point's deviation from C along q(s), s ∈ [0, 1], between support
+/// points a and b (C is the straight interpolation of their task coordinates).
+DeviationReport deviation_from_curve(const Cell& cell, const SupportPoint& a, const SupportPoint& b,
+                                     const std::function<Eigen::VectorXd(double)>& q_of_s, int samples);
+
+/// The MINPATH search over the feasible subgraph: lazy (check the edges of the
+/// current shortest path, mark failures, re-solve) or eager (check every edge
+/// first). Both return the same optimum. Edge results are cached in `mask`
+/// (edge_state: 0 unknown, 1 free, 2 blocked).
+struct FeasiblePathResult {
+  MinPathResult path;
+  long long edge_checks = 0;
+  std::vector<BlockedEdge> blocked;
+};
+FeasiblePathResult feasible_min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
+                                     std::optional<int> fixed_start, GraphMask& mask,
+                                     std::vector<std::uint8_t>& edge_state, FeasibilityChecker& checker, bool lazy);
 
 /// SOTOS of one configuration sequence of the plan's graph.
 TimeScalingResult time_scale_sequence(const Cell& cell, const ConfigurationGraph& graph,

@@ -3,6 +3,7 @@
 // share it. Results of algorithms go into data objects (see forward_kinematics.h).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,7 +28,9 @@ struct Inertial {
   Eigen::Matrix3d I_Com_L = Eigen::Matrix3d::Zero();
 };
 
-/// Collision geometry of a link, kept for the collision stage.
+struct TriangleMesh;
+
+/// Collision geometry of a link or an object, kept for the collision stage.
 struct Geometry {
   enum class Shape { kBox, kCylinder, kSphere, kMesh };
   Shape shape = Shape::kBox;
@@ -36,6 +39,7 @@ struct Geometry {
   double length = 0.0;                                 ///< kCylinder (along local z)
   std::string mesh_path;                               ///< kMesh: absolute path
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  std::shared_ptr<const TriangleMesh> mesh;  ///< kMesh: the loaded triangles (unscaled)
   Pose X_LG = Pose::Identity();  ///< geometry frame in the link frame
 };
 

@@ -1,6 +1,7 @@
 // cellplan command line: a thin layer over the library.
 //   cellplan plan CELL --out DIR [--metric time|energy] [--seed N] [--quiet]
-// Exit status: 0 success, 1 no feasible plan, 2 bad input.
+//   cellplan check CELL [--json] [--metric ...] [--seed N]
+// Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input.
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -8,6 +9,8 @@
 #include <vector>
 
 #include "cellplan/cell_loader.h"
+#include "cellplan/check_report.h"
+#include "cellplan/collision_scene.h"
 #include "cellplan/error.h"
 #include "cellplan/plan_output.h"
 #include "cellplan/planner.h"
@@ -19,18 +22,21 @@ constexpr int kOk = 0, kNotPlanned = 1, kBadInput = 2;
 const char* kUsage =
     "usage: cellplan <command> CELL [options]\n"
     "commands:\n"
-    "  plan CELL --out DIR   plan the cell; writes DIR/plan.json\n"
+    "  plan CELL --out DIR   plan the cell; writes DIR/plan.json and DIR/trajectory.csv\n"
+    "  check CELL [--json]   deployment verdict: reachability, collisions, margins, cycle time\n"
     "options:\n"
     "  --metric time|energy  MINPATH criterion (overrides planner.metric)\n"
     "  --seed N              random seed for ELMO's Monte-Carlo starts\n"
     "  --quiet               print nothing but errors\n"
-    "exit status: 0 planned, 1 no feasible plan (diagnosis printed), 2 bad input\n";
+    "  --json                check: print the verdict as JSON\n"
+    "exit status: 0 planned / deployable, 1 no feasible plan / not deployable, 2 bad input\n";
 
 struct Args {
   std::string command, cell, out;
   std::optional<std::string> metric;
   std::optional<std::uint64_t> seed;
   bool quiet = false;
+  bool json = false;
 };
 
 Args parse_args(int argc, char** argv) {
@@ -51,6 +57,7 @@ Args parse_args(int argc, char** argv) {
       if (v.empty() || *end || v[0] == '-') throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got '" + v + "'");
       a.seed = x;
     } else if (s == "--quiet") a.quiet = true;
+    else if (s == "--json") a.json = true;
     else if (s == "-h" || s == "--help") {
       std::cout << kUsage;
       std::exit(kOk);
@@ -60,7 +67,9 @@ Args parse_args(int argc, char** argv) {
   if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file");
   a.command = positional[0];
   a.cell = positional[1];
-  if (a.command != "plan") throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
+  if (a.command != "plan" && a.command != "check") {
+    throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
+  }
   if (a.command == "plan" && a.out.empty()) throw cellplan::InputError("", 0, "--out", "plan needs --out DIR");
   return a;
 }
@@ -86,7 +95,24 @@ int main(int argc, char** argv) {
     }
     if (args.seed) cell.planner.seed = *args.seed;
 
-    const cellplan::Plan plan = cellplan::plan_cell(cell);
+    // Collision checking whenever the robot or the cell has geometry.
+    bool geometry = !cell.objects.empty();
+    for (const cellplan::Link& l : cell.robot.links) geometry |= !l.collision.empty();
+    std::optional<cellplan::CollisionScene> scene;
+    std::optional<cellplan::CollisionChecker> checker;
+    if (cell.planner.collision_checking && geometry) {
+      scene.emplace(cell.robot, cell.group, cell.objects, cellplan::collision_options(cell));
+      checker.emplace(*scene);
+    }
+    cellplan::Plan plan = cellplan::plan_cell(cell, checker ? &*checker : nullptr);
+    if (checker) plan.collision.distance_queries = checker->distance_queries();
+
+    if (args.command == "check") {
+      const cellplan::CheckVerdict verdict = cellplan::check_verdict(cell, plan);
+      if (args.json) std::cout << cellplan::check_to_json(cell, plan, verdict).dump();
+      else if (!args.quiet) std::cout << cellplan::check_table(cell, plan, verdict);
+      return verdict.deployable ? kOk : kNotPlanned;
+    }
     cellplan::write_plan_outputs(args.out, cell, plan);
     if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan);
     if (plan.status != cellplan::PlanStatus::kSuccess) {

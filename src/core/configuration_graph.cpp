@@ -26,6 +26,17 @@ ConfigurationGraph make_configuration_graph(
   return g;
 }
 
+GraphMask::GraphMask(const ConfigurationGraph& g)
+    : node_blocked(static_cast<std::size_t>(g.num_nodes()), 0) {
+  std::size_t edges = 0;
+  for (int k = 0; k + 1 < g.num_layers(); ++k) {
+    edge_begin.push_back(edges);
+    edges += static_cast<std::size_t>(g.layer_size(k)) * static_cast<std::size_t>(g.layer_size(k + 1));
+  }
+  edge_begin.push_back(edges);
+  edge_blocked.assign(edges, 0);
+}
+
 double EdgeMetric::operator()(const double* qa, const double* qb) const {
   const Eigen::Index n = weight.size();
   double acc = 0.0;
@@ -63,7 +74,7 @@ inline double scaled_edge(const double* a, const double* b, int n) {
 
 /// Bellman (2.2) over all layers: P(k+1, m) = min_j { r_jm(k) + P(k, j) }.
 template <int N, bool kTime>
-void bellman_sweep(const ConfigurationGraph& graph, const double* x, MinPathData& data) {
+void bellman_sweep(const ConfigurationGraph& graph, const double* x, MinPathData& data, const GraphMask* mask) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const int n = graph.dof;
   for (int k = 0; k + 1 < graph.num_layers(); ++k) {
@@ -74,8 +85,14 @@ void bellman_sweep(const ConfigurationGraph& graph, const double* x, MinPathData
       const double* xm = x + static_cast<std::size_t>(b1 + m) * n;
       double best = kInf;
       int arg = -1;
+      if (mask && mask->node_blocked[static_cast<std::size_t>(b1 + m)]) {
+        data.P[static_cast<std::size_t>(b1 + m)] = kInf;
+        data.h[static_cast<std::size_t>(b1 + m)] = -1;
+        continue;
+      }
       for (int j = 0; j < s0; ++j) {
         if (!(P0[j] < best)) continue;  // cannot improve; also skips unreachable nodes
+        if (mask && mask->edge_blocked[mask->edge_index(graph, k, j, m)]) continue;
         const double c = P0[j] + scaled_edge<N, kTime>(x + static_cast<std::size_t>(b0 + j) * n, xm, n);
         if (c < best) {
           best = c;
@@ -89,16 +106,16 @@ void bellman_sweep(const ConfigurationGraph& graph, const double* x, MinPathData
 }
 
 template <bool kTime>
-void bellman_dispatch(const ConfigurationGraph& graph, const double* x, MinPathData& data) {
+void bellman_dispatch(const ConfigurationGraph& graph, const double* x, MinPathData& data, const GraphMask* mask) {
   switch (graph.dof) {
-    case 1: return bellman_sweep<1, kTime>(graph, x, data);
-    case 2: return bellman_sweep<2, kTime>(graph, x, data);
-    case 3: return bellman_sweep<3, kTime>(graph, x, data);
-    case 4: return bellman_sweep<4, kTime>(graph, x, data);
-    case 5: return bellman_sweep<5, kTime>(graph, x, data);
-    case 6: return bellman_sweep<6, kTime>(graph, x, data);
-    case 7: return bellman_sweep<7, kTime>(graph, x, data);
-    default: return bellman_sweep<0, kTime>(graph, x, data);
+    case 1: return bellman_sweep<1, kTime>(graph, x, data, mask);
+    case 2: return bellman_sweep<2, kTime>(graph, x, data, mask);
+    case 3: return bellman_sweep<3, kTime>(graph, x, data, mask);
+    case 4: return bellman_sweep<4, kTime>(graph, x, data, mask);
+    case 5: return bellman_sweep<5, kTime>(graph, x, data, mask);
+    case 6: return bellman_sweep<6, kTime>(graph, x, data, mask);
+    case 7: return bellman_sweep<7, kTime>(graph, x, data, mask);
+    default: return bellman_sweep<0, kTime>(graph, x, data, mask);
   }
 }
 
@@ -106,7 +123,7 @@ void bellman_dispatch(const ConfigurationGraph& graph, const double* x, MinPathD
 }  // namespace detail
 
 MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
-                       std::optional<int> fixed_start, MinPathData& data) {
+                       std::optional<int> fixed_start, MinPathData& data, const GraphMask* mask) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   MinPathResult result;
   const int layers = graph.num_layers();
@@ -125,12 +142,14 @@ MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric
 
   // P(0, l) = 0 for the start level(s).
   for (int l = 0; l < graph.layer_size(0); ++l) {
-    if (!fixed_start || *fixed_start == l) data.P[static_cast<std::size_t>(l)] = 0.0;
+    if ((!fixed_start || *fixed_start == l) && !(mask && mask->node_blocked[static_cast<std::size_t>(l)])) {
+      data.P[static_cast<std::size_t>(l)] = 0.0;
+    }
   }
   if (metric.metric == Metric::kTime) {
-    detail::bellman_dispatch<true>(graph, data.scaled.data(), data);
+    detail::bellman_dispatch<true>(graph, data.scaled.data(), data, mask);
   } else {
-    detail::bellman_dispatch<false>(graph, data.scaled.data(), data);
+    detail::bellman_dispatch<false>(graph, data.scaled.data(), data, mask);
   }
   // Free right end (2.3).
   const int last = layers - 1;
@@ -158,13 +177,13 @@ MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric
 }
 
 MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
-                       std::optional<int> fixed_start) {
+                       std::optional<int> fixed_start, const GraphMask* mask) {
   MinPathData data;
-  return min_path(graph, metric, fixed_start, data);
+  return min_path(graph, metric, fixed_start, data, mask);
 }
 
 std::vector<RankedPath> k_best_paths(const ConfigurationGraph& graph, const EdgeMetric& metric,
-                                     std::optional<int> fixed_start, int k) {
+                                     std::optional<int> fixed_start, int k, const GraphMask* mask) {
   struct Label {
     double cost;
     int pred_node;   ///< global node index in the previous layer, -1 at layer 0
@@ -176,7 +195,9 @@ std::vector<RankedPath> k_best_paths(const ConfigurationGraph& graph, const Edge
   const auto K = static_cast<std::size_t>(k);
   std::vector<std::vector<Label>> labels(static_cast<std::size_t>(graph.num_nodes()));
   for (int l = 0; l < graph.layer_size(0); ++l) {
-    if (!fixed_start || *fixed_start == l) labels[static_cast<std::size_t>(l)].push_back({0.0, -1, -1});
+    if ((!fixed_start || *fixed_start == l) && !(mask && mask->node_blocked[static_cast<std::size_t>(l)])) {
+      labels[static_cast<std::size_t>(l)].push_back({0.0, -1, -1});
+    }
   }
   auto better = [](const Label& a, const Label& b) {
     if (a.cost != b.cost) return a.cost < b.cost;
@@ -188,9 +209,11 @@ std::vector<RankedPath> k_best_paths(const ConfigurationGraph& graph, const Edge
     const int b0 = graph.layer_begin[layer], b1 = graph.layer_begin[layer + 1];
     for (int m = 0; m < graph.layer_size(layer + 1); ++m) {
       candidates.clear();
+      if (mask && mask->node_blocked[static_cast<std::size_t>(b1 + m)]) continue;
       for (int j = 0; j < graph.layer_size(layer); ++j) {
         const auto& lj = labels[static_cast<std::size_t>(b0 + j)];
         if (lj.empty()) continue;
+        if (mask && mask->edge_blocked[mask->edge_index(graph, layer, j, m)]) continue;
         const double r = metric(graph.config(layer, j), graph.config(layer + 1, m));
         for (std::size_t i = 0; i < lj.size(); ++i) candidates.push_back({lj[i].cost + r, b0 + j, static_cast<int>(i)});
       }

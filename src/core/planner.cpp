@@ -1,7 +1,10 @@
 #include "cellplan/planner.h"
 
+#include "cellplan/forward_kinematics.h"
+
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <sstream>
 
@@ -138,99 +141,499 @@ void trajectory_dynamics(const Cell& cell, const TimeScalingResult& timing, Traj
   }
 }
 
-Plan plan_cell(const Cell& cell) {
-  Plan plan;
-  Stopwatch total;
+namespace {
 
-  Stopwatch t_elmo;
-  plan.points = elmo(cell);
-  plan.timings.push_back({"elmo", t_elmo.ms()});
-
-  for (const SupportPointResult& p : plan.points) {
-    if (p.diagnosis) {
-      plan.status = PlanStatus::kUnreachable;
-      plan.diagnosis.push_back("support point " + p.point.label + " (lambda = " +
-                               std::to_string(p.point.lambda) + ") is unreachable: " +
-                               p.diagnosis->message);
-    }
+/// ELMO at one support point, with optional continuation seeds.
+SupportPointResult solve_point(const Cell& cell, const SupportPoint& point, const std::vector<Eigen::VectorXd>& seeds,
+                               std::uint64_t stream) {
+  SupportPointResult r;
+  r.point = point;
+  Rng rng(derive_seed(cell.planner.seed, stream));
+  r.ik = ik_all_solutions(cell.robot, cell.group, point.target, cell.planner.ik, seeds, rng);
+  if (r.ik.configurations.empty()) {
+    r.diagnosis = diagnose_unreachable(cell.robot, cell.group, point.target, cell.planner.ik, r.ik, rng);
   }
-  if (plan.status != PlanStatus::kSuccess) {
-    plan.timings.push_back({"total", total.ms()});
-    return plan;
-  }
+  return r;
+}
 
-  Stopwatch t_graph;
+void check_nodes(SupportPointResult& r, FeasibilityChecker* checker, long long& checks) {
+  r.contacts.clear();
+  if (!checker) return;
+  for (const Configuration& c : r.ik.configurations) {
+    r.contacts.push_back(checker->check_configuration(c.q));
+    ++checks;
+  }
+}
+
+ConfigurationGraph graph_of(const std::vector<SupportPointResult>& points, int dof) {
   std::vector<std::vector<Eigen::VectorXd>> layers;
-  for (const SupportPointResult& p : plan.points) {
+  for (const SupportPointResult& p : points) {
     std::vector<Eigen::VectorXd> layer;
     for (const Configuration& c : p.ik.configurations) layer.push_back(c.q);
     layers.push_back(std::move(layer));
   }
-  plan.graph = make_configuration_graph(cell.group.dof(), layers);
-  plan.timings.push_back({"graph", t_graph.ms()});
+  return make_configuration_graph(dof, layers);
+}
 
-  Stopwatch t_minpath;
-  if (cell.start) plan.start_index = nearest(plan.points.front().ik.configurations, *cell.start);
-  const EdgeMetric metric = make_edge_metric(cell.planner.metric, cell.planner.velocity_limits,
-                                             cell.planner.energy_coefficients);
-  plan.minpath = min_path(plan.graph, metric, plan.start_index);
-  plan.timings.push_back({"minpath", t_minpath.ms()});
-  if (!plan.minpath.found) {
+Eigen::VectorXd config_vector(const ConfigurationGraph& g, int k, int j) {
+  return Eigen::Map<const Eigen::VectorXd>(g.config(k, j), g.dof);
+}
+
+BlockedEdge check_edge(const ConfigurationGraph& g, int k, int j, int m, FeasibilityChecker& checker, bool& feasible) {
+  const MotionReport r = checker.check_motion(config_vector(g, k, j), config_vector(g, k + 1, m));
+  feasible = r.feasible;
+  return BlockedEdge{k, j, m, r.s_blocked, r.contact};
+}
+
+double rotation_angle(const Eigen::Matrix3d& R) {
+  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
+}
+
+std::string describe_contact(const ContactReport& c) {
+  std::ostringstream o;
+  o.precision(4);
+  o << c.body_a << " / " << c.body_b << " (distance " << c.distance << " m)";
+  return o.str();
+}
+
+}  // namespace
+
+DeviationReport deviation_from_curve(const Cell& cell, const SupportPoint& a, const SupportPoint& b,
+                                     const std::function<Eigen::VectorXd(double)>& q_of_s, int samples) {
+  // C between a and b as a polyline of 32 pieces, with its orientations.
+  constexpr int kCurve = 32;
+  std::vector<PoseTarget> c;
+  for (int i = 0; i <= kCurve; ++i) {
+    c.push_back(make_target(cell.coordinates, cell.orientation, interpolate(a.point, b.point, static_cast<double>(i) / kCurve)));
+  }
+  DeviationReport dev;
+  for (int i = 0; i <= samples; ++i) {
+    const Pose X = tool_pose(cell.robot, cell.group, q_of_s(static_cast<double>(i) / samples));
+    const Eigen::Vector3d p = X.translation();
+    double best = HUGE_VAL;
+    int nearest_piece = 0;
+    double nearest_u = 0;
+    for (int k = 0; k < kCurve; ++k) {
+      const Eigen::Vector3d& p0 = c[static_cast<std::size_t>(k)].p_WT;
+      const Eigen::Vector3d d = c[static_cast<std::size_t>(k + 1)].p_WT - p0;
+      const double u = d.squaredNorm() > 0 ? std::clamp((p - p0).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double dist = (p0 + u * d - p).norm();
+      if (dist < best) {
+        best = dist;
+        nearest_piece = k;
+        nearest_u = u;
+      }
+    }
+    dev.position = std::max(dev.position, best);
+    const auto& ta = c[static_cast<std::size_t>(nearest_piece)];
+    if (ta.R_WT) {
+      const auto& tb = c[static_cast<std::size_t>(nearest_piece + 1)];
+      const Eigen::Quaterniond qa(*ta.R_WT), qb(*tb.R_WT);
+      const Eigen::Matrix3d R_C = qa.slerp(nearest_u, qb).toRotationMatrix();
+      dev.orientation = std::max(dev.orientation, rotation_angle(R_C.transpose() * X.linear()));
+    }
+  }
+  return dev;
+}
+
+FeasiblePathResult feasible_min_path(const ConfigurationGraph& graph, const EdgeMetric& metric,
+                                     std::optional<int> fixed_start, GraphMask& mask,
+                                     std::vector<std::uint8_t>& edge_state, FeasibilityChecker& checker, bool lazy) {
+  FeasiblePathResult out;
+  auto check = [&](int k, int j, int m) {
+    const std::size_t e = mask.edge_index(graph, k, j, m);
+    if (edge_state[e] != 0) return edge_state[e] == 1;
+    bool ok = false;
+    const BlockedEdge b = check_edge(graph, k, j, m, checker, ok);
+    ++out.edge_checks;
+    edge_state[e] = ok ? 1 : 2;
+    if (!ok) {
+      mask.edge_blocked[e] = 1;
+      out.blocked.push_back(b);
+    }
+    return ok;
+  };
+  if (!lazy) {
+    for (int k = 0; k + 1 < graph.num_layers(); ++k) {
+      for (int j = 0; j < graph.layer_size(k); ++j) {
+        for (int m = 0; m < graph.layer_size(k + 1); ++m) {
+          const std::size_t a = static_cast<std::size_t>(graph.layer_begin[k] + j);
+          const std::size_t b = static_cast<std::size_t>(graph.layer_begin[k + 1] + m);
+          if (!mask.node_blocked[a] && !mask.node_blocked[b]) check(k, j, m);
+        }
+      }
+    }
+    out.path = min_path(graph, metric, fixed_start, &mask);
+    return out;
+  }
+  // Lazy: solve, check the path's unknown edges, re-solve on a failure.
+  for (;;) {
+    out.path = min_path(graph, metric, fixed_start, &mask);
+    if (!out.path.found) return out;
+    bool all_free = true;
+    for (int k = 0; k + 1 < graph.num_layers(); ++k) {
+      if (!check(k, out.path.sequence[static_cast<std::size_t>(k)], out.path.sequence[static_cast<std::size_t>(k + 1)])) {
+        all_free = false;
+        break;
+      }
+    }
+    if (all_free) return out;
+  }
+}
+
+Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
+  Plan plan;
+  Stopwatch total;
+  const PlannerOptions& opt = cell.planner;
+  const bool insertion = std::isfinite(opt.max_deviation) || std::isfinite(opt.max_orientation_deviation);
+  plan.collision.checked = checker != nullptr;
+  plan.collision.clearance = opt.clearance;
+  double ms_elmo = 0, ms_graph = 0, ms_minpath = 0, ms_timing = 0, ms_trajectory = 0;
+
+  Stopwatch t_elmo;
+  plan.points = elmo(cell);
+  for (SupportPointResult& p : plan.points) check_nodes(p, checker, plan.collision.node_checks);
+  ms_elmo += t_elmo.ms();
+
+  for (const SupportPointResult& p : plan.points) {
+    if (p.diagnosis) {
+      plan.status = PlanStatus::kUnreachable;
+      plan.diagnosis.push_back("support point " + p.point.label + " (lambda = " + std::to_string(p.point.lambda) +
+                               ") is unreachable: " + p.diagnosis->message);
+    }
+  }
+  if (plan.status != PlanStatus::kSuccess) {
+    plan.timings.push_back({"elmo", ms_elmo});
+    plan.timings.push_back({"total", total.ms()});
+    return plan;
+  }
+  const EdgeMetric metric = make_edge_metric(opt.metric, opt.velocity_limits, opt.energy_coefficients);
+
+  // Inserts a support point at the λ midpoint between points k and k+1.
+  auto insert_between = [&](int k) {
+    const SupportPoint& a = plan.points[static_cast<std::size_t>(k)].point;
+    const SupportPoint& b = plan.points[static_cast<std::size_t>(k + 1)].point;
+    SupportPoint mid;
+    mid.lambda = 0.5 * (a.lambda + b.lambda);
+    mid.point = interpolate(a.point, b.point, 0.5);
+    mid.target = make_target(cell.coordinates, cell.orientation, mid.point);
+    mid.inserted = true;
+    mid.label = "I" + std::to_string(++plan.insertions);
+    std::vector<Eigen::VectorXd> seeds;  // continuation from both neighbours
+    for (int n : {k, k + 1}) {
+      for (const Configuration& c : plan.points[static_cast<std::size_t>(n)].ik.configurations) seeds.push_back(c.q);
+    }
+    SupportPointResult r = solve_point(cell, mid, seeds, 1000000u + static_cast<std::uint64_t>(plan.insertions));
+    check_nodes(r, checker, plan.collision.node_checks);
+    plan.points.insert(plan.points.begin() + k + 1, std::move(r));
+  };
+  auto fail_insertion = [&](const std::string& why) {
     plan.status = PlanStatus::kNoSequence;
-    plan.diagnosis.push_back("no configuration sequence connects the support points");
+    plan.diagnosis.push_back(why);
+  };
+
+  GraphMask mask;
+  std::vector<std::uint8_t> edge_state;
+  for (int round = 0;; ++round) {
+    // The unreachable-point case of an inserted point: C itself leaves the workspace.
+    for (const SupportPointResult& p : plan.points) {
+      if (p.diagnosis && plan.status == PlanStatus::kSuccess) {
+        plan.status = PlanStatus::kUnreachable;
+        plan.diagnosis.push_back("inserted support point " + p.point.label + " (lambda = " + std::to_string(p.point.lambda) +
+                                 ") is unreachable: " + p.diagnosis->message);
+      }
+    }
+    if (plan.status != PlanStatus::kSuccess) break;
+
+    Stopwatch t_graph;
+    plan.graph = graph_of(plan.points, cell.group.dof());
+    mask = GraphMask(plan.graph);
+    edge_state.assign(mask.num_edges(), 0);
+    plan.collision.infeasible_nodes = 0;
+    for (int k = 0; k < plan.graph.num_layers(); ++k) {
+      const auto& contacts = plan.points[static_cast<std::size_t>(k)].contacts;
+      for (std::size_t j = 0; j < contacts.size(); ++j) {
+        if (contacts[j].collision) {
+          mask.node_blocked[static_cast<std::size_t>(plan.graph.layer_begin[k]) + j] = 1;
+          ++plan.collision.infeasible_nodes;
+        }
+      }
+    }
+    plan.collision.edges_in_graph = static_cast<long long>(mask.num_edges());
+    ms_graph += t_graph.ms();
+
+    Stopwatch t_minpath;
+    plan.start_index.reset();
+    if (cell.start) plan.start_index = nearest(plan.points.front().ik.configurations, *cell.start);
+    if (checker) {
+      FeasiblePathResult fr = feasible_min_path(plan.graph, metric, plan.start_index, mask, edge_state, *checker, opt.lazy_edges);
+      plan.minpath = fr.path;
+      plan.collision.edge_checks += fr.edge_checks;
+      plan.collision.blocked_edges = std::move(fr.blocked);
+    } else {
+      plan.minpath = min_path(plan.graph, metric, plan.start_index);
+    }
+    ms_minpath += t_minpath.ms();
+
+    if (!plan.minpath.found) {
+      // A stretch whose every motion (between free nodes) collides: insert there.
+      int blocked_stretch = -1;
+      if (checker) {
+        for (int k = 0; k + 1 < plan.graph.num_layers() && blocked_stretch < 0; ++k) {
+          bool any_free = false, any_pair = false;
+          for (int j = 0; j < plan.graph.layer_size(k) && !any_free; ++j) {
+            for (int m = 0; m < plan.graph.layer_size(k + 1) && !any_free; ++m) {
+              if (mask.node_blocked[static_cast<std::size_t>(plan.graph.layer_begin[k] + j)] ||
+                  mask.node_blocked[static_cast<std::size_t>(plan.graph.layer_begin[k + 1] + m)]) continue;
+              any_pair = true;
+              const std::size_t e = mask.edge_index(plan.graph, k, j, m);
+              if (edge_state[e] == 0) {
+                bool ok = false;
+                BlockedEdge b = check_edge(plan.graph, k, j, m, *checker, ok);
+                ++plan.collision.edge_checks;
+                edge_state[e] = ok ? 1 : 2;
+                if (!ok) {
+                  mask.edge_blocked[e] = 1;
+                  plan.collision.blocked_edges.push_back(b);
+                }
+              }
+              any_free = edge_state[e] == 1;
+            }
+          }
+          if (any_pair && !any_free) blocked_stretch = k;
+        }
+      }
+      if (insertion && blocked_stretch >= 0 && plan.insertions < opt.max_insertions) {
+        insert_between(blocked_stretch);
+        continue;
+      }
+      // Diagnosis: points with every configuration in collision, blocked stretches.
+      plan.status = PlanStatus::kNoSequence;
+      for (const SupportPointResult& p : plan.points) {
+        bool all = !p.contacts.empty();
+        for (const ContactReport& c : p.contacts) all = all && c.collision;
+        if (all) {
+          plan.diagnosis.push_back("support point " + p.point.label + ": every configuration collides, e.g. " +
+                                   describe_contact(p.contacts.front()));
+        }
+      }
+      for (const BlockedEdge& b : plan.collision.blocked_edges) {
+        std::ostringstream o;
+        o.precision(3);
+        o << "elementary motion " << plan.points[static_cast<std::size_t>(b.k)].point.label << " configuration " << b.j + 1
+          << " -> " << plan.points[static_cast<std::size_t>(b.k + 1)].point.label << " configuration " << b.m + 1
+          << " collides at s = " << b.s << ": " << describe_contact(b.contact);
+        plan.diagnosis.push_back(o.str());
+      }
+      plan.diagnosis.push_back(checker ? "no collision-free configuration sequence connects the support points"
+                                       : "no configuration sequence connects the support points");
+      break;
+    }
+
+    // Candidates: the k best feasible sequences (timed) or MINPATH's, and the pure ones.
+    Stopwatch t_timing;
+    std::vector<std::pair<std::vector<int>, std::string>> seqs;
+    auto feasible_sequence = [&](const std::vector<int>& seq) {
+      for (int k = 0; k < plan.graph.num_layers(); ++k) {
+        if (mask.node_blocked[static_cast<std::size_t>(plan.graph.layer_begin[k] + seq[static_cast<std::size_t>(k)])]) return false;
+      }
+      if (!checker) return true;
+      for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
+        const int j = seq[static_cast<std::size_t>(k)], m = seq[static_cast<std::size_t>(k + 1)];
+        const std::size_t e = mask.edge_index(plan.graph, k, j, m);
+        if (edge_state[e] == 0) {
+          bool ok = false;
+          BlockedEdge b = check_edge(plan.graph, k, j, m, *checker, ok);
+          ++plan.collision.edge_checks;
+          edge_state[e] = ok ? 1 : 2;
+          if (!ok) {
+            mask.edge_blocked[e] = 1;
+            plan.collision.blocked_edges.push_back(b);
+          }
+        }
+        if (edge_state[e] != 1) return false;
+      }
+      return true;
+    };
+    seqs.emplace_back(plan.minpath.sequence, opt.selection == Selection::kTimed ? "k-best #1" : "minpath");
+    // Candidates are timed in order; one whose (3.1) time — a lower bound of its SOTOS
+    // duration — is not below the best duration so far cannot win and is skipped
+    // before any collision check of its edges.
+    auto lower_bound = [&](const std::vector<int>& seq) {
+      std::vector<Eigen::VectorXd> q;
+      for (std::size_t k = 0; k < seq.size(); ++k) q.push_back(config_vector(plan.graph, static_cast<int>(k), seq[k]));
+      return initial_time_scale(q, opt.velocity_limits).back();
+    };
+    std::vector<std::pair<std::vector<int>, std::string>> ranked;
+    if (opt.selection == Selection::kTimed) {
+      int rank = 1;
+      for (RankedPath& p : k_best_paths(plan.graph, metric, plan.start_index, opt.candidates, &mask)) {
+        if (rank++ == 1 && p.sequence == plan.minpath.sequence) continue;
+        ranked.emplace_back(std::move(p.sequence), "k-best #" + std::to_string(rank - 1));
+      }
+    }
+    int pruned = 0;
+    // The pure configuration sequences (configuration j at every point), the paper's
+    // comparison, are always timed.
+    int min_layer = plan.graph.layer_size(0);
+    for (int k = 0; k < plan.graph.num_layers(); ++k) min_layer = std::min(min_layer, plan.graph.layer_size(k));
+    for (int j = 0; j < min_layer; ++j) {
+      std::vector<int> pure(static_cast<std::size_t>(plan.graph.num_layers()), j);
+      if (pure == plan.minpath.sequence) continue;
+      if (feasible_sequence(pure)) seqs.emplace_back(std::move(pure), "pure configuration " + std::to_string(j + 1));
+      for (auto it = ranked.begin(); it != ranked.end(); ++it) {
+        if (it->first == seqs.back().first) {
+          ranked.erase(it);
+          break;
+        }
+      }
+    }
+    // Deviation of the planned motion from C: insert points where it is too large.
+    if (insertion) {
+      std::vector<int> violating;
+      const std::vector<int>& seq = plan.minpath.sequence;
+      for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
+        const Eigen::VectorXd qa = config_vector(plan.graph, k, seq[static_cast<std::size_t>(k)]);
+        const Eigen::VectorXd qb = config_vector(plan.graph, k + 1, seq[static_cast<std::size_t>(k + 1)]);
+        const DeviationReport d = deviation_from_curve(
+            cell, plan.points[static_cast<std::size_t>(k)].point, plan.points[static_cast<std::size_t>(k + 1)].point,
+            [&](double s) -> Eigen::VectorXd { return qa + s * (qb - qa); }, 16);
+        if (d.position > opt.max_deviation || d.orientation > opt.max_orientation_deviation) violating.push_back(k);
+      }
+      if (!violating.empty()) {
+        if (plan.insertions + static_cast<int>(violating.size()) > opt.max_insertions) {
+          std::ostringstream o;
+          o << "the motion still deviates from C by more than planner.max_deviation after " << plan.insertions
+            << " inserted support points (planner.max_insertions = " << opt.max_insertions << "), between "
+            << plan.points[static_cast<std::size_t>(violating.front())].point.label << " and "
+            << plan.points[static_cast<std::size_t>(violating.front() + 1)].point.label;
+          fail_insertion(o.str());
+          break;
+        }
+        for (auto it = violating.rbegin(); it != violating.rend(); ++it) insert_between(*it);
+        ms_timing += t_timing.ms();
+        continue;
+      }
+    }
+
+    plan.candidates.clear();
+    std::vector<TimeScalingResult> timings;
+    double best_duration = HUGE_VAL;
+    auto evaluate = [&](const std::vector<int>& seq, const std::string& kind) {
+      CandidateTiming c;
+      c.sequence = seq;
+      c.kind = kind;
+      c.path_cost = path_cost(plan.graph, metric, seq);
+      c.respects_start = !plan.start_index || seq.front() == *plan.start_index;
+      timings.push_back(time_scale_sequence(cell, plan.graph, seq));
+      c.time_scale_duration = timings.back().initial_time_scale.back();
+      c.duration = timings.back().trajectory.duration();
+      c.stretch_iterations = timings.back().stretch_iterations;
+      if (c.respects_start) best_duration = std::min(best_duration, c.duration);
+      plan.candidates.push_back(std::move(c));
+    };
+    for (const auto& [seq, kind] : seqs) evaluate(seq, kind);
+    for (const auto& [seq, kind] : ranked) {
+      if (lower_bound(seq) >= best_duration) {
+        ++pruned;
+        continue;
+      }
+      if (!feasible_sequence(seq)) continue;
+      evaluate(seq, kind);
+    }
+    plan.candidates_pruned = pruned;
+    int chosen = 0;
+    if (opt.selection == Selection::kTimed) {
+      for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
+        const CandidateTiming& c = plan.candidates[i];
+        if (c.respects_start && c.duration < plan.candidates[static_cast<std::size_t>(chosen)].duration) chosen = static_cast<int>(i);
+      }
+    }
+    plan.chosen_candidate = chosen;
+    const double T = plan.candidates[static_cast<std::size_t>(chosen)].duration;
+    for (CandidateTiming& c : plan.candidates) c.gain = T > 0 ? (c.duration - T) / T : 0.0;
+    plan.path.found = true;
+    plan.path.sequence = plan.candidates[static_cast<std::size_t>(chosen)].sequence;
+    plan.path.cost = plan.candidates[static_cast<std::size_t>(chosen)].path_cost;
+    plan.timing = std::move(timings[static_cast<std::size_t>(chosen)]);
+    ms_timing += t_timing.ms();
+
+    // The timed motion is a spline, not the joint-space line: check it too.
+    Stopwatch t_trajectory;
+    plan.deviation.clear();
+    for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
+      const Eigen::VectorXd qa = config_vector(plan.graph, k, plan.path.sequence[static_cast<std::size_t>(k)]);
+      const Eigen::VectorXd qb = config_vector(plan.graph, k + 1, plan.path.sequence[static_cast<std::size_t>(k + 1)]);
+      plan.deviation.push_back(deviation_from_curve(
+          cell, plan.points[static_cast<std::size_t>(k)].point, plan.points[static_cast<std::size_t>(k + 1)].point,
+          [&](double s) -> Eigen::VectorXd { return qa + s * (qb - qa); }, 16));
+    }
+    int bad_piece = -1;
+    std::string why;
+    plan.trajectory_deviation = DeviationReport{};
+    const Trajectory& tr = plan.timing->trajectory;
+    const auto& knot_t = plan.timing->knot_of_support_point;
+    for (int k = 0; k + 1 < static_cast<int>(knot_t.size()) && bad_piece < 0; ++k) {
+      const double t0 = knot_t[static_cast<std::size_t>(k)], t1 = knot_t[static_cast<std::size_t>(k + 1)];
+      if (t1 <= t0) continue;  // merged knots
+      Eigen::VectorXd q, qd, qdd;
+      auto q_of_s = [&](double s) -> Eigen::VectorXd {
+        tr.evaluate(t0 + s * (t1 - t0), q, qd, qdd);
+        return q;
+      };
+      const DeviationReport d = deviation_from_curve(cell, plan.points[static_cast<std::size_t>(k)].point,
+                                                     plan.points[static_cast<std::size_t>(k + 1)].point, q_of_s, 32);
+      plan.trajectory_deviation.position = std::max(plan.trajectory_deviation.position, d.position);
+      plan.trajectory_deviation.orientation = std::max(plan.trajectory_deviation.orientation, d.orientation);
+      if (d.position > opt.max_deviation || d.orientation > opt.max_orientation_deviation) {
+        bad_piece = k;
+        why = "deviation";
+        break;
+      }
+      if (checker) {
+        // |dq_a/ds| ≤ (t1 − t0)·max|q̇_a| over the pieces between the two knots.
+        Eigen::VectorXd speed = Eigen::VectorXd::Zero(cell.group.dof());
+        for (int piece = 0; piece < tr.num_pieces(); ++piece) {
+          const double a0 = tr.t[static_cast<std::size_t>(piece)], a1 = tr.t[static_cast<std::size_t>(piece + 1)];
+          if (a1 <= t0 || a0 >= t1) continue;
+          for (int a = 0; a < cell.group.dof(); ++a) {
+            speed[a] = std::max(speed[a], max_abs_derivative(tr.coeffs(piece, a), a1 - a0, 1));
+          }
+        }
+        speed *= (t1 - t0) * (1 + 1e-9);
+        const MotionReport r = checker->check_path(q_of_s, speed);
+        ++plan.collision.path_checks;
+        if (!r.feasible) {
+          bad_piece = k;
+          why = "collision: " + describe_contact(r.contact);
+        }
+      }
+    }
+    ms_trajectory += t_trajectory.ms();
+    if (bad_piece >= 0) {
+      if (plan.insertions < opt.max_insertions && (insertion || checker)) {
+        insert_between(bad_piece);
+        continue;
+      }
+      fail_insertion("the timed motion between " + plan.points[static_cast<std::size_t>(bad_piece)].point.label + " and " +
+                     plan.points[static_cast<std::size_t>(bad_piece + 1)].point.label + " fails its check (" + why +
+                     ") and no more support points may be inserted");
+      break;
+    }
+    break;
+  }
+  plan.timings.push_back({"elmo", ms_elmo});
+  plan.timings.push_back({"graph", ms_graph});
+  plan.timings.push_back({"minpath", ms_minpath});
+  plan.timings.push_back({"time_scaling", ms_timing});
+  plan.timings.push_back({"trajectory_check", ms_trajectory});
+  if (plan.status != PlanStatus::kSuccess) {
+    plan.path = MinPathResult{};
+    plan.timing.reset();
     plan.timings.push_back({"total", total.ms()});
     return plan;
   }
 
-  // SOTOS on the candidates: the k best sequences of Γ_L (or MINPATH's alone) and
-  // the pure configuration sequences (configuration j at every point), the paper's
-  // comparison.
-  Stopwatch t_timing;
-  std::vector<std::pair<std::vector<int>, std::string>> seqs;
-  if (cell.planner.selection == Selection::kTimed) {
-    int rank = 1;
-    for (RankedPath& p : k_best_paths(plan.graph, metric, plan.start_index, cell.planner.candidates)) {
-      seqs.emplace_back(std::move(p.sequence), "k-best #" + std::to_string(rank++));
-    }
-  } else {
-    seqs.emplace_back(plan.minpath.sequence, "minpath");
-  }
-  int min_layer = plan.graph.layer_size(0);
-  for (int k = 0; k < plan.graph.num_layers(); ++k) min_layer = std::min(min_layer, plan.graph.layer_size(k));
-  for (int j = 0; j < min_layer; ++j) {
-    std::vector<int> pure(static_cast<std::size_t>(plan.graph.num_layers()), j);
-    bool seen = false;
-    for (const auto& s : seqs) seen |= s.first == pure;
-    if (!seen) seqs.emplace_back(std::move(pure), "pure configuration " + std::to_string(j + 1));
-  }
-  std::vector<TimeScalingResult> timings;
-  for (auto& [seq, kind] : seqs) {
-    CandidateTiming c;
-    c.sequence = seq;
-    c.kind = kind;
-    c.path_cost = path_cost(plan.graph, metric, seq);
-    c.respects_start = !plan.start_index || seq.front() == *plan.start_index;
-    timings.push_back(time_scale_sequence(cell, plan.graph, seq));
-    c.time_scale_duration = timings.back().initial_time_scale.back();
-    c.duration = timings.back().trajectory.duration();
-    c.stretch_iterations = timings.back().stretch_iterations;
-    plan.candidates.push_back(std::move(c));
-  }
-  // Proxy: MINPATH's sequence (the first); timed: the fastest that respects the start.
-  int chosen = 0;
-  if (cell.planner.selection == Selection::kTimed) {
-    for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
-      const CandidateTiming& c = plan.candidates[i];
-      if (c.respects_start && c.duration < plan.candidates[static_cast<std::size_t>(chosen)].duration) chosen = static_cast<int>(i);
-    }
-  }
-  plan.chosen_candidate = chosen;
-  const double T = plan.candidates[static_cast<std::size_t>(chosen)].duration;
-  for (CandidateTiming& c : plan.candidates) c.gain = T > 0 ? (c.duration - T) / T : 0.0;
-  plan.path.found = true;
-  plan.path.sequence = plan.candidates[static_cast<std::size_t>(chosen)].sequence;
-  plan.path.cost = plan.candidates[static_cast<std::size_t>(chosen)].path_cost;
-  plan.timing = std::move(timings[static_cast<std::size_t>(chosen)]);
   for (const std::string& note : plan.timing->notes) plan.warnings.push_back(note);
   for (int a = 0; a < cell.group.dof(); ++a) {
     const double ratio = plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
@@ -245,7 +648,9 @@ Plan plan_cell(const Cell& cell) {
   if (plan.timing->rescaled) {
     plan.warnings.push_back("SOTOS reached its iteration cap; a uniform rescale met the limits");
   }
-  plan.timings.push_back({"time_scaling", t_timing.ms()});
+  if (plan.insertions > 0) {
+    plan.warnings.push_back(std::to_string(plan.insertions) + " support point(s) inserted");
+  }
 
   Stopwatch t_dyn;
   trajectory_dynamics(cell, *plan.timing, plan.samples, plan.dynamics);
@@ -257,6 +662,18 @@ Plan plan_cell(const Cell& cell) {
     plan.warnings.push_back(msg.str());
   }
   plan.timings.push_back({"dynamics", t_dyn.ms()});
+
+  if (checker) {
+    Stopwatch t_clear;
+    for (std::size_t i = 0; i < plan.samples.t.size(); ++i) {
+      const ContactReport c = checker->proximity(plan.samples.q[i]);
+      if (c.distance < plan.collision.min_clearance.distance) {
+        plan.collision.min_clearance = c;
+        plan.collision.min_clearance_time = plan.samples.t[i];
+      }
+    }
+    plan.timings.push_back({"clearance", t_clear.ms()});
+  }
   plan.timings.push_back({"total", total.ms()});
   return plan;
 }

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cellplan/error.h"
+#include "cellplan/mesh_loader.h"
 #include "cellplan/urdf_loader.h"
 
 namespace cellplan {
@@ -159,6 +160,7 @@ class CellReader {
     if (node["mesh"]) {
       g.shape = Geometry::Shape::kMesh;
       g.mesh_path = file_path(node["mesh"], join(field, "mesh"), "mesh file");
+      g.mesh = meshes_.get(g.mesh_path, path_, node["mesh"].Mark().line + 1, join(field, "mesh"));
       if (node["scale"]) {
         const YAML::Node s = node["scale"];
         g.mesh_scale = s.IsSequence() ? Eigen::Vector3d(positive_vector(s, join(field, "scale"), 3))
@@ -310,7 +312,8 @@ class CellReader {
       const YAML::Node pl = root["planner"];
       check_keys(pl, "planner", {"metric", "velocity_limits", "energy_coefficients", "seed",
                                  "continuation", "ik", "selection", "candidates",
-                                 "acceleration_limits", "timing", "dynamics"});
+                                 "acceleration_limits", "timing", "dynamics", "clearance", "collision",
+                                 "max_deviation", "max_orientation_deviation", "max_insertions"});
       if (pl["metric"]) {
         try {
           p.metric = parse_metric(text(pl["metric"], "planner.metric"));
@@ -339,6 +342,18 @@ class CellReader {
       }
       if (pl["timing"]) read_timing(pl["timing"], p.timing);
       if (pl["dynamics"]) read_dynamics(pl["dynamics"], p.dynamics, n);
+      if (pl["clearance"]) {
+        p.clearance = number(pl["clearance"], "planner.clearance");
+        if (p.clearance < 0) fail(pl["clearance"], "planner.clearance", "must not be negative, got " + format(p.clearance));
+      }
+      if (pl["max_deviation"]) p.max_deviation = positive(pl["max_deviation"], "planner.max_deviation");
+      if (pl["max_orientation_deviation"]) {
+        p.max_orientation_deviation = positive(pl["max_orientation_deviation"], "planner.max_orientation_deviation");
+      }
+      if (pl["max_insertions"]) {
+        p.max_insertions = static_cast<int>(bounded_integer(pl["max_insertions"], "planner.max_insertions", 0, 10000));
+      }
+      if (pl["collision"]) read_collision(pl["collision"], cell);
     }
     if (p.dynamics.gear_ratios.size() == 0) p.dynamics.gear_ratios = Eigen::VectorXd::Ones(n);
     return cell;
@@ -389,6 +404,38 @@ class CellReader {
     }
   }
 
+  void read_collision(const YAML::Node& node, Cell& cell) const {
+    const std::string f = "planner.collision";
+    check_keys(node, f, {"enabled", "self_collision", "allowed", "lazy_edges"});
+    PlannerOptions& p = cell.planner;
+    if (node["enabled"]) p.collision_checking = boolean(node["enabled"], join(f, "enabled"));
+    if (node["self_collision"]) p.self_collision = boolean(node["self_collision"], join(f, "self_collision"));
+    if (node["lazy_edges"]) p.lazy_edges = boolean(node["lazy_edges"], join(f, "lazy_edges"));
+    if (node["allowed"]) {
+      const YAML::Node a = node["allowed"];
+      if (!a.IsSequence()) fail(a, join(f, "allowed"), "expected a list of [body, body] pairs, got " + describe(a));
+      std::set<std::string> bodies;
+      for (const Link& l : cell.robot.links) {
+        if (!l.collision.empty()) bodies.insert(l.name);
+      }
+      for (const WorldObject& o : cell.objects) bodies.insert(o.name);
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::string fi = join(f, "allowed") + "[" + std::to_string(i) + "]";
+        if (!a[i].IsSequence() || a[i].size() != 2) fail(a[i], fi, "expected a pair [body, body]");
+        const std::string x = text(a[i][0], fi + "[0]"), y = text(a[i][1], fi + "[1]");
+        for (const auto& [name, idx] : {std::pair{x, 0}, std::pair{y, 1}}) {
+          if (!bodies.count(name)) {
+            std::string list;
+            for (const auto& b : bodies) list += (list.empty() ? "" : ", ") + b;
+            fail(a[i][static_cast<std::size_t>(idx)], fi + "[" + std::to_string(idx) + "]",
+                 "unknown body '" + name + "' (bodies: " + list + ")");
+          }
+        }
+        p.allowed_collisions.emplace_back(x, y);
+      }
+    }
+  }
+
   void read_dynamics(const YAML::Node& node, DynamicsOptions& d, int n) const {
     const std::string f = "planner.dynamics";
     check_keys(node, f, {"gravity", "gear_ratios", "peak_samples"});
@@ -421,6 +468,7 @@ class CellReader {
 
  private:
   std::string path_;
+  mutable MeshCache meshes_;
 };
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "cellplan/plan_output.h"
 
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -40,6 +41,23 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     }
     p.set("configurations", configs);
     p.set("singular", singular);
+    if (!r.contacts.empty()) {
+      Json feasible = Json::array(), contacts = Json::array();
+      for (const ContactReport& c : r.contacts) {
+        feasible.push(!c.collision);
+        if (c.collision) {
+          Json o = Json::object();
+          o.set("body_a", c.body_a);
+          o.set("body_b", c.body_b);
+          o.set("distance", c.distance);
+          contacts.push(o);
+        } else {
+          contacts.push(Json());
+        }
+      }
+      p.set("feasible", feasible);
+      p.set("collisions", contacts);
+    }
     p.set("local_searches", r.ik.local_searches);
     if (r.diagnosis) {
       Json d = Json::object();
@@ -120,6 +138,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       cands.push(o);
     }
     j.set("candidates", cands);
+    j.set("candidates_pruned", plan.candidates_pruned);
     const DynamicsSummary& d = plan.dynamics;
     j.set("peak_torque", Json(d.peak_torque));
     j.set("peak_torque_time", Json::array_of(d.peak_time));
@@ -138,6 +157,57 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       ex.push(o);
     }
     j.set("torque_exceedances", ex);
+  }
+  Json col = Json::object();
+  const CollisionSummary& cs = plan.collision;
+  col.set("checked", cs.checked);
+  if (cs.checked) {
+    col.set("clearance", cs.clearance);
+    col.set("lazy_edges", cell.planner.lazy_edges);
+    col.set("node_checks", static_cast<long long>(cs.node_checks));
+    col.set("edge_checks", static_cast<long long>(cs.edge_checks));
+    col.set("edges_in_graph", static_cast<long long>(cs.edges_in_graph));
+    col.set("trajectory_checks", static_cast<long long>(cs.path_checks));
+    col.set("distance_queries", static_cast<long long>(cs.distance_queries));
+    col.set("infeasible_nodes", cs.infeasible_nodes);
+    Json edges = Json::array();
+    for (const BlockedEdge& b : cs.blocked_edges) {
+      Json o = Json::object();
+      o.set("from", plan.points[static_cast<std::size_t>(b.k)].point.label);
+      o.set("to", plan.points[static_cast<std::size_t>(b.k + 1)].point.label);
+      o.set("edge", Json::array_of(std::vector<int>{b.k, b.j, b.m}));
+      o.set("s", b.s);
+      o.set("body_a", b.contact.body_a);
+      o.set("body_b", b.contact.body_b);
+      edges.push(o);
+    }
+    col.set("infeasible_edges", edges);
+    if (std::isfinite(cs.min_clearance.distance)) {
+      Json mc = Json::object();
+      mc.set("distance", cs.min_clearance.distance);
+      mc.set("body_a", cs.min_clearance.body_a);
+      mc.set("body_b", cs.min_clearance.body_b);
+      mc.set("time", cs.min_clearance_time);
+      col.set("min_clearance", mc);
+    } else {
+      col.set("min_clearance", Json());
+    }
+  }
+  j.set("collision", col);
+  j.set("insertions", plan.insertions);
+  if (!plan.deviation.empty()) {
+    Json dev = Json::array(), ori = Json::array();
+    for (const DeviationReport& d : plan.deviation) {
+      dev.push(d.position);
+      ori.push(d.orientation);
+    }
+    Json d = Json::object();
+    d.set("max_deviation", std::isfinite(cell.planner.max_deviation) ? Json(cell.planner.max_deviation) : Json());
+    d.set("elementary_motions", dev);
+    d.set("elementary_motions_orientation", ori);
+    d.set("trajectory", plan.trajectory_deviation.position);
+    d.set("trajectory_orientation", plan.trajectory_deviation.orientation);
+    j.set("deviation", d);
   }
   j.set("warnings", Json::array_of(plan.warnings));
   j.set("diagnosis", Json::array_of(plan.diagnosis));
@@ -187,6 +257,7 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
     out << "  " << std::left << std::setw(5) << r.point.label << std::right
         << " lambda " << r.point.lambda << "  " << r.ik.configurations.size()
         << " configuration(s)";
+    if (r.point.inserted) out << "  (inserted)";
     if (r.diagnosis) out << "  UNREACHABLE: " << r.diagnosis->message;
     out << "\n";
     for (std::size_t j = 0; j < r.ik.configurations.size(); ++j) {
@@ -194,7 +265,11 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
       out << "      " << (chosen ? "*" : " ") << " j=" << j + 1 << "  q = [";
       const Eigen::VectorXd& q = r.ik.configurations[j].q;
       for (Eigen::Index a = 0; a < q.size(); ++a) out << (a ? ", " : "") << std::setw(8) << q[a];
-      out << "]" << (r.ik.configurations[j].singular ? "  singular" : "") << "\n";
+      out << "]" << (r.ik.configurations[j].singular ? "  singular" : "");
+      if (j < r.contacts.size() && r.contacts[j].collision) {
+        out << "  COLLIDES: " << r.contacts[j].body_a << " / " << r.contacts[j].body_b;
+      }
+      out << "\n";
     }
   }
   if (plan.path.found) {
@@ -228,6 +303,17 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
       out << " " << std::setprecision(2) << plan.dynamics.peak_torque[a] << " (" << cell.group.limits.effort()[a] << ")";
     }
     out << std::setprecision(4) << "\n";
+  }
+  if (plan.collision.checked) {
+    const CollisionSummary& c = plan.collision;
+    out << "collision: " << c.node_checks << " node checks, " << c.edge_checks << " of " << c.edges_in_graph
+        << " edges checked" << (cell.planner.lazy_edges ? " (lazy)" : " (eager)") << ", " << c.infeasible_nodes
+        << " infeasible nodes, " << c.blocked_edges.size() << " infeasible edges";
+    if (std::isfinite(c.min_clearance.distance)) {
+      out << "; minimum clearance " << c.min_clearance.distance << " m (" << c.min_clearance.body_a << " / "
+          << c.min_clearance.body_b << ", t = " << c.min_clearance_time << " s)";
+    }
+    out << "\n";
   }
   for (const std::string& w : plan.warnings) out << "WARNING: " << w << "\n";
   for (const std::string& d : plan.diagnosis) out << "NOT PLANNED: " << d << "\n";

@@ -13,6 +13,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "cellplan/error.h"
+#include "cellplan/mesh_loader.h"
 
 namespace cellplan {
 namespace {
@@ -136,6 +137,7 @@ Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const st
       out.shape = Geometry::Shape::kMesh;
       out.mesh_path = resolve_mesh(m.filename, path, line, link);
       out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+      out.mesh = load_mesh(out.mesh_path, path, line, "link '" + link + "' <mesh filename>");
       break;
     }
   }

@@ -1,0 +1,93 @@
+// Collision checking of the robot against the cell and itself (FCL).
+//
+// The scene (immutable, shared by threads) holds FCL BVH models (OBBRSS) of every
+// link and object, built once per cell, the pairs to check and the allowed-collision
+// list; a checker (one per thread, Drake's checker/context split) holds the poses and
+// the counters.
+//
+// Guarantees:
+// - A configuration is in collision when any checked pair is closer than the
+//   clearance margin (touching counts). Intersection is found by FCL's exact
+//   triangle tests; containment (a body wholly inside a closed mesh) by a ray-parity
+//   test of one vertex each way.
+// - A path q(s) with |dq_a/ds| ≤ D_a is checked by conservative advancement: every
+//   point of link l moves at most Σ_a R_al·D_a·Δs over a step Δs, R_al bounding the
+//   distance of link l's geometry from joint a's axis over all configurations. At each
+//   sample the pair distances d_p are measured and the next step is
+//   Δs = min_p (d_p − clearance) / B_p, B_p the pair's motion bound; so no contact,
+//   however thin the geometry, can occur between samples. A pair within 10 µm of the
+//   clearance counts as blocked.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cellplan/feasibility.h"
+#include "cellplan/planner.h"
+
+namespace cellplan {
+
+struct CollisionOptions {
+  double clearance = 0.0;   ///< m: closer than this counts as a collision
+  bool self_collision = true;
+  /// Link pairs never checked, besides those the scene finds itself.
+  std::vector<std::pair<std::string, std::string>> allowed;
+  int sampling = 300;       ///< random configurations to find always-touching pairs
+  std::uint64_t seed = 1;
+};
+
+namespace detail {
+struct SceneData;
+struct CheckerData;
+}  // namespace detail
+
+/// Why a pair of bodies is not checked.
+struct AllowedPair {
+  std::string a, b;
+  std::string reason;  ///< "adjacent", "always in contact (sampled)", "declared"
+};
+
+class CollisionScene {
+ public:
+  /// Throws InputError for an allowed pair naming an unknown link, or a mesh with
+  /// no triangles.
+  CollisionScene(const RobotModel& model, const PlanningGroup& group,
+                 const std::vector<WorldObject>& objects, const CollisionOptions& options);
+  ~CollisionScene();
+  CollisionScene(CollisionScene&&) noexcept;
+
+  const std::vector<AllowedPair>& allowed_pairs() const;
+  int num_checked_pairs() const;
+  double clearance() const;
+
+ private:
+  friend class CollisionChecker;
+  std::shared_ptr<const detail::SceneData> data_;
+};
+
+/// The per-thread context: poses, scratch and counters.
+class CollisionChecker : public FeasibilityChecker {
+ public:
+  explicit CollisionChecker(const CollisionScene& scene);
+  ~CollisionChecker() override;
+
+  ContactReport check_configuration(const Eigen::VectorXd& q) override;
+  MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
+                          const Eigen::VectorXd& speed_bound) override;
+  ContactReport proximity(const Eigen::VectorXd& q) override;
+
+  long long configuration_checks() const;
+  long long distance_queries() const;
+
+ private:
+  std::shared_ptr<const detail::SceneData> scene_;
+  std::unique_ptr<detail::CheckerData> data_;
+};
+
+/// Collision options from a cell's planner settings.
+CollisionOptions collision_options(const Cell& cell);
+
+}  // namespace cellplan

@@ -1,0 +1,48 @@
+// The seam between the planner (core) and collision checking (FCL, in the
+// collision component): the planner asks whether a configuration or a motion is
+// feasible through this interface, as OMPL asks its StateValidityChecker and
+// MotionValidator.
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace cellplan {
+
+/// Closest approach (or contact) between two bodies.
+struct ContactReport {
+  bool collision = false;  ///< closer than the clearance margin (or touching)
+  double distance = std::numeric_limits<double>::infinity();  ///< m; 0 when touching
+  std::string body_a, body_b;  ///< the pair: link or object names
+};
+
+/// Result of checking a continuous motion.
+struct MotionReport {
+  bool feasible = true;
+  double s_blocked = 1.0;   ///< path parameter of the first blocked point (s ∈ [0, 1])
+  ContactReport contact;    ///< at the blocked point, or the closest approach
+  int queries = 0;          ///< distance queries made
+};
+
+class FeasibilityChecker {
+ public:
+  virtual ~FeasibilityChecker() = default;
+  /// Is the configuration (group coordinates) free, with the clearance margin?
+  virtual ContactReport check_configuration(const Eigen::VectorXd& q) = 0;
+  /// Is the path q(s), s ∈ [0, 1], free? speed_bound[a] bounds |dq_a/ds| on it; the
+  /// check is continuous (no tunnelling) under that bound.
+  virtual MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
+                                  const Eigen::VectorXd& speed_bound) = 0;
+  /// The elementary motion: the straight line in joint space from qa to qb.
+  MotionReport check_motion(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) {
+    const Eigen::VectorXd dq = qb - qa;
+    return check_path([&](double s) -> Eigen::VectorXd { return qa + s * dq; }, dq.cwiseAbs());
+  }
+  /// The smallest distance between any checked pair at q (for reports).
+  virtual ContactReport proximity(const Eigen::VectorXd& q) = 0;
+};
+
+}  // namespace cellplan

@@ -1,0 +1,504 @@
+#include "cellplan/collision_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "cellplan/error.h"
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/random.h"
+#include "cellplan/triangle_mesh.h"
+
+namespace cellplan {
+namespace detail {
+
+using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+struct Geom {
+  std::shared_ptr<Bvh> bvh;
+  TriangleMesh mesh;                ///< in the geometry frame (containment tests)
+  Pose X_BG = Pose::Identity();     ///< geometry in its body frame (link frame, or world for objects)
+  // Bounding capsule in G (segment a–b, radius r): a cheap, tight lower bound of
+  // distances for elongated links; exact FCL queries only where it cannot decide.
+  Eigen::Vector3d cap_a = Eigen::Vector3d::Zero(), cap_b = Eigen::Vector3d::Zero();
+  double cap_r = 0.0;
+};
+
+struct Body {
+  std::string name;
+  int link = -1;  ///< robot link index, -1 for an object (fixed in the world)
+  std::vector<Geom> geoms;
+  std::vector<double> reach;  ///< R_a: bound on |∂p/∂q_a| for points of the body, per group joint
+};
+
+struct Pair {
+  int a, b;
+  std::vector<double> reach;  ///< R_a of both bodies summed: bound on the relative motion
+};
+
+struct SceneData {
+  const RobotModel* model;
+  const PlanningGroup* group;
+  std::vector<Body> bodies;
+  std::vector<Pair> pairs;
+  std::vector<AllowedPair> allowed;
+  double clearance = 0.0;
+};
+
+struct CheckerData {
+  explicit CheckerData(const RobotModel& m) : kin(m) {}
+  KinematicsData kin;
+  std::vector<std::vector<Pose>> X_WG;  ///< per body, per geometry
+  long long configuration_checks = 0, distance_queries = 0;
+};
+
+namespace {
+
+std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<Bvh>();
+  std::vector<fcl::Vector3d> pts(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> tris;
+  tris.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) tris.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(pts.size()));
+  bvh->addSubModel(pts, tris);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+Geom make_geom(const Geometry& g, const Pose& X_BG) {
+  Geom out;
+  out.mesh = geometry_mesh(g);
+  if (out.mesh.empty()) throw InputError("", 0, "", "collision geometry without triangles");
+  out.bvh = make_bvh(out.mesh);
+  out.X_BG = X_BG;
+  Eigen::Vector3d lo = out.mesh.vertices.front(), hi = lo;
+  for (const auto& v : out.mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector3d center = 0.5 * (lo + hi);
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const Eigen::Vector3d u = Eigen::Vector3d::Unit(axis);
+  double t_lo = HUGE_VAL, t_hi = -HUGE_VAL;
+  for (const auto& v : out.mesh.vertices) {
+    const double t = (v - center).dot(u);
+    t_lo = std::min(t_lo, t);
+    t_hi = std::max(t_hi, t);
+    out.cap_r = std::max(out.cap_r, (v - center - t * u).norm());
+  }
+  // Every vertex projects onto the segment and lies within cap_r of it.
+  out.cap_a = center + t_lo * u;
+  out.cap_b = center + t_hi * u;
+  return out;
+}
+
+/// Movable joints on the tree path between two links.
+int movable_joints_between(const RobotModel& m, int a, int b) {
+  std::vector<int> pa, pb;  // joints from each link up to the root
+  for (int l = a; m.links[static_cast<std::size_t>(l)].parent_joint >= 0;) {
+    const int j = m.links[static_cast<std::size_t>(l)].parent_joint;
+    pa.push_back(j);
+    l = m.joints[static_cast<std::size_t>(j)].parent_link;
+  }
+  for (int l = b; m.links[static_cast<std::size_t>(l)].parent_joint >= 0;) {
+    const int j = m.links[static_cast<std::size_t>(l)].parent_joint;
+    pb.push_back(j);
+    l = m.joints[static_cast<std::size_t>(j)].parent_link;
+  }
+  while (!pa.empty() && !pb.empty() && pa.back() == pb.back()) {
+    pa.pop_back();
+    pb.pop_back();
+  }
+  int count = 0;
+  for (int j : pa) count += m.joints[static_cast<std::size_t>(j)].q_index >= 0 ? 1 : 0;
+  for (int j : pb) count += m.joints[static_cast<std::size_t>(j)].q_index >= 0 ? 1 : 0;
+  return count;
+}
+
+/// R_a for a robot body: joint a's origin to the link origin is at most the sum of
+/// the joint offsets on the path (plus prismatic strokes), then the geometry radius.
+std::vector<double> body_reach(const RobotModel& m, const PlanningGroup& g, const Body& body) {
+  std::vector<double> reach(static_cast<std::size_t>(g.dof()), 0.0);
+  if (body.link < 0) return reach;
+  double geom_radius = 0;
+  for (const Geom& ge : body.geoms) {
+    for (const auto& v : ge.mesh.vertices) geom_radius = std::max(geom_radius, (ge.X_BG * v).norm());
+  }
+  // The chain joints from the root to the body's link.
+  std::vector<int> path;
+  for (int l = body.link; m.links[static_cast<std::size_t>(l)].parent_joint >= 0;) {
+    const int j = m.links[static_cast<std::size_t>(l)].parent_joint;
+    path.push_back(j);
+    l = m.joints[static_cast<std::size_t>(j)].parent_link;
+  }
+  std::reverse(path.begin(), path.end());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Joint& ja = m.joints[static_cast<std::size_t>(path[i])];
+    if (ja.q_index < 0) continue;
+    int ga = -1;
+    for (int k = 0; k < g.dof(); ++k) {
+      if (g.q_indices[static_cast<std::size_t>(k)] == ja.q_index) ga = k;
+    }
+    if (ga < 0) continue;  // held joint, off the group
+    if (ja.type == JointType::kPrismatic) {
+      reach[static_cast<std::size_t>(ga)] = 1.0;
+      continue;
+    }
+    double r = geom_radius;
+    for (std::size_t k = i + 1; k < path.size(); ++k) {
+      const Joint& jk = m.joints[static_cast<std::size_t>(path[k])];
+      r += jk.X_PJ.translation().norm();
+      if (jk.type == JointType::kPrismatic && jk.q_index >= 0) {
+        r += std::max(std::abs(m.limits.lower()[jk.q_index]), std::abs(m.limits.upper()[jk.q_index]));
+      }
+    }
+    reach[static_cast<std::size_t>(ga)] = r;
+  }
+  return reach;
+}
+
+void update_poses(const SceneData& s, CheckerData& d, const Eigen::VectorXd& q) {
+  forward_kinematics(*s.model, s.group->to_full(q), d.kin);
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    const Body& body = s.bodies[b];
+    const Pose X_WB = body.link >= 0 ? d.kin.X_WL[static_cast<std::size_t>(body.link)] : Pose::Identity();
+    for (std::size_t g = 0; g < body.geoms.size(); ++g) d.X_WG[b][g] = X_WB * body.geoms[g].X_BG;
+  }
+}
+
+/// Distance between segments p1–q1 and p2–q2 (Ericson, Real-Time Collision Detection 5.1.9).
+double segment_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                        const Eigen::Vector3d& q2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  constexpr double kEps = 1e-18;
+  if (a <= kEps && e <= kEps) return r.norm();
+  if (a <= kEps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kEps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > kEps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p1 + s * d1) - (p2 + t * d2)).norm();
+}
+
+/// Lower bound of a pair's distance from the bounding capsules.
+double sphere_bound(const SceneData& s, const CheckerData& d, const Pair& p) {
+  double lb = HUGE_VAL;
+  const Body &A = s.bodies[static_cast<std::size_t>(p.a)], &B = s.bodies[static_cast<std::size_t>(p.b)];
+  for (std::size_t i = 0; i < A.geoms.size(); ++i) {
+    const Pose& Xa = d.X_WG[static_cast<std::size_t>(p.a)][i];
+    const Eigen::Vector3d a0 = Xa * A.geoms[i].cap_a, a1 = Xa * A.geoms[i].cap_b;
+    for (std::size_t j = 0; j < B.geoms.size(); ++j) {
+      const Pose& Xb = d.X_WG[static_cast<std::size_t>(p.b)][j];
+      lb = std::min(lb, segment_distance(a0, a1, Xb * B.geoms[j].cap_a, Xb * B.geoms[j].cap_b) - A.geoms[i].cap_r -
+                            B.geoms[j].cap_r);
+    }
+  }
+  return lb;
+}
+
+/// Exact distance of a pair (0 when touching or intersecting); with `containment`,
+/// a body wholly inside the other's closed mesh also gives 0.
+double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool containment) {
+  double best = HUGE_VAL;
+  const Body &A = s.bodies[static_cast<std::size_t>(p.a)], &B = s.bodies[static_cast<std::size_t>(p.b)];
+  for (std::size_t i = 0; i < A.geoms.size(); ++i) {
+    for (std::size_t j = 0; j < B.geoms.size(); ++j) {
+      const Pose& Xa = d.X_WG[static_cast<std::size_t>(p.a)][i];
+      const Pose& Xb = d.X_WG[static_cast<std::size_t>(p.b)][j];
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;  // fresh per call (FCL keeps state in results)
+      fcl::distance(A.geoms[i].bvh.get(), Xa, B.geoms[j].bvh.get(), Xb, request, result);
+      ++d.distance_queries;
+      double dist = std::max(0.0, result.min_distance);
+      if (containment && dist > 0) {
+        const Eigen::Vector3d va = Xb.inverse() * (Xa * A.geoms[i].mesh.vertices.front());
+        const Eigen::Vector3d vb = Xa.inverse() * (Xb * B.geoms[j].mesh.vertices.front());
+        if (point_inside(B.geoms[j].mesh, va) || point_inside(A.geoms[i].mesh, vb)) dist = 0;
+      }
+      best = std::min(best, dist);
+    }
+  }
+  return best;
+}
+
+ContactReport contact(const SceneData& s, const Pair& p, double dist, bool collision) {
+  ContactReport r;
+  r.collision = collision;
+  r.distance = dist;
+  r.body_a = s.bodies[static_cast<std::size_t>(p.a)].name;
+  r.body_b = s.bodies[static_cast<std::size_t>(p.b)].name;
+  return r;
+}
+
+constexpr double kContactTolerance = 1e-5;  // m: within 10 µm of the clearance is contact
+
+}  // namespace
+}  // namespace detail
+
+CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& group,
+                               const std::vector<WorldObject>& objects, const CollisionOptions& options) {
+  using namespace detail;
+  auto data = std::make_shared<SceneData>();
+  data->model = &model;
+  data->group = &group;
+  data->clearance = options.clearance;
+  for (std::size_t l = 0; l < model.links.size(); ++l) {
+    const Link& link = model.links[l];
+    if (link.collision.empty()) continue;
+    Body b;
+    b.name = link.name;
+    b.link = static_cast<int>(l);
+    for (const Geometry& g : link.collision) b.geoms.push_back(make_geom(g, g.X_LG));
+    data->bodies.push_back(std::move(b));
+  }
+  const int robot_bodies = static_cast<int>(data->bodies.size());
+  for (const WorldObject& o : objects) {
+    Body b;
+    b.name = o.name;
+    b.geoms.push_back(make_geom(o.geometry, o.X_WO));
+    data->bodies.push_back(std::move(b));
+  }
+  for (Body& b : data->bodies) b.reach = body_reach(model, group, b);
+
+  auto find_link_body = [&](const std::string& name) {
+    for (int i = 0; i < robot_bodies; ++i) {
+      if (data->bodies[static_cast<std::size_t>(i)].name == name) return i;
+    }
+    for (const WorldObject& o : objects) {
+      if (o.name == name) return -2;
+    }
+    return -1;
+  };
+  std::set<std::pair<int, int>> skip;
+  for (const auto& [a, b] : options.allowed) {
+    const int ia = find_link_body(a), ib = find_link_body(b);
+    if (ia == -1 || ib == -1) {
+      throw InputError("", 0, "planner.collision.allowed",
+                       "unknown body '" + (ia == -1 ? a : b) + "' (links with collision geometry and objects)");
+    }
+    if (ia >= 0 && ib >= 0) skip.insert(std::minmax(ia, ib));
+    data->allowed.push_back({a, b, "declared"});
+  }
+  auto object_allowed = [&](int link_body, const std::string& object) {
+    for (const auto& [a, b] : options.allowed) {
+      const std::string& ln = data->bodies[static_cast<std::size_t>(link_body)].name;
+      if ((a == ln && b == object) || (b == ln && a == object)) return true;
+    }
+    return false;
+  };
+  // Robot against the environment.
+  for (int i = 0; i < robot_bodies; ++i) {
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      const int j = robot_bodies + static_cast<int>(o);
+      if (object_allowed(i, objects[o].name)) continue;
+      data->pairs.push_back({i, j, data->bodies[static_cast<std::size_t>(i)].reach});
+    }
+  }
+  // Self-collision: not adjacent (at most one movable joint between), not declared,
+  // not in contact in every sampled configuration.
+  if (options.self_collision) {
+    std::vector<std::pair<int, int>> self;
+    for (int i = 0; i < robot_bodies; ++i) {
+      for (int j = i + 1; j < robot_bodies; ++j) {
+        const Body &A = data->bodies[static_cast<std::size_t>(i)], &B = data->bodies[static_cast<std::size_t>(j)];
+        if (skip.count({i, j})) continue;
+        if (movable_joints_between(model, A.link, B.link) <= 1) {
+          data->allowed.push_back({A.name, B.name, "adjacent"});
+          continue;
+        }
+        self.emplace_back(i, j);
+      }
+    }
+    std::vector<int> hits(self.size(), 0);
+    if (!self.empty() && options.sampling > 0) {
+      CheckerData scratch(model);
+      scratch.X_WG.resize(data->bodies.size());
+      for (std::size_t b = 0; b < data->bodies.size(); ++b) scratch.X_WG[b].resize(data->bodies[b].geoms.size());
+      Rng rng(derive_seed(options.seed, 0xC0111DE));
+      Eigen::VectorXd q(group.dof());
+      for (int s = 0; s < options.sampling; ++s) {
+        for (int a = 0; a < group.dof(); ++a) {
+          const double lo = std::isfinite(group.limits.lower()[a]) ? group.limits.lower()[a] : -M_PI;
+          const double hi = std::isfinite(group.limits.upper()[a]) ? group.limits.upper()[a] : M_PI;
+          q[a] = rng.uniform(lo, hi);
+        }
+        update_poses(*data, scratch, q);
+        for (std::size_t p = 0; p < self.size(); ++p) {
+          Pair pair{self[p].first, self[p].second, {}};
+          if (sphere_bound(*data, scratch, pair) > 0) continue;
+          if (pair_distance(*data, scratch, pair, false) <= 0) ++hits[p];
+        }
+      }
+    }
+    for (std::size_t p = 0; p < self.size(); ++p) {
+      const Body &A = data->bodies[static_cast<std::size_t>(self[p].first)], &B = data->bodies[static_cast<std::size_t>(self[p].second)];
+      if (options.sampling > 0 && hits[p] == options.sampling) {
+        data->allowed.push_back({A.name, B.name, "always in contact (sampled)"});
+        continue;
+      }
+      std::vector<double> reach(A.reach.size());
+      for (std::size_t a = 0; a < reach.size(); ++a) reach[a] = A.reach[a] + B.reach[a];
+      data->pairs.push_back({self[p].first, self[p].second, reach});
+    }
+  }
+  data_ = std::move(data);
+}
+
+CollisionScene::~CollisionScene() = default;
+CollisionScene::CollisionScene(CollisionScene&&) noexcept = default;
+const std::vector<AllowedPair>& CollisionScene::allowed_pairs() const { return data_->allowed; }
+int CollisionScene::num_checked_pairs() const { return static_cast<int>(data_->pairs.size()); }
+double CollisionScene::clearance() const { return data_->clearance; }
+
+CollisionChecker::CollisionChecker(const CollisionScene& scene)
+    : scene_(scene.data_), data_(std::make_unique<detail::CheckerData>(*scene.data_->model)) {
+  data_->X_WG.resize(scene_->bodies.size());
+  for (std::size_t b = 0; b < scene_->bodies.size(); ++b) data_->X_WG[b].resize(scene_->bodies[b].geoms.size());
+}
+
+CollisionChecker::~CollisionChecker() = default;
+long long CollisionChecker::configuration_checks() const { return data_->configuration_checks; }
+long long CollisionChecker::distance_queries() const { return data_->distance_queries; }
+
+ContactReport CollisionChecker::check_configuration(const Eigen::VectorXd& q) {
+  using namespace detail;
+  ++data_->configuration_checks;
+  update_poses(*scene_, *data_, q);
+  const double c = scene_->clearance;
+  for (const Pair& p : scene_->pairs) {
+    if (sphere_bound(*scene_, *data_, p) > c + kContactTolerance) continue;
+    const double d = pair_distance(*scene_, *data_, p, true);
+    if (d <= c + kContactTolerance) return contact(*scene_, p, d, true);
+  }
+  return ContactReport{};
+}
+
+ContactReport CollisionChecker::proximity(const Eigen::VectorXd& q) {
+  using namespace detail;
+  update_poses(*scene_, *data_, q);
+  ContactReport best;
+  // Branch and bound: exact distances only where the sphere bound could beat the best.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 0; i < scene_->pairs.size(); ++i) order.emplace_back(sphere_bound(*scene_, *data_, scene_->pairs[i]), i);
+  std::sort(order.begin(), order.end());
+  for (const auto& [lb, i] : order) {
+    if (lb >= best.distance) break;
+    const double d = pair_distance(*scene_, *data_, scene_->pairs[i], true);
+    if (d < best.distance) best = contact(*scene_, scene_->pairs[i], d, d <= scene_->clearance + kContactTolerance);
+  }
+  return best;
+}
+
+MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
+                                          const Eigen::VectorXd& speed_bound) {
+  using namespace detail;
+  MotionReport report;
+  const long long queries0 = data_->distance_queries;
+  const double c = scene_->clearance;
+  // Motion bound B_p = Σ_a R_a·D_a of every pair, per unit s.
+  std::vector<double> bound(scene_->pairs.size(), 0.0);
+  for (std::size_t i = 0; i < scene_->pairs.size(); ++i) {
+    for (std::size_t a = 0; a < scene_->pairs[i].reach.size(); ++a) bound[i] += scene_->pairs[i].reach[a] * speed_bound[static_cast<Eigen::Index>(a)];
+  }
+  // The start is a configuration check (containment included).
+  const ContactReport start = check_configuration(q_of_s(0.0));
+  if (start.collision) {
+    report.feasible = false;
+    report.s_blocked = 0.0;
+    report.contact = start;
+    report.queries = static_cast<int>(data_->distance_queries - queries0);
+    return report;
+  }
+  // Conservative advancement per pair: pair p, measured at s_p with distance d_p, is
+  // safe up to s_p + (d_p − c)/B_p. Advance to the earliest horizon and re-measure
+  // only the pair that set it, so far pairs are measured once.
+  const std::size_t P = scene_->pairs.size();
+  std::vector<double> horizon(P, HUGE_VAL);
+  auto measure = [&](std::size_t i, double s) -> bool {
+    const Pair& p = scene_->pairs[i];
+    if (bound[i] <= 0) {
+      horizon[i] = HUGE_VAL;  // the pair does not move on this path (checked at s = 0)
+      return true;
+    }
+    const double lb = sphere_bound(*scene_, *data_, p);
+    double d = lb;
+    // The sphere bound alone is enough while it allows a step over the rest of the path.
+    if (s + (lb - c) / bound[i] < 1.0) {
+      d = pair_distance(*scene_, *data_, p, false);
+      if (d < report.contact.distance) report.contact = contact(*scene_, p, d, false);
+      if (d - c <= kContactTolerance) {
+        report.feasible = false;
+        report.s_blocked = s;
+        report.contact = contact(*scene_, p, d, true);
+        return false;
+      }
+    }
+    horizon[i] = s + (d - c) / bound[i];
+    return true;
+  };
+  update_poses(*scene_, *data_, q_of_s(0.0));
+  for (std::size_t i = 0; i < P; ++i) {
+    if (!measure(i, 0.0)) {
+      report.queries = static_cast<int>(data_->distance_queries - queries0);
+      return report;
+    }
+  }
+  for (int iteration = 0; iteration < 10000000; ++iteration) {
+    const auto it = std::min_element(horizon.begin(), horizon.end());
+    if (it == horizon.end() || *it >= 1.0) break;
+    const double s = *it;
+    update_poses(*scene_, *data_, q_of_s(s));
+    // Re-measure every pair whose horizon is (numerically) this one.
+    for (std::size_t i = 0; i < P; ++i) {
+      if (horizon[i] <= s) {
+        if (!measure(i, s)) {
+          report.queries = static_cast<int>(data_->distance_queries - queries0);
+          return report;
+        }
+      }
+    }
+  }
+  // The end point itself (horizons reach 1 without measuring at 1).
+  const ContactReport end = check_configuration(q_of_s(1.0));
+  if (end.collision) {
+    report.feasible = false;
+    report.s_blocked = 1.0;
+    report.contact = end;
+  }
+  report.queries = static_cast<int>(data_->distance_queries - queries0);
+  return report;
+}
+
+CollisionOptions collision_options(const Cell& cell) {
+  CollisionOptions o;
+  o.clearance = cell.planner.clearance;
+  o.self_collision = cell.planner.self_collision;
+  o.allowed = cell.planner.allowed_collisions;
+  o.seed = cell.planner.seed;
+  return o;
+}
+
+}  // namespace cellplan

@@ -1,0 +1,128 @@
+#include "cellplan/check_report.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace cellplan {
+
+CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
+  CheckVerdict v;
+  for (const std::string& d : plan.diagnosis) v.reasons.push_back(d);
+  if (plan.status == PlanStatus::kSuccess && plan.timing) {
+    const int n = cell.group.dof();
+    const JointLimits& L = cell.group.limits;
+    v.joints.assign(static_cast<std::size_t>(n), JointMargin{});
+    for (int a = 0; a < n; ++a) {
+      JointMargin& m = v.joints[static_cast<std::size_t>(a)];
+      m.to_lower = m.to_upper = HUGE_VAL;
+      for (const Eigen::VectorXd& q : plan.samples.q) {
+        m.to_lower = std::min(m.to_lower, q[a] - L.lower()[a]);
+        m.to_upper = std::min(m.to_upper, L.upper()[a] - q[a]);
+      }
+      m.velocity_ratio = plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
+      m.torque_ratio = plan.dynamics.peak_torque[a] / L.effort()[a];
+      const std::string& name = cell.group.joint_names[static_cast<std::size_t>(a)];
+      if (m.to_lower < -1e-9 || m.to_upper < -1e-9) v.reasons.push_back("joint " + name + " leaves its position limits");
+      if (m.velocity_ratio > 1 + 1e-9) v.reasons.push_back("joint " + name + " exceeds its velocity limit");
+      if (m.torque_ratio > 1) v.reasons.push_back("drive " + name + " exceeds its effort limit");
+    }
+    if (plan.collision.checked && plan.collision.min_clearance.collision) {
+      v.reasons.push_back("the planned motion comes closer than the clearance margin: " + plan.collision.min_clearance.body_a +
+                          " / " + plan.collision.min_clearance.body_b);
+    }
+  } else if (v.reasons.empty()) {
+    v.reasons.push_back("not planned");
+  }
+  v.deployable = v.reasons.empty();
+  return v;
+}
+
+std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(4);
+  out << "cell " << cell.name << " (" << cell.file << ")\n\n";
+  out << "support point   lambda   reachable                 configurations  collision-free\n";
+  for (const SupportPointResult& p : plan.points) {
+    int free = 0;
+    for (std::size_t j = 0; j < p.ik.configurations.size(); ++j) {
+      free += (j >= p.contacts.size() || !p.contacts[j].collision) ? 1 : 0;
+    }
+    std::string reach = "yes";
+    if (p.diagnosis) {
+      reach = p.diagnosis->reason == Unreachability::kOutsideWorkspace ? "no: outside workspace" : "no: joint limits";
+    }
+    out << std::left << std::setw(16) << (p.point.label + (p.point.inserted ? " (ins)" : "")) << std::right << std::setw(6)
+        << p.point.lambda << "   " << std::left << std::setw(26) << reach << std::right << std::setw(14)
+        << p.ik.configurations.size() << std::setw(16)
+        << (plan.collision.checked ? std::to_string(free) : std::string("not checked")) << "\n";
+  }
+  if (!verdict.joints.empty()) {
+    out << "\njoint   margin to lower  margin to upper  peak |qd|/v_max  peak |tau|/limit\n";
+    for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
+      const JointMargin& m = verdict.joints[a];
+      out << std::left << std::setw(8) << cell.group.joint_names[a] << std::right << std::setw(15) << m.to_lower
+          << std::setw(17) << m.to_upper << std::setw(17) << m.velocity_ratio << std::setw(17) << m.torque_ratio << "\n";
+    }
+    out << "\ncycle time " << plan.timing->trajectory.duration() << " s";
+    if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
+      out << ", minimum clearance " << plan.collision.min_clearance.distance << " m between "
+          << plan.collision.min_clearance.body_a << " and " << plan.collision.min_clearance.body_b << " (margin "
+          << cell.planner.clearance << " m)";
+    } else if (!plan.collision.checked) {
+      out << ", collisions not checked";
+    }
+    out << ", " << plan.insertions << " support point(s) inserted\n";
+  }
+  out << "\nverdict: " << (verdict.deployable ? "DEPLOYABLE" : "NOT DEPLOYABLE") << "\n";
+  for (const std::string& r : verdict.reasons) out << "  - " << r << "\n";
+  return out.str();
+}
+
+Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
+  Json j = Json::object();
+  j.set("cell", cell.name);
+  j.set("deployable", verdict.deployable);
+  j.set("reasons", Json::array_of(verdict.reasons));
+  Json pts = Json::array();
+  for (const SupportPointResult& p : plan.points) {
+    Json o = Json::object();
+    o.set("label", p.point.label);
+    o.set("lambda", p.point.lambda);
+    o.set("inserted", p.point.inserted);
+    o.set("reachable", !p.diagnosis.has_value());
+    if (p.diagnosis) o.set("reason", p.diagnosis->message);
+    o.set("configurations", static_cast<int>(p.ik.configurations.size()));
+    int free = 0;
+    for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) free += (k >= p.contacts.size() || !p.contacts[k].collision) ? 1 : 0;
+    o.set("collision_free", plan.collision.checked ? Json(free) : Json());
+    pts.push(o);
+  }
+  j.set("support_points", pts);
+  Json joints = Json::array();
+  for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
+    const JointMargin& m = verdict.joints[a];
+    Json o = Json::object();
+    o.set("joint", cell.group.joint_names[a]);
+    o.set("margin_to_lower", m.to_lower);
+    o.set("margin_to_upper", m.to_upper);
+    o.set("velocity_ratio", m.velocity_ratio);
+    o.set("torque_ratio", m.torque_ratio);
+    joints.push(o);
+  }
+  j.set("joints", joints);
+  j.set("cycle_time", plan.timing ? Json(plan.timing->trajectory.duration()) : Json());
+  j.set("collision_checked", plan.collision.checked);
+  if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
+    Json mc = Json::object();
+    mc.set("distance", plan.collision.min_clearance.distance);
+    mc.set("body_a", plan.collision.min_clearance.body_a);
+    mc.set("body_b", plan.collision.min_clearance.body_b);
+    j.set("min_clearance", mc);
+  }
+  j.set("clearance_margin", cell.planner.clearance);
+  j.set("insertions", plan.insertions);
+  return j;
+}
+
+}  // namespace cellplan

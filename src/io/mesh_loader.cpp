@@ -1,0 +1,51 @@
+#include "cellplan/mesh_loader.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include "cellplan/error.h"
+
+namespace cellplan {
+
+std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const std::string& referenced_from, int line,
+                                              const std::string& field) {
+  // Errors are located where the mesh is referenced (cell or URDF) when known.
+  const std::string where = referenced_from.empty() ? path : referenced_from;
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
+                aiProcess_SortByPType | aiProcess_FindDegenerates);
+  if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
+    throw InputError(where, line, field, "cannot read mesh " + path + ": " + importer.GetErrorString());
+  }
+  auto mesh = std::make_shared<TriangleMesh>();
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    const int base = static_cast<int>(mesh->vertices.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      mesh->vertices.emplace_back(am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z);
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      mesh->triangles.emplace_back(base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
+                                   base + static_cast<int>(face.mIndices[2]));
+    }
+  }
+  for (const Eigen::Vector3d& v : mesh->vertices) {
+    if (!v.allFinite()) throw InputError(where, line, field, "mesh " + path + " has a non-finite vertex");
+  }
+  if (mesh->empty()) throw InputError(where, line, field, "mesh " + path + " has no triangles");
+  return mesh;
+}
+
+std::shared_ptr<const TriangleMesh> MeshCache::get(const std::string& path, const std::string& referenced_from,
+                                                   int line, const std::string& field) {
+  auto it = meshes_.find(path);
+  if (it != meshes_.end()) return it->second;
+  return meshes_[path] = load_mesh(path, referenced_from, line, field);
+}
+
+}  // namespace cellplan
