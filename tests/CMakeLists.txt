@@ -18,6 +18,9 @@ set(CELLPLAN_TESTS
   paper_example_test
   time_scaling_test
   planner_test
+  collision_test
+  collision_planner_test
+  mesh_loader_test
   dynamics_test
   cli_test
 )
@@ -32,3 +35,5 @@ add_dependencies(cli_test cellplan)
 find_package(orocos_kdl REQUIRED)
 target_include_directories(dynamics_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(dynamics_test PRIVATE ${orocos_kdl_LIBRARIES})
+target_link_libraries(collision_test PRIVATE cellplan_collision)
+target_link_libraries(collision_planner_test PRIVATE cellplan_collision)

@@ -204,6 +204,63 @@ TEST_F(Cli, RepeatedSupportPointIsMergedWithANote) {
   EXPECT_NE(r.output.find("same configuration; merged into one knot"), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, BadMeshIsBadInput) {
+  const std::string garbage = write("broken.stl", "not a mesh at all\n");
+  const std::string t = replace(paper_cell_text(), testing::source_path("meshes/obstacle.stl"), garbage);
+  expect_bad_input(t, at_line_of(t, "broken.stl"), "objects[1].mesh");
+  const std::string empty = write("empty.stl", "solid e\nendsolid e\n");
+  const std::string u = replace(paper_cell_text(), testing::source_path("meshes/obstacle.stl"), empty);
+  expect_bad_input(u, at_line_of(u, "empty.stl"), "objects[1].mesh");
+}
+
+TEST_F(Cli, UnknownObjectKeyAndUnknownAllowedBody) {
+  std::string t = replace(paper_cell_text(), "  - name: obstacle\n", "  - name: obstacle\n    colour: red\n");
+  expect_bad_input(t, at_line_of(t, "colour"), "objects[1].colour");
+  t = replace(paper_cell_text(), "  seed: 1\n", "  seed: 1\n  collision: {allowed: [[hand, shelf]]}\n");
+  expect_bad_input(t, at_line_of(t, "shelf"), "planner.collision.allowed[0][1]");
+}
+
+TEST_F(Cli, PlanReportsCollisionChecks) {
+  const CliRun r = plan(testing::source_path("cells/paper_pick_place.yaml"), dir_ + "/col");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("collision: 22 node checks"), std::string::npos) << r.output;
+  const std::string json = read_file(dir_ + "/col/plan.json");
+  for (const char* key : {"\"collision\": {", "\"checked\": true", "\"node_checks\": 22", "\"edge_checks\"",
+                          "\"min_clearance\"", "\"feasible\": [true, true]", "\"insertions\": 0"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+}
+
+TEST_F(Cli, CheckGivesTheVerdict) {
+  std::string out;
+  const std::string bin = CELLPLAN_BINARY;
+  EXPECT_EQ(testing::run_command(bin + " check " + testing::source_path("cells/paper_pick_place.yaml"), &out), 0) << out;
+  EXPECT_NE(out.find("verdict: DEPLOYABLE"), std::string::npos) << out;
+  EXPECT_NE(out.find("minimum clearance"), std::string::npos) << out;
+  EXPECT_NE(out.find("margin to lower"), std::string::npos) << out;
+  EXPECT_EQ(testing::run_command(bin + " check --json " + testing::source_path("cells/paper_pick_place.yaml"), &out), 0);
+  EXPECT_NE(out.find("\"deployable\": true"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"cycle_time\""), std::string::npos) << out;
+  // Not deployable: an unreachable point (exit 1, the point named), a blocked task.
+  const std::string far = write("far.yaml", replace(paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: 0.90,  zeta: 0.40"));
+  EXPECT_EQ(testing::run_command(bin + " check " + far, &out), 1) << out;
+  EXPECT_NE(out.find("NOT DEPLOYABLE"), std::string::npos) << out;
+  EXPECT_NE(out.find("no: outside workspace"), std::string::npos) << out;
+  EXPECT_EQ(testing::run_command(bin + " check --json " + far, &out), 1) << out;
+  EXPECT_NE(out.find("\"deployable\": false"), std::string::npos) << out;
+  // A drive too weak for the motion: not deployable, the drive named.
+  std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
+  for (auto pos = urdf.find("../../meshes/"); pos != std::string::npos; pos = urdf.find("../../meshes/")) {
+    urdf.replace(pos, 13, testing::source_path("meshes/"));
+  }
+  urdf = replace(urdf, R"(velocity="2.0" effort="80")", R"(velocity="2.0" effort="5")");
+  const std::string weak = write("weak.yaml", replace(paper_cell_text(), testing::source_path("cells/robots/paper_arm.urdf"), write("weak.urdf", urdf)));
+  EXPECT_EQ(testing::run_command(bin + " check " + weak, &out), 1) << out;
+  EXPECT_NE(out.find("drive q2 exceeds its effort limit"), std::string::npos) << out;
+  // Bad input stays exit 2.
+  EXPECT_EQ(testing::run_command(bin + " check /nonexistent.yaml", &out), 2);
+}
+
 TEST_F(Cli, UsageErrors) {
   std::string out;
   EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan", &out), 2);

@@ -1,6 +1,7 @@
 // Meshes from files (assimp): STL, OBJ, PLY, COLLADA and the other formats assimp
-// reads. Node transforms and COLLADA's <unit> are applied; points and lines are
-// dropped; polygons are triangulated.
+// reads. Node transforms and COLLADA's <unit> are applied, its <up_axis> is not (the
+// file's own axes are kept, as ROS tools do); points and lines are dropped; polygons
+// are triangulated.
 #pragma once
 
 #include <map>

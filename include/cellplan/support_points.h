@@ -31,6 +31,7 @@ struct TaskPoint {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   Eigen::VectorXd o;
   int source_line = 0;  ///< line in the cell file, for messages (0 if inserted)
+  std::string label;    ///< optional name from the cell file (default P1, P2, ...)
 };
 
 struct SupportPoint {

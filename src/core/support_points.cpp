@@ -47,7 +47,7 @@ std::vector<SupportPoint> make_support_points(TaskCoordinates coords, TaskOrient
     sp.lambda = M > 0 ? static_cast<double>(k) / M : 0.0;
     sp.point = points[k];
     sp.target = make_target(coords, orient, points[k]);
-    sp.label = "P" + std::to_string(k + 1);
+    sp.label = points[k].label.empty() ? "P" + std::to_string(k + 1) : points[k].label;
     out.push_back(std::move(sp));
   }
   return out;

@@ -205,8 +205,10 @@ class CellReader {
     keys.insert(position.begin(), position.end());
     if (orient == TaskOrientation::kHandAngle) keys.insert("chi");
     if (orient == TaskOrientation::kRpy) keys.insert("rpy");
+    keys.insert("label");
     check_keys(node, field, keys);
     TaskPoint p;
+    if (node["label"]) p.label = text(node["label"], join(field, "label"));
     p.source_line = node.Mark().line + 1;
     for (int i = 0; i < 3; ++i) {
       p.c[i] = number(require(node, field, position[static_cast<std::size_t>(i)]),
@@ -302,6 +304,12 @@ class CellReader {
                              cell.orientation));
     }
     cell.support_points = make_support_points(cell.coordinates, cell.orientation, points);
+    std::set<std::string> labels;
+    for (std::size_t i = 0; i < cell.support_points.size(); ++i) {
+      if (!labels.insert(cell.support_points[i].label).second) {
+        fail(pts[i], "task.points[" + std::to_string(i) + "].label", "duplicate label '" + cell.support_points[i].label + "'");
+      }
+    }
     if (task["start"]) cell.start = vector(task["start"], "task.start", n);
 
     // planner

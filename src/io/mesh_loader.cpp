@@ -14,6 +14,9 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const std
   const std::string where = referenced_from.empty() ? path : referenced_from;
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // Keep a COLLADA file's own axes (robot meshes are Z-up; assimp would turn them Y-up),
+  // as ROS's mesh loaders do; its <unit> still applies.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
                 aiProcess_SortByPType | aiProcess_FindDegenerates);

@@ -1,0 +1,40 @@
+# The paper's example without the support points its engineer inserted by hand (P3, P5,
+# P6, P7, P9), "so that the deviations of the gripper tip Q from the curve C stay small".
+# cellplan inserts points itself where the planned motion (the elementary motions and
+# the timed spline) departs from C by more than planner.max_deviation; see
+# docs/collision.md for where they land compared with the paper's.
+cellplan: 1
+name: paper-pick-place-reduced
+robot:
+  urdf: robots/paper_arm.urdf
+  tool_link: tip
+objects:
+  # The tray under P1 (r = 0.4, theta = pi/3 -> x = 0.2, y = 0.3464): floor top at
+  # z = 0.11, walls up to z = 0.14, below the tip's z = 0.15 at P1.
+  - name: tray
+    mesh: ../meshes/tray.stl
+    pose: {xyz: [0.2, 0.34641016151377546, 0.10], rpy: [0, 0, 1.0471975511965976]}
+  # The obstacle between pick and place, at theta = pi/2, r from 0.36 to 0.48 and up
+  # to z = 0.45: the paper's curve passes inside it (r = 0.28 at P5-P7) and over it
+  # (z = 0.55 from P8 on); a direct move from P2 to P10 crosses it.
+  - name: obstacle
+    mesh: ../meshes/obstacle.stl
+    pose: {xyz: [0.0, 0.42, 0.0], rpy: [0, 0, 0]}
+task:
+  coordinates: cylindrical
+  orientation: hand_angle
+  points:
+    - {label: P1, r: 0.40,  zeta: 0.15, theta: 1.0471975511965976, chi: 0}                   # P1 pick
+    - {label: P2, r: 0.40,  zeta: 0.20, theta: 1.0471975511965976, chi: 0}                   # P2
+    - {label: P4, r: 0.28,  zeta: 0.20, theta: 1.0471975511965976, chi: 0}                   # P4
+    - {label: P8, r: 0.28,  zeta: 0.55, theta: 2.0943951023931957, chi: 0}                   # P8
+    - {label: P10, r: 0.35,  zeta: 0.55, theta: 2.0943951023931957, chi: 1.5707963267948966}  # P10
+    - {label: P11, r: 0.40,  zeta: 0.55, theta: 2.0943951023931957, chi: 1.5707963267948966}  # P11 place
+  # The robot's current joint vector: the paper's configuration 1 at P1. Its nearest
+  # configuration at P1 is fixed as the start ("MINPATH begins in start level 1").
+  start: [1.0472, -0.8321, 3.8322, 1.7121]
+planner:
+  metric: time
+  velocity_limits: [1, 1, 1, 1]   # v_max = 1 rad/s for all four drives, as in the paper
+  seed: 1
+  max_deviation: 0.006    # m: the paper's hand-placed points keep its motions within 5.1 mm
