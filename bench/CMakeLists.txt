@@ -3,3 +3,8 @@ add_executable(cellplan_bench core_bench.cpp)
 target_link_libraries(cellplan_bench PRIVATE cellplan_io benchmark::benchmark)
 target_compile_definitions(cellplan_bench PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(cellplan_bench)
+
+add_executable(cellplan_collision_bench collision_bench.cpp)
+target_link_libraries(cellplan_collision_bench PRIVATE cellplan_io cellplan_collision benchmark::benchmark)
+target_compile_definitions(cellplan_collision_bench PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(cellplan_collision_bench)

@@ -205,6 +205,18 @@ TEST(CollisionScene, AdjacentLinksAreAllowedAndOthersChecked) {
   EXPECT_FALSE(column_forearm);
   // 4 links × 2 objects, plus column–forearm, column–hand, upper_arm–hand.
   EXPECT_EQ(scene.num_checked_pairs(), 8 + 3);
+  // Optionally, self pairs never in contact in the samples are skipped too.
+  CollisionOptions skip = collision_options(cell);
+  skip.skip_never_touching = true;
+  skip.sampling = 2000;
+  const CollisionScene fewer(cell.robot, cell.group, cell.objects, skip);
+  int never = 0;
+  for (const AllowedPair& p : fewer.allowed_pairs()) never += p.reason == "never in contact (sampled)" ? 1 : 0;
+  EXPECT_EQ(fewer.num_checked_pairs(), 8 + 3 - never);
+  // The folded arm brings the hand to the column: that pair is seen in contact.
+  bool hand_column_checked = true;
+  for (const AllowedPair& p : fewer.allowed_pairs()) hand_column_checked &= !(p.a == "column" && p.b == "hand");
+  EXPECT_TRUE(hand_column_checked);
 }
 
 }  // namespace

@@ -35,7 +35,11 @@ struct CollisionOptions {
   bool self_collision = true;
   /// Link pairs never checked, besides those the scene finds itself.
   std::vector<std::pair<std::string, std::string>> allowed;
-  int sampling = 300;       ///< random configurations to find always-touching pairs
+  int sampling = 300;       ///< random configurations to find always- and never-touching pairs
+  /// Also skip self pairs never in contact in the samples (MoveIt's setup assistant
+  /// does this by default). Off by default: a rare contact the samples missed would
+  /// then go unchecked.
+  bool skip_never_touching = false;
   std::uint64_t seed = 1;
 };
 

@@ -54,6 +54,7 @@ struct PlannerOptions {
   bool collision_checking = true;  ///< check robot and objects when there is geometry
   double clearance = 0.0;     ///< m: closer than this counts as a collision
   bool self_collision = true;
+  bool skip_never_touching = false;  ///< skip self pairs never in contact when sampled
   std::vector<std::pair<std::string, std::string>> allowed_collisions;  ///< pairs never checked
   bool lazy_edges = true;     ///< check only the edges of candidate paths (same optimum)
   /// Support-point insertion: the guided point's largest distance from C (m) and

@@ -43,6 +43,8 @@ struct Pair {
 struct SceneData {
   const RobotModel* model;
   const PlanningGroup* group;
+  std::vector<int> group_joint;        ///< model joint index of each group coordinate
+  std::vector<bool> group_prismatic;
   std::vector<Body> bodies;
   std::vector<Pair> pairs;
   std::vector<AllowedPair> allowed;
@@ -53,6 +55,7 @@ struct CheckerData {
   explicit CheckerData(const RobotModel& m) : kin(m) {}
   KinematicsData kin;
   std::vector<std::vector<Pose>> X_WG;  ///< per body, per geometry
+  std::vector<Eigen::Vector3d> axis_W, origin_W;  ///< per group coordinate
   long long configuration_checks = 0, distance_queries = 0;
 };
 
@@ -166,6 +169,14 @@ std::vector<double> body_reach(const RobotModel& m, const PlanningGroup& g, cons
 
 void update_poses(const SceneData& s, CheckerData& d, const Eigen::VectorXd& q) {
   forward_kinematics(*s.model, s.group->to_full(q), d.kin);
+  d.axis_W.resize(s.group_joint.size());
+  d.origin_W.resize(s.group_joint.size());
+  for (std::size_t a = 0; a < s.group_joint.size(); ++a) {
+    const Joint& j = s.model->joints[static_cast<std::size_t>(s.group_joint[a])];
+    const Pose X_WJ = d.kin.X_WL[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
+    d.axis_W[a] = X_WJ.linear() * j.axis;
+    d.origin_W[a] = X_WJ.translation();
+  }
   for (std::size_t b = 0; b < s.bodies.size(); ++b) {
     const Body& body = s.bodies[b];
     const Pose X_WB = body.link >= 0 ? d.kin.X_WL[static_cast<std::size_t>(body.link)] : Pose::Identity();
@@ -244,6 +255,40 @@ double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool con
   return best;
 }
 
+/// The largest step Δs along a path with |dq_a/ds| ≤ D_a over which the pair's
+/// relative displacement stays within `gap`. A point p of a body moves with
+/// |dp/ds| ≤ Σ_a D_a·dist(p, axis_a) (revolute) + Σ_a D_a (prismatic); its distance
+/// from axis a can grow by at most its own displacement δ, so
+///   δ ≤ Δs (Σ_rev D_a r_a + Σ_pris D_a) + Δs (Σ_rev D_a) δ,
+/// with r_a the body's largest distance from axis a now (capsule ends plus radius).
+double safe_step(const SceneData& s, const CheckerData& d, const Pair& p, const Eigen::VectorXd& D, double gap) {
+  double linear = 0, growth = 0;
+  for (int which : {p.a, p.b}) {
+    const Body& body = s.bodies[static_cast<std::size_t>(which)];
+    if (body.link < 0) continue;
+    for (std::size_t a = 0; a < s.group_joint.size(); ++a) {
+      const double Da = D[static_cast<Eigen::Index>(a)];
+      if (Da <= 0 || body.reach[a] <= 0) continue;  // not moving, or not moving this body
+      if (s.group_prismatic[a]) {
+        linear += Da;
+        continue;
+      }
+      double r = 0;
+      for (std::size_t g = 0; g < body.geoms.size(); ++g) {
+        const Pose& X = d.X_WG[static_cast<std::size_t>(which)][g];
+        for (const Eigen::Vector3d& e : {X * body.geoms[g].cap_a, X * body.geoms[g].cap_b}) {
+          const Eigen::Vector3d v = e - d.origin_W[a];
+          r = std::max(r, (v - v.dot(d.axis_W[a]) * d.axis_W[a]).norm() + body.geoms[g].cap_r);
+        }
+      }
+      linear += Da * r;
+      growth += Da;
+    }
+  }
+  const double denom = linear + gap * growth;
+  return denom > 0 ? gap / denom : HUGE_VAL;
+}
+
 ContactReport contact(const SceneData& s, const Pair& p, double dist, bool collision) {
   ContactReport r;
   r.collision = collision;
@@ -265,6 +310,11 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
   data->model = &model;
   data->group = &group;
   data->clearance = options.clearance;
+  for (int j : group.chain_joints) {
+    if (model.joints[static_cast<std::size_t>(j)].q_index < 0) continue;
+    data->group_joint.push_back(j);
+    data->group_prismatic.push_back(model.joints[static_cast<std::size_t>(j)].type == JointType::kPrismatic);
+  }
   for (std::size_t l = 0; l < model.links.size(); ++l) {
     const Link& link = model.links[l];
     if (link.collision.empty()) continue;
@@ -359,6 +409,10 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
         data->allowed.push_back({A.name, B.name, "always in contact (sampled)"});
         continue;
       }
+      if (options.sampling > 0 && options.skip_never_touching && hits[p] == 0) {
+        data->allowed.push_back({A.name, B.name, "never in contact (sampled)"});
+        continue;
+      }
       std::vector<double> reach(A.reach.size());
       for (std::size_t a = 0; a < reach.size(); ++a) reach[a] = A.reach[a] + B.reach[a];
       data->pairs.push_back({self[p].first, self[p].second, reach});
@@ -418,11 +472,6 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
   MotionReport report;
   const long long queries0 = data_->distance_queries;
   const double c = scene_->clearance;
-  // Motion bound B_p = Σ_a R_a·D_a of every pair, per unit s.
-  std::vector<double> bound(scene_->pairs.size(), 0.0);
-  for (std::size_t i = 0; i < scene_->pairs.size(); ++i) {
-    for (std::size_t a = 0; a < scene_->pairs[i].reach.size(); ++a) bound[i] += scene_->pairs[i].reach[a] * speed_bound[static_cast<Eigen::Index>(a)];
-  }
   // The start is a configuration check (containment included).
   const ContactReport start = check_configuration(q_of_s(0.0));
   if (start.collision) {
@@ -433,20 +482,16 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
     return report;
   }
   // Conservative advancement per pair: pair p, measured at s_p with distance d_p, is
-  // safe up to s_p + (d_p − c)/B_p. Advance to the earliest horizon and re-measure
+  // safe up to s_p + safe_step(d_p − c). Advance to the earliest horizon and re-measure
   // only the pair that set it, so far pairs are measured once.
   const std::size_t P = scene_->pairs.size();
   std::vector<double> horizon(P, HUGE_VAL);
   auto measure = [&](std::size_t i, double s) -> bool {
     const Pair& p = scene_->pairs[i];
-    if (bound[i] <= 0) {
-      horizon[i] = HUGE_VAL;  // the pair does not move on this path (checked at s = 0)
-      return true;
-    }
     const double lb = sphere_bound(*scene_, *data_, p);
     double d = lb;
-    // The sphere bound alone is enough while it allows a step over the rest of the path.
-    if (s + (lb - c) / bound[i] < 1.0) {
+    // The capsule bound alone is enough while it allows a step over the rest of the path.
+    if (lb - c <= kContactTolerance || s + safe_step(*scene_, *data_, p, speed_bound, lb - c) < 1.0) {
       d = pair_distance(*scene_, *data_, p, false);
       if (d < report.contact.distance) report.contact = contact(*scene_, p, d, false);
       if (d - c <= kContactTolerance) {
@@ -456,7 +501,7 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
         return false;
       }
     }
-    horizon[i] = s + (d - c) / bound[i];
+    horizon[i] = s + safe_step(*scene_, *data_, p, speed_bound, d - c);
     return true;
   };
   update_poses(*scene_, *data_, q_of_s(0.0));
@@ -497,6 +542,7 @@ CollisionOptions collision_options(const Cell& cell) {
   o.clearance = cell.planner.clearance;
   o.self_collision = cell.planner.self_collision;
   o.allowed = cell.planner.allowed_collisions;
+  o.skip_never_touching = cell.planner.skip_never_touching;
   o.seed = cell.planner.seed;
   return o;
 }

@@ -414,11 +414,14 @@ class CellReader {
 
   void read_collision(const YAML::Node& node, Cell& cell) const {
     const std::string f = "planner.collision";
-    check_keys(node, f, {"enabled", "self_collision", "allowed", "lazy_edges"});
+    check_keys(node, f, {"enabled", "self_collision", "allowed", "lazy_edges", "skip_never_touching"});
     PlannerOptions& p = cell.planner;
     if (node["enabled"]) p.collision_checking = boolean(node["enabled"], join(f, "enabled"));
     if (node["self_collision"]) p.self_collision = boolean(node["self_collision"], join(f, "self_collision"));
     if (node["lazy_edges"]) p.lazy_edges = boolean(node["lazy_edges"], join(f, "lazy_edges"));
+    if (node["skip_never_touching"]) {
+      p.skip_never_touching = boolean(node["skip_never_touching"], join(f, "skip_never_touching"));
+    }
     if (node["allowed"]) {
       const YAML::Node a = node["allowed"];
       if (!a.IsSequence()) fail(a, join(f, "allowed"), "expected a list of [body, body] pairs, got " + describe(a));
