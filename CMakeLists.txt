@@ -14,6 +14,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 
@@ -80,9 +81,22 @@ target_include_directories(cellplan_collision PUBLIC
 target_link_libraries(cellplan_collision PUBLIC cellplan_core PRIVATE fcl)
 cellplan_warnings(cellplan_collision)
 
+# ---- support curves: OMPL ------------------------------------------------
+add_library(cellplan_curves
+  src/curves/support_curve_proposal.cpp
+)
+add_library(cellplan::curves ALIAS cellplan_curves)
+target_compile_features(cellplan_curves PUBLIC cxx_std_17)
+target_include_directories(cellplan_curves PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_include_directories(cellplan_curves SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(cellplan_curves PUBLIC cellplan_core PRIVATE ${OMPL_LIBRARIES})
+cellplan_warnings(cellplan_curves)
+
 # ---- CLI: a thin layer over the library -----------------------------------
 add_executable(cellplan src/cli/main.cpp)
-target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision)
+target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision cellplan_curves)
 cellplan_warnings(cellplan)
 
 if(CELLPLAN_BUILD_TESTS)
@@ -94,7 +108,7 @@ if(CELLPLAN_BUILD_BENCHMARKS)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan EXPORT cellplanTargets
+install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan_curves cellplan EXPORT cellplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,7 +11,7 @@ PACKAGES=(
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml-dev
   libfcl-dev libccd-dev
   libassimp-dev
-  libompl-dev libboost-filesystem-dev libboost-system-dev
+  libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libginac-dev
   liborocos-kdl-dev
   libgtest-dev libgmock-dev

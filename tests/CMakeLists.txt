@@ -21,6 +21,7 @@ set(CELLPLAN_TESTS
   collision_test
   collision_planner_test
   mesh_loader_test
+  proposal_test
   dynamics_test
   cli_test
 )
@@ -37,3 +38,5 @@ target_include_directories(dynamics_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(dynamics_test PRIVATE ${orocos_kdl_LIBRARIES})
 target_link_libraries(collision_test PRIVATE cellplan_collision)
 target_link_libraries(collision_planner_test PRIVATE cellplan_collision)
+target_link_libraries(proposal_test PRIVATE cellplan_collision cellplan_curves)
+add_dependencies(proposal_test cellplan)

@@ -39,6 +39,14 @@ struct DynamicsOptions {
   int peak_samples = 50;        ///< samples per interval for the peak torque
 };
 
+/// OMPL's proposal of support curves around obstacles (pick-and-place tasks).
+struct ProposalOptions {
+  std::string planner = "RRTConnect";  ///< RRTConnect | BITstar | RRTstar | PRMstar
+  double time_limit = 5.0;             ///< s, per stretch
+  int max_iterations = 20000;          ///< planner iterations: the deterministic bound
+  double support_spacing = 0.05;       ///< m along the guided point's trace
+};
+
 struct PlannerOptions {
   Metric metric = Metric::kTime;
   Selection selection = Selection::kTimed;
@@ -62,6 +70,7 @@ struct PlannerOptions {
   double max_deviation = std::numeric_limits<double>::infinity();
   double max_orientation_deviation = std::numeric_limits<double>::infinity();
   int max_insertions = 32;    ///< inserted points at most, then the plan fails
+  ProposalOptions proposal;
 };
 
 /// Everything a plan needs, loaded and validated (see cell_loader.h).
@@ -75,6 +84,9 @@ struct Cell {
   TaskCoordinates coordinates = TaskCoordinates::kCylindrical;
   TaskOrientation orientation = TaskOrientation::kHandAngle;
   std::vector<SupportPoint> support_points;
+  /// The task gave pick and place poses (with approach/retreat/via), not a point
+  /// list: where the curve between given poses is infeasible, OMPL proposes one.
+  bool pick_and_place = false;
   std::optional<Eigen::VectorXd> start;  ///< the robot's current joint vector
   PlannerOptions planner;
 };
@@ -153,6 +165,17 @@ struct DynamicsSummary {
   std::vector<TorqueExceedance> exceedances;
 };
 
+/// One stretch of C between consecutive given poses (pick-and-place tasks).
+struct StretchReport {
+  std::string from, to;
+  bool proposed = false;     ///< false: the given (straight) curve was used
+  std::string planner;       ///< OMPL planner, when proposed
+  double planning_ms = 0.0;  ///< the proposal's planning time
+  double length = 0.0;       ///< m, of the guided point's path on this stretch's curve
+  int support_points = 0;    ///< proposed points
+  double joint_length = 0.0; ///< Σ |Δq| of OMPL's simplified path
+};
+
 struct StageTiming {
   std::string stage;
   double ms = 0.0;
@@ -175,6 +198,7 @@ struct Plan {
   std::vector<DeviationReport> deviation;  ///< per planned elementary motion (k → k+1)
   DeviationReport trajectory_deviation;    ///< of the timed spline motion
   int insertions = 0;
+  std::vector<StretchReport> stretches;  ///< pick-and-place tasks: per stretch
   std::vector<std::string> warnings;   ///< torque exceedances, merged knots, ...
   std::vector<std::string> diagnosis;  ///< readable reasons when status != kSuccess
   std::vector<StageTiming> timings;    ///< per stage, then "total"

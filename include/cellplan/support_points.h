@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "cellplan/frames.h"
+
 namespace cellplan {
 
 enum class TaskCoordinates { kCylindrical, kCartesian };
@@ -38,9 +40,19 @@ struct SupportPoint {
   double lambda = 0.0;  ///< curve parameter in [0, 1]; given points at k/M
   TaskPoint point;
   PoseTarget target;
-  bool inserted = false;
-  std::string label;    ///< "P1", "P2", ... for given points; "P3.5"-style when inserted
+  bool inserted = false;  ///< inserted by the planner where the motion left C or collided
+  bool proposed = false;  ///< on a support curve proposed by OMPL
+  std::string label;      ///< "P1", "P2", ... or the cell's label; "I1", ... inserted; "C1.1", ... proposed
 };
+
+/// The point d metres behind p along the hand's approach axis z_T (the pose from
+/// which the hand moves d along its axis into p), in the task's coordinates.
+/// Requires an orientation (hand_angle or rpy).
+TaskPoint back_off(TaskCoordinates coords, TaskOrientation orient, const TaskPoint& p, double d);
+
+/// Task coordinates of a pose of the guided frame (the inverse of make_target where
+/// the pose has the task's form: for hand_angle, a tool y axis along e_ϑ).
+TaskPoint task_point_of(TaskCoordinates coords, TaskOrientation orient, const Pose& X_WT);
 
 /// Hand orientation of the paper's example: R_WT = Rz(ϑ)·Ry(π − χ). The tool's
 /// z axis is sin χ·e_r(ϑ) − cos χ·e_3, its y axis e_ϑ; χ = 0 points the hand

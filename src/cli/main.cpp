@@ -14,6 +14,7 @@
 #include "cellplan/error.h"
 #include "cellplan/plan_output.h"
 #include "cellplan/planner.h"
+#include "cellplan/support_curve_proposal.h"
 
 namespace {
 
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
       scene.emplace(cell.robot, cell.group, cell.objects, cellplan::collision_options(cell));
       checker.emplace(*scene);
     }
-    cellplan::Plan plan = cellplan::plan_cell(cell, checker ? &*checker : nullptr);
+    cellplan::Plan plan = cellplan::plan_task(cell, checker ? &*checker : nullptr);
     if (checker) plan.collision.distance_queries = checker->distance_queries();
 
     if (args.command == "check") {

@@ -1,5 +1,6 @@
 #include "cellplan/support_points.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cellplan/frames.h"
@@ -49,6 +50,45 @@ std::vector<SupportPoint> make_support_points(TaskCoordinates coords, TaskOrient
     sp.target = make_target(coords, orient, points[k]);
     sp.label = points[k].label.empty() ? "P" + std::to_string(k + 1) : points[k].label;
     out.push_back(std::move(sp));
+  }
+  return out;
+}
+
+TaskPoint task_point_of(TaskCoordinates coords, TaskOrientation orient, const Pose& X_WT) {
+  TaskPoint p;
+  const Eigen::Vector3d x = X_WT.translation();
+  const double theta = std::atan2(x.y(), x.x());
+  p.c = coords == TaskCoordinates::kCartesian ? x : Eigen::Vector3d(std::hypot(x.x(), x.y()), x.z(), theta);
+  const Eigen::Matrix3d R = X_WT.linear();
+  switch (orient) {
+    case TaskOrientation::kHandAngle: {
+      // z_T = sin χ e_r − cos χ e_3.
+      const Eigen::Vector3d e_r(std::cos(theta), std::sin(theta), 0);
+      p.o = Eigen::VectorXd::Constant(1, std::atan2(R.col(2).dot(e_r), -R.col(2).z()));
+      break;
+    }
+    case TaskOrientation::kRpy: {
+      const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+      p.o = Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+      break;
+    }
+    case TaskOrientation::kNone:
+      p.o = Eigen::VectorXd(0);
+      break;
+  }
+  return p;
+}
+
+TaskPoint back_off(TaskCoordinates coords, TaskOrientation orient, const TaskPoint& p, double d) {
+  const PoseTarget t = make_target(coords, orient, p);
+  Pose X = Pose::Identity();
+  X.linear() = *t.R_WT;
+  X.translation() = t.p_WT - d * t.R_WT->col(2);
+  TaskPoint out = task_point_of(coords, orient, X);
+  out.label = p.label;
+  if (orient == TaskOrientation::kHandAngle && coords == TaskCoordinates::kCylindrical) {
+    out.o = p.o;  // the hand angle is unchanged by a move along the hand axis
+    out.c[2] = p.c[2];
   }
   return out;
 }

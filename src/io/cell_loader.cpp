@@ -283,7 +283,8 @@ class CellReader {
 
     // task
     const YAML::Node task = require(root, "", "task");
-    check_keys(task, "task", {"coordinates", "orientation", "points", "start"});
+    check_keys(task, "task", {"coordinates", "orientation", "points", "start", "pick", "place", "via",
+                              "approach", "retreat"});
     const YAML::Node cn = require(task, "task", "coordinates");
     const std::string c = text(cn, "task.coordinates");
     if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
@@ -295,17 +296,70 @@ class CellReader {
     else if (o == "rpy") cell.orientation = TaskOrientation::kRpy;
     else if (o == "none") cell.orientation = TaskOrientation::kNone;
     else fail(on, "task.orientation", "expected hand_angle, rpy or none, got '" + o + "'");
-    const YAML::Node pts = require(task, "task", "points");
-    if (!pts.IsSequence()) fail(pts, "task.points", "expected a list, got " + describe(pts));
-    if (pts.size() == 0) fail(pts, "task.points", "the point list is empty; a task needs at least one support point");
     std::vector<TaskPoint> points;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      points.push_back(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates,
-                             cell.orientation));
+    YAML::Node pts = task["points"];
+    if (pts && (task["pick"] || task["place"])) {
+      fail(task, "task", "give either points or pick and place, not both");
+    }
+    if (task["pick"] || task["place"]) {
+      // Pick and place: [pre-pick] pick [post-pick] via... [pre-place] place [post-place].
+      cell.pick_and_place = true;
+      const TaskPoint pick = point(require(task, "task", "pick"), "task.pick", cell.coordinates, cell.orientation);
+      const TaskPoint place = point(require(task, "task", "place"), "task.place", cell.coordinates, cell.orientation);
+      // approach/retreat: a distance for both poses, or {pick: d, place: d}.
+      double approach[2] = {0, 0}, retreat[2] = {0, 0};
+      for (const char* key : {"approach", "retreat"}) {
+        if (!task[key]) continue;
+        const YAML::Node n = task[key];
+        double* out = std::string(key) == "approach" ? approach : retreat;
+        auto read = [&](const YAML::Node& v, const std::string& f) {
+          const double d = number(v, f);
+          if (d < 0) fail(v, f, "must not be negative, got " + format(d));
+          if (cell.orientation == TaskOrientation::kNone && d > 0) {
+            fail(v, f, "needs a hand orientation (hand_angle or rpy) to know the hand axis");
+          }
+          return d;
+        };
+        if (n.IsMap()) {
+          check_keys(n, join("task", key), {"pick", "place"});
+          if (n["pick"]) out[0] = read(n["pick"], join(join("task", key), "pick"));
+          if (n["place"]) out[1] = read(n["place"], join(join("task", key), "place"));
+        } else {
+          out[0] = out[1] = read(n, join("task", key));
+        }
+      }
+      auto add = [&](TaskPoint p, const std::string& label) {
+        p.label = label;
+        points.push_back(p);
+      };
+      if (approach[0] > 0) add(back_off(cell.coordinates, cell.orientation, pick, approach[0]), "pre-pick");
+      add(pick, "pick");
+      if (retreat[0] > 0) add(back_off(cell.coordinates, cell.orientation, pick, retreat[0]), "post-pick");
+      if (task["via"]) {
+        const YAML::Node via = task["via"];
+        if (!via.IsSequence()) fail(via, "task.via", "expected a list, got " + describe(via));
+        for (std::size_t i = 0; i < via.size(); ++i) {
+          TaskPoint v = point(via[i], "task.via[" + std::to_string(i) + "]", cell.coordinates, cell.orientation);
+          add(v, v.label.empty() ? "via" + std::to_string(i + 1) : v.label);
+        }
+      }
+      if (approach[1] > 0) add(back_off(cell.coordinates, cell.orientation, place, approach[1]), "pre-place");
+      add(place, "place");
+      if (retreat[1] > 0) add(back_off(cell.coordinates, cell.orientation, place, retreat[1]), "post-place");
+    } else {
+      if (!pts || pts.IsNull()) fail(task, "task.points", "missing required key (or give pick and place)");
+      if (!pts.IsSequence()) fail(pts, "task.points", "expected a list, got " + describe(pts));
+      if (pts.size() == 0) fail(pts, "task.points", "the point list is empty; a task needs at least one support point");
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        points.push_back(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates, cell.orientation));
+      }
+    }
+    for (const char* key : {"via", "approach", "retreat"}) {
+      if (task[key] && !cell.pick_and_place) fail(task[key], join("task", key), "only with pick and place");
     }
     cell.support_points = make_support_points(cell.coordinates, cell.orientation, points);
     std::set<std::string> labels;
-    for (std::size_t i = 0; i < cell.support_points.size(); ++i) {
+    for (std::size_t i = 0; i < cell.support_points.size() && !cell.pick_and_place; ++i) {
       if (!labels.insert(cell.support_points[i].label).second) {
         fail(pts[i], "task.points[" + std::to_string(i) + "].label", "duplicate label '" + cell.support_points[i].label + "'");
       }
@@ -321,7 +375,7 @@ class CellReader {
       check_keys(pl, "planner", {"metric", "velocity_limits", "energy_coefficients", "seed",
                                  "continuation", "ik", "selection", "candidates",
                                  "acceleration_limits", "timing", "dynamics", "clearance", "collision",
-                                 "max_deviation", "max_orientation_deviation", "max_insertions"});
+                                 "max_deviation", "max_orientation_deviation", "max_insertions", "proposal"});
       if (pl["metric"]) {
         try {
           p.metric = parse_metric(text(pl["metric"], "planner.metric"));
@@ -362,6 +416,7 @@ class CellReader {
         p.max_insertions = static_cast<int>(bounded_integer(pl["max_insertions"], "planner.max_insertions", 0, 10000));
       }
       if (pl["collision"]) read_collision(pl["collision"], cell);
+      if (pl["proposal"]) read_proposal(pl["proposal"], p.proposal);
     }
     if (p.dynamics.gear_ratios.size() == 0) p.dynamics.gear_ratios = Eigen::VectorXd::Ones(n);
     return cell;
@@ -445,6 +500,22 @@ class CellReader {
         p.allowed_collisions.emplace_back(x, y);
       }
     }
+  }
+
+  void read_proposal(const YAML::Node& node, ProposalOptions& o) const {
+    const std::string f = "planner.proposal";
+    check_keys(node, f, {"planner", "time_limit", "max_iterations", "support_spacing"});
+    if (node["planner"]) {
+      o.planner = text(node["planner"], join(f, "planner"));
+      if (o.planner != "RRTConnect" && o.planner != "BITstar" && o.planner != "RRTstar" && o.planner != "PRMstar") {
+        fail(node["planner"], join(f, "planner"), "expected RRTConnect, BITstar, RRTstar or PRMstar, got '" + o.planner + "'");
+      }
+    }
+    if (node["time_limit"]) o.time_limit = positive(node["time_limit"], join(f, "time_limit"));
+    if (node["max_iterations"]) {
+      o.max_iterations = static_cast<int>(bounded_integer(node["max_iterations"], join(f, "max_iterations"), 1, 100000000));
+    }
+    if (node["support_spacing"]) o.support_spacing = positive(node["support_spacing"], join(f, "support_spacing"));
   }
 
   void read_dynamics(const YAML::Node& node, DynamicsOptions& d, int n) const {

@@ -33,6 +33,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       p.set("rotation", R);
     }
     p.set("inserted", r.point.inserted);
+    p.set("proposed", r.point.proposed);
     Json configs = Json::array();
     Json singular = Json::array();
     for (const Configuration& c : r.ik.configurations) {
@@ -194,6 +195,22 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     }
   }
   j.set("collision", col);
+  if (!plan.stretches.empty()) {
+    Json st = Json::array();
+    for (const StretchReport& r : plan.stretches) {
+      Json o = Json::object();
+      o.set("from", r.from);
+      o.set("to", r.to);
+      o.set("curve", r.proposed ? "proposed" : "given");
+      o.set("planner", r.proposed ? Json(r.planner) : Json());
+      o.set("planning_ms", r.planning_ms);
+      o.set("length", r.length);
+      o.set("proposed_points", r.support_points);
+      o.set("joint_path_length", r.joint_length);
+      st.push(o);
+    }
+    j.set("stretches", st);
+  }
   j.set("insertions", plan.insertions);
   if (!plan.deviation.empty()) {
     Json dev = Json::array(), ori = Json::array();
@@ -254,10 +271,11 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
   out << "), metric " << to_string(cell.planner.metric) << "\n";
   for (std::size_t k = 0; k < plan.points.size(); ++k) {
     const SupportPointResult& r = plan.points[k];
-    out << "  " << std::left << std::setw(5) << r.point.label << std::right
+    out << "  " << std::left << std::setw(10) << r.point.label << std::right
         << " lambda " << r.point.lambda << "  " << r.ik.configurations.size()
         << " configuration(s)";
     if (r.point.inserted) out << "  (inserted)";
+    if (r.point.proposed) out << "  (proposed)";
     if (r.diagnosis) out << "  UNREACHABLE: " << r.diagnosis->message;
     out << "\n";
     for (std::size_t j = 0; j < r.ik.configurations.size(); ++j) {
@@ -306,13 +324,19 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
   }
   if (plan.collision.checked) {
     const CollisionSummary& c = plan.collision;
-    out << "collision: " << c.node_checks << " node checks, " << c.edge_checks << " of " << c.edges_in_graph
-        << " edges checked" << (cell.planner.lazy_edges ? " (lazy)" : " (eager)") << ", " << c.infeasible_nodes
-        << " infeasible nodes, " << c.blocked_edges.size() << " infeasible edges";
+    out << "collision: " << c.node_checks << " node checks, " << c.edge_checks << " edge checks"
+        << (cell.planner.lazy_edges ? " (lazy; " : " (eager; ") << c.edges_in_graph << " edges in the final graph), "
+        << c.infeasible_nodes << " infeasible nodes, " << c.blocked_edges.size() << " infeasible edges";
     if (std::isfinite(c.min_clearance.distance)) {
       out << "; minimum clearance " << c.min_clearance.distance << " m (" << c.min_clearance.body_a << " / "
           << c.min_clearance.body_b << ", t = " << c.min_clearance_time << " s)";
     }
+    out << "\n";
+  }
+  for (const StretchReport& r : plan.stretches) {
+    out << "stretch " << r.from << " -> " << r.to << ": " << (r.proposed ? "proposed by " + r.planner : std::string("given"))
+        << ", " << r.length << " m";
+    if (r.proposed) out << ", " << r.support_points << " support points, planned in " << r.planning_ms << " ms";
     out << "\n";
   }
   for (const std::string& w : plan.warnings) out << "WARNING: " << w << "\n";

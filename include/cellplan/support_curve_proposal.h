@@ -1,0 +1,54 @@
+// OMPL proposes support curves around obstacles (pick-and-place tasks).
+//
+// Where the curve C between two consecutive given poses is infeasible — no
+// collision-free configuration sequence along it, even with inserted points — OMPL
+// plans a collision-free joint-space motion between the free configurations of the
+// two poses, with validity and motion checks from the collision stage
+// (FeasibilityChecker: the same continuous checks as the graph's edges). The path is
+// simplified (vertex reduction, shortcutting), and the guided frame's trace along it
+// becomes the support points of a new stretch of C, at a spacing along the trace.
+// OMPL only proposes the curve: the final motion comes from ELMO, MINPATH, insertion
+// and SOTOS like any other.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellplan/feasibility.h"
+#include "cellplan/planner.h"
+
+namespace cellplan {
+
+struct JointPathProposal {
+  bool solved = false;
+  std::string message;                    ///< why not, when not solved
+  std::vector<Eigen::VectorXd> waypoints;  ///< the simplified joint path
+  double planning_ms = 0.0;
+  double joint_length = 0.0;              ///< Σ |Δq| (rad, m)
+};
+
+/// Plans a collision-free joint path from any of `starts` to any of `goals` with the
+/// planner of `options` (deterministic for a seed: bounded by iterations, with the
+/// time limit as a safety net). OMPL's global random seed is set from `seed` the first
+/// time this runs in a process.
+JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& checker,
+                                     const std::vector<Eigen::VectorXd>& starts,
+                                     const std::vector<Eigen::VectorXd>& goals,
+                                     const ProposalOptions& options, std::uint64_t seed);
+
+/// Support points along the guided frame's trace of a joint path: every
+/// `spacing` metres of the trace (and at least one per waypoint turn), excluding the
+/// ends, with λ between lambda_from and lambda_to by arc length.
+std::vector<SupportPoint> support_points_along(const Cell& cell, const std::vector<Eigen::VectorXd>& path,
+                                               double spacing, double lambda_from, double lambda_to,
+                                               const std::string& label_prefix);
+
+/// The whole pipeline for a pick-and-place task: each stretch between given poses
+/// is first planned along its straight curve; where that is infeasible OMPL proposes
+/// a curve; then the assembled curve is planned. Point-list tasks are planned as
+/// plan_cell does. `plan.stretches` records what happened per stretch.
+Plan plan_task(const Cell& cell, FeasibilityChecker* checker);
+
+}  // namespace cellplan

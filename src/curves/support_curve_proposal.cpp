@@ -1,0 +1,288 @@
+#include "cellplan/support_curve_proposal.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <ompl/base/Goal.h>
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "cellplan/forward_kinematics.h"
+
+namespace cellplan {
+namespace detail {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+Eigen::VectorXd to_vector(const ob::State* s, int n) {
+  const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+  Eigen::VectorXd q(n);
+  for (int a = 0; a < n; ++a) q[a] = rv->values[a];
+  return q;
+}
+
+/// OMPL's motion check is ours: the continuous conservative-advancement check.
+class ContinuousMotionValidator : public ob::MotionValidator {
+ public:
+  ContinuousMotionValidator(const ob::SpaceInformationPtr& si, FeasibilityChecker* checker, int n)
+      : ob::MotionValidator(si), checker_(checker), n_(n) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = checker_->check_motion(to_vector(s1, n_), to_vector(s2, n_)).feasible;
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+    const Eigen::VectorXd a = to_vector(s1, n_), b = to_vector(s2, n_);
+    const MotionReport r = checker_->check_motion(a, b);
+    if (r.feasible) {
+      valid_++;
+      return true;
+    }
+    invalid_++;
+    // The last valid state: just short of the first contact.
+    const double t = std::max(0.0, r.s_blocked - 1e-3);
+    if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, t, last_valid.first);
+    last_valid.second = t;
+    return false;
+  }
+
+ private:
+  FeasibilityChecker* checker_;
+  int n_;
+};
+
+/// Traversal time under the velocity limits: τ of an elementary motion, the
+/// paper's time criterion, as OMPL's path cost.
+class TraversalTimeObjective : public ob::OptimizationObjective {
+ public:
+  TraversalTimeObjective(const ob::SpaceInformationPtr& si, Eigen::VectorXd inv_v)
+      : ob::OptimizationObjective(si), inv_v_(std::move(inv_v)) {
+    description_ = "traversal time under the velocity limits";
+  }
+  ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
+  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    const auto* a = s1->as<ob::RealVectorStateSpace::StateType>();
+    const auto* b = s2->as<ob::RealVectorStateSpace::StateType>();
+    double t = 0;
+    for (Eigen::Index i = 0; i < inv_v_.size(); ++i) t = std::max(t, std::abs(a->values[i] - b->values[i]) * inv_v_[i]);
+    return ob::Cost(t);
+  }
+  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override { return motionCost(s1, s2); }
+
+ private:
+  Eigen::VectorXd inv_v_;
+};
+
+}  // namespace
+}  // namespace detail
+
+JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& checker,
+                                     const std::vector<Eigen::VectorXd>& starts,
+                                     const std::vector<Eigen::VectorXd>& goals, const ProposalOptions& options,
+                                     std::uint64_t seed) {
+  namespace ob = ompl::base;
+  namespace og = ompl::geometric;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  JointPathProposal out;
+  static bool seeded = false;  // OMPL's seed is global and takes effect before its first RNG
+  if (!seeded) {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291u + 1));
+    seeded = true;
+  }
+  const int n = cell.group.dof();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  for (int a = 0; a < n; ++a) {
+    const double lo = cell.group.limits.lower()[a], hi = cell.group.limits.upper()[a];
+    bounds.setLow(static_cast<unsigned>(a), std::isfinite(lo) ? lo : -M_PI);  // continuous joints: one turn
+    bounds.setHigh(static_cast<unsigned>(a), std::isfinite(hi) ? hi : M_PI);
+  }
+  space->setBounds(bounds);
+  og::SimpleSetup ss(space);
+  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  ss.setStateValidityChecker([&checker, n, si](const ob::State* s) {
+    return si->satisfiesBounds(s) && !checker.check_configuration(detail::to_vector(s, n)).collision;
+  });
+  si->setMotionValidator(std::make_shared<detail::ContinuousMotionValidator>(si, &checker, n));
+  const ob::ProblemDefinitionPtr pdef = ss.getProblemDefinition();
+  for (const Eigen::VectorXd& q : starts) {
+    ob::ScopedState<ob::RealVectorStateSpace> s(space);
+    for (int a = 0; a < n; ++a) s[static_cast<unsigned>(a)] = q[a];
+    pdef->addStartState(s);
+  }
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  for (const Eigen::VectorXd& q : goals) {
+    ob::ScopedState<ob::RealVectorStateSpace> s(space);
+    for (int a = 0; a < n; ++a) s[static_cast<unsigned>(a)] = q[a];
+    goal->addState(s);
+  }
+  ss.setGoal(goal);
+  ob::PlannerPtr planner;
+  if (options.planner == "BITstar") planner = std::make_shared<og::BITstar>(si);
+  else if (options.planner == "RRTstar") planner = std::make_shared<og::RRTstar>(si);
+  else if (options.planner == "PRMstar") planner = std::make_shared<og::PRMstar>(si);
+  else planner = std::make_shared<og::RRTConnect>(si);
+  if (options.planner != "RRTConnect") {
+    pdef->setOptimizationObjective(std::make_shared<detail::TraversalTimeObjective>(si, cell.planner.velocity_limits.cwiseInverse()));
+  }
+  ss.setPlanner(planner);
+  ss.setup();
+  // Iterations bound the search (deterministic); the time limit is a safety net.
+  ob::IterationTerminationCondition iterations(static_cast<unsigned>(options.max_iterations));
+  const ob::PlannerTerminationCondition ptc =
+      ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(options.time_limit), iterations);
+  const ob::PlannerStatus status = ss.solve(ptc);
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << options.planner << " found no collision-free motion within " << options.max_iterations
+        << " iterations or " << options.time_limit << " s (" << status.asString() << ")";
+    out.message = msg.str();
+    out.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return out;
+  }
+  og::PathGeometric path = ss.getSolutionPath();
+  og::PathSimplifier simplifier(si);
+  simplifier.reduceVertices(path);
+  simplifier.shortcutPath(path);
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) out.waypoints.push_back(detail::to_vector(path.getState(i), n));
+  for (std::size_t i = 1; i < out.waypoints.size(); ++i) out.joint_length += (out.waypoints[i] - out.waypoints[i - 1]).norm();
+  out.solved = true;
+  out.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  return out;
+}
+
+std::vector<SupportPoint> support_points_along(const Cell& cell, const std::vector<Eigen::VectorXd>& path,
+                                               double spacing, double lambda_from, double lambda_to,
+                                               const std::string& label_prefix) {
+  struct Sample {
+    Eigen::VectorXd q;
+    double length;  ///< trace length from the start
+  };
+  std::vector<Sample> emitted;
+  double length = 0, since = 0;
+  constexpr int kSub = 64;  // sub-steps per segment to measure the trace
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    Eigen::Vector3d prev = tool_pose(cell.robot, cell.group, path[i]).translation();
+    for (int s = 1; s <= kSub; ++s) {
+      const double u = static_cast<double>(s) / kSub;
+      const Eigen::VectorXd q = path[i] + u * (path[i + 1] - path[i]);
+      const Eigen::Vector3d p = tool_pose(cell.robot, cell.group, q).translation();
+      length += (p - prev).norm();
+      since += (p - prev).norm();
+      prev = p;
+      const bool waypoint = s == kSub && i + 2 < path.size();  // an interior corner of the path
+      if ((since >= spacing && !(i + 2 == path.size() && s == kSub)) || waypoint) {
+        emitted.push_back({q, length});
+        since = 0;
+      }
+    }
+  }
+  std::vector<SupportPoint> out;
+  for (std::size_t i = 0; i < emitted.size(); ++i) {
+    const Pose X = tool_pose(cell.robot, cell.group, emitted[i].q);
+    SupportPoint sp;
+    sp.lambda = lambda_from + (lambda_to - lambda_from) * (length > 0 ? emitted[i].length / length : 0.5);
+    sp.point = task_point_of(cell.coordinates, cell.orientation, X);
+    sp.target.p_WT = X.translation();
+    if (cell.orientation != TaskOrientation::kNone) sp.target.R_WT = X.linear();  // exactly the trace's pose
+    sp.proposed = true;
+    sp.label = label_prefix + std::to_string(i + 1);
+    out.push_back(std::move(sp));
+  }
+  return out;
+}
+
+Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
+  if (!cell.pick_and_place || !checker || cell.support_points.size() < 2) return plan_cell(cell, checker);
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const std::vector<SupportPoint>& given = cell.support_points;
+  std::vector<SupportPoint> assembled{given.front()};
+  std::vector<StretchReport> stretches;
+  double proposal_ms = 0;
+  for (std::size_t k = 0; k + 1 < given.size(); ++k) {
+    StretchReport report;
+    report.from = given[k].label;
+    report.to = given[k + 1].label;
+    Cell sub = cell;
+    sub.support_points = {given[k], given[k + 1]};
+    if (k > 0) sub.start.reset();
+    const Plan direct = plan_cell(sub, checker);
+    if (direct.status == PlanStatus::kUnreachable) return direct;
+    if (direct.status == PlanStatus::kSuccess) {
+      report.length = (given[k + 1].target.p_WT - given[k].target.p_WT).norm();
+      assembled.push_back(given[k + 1]);
+      stretches.push_back(report);
+      continue;
+    }
+    // The straight curve is blocked: ask OMPL, between the free configurations.
+    std::vector<Eigen::VectorXd> starts, goals;
+    for (int side : {0, 1}) {
+      const SupportPointResult& p = direct.points[side == 0 ? 0 : direct.points.size() - 1];
+      for (std::size_t j = 0; j < p.ik.configurations.size(); ++j) {
+        if (j < p.contacts.size() && p.contacts[j].collision) continue;
+        (side == 0 ? starts : goals).push_back(p.ik.configurations[j].q);
+      }
+    }
+    if (starts.empty() || goals.empty()) return direct;  // its diagnosis names the blocked point
+    const JointPathProposal proposal =
+        propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, cell.planner.seed);
+    proposal_ms += proposal.planning_ms;
+    report.proposed = true;
+    report.planner = cell.planner.proposal.planner;
+    report.planning_ms = proposal.planning_ms;
+    if (!proposal.solved) {
+      Plan failed = direct;
+      failed.status = PlanStatus::kNoSequence;
+      failed.diagnosis.push_back("the straight curve from " + report.from + " to " + report.to +
+                                 " is blocked and " + proposal.message);
+      stretches.push_back(report);
+      failed.stretches = stretches;
+      return failed;
+    }
+    const std::vector<SupportPoint> pts =
+        support_points_along(cell, proposal.waypoints, cell.planner.proposal.support_spacing, given[k].lambda,
+                             given[k + 1].lambda, "C" + std::to_string(k + 1) + ".");
+    report.support_points = static_cast<int>(pts.size());
+    report.joint_length = proposal.joint_length;
+    Eigen::Vector3d prev = given[k].target.p_WT;
+    for (const SupportPoint& p : pts) {
+      report.length += (p.target.p_WT - prev).norm();
+      prev = p.target.p_WT;
+    }
+    report.length += (given[k + 1].target.p_WT - prev).norm();
+    assembled.insert(assembled.end(), pts.begin(), pts.end());
+    assembled.push_back(given[k + 1]);
+    stretches.push_back(report);
+  }
+  Cell final_cell = cell;
+  final_cell.support_points = assembled;
+  const double before_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  Plan plan = plan_cell(final_cell, checker);
+  plan.stretches = stretches;
+  plan.timings.insert(plan.timings.begin(), {"proposal", proposal_ms});
+  plan.timings.insert(plan.timings.begin() + 1, {"stretch_checks", before_ms - proposal_ms});
+  plan.timings.back().ms += before_ms;  // total
+  return plan;
+}
+
+}  // namespace cellplan

@@ -1,0 +1,196 @@
+// OMPL's support-curve proposals for pick-and-place tasks.
+#include "cellplan/support_curve_proposal.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "cellplan/cell_loader.h"
+#include "cellplan/collision_scene.h"
+#include "cellplan/forward_kinematics.h"
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+const Cell& pick_cell() {
+  static const Cell cell = load_cell(testing::source_path("cells/pick_around_obstacle.yaml"));
+  return cell;
+}
+
+TEST(Proposal, PickAndPlaceTaskExpandsToItsGivenPoses) {
+  const Cell& cell = pick_cell();
+  ASSERT_TRUE(cell.pick_and_place);
+  ASSERT_EQ(cell.support_points.size(), 4u);
+  EXPECT_EQ(cell.support_points[0].label, "pick");
+  EXPECT_EQ(cell.support_points[1].label, "post-pick");
+  EXPECT_EQ(cell.support_points[2].label, "pre-place");
+  EXPECT_EQ(cell.support_points[3].label, "place");
+  // The retreat is the paper's P2 (5 cm above P1), the approach its P10 (5 cm inward).
+  const Cell& paper = testing::paper_cell();
+  EXPECT_LT((cell.support_points[1].target.p_WT - paper.support_points[1].target.p_WT).norm(), 1e-12);
+  EXPECT_LT((cell.support_points[2].target.p_WT - paper.support_points[9].target.p_WT).norm(), 1e-12);
+  EXPECT_LT((*cell.support_points[2].target.R_WT - *paper.support_points[9].target.R_WT).norm(), 1e-12);
+}
+
+TEST(Proposal, ProposedCurveIsCollisionFreeAndReachableAndTheTimedMotionToo) {
+  const Cell& cell = pick_cell();
+  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  CollisionChecker checker(scene);
+  const Plan plan = plan_task(cell, &checker);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.back());
+  ASSERT_EQ(plan.stretches.size(), 3u);
+  EXPECT_FALSE(plan.stretches[0].proposed);
+  EXPECT_TRUE(plan.stretches[1].proposed);  // the transfer around the obstacle
+  EXPECT_FALSE(plan.stretches[2].proposed);
+  EXPECT_EQ(plan.stretches[1].planner, "RRTConnect");
+  EXPECT_GT(plan.stretches[1].support_points, 3);
+  int proposed = 0;
+  for (const SupportPointResult& p : plan.points) {
+    if (!p.point.proposed) continue;
+    ++proposed;
+    // Reachable, with a collision-free configuration, and exactly on the proposed trace.
+    ASSERT_FALSE(p.ik.configurations.empty()) << p.point.label;
+    bool free = false;
+    for (const ContactReport& c : p.contacts) free |= !c.collision;
+    EXPECT_TRUE(free) << p.point.label;
+  }
+  EXPECT_EQ(proposed, plan.stretches[1].support_points);
+  // The planned elementary motions are free (the lazy search checked them) and so is
+  // the timed spline, on dense sampling.
+  const Trajectory& tr = plan.timing->trajectory;
+  Eigen::VectorXd q, qd, qdd;
+  for (int i = 0; i <= 4000; ++i) {
+    tr.evaluate(tr.duration() * i / 4000, q, qd, qdd);
+    EXPECT_FALSE(checker.check_configuration(q).collision) << "t = " << tr.duration() * i / 4000;
+  }
+  EXPECT_LE(plan.timing->max_velocity.cwiseQuotient(cell.planner.velocity_limits).maxCoeff(), 1 + 1e-9);
+}
+
+TEST(Proposal, JointPathIsCollisionFreeBetweenItsWaypoints) {
+  const Cell& cell = pick_cell();
+  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  CollisionChecker checker(scene);
+  const auto ends = elmo(cell);
+  for (const std::string name : {"RRTConnect", "RRTstar"}) {
+    ProposalOptions opt = cell.planner.proposal;
+    opt.planner = name;
+    opt.max_iterations = name == "RRTstar" ? 300 : opt.max_iterations;  // an optimising planner runs to its bound
+    opt.time_limit = 3.0;
+    std::vector<Eigen::VectorXd> starts, goals;
+    for (const Configuration& c : ends[1].ik.configurations) starts.push_back(c.q);
+    for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
+    const JointPathProposal p = propose_joint_path(cell, checker, {starts.front()}, goals, opt, 1);
+    ASSERT_TRUE(p.solved) << name << ": " << p.message;
+    ASSERT_GE(p.waypoints.size(), 2u);
+    EXPECT_EQ(p.waypoints.front(), starts.front());
+    for (std::size_t i = 0; i + 1 < p.waypoints.size(); ++i) {
+      EXPECT_TRUE(checker.check_motion(p.waypoints[i], p.waypoints[i + 1]).feasible) << name << " segment " << i;
+      EXPECT_TRUE(cell.group.limits.contains(p.waypoints[i], 1e-12));
+    }
+    // The support points lie on the guided point's trace of that path.
+    const auto pts = support_points_along(cell, p.waypoints, 0.05, 0.3, 0.6, "C.");
+    ASSERT_FALSE(pts.empty());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      EXPECT_GT(pts[i].lambda, 0.3);
+      EXPECT_LT(pts[i].lambda, 0.6);
+      if (i) {
+        EXPECT_GT(pts[i].lambda, pts[i - 1].lambda);
+      }
+      // Its task coordinates reproduce the exact pose of the trace.
+      const PoseTarget t = make_target(cell.coordinates, cell.orientation, pts[i].point);
+      EXPECT_LT((t.p_WT - pts[i].target.p_WT).norm(), 1e-9);
+      EXPECT_LT((*t.R_WT - *pts[i].target.R_WT).norm(), 1e-9);
+    }
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string cell_text(const std::string& extra_objects, const std::string& place, const std::string& limits) {
+  std::string t = read_file(testing::source_path("cells/pick_around_obstacle.yaml"));
+  auto rep = [&](const std::string& from, const std::string& to) {
+    const auto pos = t.find(from);
+    if (pos == std::string::npos) throw std::runtime_error(from);
+    t.replace(pos, from.size(), to);
+  };
+  rep("urdf: robots/paper_arm.urdf", "urdf: " + testing::source_path("cells/robots/paper_arm.urdf"));
+  rep("mesh: ../meshes/tray.stl", "mesh: " + testing::source_path("meshes/tray.stl"));
+  rep("mesh: ../meshes/obstacle.stl", "mesh: " + testing::source_path("meshes/obstacle.stl") + "\n" +
+                                          "    pose: {xyz: [0.0, 0.42, 0.0], rpy: [0, 0, 0]}\n" + extra_objects + "#");
+  if (!place.empty()) rep("place: {r: 0.40, zeta: 0.55, theta: 2.0943951023931957, chi: 1.5707963267948966}", place);
+  rep("    time_limit: 5.0\n", limits);
+  return t;
+}
+
+struct CliRun {
+  int status;
+  std::string output;
+};
+
+CliRun run_cell(const std::string& text, const std::string& extra = "") {
+  const std::string dir = testing::make_temp_dir();
+  const std::string cell = dir + "/cell.yaml";
+  std::ofstream(cell) << text;
+  CliRun r;
+  r.status = testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + cell + " --out " + dir + "/out " + extra, &r.output);
+  return r;
+}
+
+TEST(Proposal, SameSeedSamePlanDifferentSeedsValidPlans) {
+  const std::string cell = testing::source_path("cells/pick_around_obstacle.yaml");
+  const std::string dir = testing::make_temp_dir();
+  auto run = [&](const std::string& out, const std::string& seed) {
+    std::string output;
+    const int status = testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + cell + " --out " + dir + "/" + out +
+                                                " --quiet --seed " + seed, &output);
+    return status;
+  };
+  ASSERT_EQ(run("a", "7"), 0);
+  ASSERT_EQ(run("b", "7"), 0);
+  auto strip = [](const std::string& s) { return s.substr(0, s.find("\"timings_ms\"")); };
+  auto strip_times = [](std::string s) {
+    // Planning times of the proposals differ between runs; everything else must not.
+    for (auto pos = s.find("\"planning_ms\": "); pos != std::string::npos; pos = s.find("\"planning_ms\": ", pos + 1)) {
+      s.erase(pos, s.find(',', pos) - pos);
+    }
+    return s;
+  };
+  EXPECT_EQ(strip_times(strip(read_file(dir + "/a/plan.json"))), strip_times(strip(read_file(dir + "/b/plan.json"))));
+  for (const char* seed : {"2", "3"}) {
+    EXPECT_EQ(run(std::string("s") + seed, seed), 0) << "seed " << seed;
+    const std::string json = read_file(dir + "/s" + seed + "/plan.json");
+    EXPECT_NE(json.find("\"curve\": \"proposed\""), std::string::npos);
+    EXPECT_NE(json.find("\"status\": \"success\""), std::string::npos);
+  }
+}
+
+TEST(Proposal, PlaceInsideTheObstacleFailsClearly) {
+  const CliRun r = run_cell(cell_text("", "place: {r: 0.42, zeta: 0.25, theta: 1.5707963267948966, chi: 1.5707963267948966}",
+                                      "    time_limit: 1.0\n    max_iterations: 2000\n"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("every configuration collides"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("obstacle"), std::string::npos) << r.output;
+}
+
+TEST(Proposal, EnclosedPlaceEndsWithinItsBoundAndFailsClearly) {
+  // A wall along θ = π/2 from r = 0.07 outward and a roof at z = 0.70: the arm cannot
+  // turn from θ = π/3 to 2π/3 (q1 cannot wrap), though both poses are free.
+  const std::string walls =
+      "  - name: wall\n    box: [0.01, 0.93, 0.70]\n    pose: {xyz: [0.0, 0.535, 0.35], rpy: [0, 0, 0]}\n"
+      "  - name: roof\n    box: [2.0, 2.0, 0.02]\n    pose: {xyz: [0.0, 0.0, 0.71], rpy: [0, 0, 0]}\n";
+  const CliRun r = run_cell(cell_text(walls, "", "    time_limit: 2.0\n    max_iterations: 400\n"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("RRTConnect found no collision-free motion within 400 iterations or 2 s"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("post-pick to pre-place"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace cellplan
