@@ -8,3 +8,8 @@ add_executable(cellplan_collision_bench collision_bench.cpp)
 target_link_libraries(cellplan_collision_bench PRIVATE cellplan_io cellplan_collision benchmark::benchmark)
 target_compile_definitions(cellplan_collision_bench PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(cellplan_collision_bench)
+
+add_executable(compare_pick_place compare_pick_place.cpp)
+target_link_libraries(compare_pick_place PRIVATE cellplan_io cellplan_collision cellplan_curves)
+target_compile_definitions(compare_pick_place PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(compare_pick_place)

@@ -212,6 +212,11 @@ struct Plan {
 /// sequences are ordinary outcomes (status and diagnosis).
 Plan plan_cell(const Cell& cell, FeasibilityChecker* checker = nullptr);
 
+/// The point of C at s ∈ [0, 1] between support points a and b: the interpolation of
+/// their task coordinates, or, on a proposed stretch, the straight line between their
+/// poses with the orientation slerped.
+PoseTarget curve_target(const Cell& cell, const SupportPoint& a, const SupportPoint& b, double s);
+
 /// The guided point's deviation from C along q(s), s ∈ [0, 1], between support
 /// points a and b (C is the straight interpolation of their task coordinates).
 DeviationReport deviation_from_curve(const Cell& cell, const SupportPoint& a, const SupportPoint& b,

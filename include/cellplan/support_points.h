@@ -42,6 +42,9 @@ struct SupportPoint {
   PoseTarget target;
   bool inserted = false;  ///< inserted by the planner where the motion left C or collided
   bool proposed = false;  ///< on a support curve proposed by OMPL
+  /// On a proposed stretch (and at its ends): the configuration of OMPL's joint path
+  /// at this point. C there is the guided frame's trace of the joint path.
+  std::optional<Eigen::VectorXd> trace_q;
   std::string label;      ///< "P1", "P2", ... or the cell's label; "I1", ... inserted; "C1.1", ... proposed
 };
 

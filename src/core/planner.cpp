@@ -198,14 +198,24 @@ std::string describe_contact(const ContactReport& c) {
 
 }  // namespace
 
+PoseTarget curve_target(const Cell& cell, const SupportPoint& a, const SupportPoint& b, double s) {
+  if ((a.proposed || b.proposed) && a.trace_q && b.trace_q) {
+    // A proposed stretch of C is the guided frame's trace of OMPL's joint path.
+    const Pose X = tool_pose(cell.robot, cell.group, (1 - s) * *a.trace_q + s * *b.trace_q);
+    PoseTarget t;
+    t.p_WT = X.translation();
+    if (cell.orientation != TaskOrientation::kNone) t.R_WT = X.linear();
+    return t;
+  }
+  return make_target(cell.coordinates, cell.orientation, interpolate(a.point, b.point, s));
+}
+
 DeviationReport deviation_from_curve(const Cell& cell, const SupportPoint& a, const SupportPoint& b,
                                      const std::function<Eigen::VectorXd(double)>& q_of_s, int samples) {
   // C between a and b as a polyline of 32 pieces, with its orientations.
   constexpr int kCurve = 32;
   std::vector<PoseTarget> c;
-  for (int i = 0; i <= kCurve; ++i) {
-    c.push_back(make_target(cell.coordinates, cell.orientation, interpolate(a.point, b.point, static_cast<double>(i) / kCurve)));
-  }
+  for (int i = 0; i <= kCurve; ++i) c.push_back(curve_target(cell, a, b, static_cast<double>(i) / kCurve));
   DeviationReport dev;
   for (int i = 0; i <= samples; ++i) {
     const Pose X = tool_pose(cell.robot, cell.group, q_of_s(static_cast<double>(i) / samples));
@@ -315,8 +325,17 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     const SupportPoint& b = plan.points[static_cast<std::size_t>(k + 1)].point;
     SupportPoint mid;
     mid.lambda = 0.5 * (a.lambda + b.lambda);
-    mid.point = interpolate(a.point, b.point, 0.5);
-    mid.target = make_target(cell.coordinates, cell.orientation, mid.point);
+    mid.target = curve_target(cell, a, b, 0.5);
+    if ((a.proposed || b.proposed) && a.trace_q && b.trace_q) {
+      mid.trace_q = 0.5 * (*a.trace_q + *b.trace_q);
+      Pose X = Pose::Identity();
+      X.translation() = mid.target.p_WT;
+      if (mid.target.R_WT) X.linear() = *mid.target.R_WT;
+      mid.point = task_point_of(cell.coordinates, cell.orientation, X);
+      mid.proposed = true;  // on the proposed trace
+    } else {
+      mid.point = interpolate(a.point, b.point, 0.5);
+    }
     mid.inserted = true;
     mid.label = "I" + std::to_string(++plan.insertions);
     std::vector<Eigen::VectorXd> seeds;  // continuation from both neighbours

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <ompl/base/Goal.h>
@@ -205,6 +206,7 @@ std::vector<SupportPoint> support_points_along(const Cell& cell, const std::vect
     sp.target.p_WT = X.translation();
     if (cell.orientation != TaskOrientation::kNone) sp.target.R_WT = X.linear();  // exactly the trace's pose
     sp.proposed = true;
+    sp.trace_q = emitted[i].q;
     sp.label = label_prefix + std::to_string(i + 1);
     out.push_back(std::move(sp));
   }
@@ -219,16 +221,21 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
   std::vector<SupportPoint> assembled{given.front()};
   std::vector<StretchReport> stretches;
   double proposal_ms = 0;
+  // The configuration the chain of stretches has reached at given[k]: each stretch
+  // starts where the previous one ended, so a proposed curve follows the arm's branch.
+  std::optional<Eigen::VectorXd> current = cell.start;
   for (std::size_t k = 0; k + 1 < given.size(); ++k) {
     StretchReport report;
     report.from = given[k].label;
     report.to = given[k + 1].label;
     Cell sub = cell;
     sub.support_points = {given[k], given[k + 1]};
-    if (k > 0) sub.start.reset();
+    sub.start = current;
     const Plan direct = plan_cell(sub, checker);
     if (direct.status == PlanStatus::kUnreachable) return direct;
     if (direct.status == PlanStatus::kSuccess) {
+      const int last = direct.graph.num_layers() - 1;
+      current = Eigen::Map<const Eigen::VectorXd>(direct.graph.config(last, direct.path.sequence.back()), direct.graph.dof);
       report.length = (given[k + 1].target.p_WT - given[k].target.p_WT).norm();
       assembled.push_back(given[k + 1]);
       stretches.push_back(report);
@@ -242,6 +249,14 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
         if (j < p.contacts.size() && p.contacts[j].collision) continue;
         (side == 0 ? starts : goals).push_back(p.ik.configurations[j].q);
       }
+    }
+    if (current && !starts.empty()) {
+      // Start from the free configuration nearest to where the chain is.
+      std::size_t best = 0;
+      for (std::size_t j = 1; j < starts.size(); ++j) {
+        if ((starts[j] - *current).squaredNorm() < (starts[best] - *current).squaredNorm()) best = j;
+      }
+      starts = {starts[best]};
     }
     if (starts.empty() || goals.empty()) return direct;  // its diagnosis names the blocked point
     const JointPathProposal proposal =
@@ -270,9 +285,12 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
       prev = p.target.p_WT;
     }
     report.length += (given[k + 1].target.p_WT - prev).norm();
+    assembled.back().trace_q = proposal.waypoints.front();  // the stretch's ends on the trace
     assembled.insert(assembled.end(), pts.begin(), pts.end());
     assembled.push_back(given[k + 1]);
+    assembled.back().trace_q = proposal.waypoints.back();
     stretches.push_back(report);
+    current = proposal.waypoints.back();
   }
   Cell final_cell = cell;
   final_cell.support_points = assembled;

@@ -310,7 +310,7 @@ class CellReader {
       double approach[2] = {0, 0}, retreat[2] = {0, 0};
       for (const char* key : {"approach", "retreat"}) {
         if (!task[key]) continue;
-        const YAML::Node n = task[key];
+        const YAML::Node dist = task[key];
         double* out = std::string(key) == "approach" ? approach : retreat;
         auto read = [&](const YAML::Node& v, const std::string& f) {
           const double d = number(v, f);
@@ -320,12 +320,12 @@ class CellReader {
           }
           return d;
         };
-        if (n.IsMap()) {
-          check_keys(n, join("task", key), {"pick", "place"});
-          if (n["pick"]) out[0] = read(n["pick"], join(join("task", key), "pick"));
-          if (n["place"]) out[1] = read(n["place"], join(join("task", key), "place"));
+        if (dist.IsMap()) {
+          check_keys(dist, join("task", key), {"pick", "place"});
+          if (dist["pick"]) out[0] = read(dist["pick"], join(join("task", key), "pick"));
+          if (dist["place"]) out[1] = read(dist["place"], join(join("task", key), "place"));
         } else {
-          out[0] = out[1] = read(n, join("task", key));
+          out[0] = out[1] = read(dist, join("task", key));
         }
       }
       auto add = [&](TaskPoint p, const std::string& label) {
