@@ -58,6 +58,7 @@ add_library(cellplan_io
   src/io/atomic_file.cpp
   src/io/mesh_loader.cpp
   src/io/check_report.cpp
+  src/io/bench_report.cpp
 )
 add_library(cellplan::io ALIAS cellplan_io)
 target_compile_features(cellplan_io PUBLIC cxx_std_17)

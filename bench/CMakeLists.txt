@@ -13,3 +13,8 @@ add_executable(compare_pick_place compare_pick_place.cpp)
 target_link_libraries(compare_pick_place PRIVATE cellplan_io cellplan_collision cellplan_curves)
 target_compile_definitions(compare_pick_place PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(compare_pick_place)
+
+add_executable(scaling_study scaling_study.cpp)
+target_link_libraries(scaling_study PRIVATE cellplan_io cellplan_collision)
+target_compile_definitions(scaling_study PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(scaling_study)

@@ -23,7 +23,8 @@ struct ContactReport {
 struct MotionReport {
   bool feasible = true;
   double s_blocked = 1.0;   ///< path parameter of the first blocked point (s ∈ [0, 1])
-  ContactReport contact;    ///< at the blocked point, or the closest approach
+  ContactReport contact;    ///< at the blocked point, or the closest approach measured
+  double s_closest = 0.0;   ///< where the closest approach was measured
   int queries = 0;          ///< distance queries made
 };
 

@@ -38,6 +38,14 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
                                      const std::vector<Eigen::VectorXd>& goals,
                                      const ProposalOptions& options, std::uint64_t seed);
 
+/// Benchmarks OMPL's planners (RRTConnect, RRTstar, PRMstar; the optimizing
+/// ones with the traversal-time objective) on the joint-space query from `starts` to
+/// `goals`, `runs` runs each, and writes OMPL's benchmark log (Planner Arena reads it;
+/// `ompl_benchmark_statistics.py` turns it into a database). Throws on I/O failure.
+void write_ompl_benchmark_log(const Cell& cell, FeasibilityChecker& checker, const std::vector<Eigen::VectorXd>& starts,
+                              const std::vector<Eigen::VectorXd>& goals, const std::string& path, int runs,
+                              double time_limit, std::uint64_t seed);
+
 /// Support points along the guided frame's trace of a joint path: every
 /// `spacing` metres of the trace (and at least one per waypoint turn), excluding the
 /// ends, with λ between lambda_from and lambda_to by arc length.

@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
+
+#include "cellplan/bench_report.h"
 #include "cellplan/cell_loader.h"
 #include "cellplan/check_report.h"
 #include "cellplan/collision_scene.h"
@@ -25,6 +28,10 @@ const char* kUsage =
     "commands:\n"
     "  plan CELL --out DIR   plan the cell; writes DIR/plan.json and DIR/trajectory.csv\n"
     "  check CELL [--json]   deployment verdict: reachability, collisions, margins, cycle time\n"
+    "  bench CELL [--repeat N] [--json] [--ompl-log FILE [--ompl-runs N] [--ompl-time S]]\n"
+    "                        the whole plan N times (default 10): median/min/max per stage;\n"
+    "                        --ompl-log also benchmarks OMPL's planners on the cell's joint-space\n"
+    "                        query and writes OMPL's benchmark log (Planner Arena reads it)\n"
     "options:\n"
     "  --metric time|energy  MINPATH criterion (overrides planner.metric)\n"
     "  --seed N              random seed for ELMO's Monte-Carlo starts\n"
@@ -38,6 +45,10 @@ struct Args {
   std::optional<std::uint64_t> seed;
   bool quiet = false;
   bool json = false;
+  int repeat = 10;
+  std::string ompl_log;
+  int ompl_runs = 10;
+  double ompl_time = 1.0;
 };
 
 Args parse_args(int argc, char** argv) {
@@ -59,6 +70,19 @@ Args parse_args(int argc, char** argv) {
       a.seed = x;
     } else if (s == "--quiet") a.quiet = true;
     else if (s == "--json") a.json = true;
+    else if (s == "--repeat" || s == "--ompl-runs") {
+      const std::string v = value(s);
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || n < 1 || n > 100000) throw cellplan::InputError("", 0, s, "expected a count from 1 to 100000, got '" + v + "'");
+      (s == "--repeat" ? a.repeat : a.ompl_runs) = static_cast<int>(n);
+    } else if (s == "--ompl-log") a.ompl_log = value(s);
+    else if (s == "--ompl-time") {
+      const std::string v = value(s);
+      char* end = nullptr;
+      a.ompl_time = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(a.ompl_time > 0)) throw cellplan::InputError("", 0, s, "expected a positive time in s, got '" + v + "'");
+    }
     else if (s == "-h" || s == "--help") {
       std::cout << kUsage;
       std::exit(kOk);
@@ -68,7 +92,7 @@ Args parse_args(int argc, char** argv) {
   if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file");
   a.command = positional[0];
   a.cell = positional[1];
-  if (a.command != "plan" && a.command != "check") {
+  if (a.command != "plan" && a.command != "check" && a.command != "bench") {
     throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
   }
   if (a.command == "plan" && a.out.empty()) throw cellplan::InputError("", 0, "--out", "plan needs --out DIR");
@@ -86,7 +110,9 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
   try {
+    const auto t_load = std::chrono::steady_clock::now();
     cellplan::Cell cell = cellplan::load_cell(args.cell);
+    const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
     if (args.metric) {
       try {
         cell.planner.metric = cellplan::parse_metric(*args.metric);
@@ -101,9 +127,35 @@ int main(int argc, char** argv) {
     for (const cellplan::Link& l : cell.robot.links) geometry |= !l.collision.empty();
     std::optional<cellplan::CollisionScene> scene;
     std::optional<cellplan::CollisionChecker> checker;
+    const auto t_scene = std::chrono::steady_clock::now();
     if (cell.planner.collision_checking && geometry) {
       scene.emplace(cell.robot, cell.group, cell.objects, cellplan::collision_options(cell));
       checker.emplace(*scene);
+    }
+    const double scene_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_scene).count();
+    if (args.command == "bench") {
+      std::vector<cellplan::Plan> plans;
+      for (int r = 0; r < args.repeat; ++r) {
+        std::optional<cellplan::CollisionChecker> fresh;  // a fresh context: counters per plan
+        if (scene) fresh.emplace(*scene);
+        plans.push_back(cellplan::plan_task(cell, fresh ? &*fresh : nullptr));
+        if (fresh) plans.back().collision.distance_queries = fresh->distance_queries();
+      }
+      const cellplan::BenchReport report = cellplan::bench_report(cell.name, plans, load_ms, scene_ms);
+      if (args.json) std::cout << cellplan::bench_to_json(report).dump();
+      else if (!args.quiet) std::cout << cellplan::bench_table(report);
+      if (!args.ompl_log.empty()) {
+        if (!checker) throw cellplan::InputError(args.cell, 0, "", "--ompl-log needs a cell with collision geometry");
+        const cellplan::Plan& p = plans.back();
+        if (!p.path.found) throw cellplan::InputError(args.cell, 0, "", "--ompl-log needs a cell that plans (status " + std::string(cellplan::to_string(p.status)) + ")");
+        // The query: the planned configurations at the first and the last support point.
+        const int last = p.graph.num_layers() - 1;
+        const Eigen::VectorXd qa = Eigen::Map<const Eigen::VectorXd>(p.graph.config(0, p.path.sequence.front()), p.graph.dof);
+        const Eigen::VectorXd qb = Eigen::Map<const Eigen::VectorXd>(p.graph.config(last, p.path.sequence.back()), p.graph.dof);
+        cellplan::write_ompl_benchmark_log(cell, *checker, {qa}, {qb}, args.ompl_log, args.ompl_runs, args.ompl_time, cell.planner.seed);
+        if (!args.quiet && !args.json) std::cout << "OMPL benchmark log written to " << args.ompl_log << "\n";
+      }
+      return plans.back().status == cellplan::PlanStatus::kSuccess ? kOk : kNotPlanned;
     }
     cellplan::Plan plan = cellplan::plan_task(cell, checker ? &*checker : nullptr);
     if (checker) plan.collision.distance_queries = checker->distance_queries();

@@ -493,7 +493,10 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
     // The capsule bound alone is enough while it allows a step over the rest of the path.
     if (lb - c <= kContactTolerance || s + safe_step(*scene_, *data_, p, speed_bound, lb - c) < 1.0) {
       d = pair_distance(*scene_, *data_, p, false);
-      if (d < report.contact.distance) report.contact = contact(*scene_, p, d, false);
+      if (d < report.contact.distance) {
+        report.contact = contact(*scene_, p, d, false);
+        report.s_closest = s;
+      }
       if (d - c <= kContactTolerance) {
         report.feasible = false;
         report.s_blocked = s;

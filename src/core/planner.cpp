@@ -320,7 +320,11 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   const EdgeMetric metric = make_edge_metric(opt.metric, opt.velocity_limits, opt.energy_coefficients);
 
   // Inserts a support point at the λ midpoint between points k and k+1.
+  double ms_insertion = 0;
+  ContactReport closest;  // of the timed motion, from its continuous check
+  double closest_time = 0;
   auto insert_between = [&](int k) {
+    Stopwatch t_insert;
     const SupportPoint& a = plan.points[static_cast<std::size_t>(k)].point;
     const SupportPoint& b = plan.points[static_cast<std::size_t>(k + 1)].point;
     SupportPoint mid;
@@ -345,6 +349,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     SupportPointResult r = solve_point(cell, mid, seeds, 1000000u + static_cast<std::uint64_t>(plan.insertions));
     check_nodes(r, checker, plan.collision.node_checks);
     plan.points.insert(plan.points.begin() + k + 1, std::move(r));
+    ms_insertion += t_insert.ms();
   };
   auto fail_insertion = [&](const std::string& why) {
     plan.status = PlanStatus::kNoSequence;
@@ -589,6 +594,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     }
     int bad_piece = -1;
     std::string why;
+    closest = ContactReport{};
     plan.trajectory_deviation = DeviationReport{};
     const Trajectory& tr = plan.timing->trajectory;
     const auto& knot_t = plan.timing->knot_of_support_point;
@@ -622,6 +628,10 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
         speed *= (t1 - t0) * (1 + 1e-9);
         const MotionReport r = checker->check_path(q_of_s, speed);
         ++plan.collision.path_checks;
+        if (r.contact.distance < closest.distance) {
+          closest = r.contact;
+          closest_time = t0 + r.s_closest * (t1 - t0);
+        }
         if (!r.feasible) {
           bad_piece = k;
           why = "collision: " + describe_contact(r.contact);
@@ -642,6 +652,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     break;
   }
   plan.timings.push_back({"elmo", ms_elmo});
+  plan.timings.push_back({"insertion", ms_insertion});
   plan.timings.push_back({"graph", ms_graph});
   plan.timings.push_back({"minpath", ms_minpath});
   plan.timings.push_back({"time_scaling", ms_timing});
@@ -683,14 +694,19 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   plan.timings.push_back({"dynamics", t_dyn.ms()});
 
   if (checker) {
+    // The minimum clearance: the closest approach the continuous check measured (it
+    // measures densely where bodies are close), and the exact distances at the knots.
     Stopwatch t_clear;
-    for (std::size_t i = 0; i < plan.samples.t.size(); ++i) {
-      const ContactReport c = checker->proximity(plan.samples.q[i]);
+    plan.collision.min_clearance = closest;
+    plan.collision.min_clearance_time = closest_time;
+    for (std::size_t k = 0; k < plan.timing->knot_of_support_point.size(); ++k) {
+      const ContactReport c = checker->proximity(config_vector(plan.graph, static_cast<int>(k), plan.path.sequence[k]));
       if (c.distance < plan.collision.min_clearance.distance) {
         plan.collision.min_clearance = c;
-        plan.collision.min_clearance_time = plan.samples.t[i];
+        plan.collision.min_clearance_time = plan.timing->knot_of_support_point[k];
       }
     }
+    plan.collision.min_clearance.collision = plan.collision.min_clearance.distance <= opt.clearance + 1e-5;
     plan.timings.push_back({"clearance", t_clear.ms()});
   }
   plan.timings.push_back({"total", total.ms()});

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 #include <optional>
 #include <sstream>
 
@@ -20,6 +22,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+#include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include "cellplan/forward_kinematics.h"
@@ -90,24 +93,21 @@ class TraversalTimeObjective : public ob::OptimizationObjective {
   Eigen::VectorXd inv_v_;
 };
 
-}  // namespace
-}  // namespace detail
+/// OMPL's seed is global and takes effect only before its first random number: set
+/// it once per process, from the first cell planned.
+void seed_ompl(std::uint64_t seed) {
+  static bool seeded = false;
+  if (seeded) return;
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291u + 1));
+  seeded = true;
+}
 
-JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& checker,
-                                     const std::vector<Eigen::VectorXd>& starts,
-                                     const std::vector<Eigen::VectorXd>& goals, const ProposalOptions& options,
-                                     std::uint64_t seed) {
-  namespace ob = ompl::base;
-  namespace og = ompl::geometric;
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  JointPathProposal out;
-  static bool seeded = false;  // OMPL's seed is global and takes effect before its first RNG
-  if (!seeded) {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291u + 1));
-    seeded = true;
-  }
+/// The joint-space problem: bounds from the joint limits, our validity and motion
+/// checks, the start and goal configurations.
+std::shared_ptr<og::SimpleSetup> make_setup(const Cell& cell, FeasibilityChecker& checker,
+                                            const std::vector<Eigen::VectorXd>& starts,
+                                            const std::vector<Eigen::VectorXd>& goals) {
   const int n = cell.group.dof();
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
   ob::RealVectorBounds bounds(static_cast<unsigned>(n));
@@ -117,7 +117,8 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
     bounds.setHigh(static_cast<unsigned>(a), std::isfinite(hi) ? hi : M_PI);
   }
   space->setBounds(bounds);
-  og::SimpleSetup ss(space);
+  auto setup = std::make_shared<og::SimpleSetup>(space);
+  og::SimpleSetup& ss = *setup;
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
   ss.setStateValidityChecker([&checker, n, si](const ob::State* s) {
     return si->satisfiesBounds(s) && !checker.check_configuration(detail::to_vector(s, n)).collision;
@@ -136,6 +137,27 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
     goal->addState(s);
   }
   ss.setGoal(goal);
+  return setup;
+}
+
+}  // namespace
+}  // namespace detail
+
+JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& checker,
+                                     const std::vector<Eigen::VectorXd>& starts,
+                                     const std::vector<Eigen::VectorXd>& goals, const ProposalOptions& options,
+                                     std::uint64_t seed) {
+  namespace ob = ompl::base;
+  namespace og = ompl::geometric;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  JointPathProposal out;
+  detail::seed_ompl(seed);
+  const int n = cell.group.dof();
+  const std::shared_ptr<og::SimpleSetup> setup = detail::make_setup(cell, checker, starts, goals);
+  og::SimpleSetup& ss = *setup;
+  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  const ob::ProblemDefinitionPtr pdef = ss.getProblemDefinition();
   ob::PlannerPtr planner;
   if (options.planner == "BITstar") planner = std::make_shared<og::BITstar>(si);
   else if (options.planner == "RRTstar") planner = std::make_shared<og::RRTstar>(si);
@@ -169,6 +191,35 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
   out.solved = true;
   out.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return out;
+}
+
+void write_ompl_benchmark_log(const Cell& cell, FeasibilityChecker& checker, const std::vector<Eigen::VectorXd>& starts,
+                              const std::vector<Eigen::VectorXd>& goals, const std::string& path, int runs,
+                              double time_limit, std::uint64_t seed) {
+  namespace og = ompl::geometric;
+  detail::seed_ompl(seed);
+  const std::shared_ptr<og::SimpleSetup> setup = detail::make_setup(cell, checker, starts, goals);
+  const auto si = setup->getSpaceInformation();
+  setup->getProblemDefinition()->setOptimizationObjective(
+      std::make_shared<detail::TraversalTimeObjective>(si, cell.planner.velocity_limits.cwiseInverse()));
+  ompl::tools::Benchmark benchmark(*setup, cell.name);
+  benchmark.addPlanner(std::make_shared<og::RRTConnect>(si));
+  benchmark.addPlanner(std::make_shared<og::RRTstar>(si));
+  // Not BITstar: OMPL 1.5.2's benchmark thread that samples progress properties reads
+  // BITstar's vertex set while BITstar builds it, and crashes (seen here).
+  benchmark.addPlanner(std::make_shared<og::PRMstar>(si));
+  ompl::tools::Benchmark::Request request;
+  request.maxTime = time_limit;
+  request.maxMem = 4096.0;
+  request.runCount = static_cast<unsigned>(runs);
+  request.displayProgress = false;
+  request.saveConsoleOutput = false;  // it would write files of its own into the working folder
+  benchmark.benchmark(request);
+  const std::string tmp = path + ".tmp";
+  if (!benchmark.saveResultsToFile(tmp.c_str()) || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write the OMPL benchmark log " + path);
+  }
 }
 
 std::vector<SupportPoint> support_points_along(const Cell& cell, const std::vector<Eigen::VectorXd>& path,

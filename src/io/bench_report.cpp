@@ -1,0 +1,104 @@
+#include "cellplan/bench_report.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+namespace cellplan {
+
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+}  // namespace
+
+BenchReport bench_report(const std::string& cell_name, const std::vector<Plan>& plans, double load_ms, double scene_ms) {
+  BenchReport r;
+  r.cell = cell_name;
+  r.repeat = static_cast<int>(plans.size());
+  r.load_ms = load_ms;
+  r.scene_ms = scene_ms;
+  if (plans.empty()) return r;
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> samples;
+  for (const Plan& p : plans) {
+    for (const StageTiming& t : p.timings) {
+      if (!samples.count(t.stage)) order.push_back(t.stage);
+      samples[t.stage].push_back(t.ms);
+    }
+  }
+  for (const std::string& s : order) {
+    const auto& v = samples[s];
+    r.stages.push_back({s, median(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())});
+  }
+  const Plan& p = plans.back();
+  r.status = to_string(p.status);
+  r.support_points = static_cast<int>(p.points.size());
+  for (const SupportPointResult& s : p.points) {
+    r.inserted += s.point.inserted ? 1 : 0;
+    r.proposed += s.point.proposed && !s.point.inserted ? 1 : 0;
+    r.configurations += static_cast<int>(s.ik.configurations.size());
+  }
+  r.edges = p.collision.edges_in_graph;
+  if (r.edges == 0) {
+    for (int k = 0; k + 1 < p.graph.num_layers(); ++k) r.edges += static_cast<long long>(p.graph.layer_size(k)) * p.graph.layer_size(k + 1);
+  }
+  r.node_checks = p.collision.node_checks;
+  r.edge_checks = p.collision.edge_checks;
+  r.trajectory_checks = p.collision.path_checks;
+  r.distance_queries = p.collision.distance_queries;
+  r.cycle_time = p.timing ? p.timing->trajectory.duration() : 0.0;
+  return r;
+}
+
+std::string bench_table(const BenchReport& r) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  out << "cell " << r.cell << ": " << r.repeat << " plans, status " << r.status << ", cycle time " << r.cycle_time << " s\n";
+  out << "once: load " << r.load_ms << " ms, collision scene " << r.scene_ms << " ms\n\n";
+  out << std::left << std::setw(18) << "stage" << std::right << std::setw(12) << "median ms" << std::setw(12) << "min ms"
+      << std::setw(12) << "max ms" << "\n";
+  for (const StageStats& s : r.stages) {
+    out << std::left << std::setw(18) << s.stage << std::right << std::setw(12) << s.median << std::setw(12) << s.min
+        << std::setw(12) << s.max << "\n";
+  }
+  out << "\nsupport points " << r.support_points << " (" << r.inserted << " inserted, " << r.proposed << " proposed), configurations "
+      << r.configurations << ", edges " << r.edges << "\ncollision: " << r.node_checks << " node checks, " << r.edge_checks
+      << " edge checks, " << r.trajectory_checks << " trajectory checks, " << r.distance_queries << " distance queries\n";
+  return out.str();
+}
+
+Json bench_to_json(const BenchReport& r) {
+  Json j = Json::object();
+  j.set("cell", r.cell);
+  j.set("repeat", r.repeat);
+  j.set("status", r.status);
+  j.set("cycle_time", r.cycle_time);
+  j.set("load_ms", r.load_ms);
+  j.set("scene_ms", r.scene_ms);
+  Json stages = Json::object();
+  for (const StageStats& s : r.stages) {
+    Json o = Json::object();
+    o.set("median", s.median);
+    o.set("min", s.min);
+    o.set("max", s.max);
+    stages.set(s.stage, o);
+  }
+  j.set("stages_ms", stages);
+  Json c = Json::object();
+  c.set("support_points", r.support_points);
+  c.set("inserted", r.inserted);
+  c.set("proposed", r.proposed);
+  c.set("configurations", r.configurations);
+  c.set("edges", r.edges);
+  c.set("node_checks", r.node_checks);
+  c.set("edge_checks", r.edge_checks);
+  c.set("trajectory_checks", r.trajectory_checks);
+  c.set("distance_queries", r.distance_queries);
+  j.set("counts", c);
+  return j;
+}
+
+}  // namespace cellplan
