@@ -261,6 +261,26 @@ TEST_F(Cli, CheckGivesTheVerdict) {
   EXPECT_EQ(testing::run_command(bin + " check /nonexistent.yaml", &out), 2);
 }
 
+TEST_F(Cli, BenchReportsStagesAndCounts) {
+  std::string out;
+  const std::string bin = CELLPLAN_BINARY;
+  ASSERT_EQ(testing::run_command(bin + " bench " + testing::source_path("cells/paper_pick_place.yaml") + " --repeat 3 --json", &out), 0) << out;
+  for (const char* key : {"\"repeat\": 3", "\"stages_ms\"", "\"elmo\"", "\"minpath\"", "\"time_scaling\"", "\"dynamics\"",
+                          "\"total\"", "\"median\"", "\"configurations\": 22", "\"node_checks\": 22", "\"scene_ms\""}) {
+    EXPECT_NE(out.find(key), std::string::npos) << key << "\n" << out;
+  }
+  ASSERT_EQ(testing::run_command(bin + " bench " + testing::source_path("cells/paper_pick_place.yaml") + " --repeat 2", &out), 0);
+  EXPECT_NE(out.find("median ms"), std::string::npos) << out;
+  // OMPL's benchmark log for Planner Arena.
+  const std::string log = dir_ + "/ompl.log";
+  ASSERT_EQ(testing::run_command(bin + " bench " + testing::source_path("cells/paper_pick_place.yaml") +
+                                     " --repeat 1 --quiet --ompl-log " + log + " --ompl-runs 1 --ompl-time 0.2", &out), 0) << out;
+  const std::string text = read_file(log);
+  EXPECT_NE(text.find("Experiment paper-pick-place"), std::string::npos);
+  EXPECT_NE(text.find("geometric_RRTConnect"), std::string::npos);
+  EXPECT_EQ(testing::run_command(bin + " bench x.yaml --repeat 0", &out), 2);
+}
+
 TEST_F(Cli, UsageErrors) {
   std::string out;
   EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan", &out), 2);

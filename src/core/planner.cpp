@@ -504,7 +504,13 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     for (int j = 0; j < min_layer; ++j) {
       std::vector<int> pure(static_cast<std::size_t>(plan.graph.num_layers()), j);
       if (pure == plan.minpath.sequence) continue;
-      if (feasible_sequence(pure)) seqs.emplace_back(std::move(pure), "pure configuration " + std::to_string(j + 1));
+      // One that violates the fixed start is timed for the comparison but never chosen,
+      // so its edges are not collision-checked (reported as such).
+      const bool violates_start = plan.start_index && j != *plan.start_index;
+      if (violates_start || feasible_sequence(pure)) {
+        seqs.emplace_back(std::move(pure), "pure configuration " + std::to_string(j + 1) +
+                                               (violates_start && checker ? " (edges not collision-checked)" : ""));
+      }
       for (auto it = ranked.begin(); it != ranked.end(); ++it) {
         if (it->first == seqs.back().first) {
           ranked.erase(it);
