@@ -17,6 +17,7 @@ find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 
 # Warnings on our own targets only.
 function(cellplan_warnings target)
@@ -40,6 +41,8 @@ add_library(cellplan_core
   src/core/time_scaling.cpp
   src/core/dynamics.cpp
   src/core/planner.cpp
+  src/generated/registry.cpp
+  src/generated/paper_arm.cpp
 )
 add_library(cellplan::core ALIAS cellplan_core)
 target_compile_features(cellplan_core PUBLIC cxx_std_17)
@@ -95,9 +98,21 @@ target_include_directories(cellplan_curves SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cellplan_curves PUBLIC cellplan_core PRIVATE ${OMPL_LIBRARIES})
 cellplan_warnings(cellplan_curves)
 
+# ---- symbolic: GiNaC (LAGRANGE, formal-analytic) ---------------------------
+add_library(cellplan_symbolic
+  src/symbolic/symbolic_model.cpp
+)
+add_library(cellplan::symbolic ALIAS cellplan_symbolic)
+target_compile_features(cellplan_symbolic PUBLIC cxx_std_17)
+target_include_directories(cellplan_symbolic PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cellplan_symbolic PUBLIC cellplan_core PkgConfig::GINAC)
+cellplan_warnings(cellplan_symbolic)
+
 # ---- CLI: a thin layer over the library -----------------------------------
 add_executable(cellplan src/cli/main.cpp)
-target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision cellplan_curves)
+target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision cellplan_curves cellplan_symbolic)
 cellplan_warnings(cellplan)
 
 if(CELLPLAN_BUILD_TESTS)
@@ -109,7 +124,7 @@ if(CELLPLAN_BUILD_BENCHMARKS)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan_curves cellplan EXPORT cellplanTargets
+install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan_curves cellplan_symbolic cellplan EXPORT cellplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

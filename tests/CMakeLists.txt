@@ -22,6 +22,7 @@ set(CELLPLAN_TESTS
   collision_planner_test
   mesh_loader_test
   proposal_test
+  symbolic_test
   dynamics_test
   cli_test
 )
@@ -40,3 +41,4 @@ target_link_libraries(collision_test PRIVATE cellplan_collision)
 target_link_libraries(collision_planner_test PRIVATE cellplan_collision)
 target_link_libraries(proposal_test PRIVATE cellplan_collision cellplan_curves)
 add_dependencies(proposal_test cellplan)
+target_link_libraries(symbolic_test PRIVATE cellplan_symbolic)

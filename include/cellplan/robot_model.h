@@ -79,8 +79,13 @@ struct RobotModel {
 /// The joints that move the guided frame: the path from the root link to the tool
 /// link. ELMO, MINPATH and time scaling work on these "group" coordinates; movable
 /// joints off the path are held at their home value.
+struct GeneratedKinematics;
+
 struct PlanningGroup {
   int tool_link = -1;
+  /// Compiled closed-form kinematics of this group, when selected (verified against
+  /// the generic code by the cell loader); tool_pose_and_jacobian then uses it.
+  const GeneratedKinematics* generated = nullptr;
   std::vector<int> chain_joints;  ///< joint indices from root to tool (fixed included)
   std::vector<int> q_indices;     ///< model q index of each group coordinate
   std::vector<std::string> joint_names;

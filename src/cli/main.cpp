@@ -18,6 +18,7 @@
 #include "cellplan/plan_output.h"
 #include "cellplan/planner.h"
 #include "cellplan/support_curve_proposal.h"
+#include "cellplan/symbolic_model.h"
 
 namespace {
 
@@ -32,6 +33,8 @@ const char* kUsage =
     "                        the whole plan N times (default 10): median/min/max per stage;\n"
     "                        --ompl-log also benchmarks OMPL's planners on the cell's joint-space\n"
     "                        query and writes OMPL's benchmark log (Planner Arena reads it)\n"
+    "  equations CELL [--symbols] [--format text|latex|cpp] [--name NAME]\n"
+    "                        the robot's kinematics and equations of motion in closed form\n"
     "options:\n"
     "  --metric time|energy  MINPATH criterion (overrides planner.metric)\n"
     "  --seed N              random seed for ELMO's Monte-Carlo starts\n"
@@ -46,6 +49,8 @@ struct Args {
   bool quiet = false;
   bool json = false;
   int repeat = 10;
+  bool symbols = false;
+  std::string format = "text", name;
   std::string ompl_log;
   int ompl_runs = 10;
   double ompl_time = 1.0;
@@ -70,6 +75,13 @@ Args parse_args(int argc, char** argv) {
       a.seed = x;
     } else if (s == "--quiet") a.quiet = true;
     else if (s == "--json") a.json = true;
+    else if (s == "--symbols") a.symbols = true;
+    else if (s == "--format") {
+      a.format = value(s);
+      if (a.format != "text" && a.format != "latex" && a.format != "cpp") {
+        throw cellplan::InputError("", 0, "--format", "expected text, latex or cpp, got '" + a.format + "'");
+      }
+    } else if (s == "--name") a.name = value(s);
     else if (s == "--repeat" || s == "--ompl-runs") {
       const std::string v = value(s);
       char* end = nullptr;
@@ -92,7 +104,7 @@ Args parse_args(int argc, char** argv) {
   if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file");
   a.command = positional[0];
   a.cell = positional[1];
-  if (a.command != "plan" && a.command != "check" && a.command != "bench") {
+  if (a.command != "plan" && a.command != "check" && a.command != "bench" && a.command != "equations") {
     throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
   }
   if (a.command == "plan" && a.out.empty()) throw cellplan::InputError("", 0, "--out", "plan needs --out DIR");
@@ -121,6 +133,15 @@ int main(int argc, char** argv) {
       }
     }
     if (args.seed) cell.planner.seed = *args.seed;
+    if (args.command == "equations") {
+      cellplan::SymbolicOptions options;
+      options.symbols = args.symbols;
+      const cellplan::SymbolicModel m = cellplan::symbolic_model(cell.robot, cell.group, options);
+      if (args.format == "latex") std::cout << cellplan::equations_latex(m);
+      else if (args.format == "cpp") std::cout << cellplan::equations_cpp(m, args.name.empty() ? cell.robot.name : args.name);
+      else std::cout << cellplan::equations_text(m);
+      return kOk;
+    }
 
     // Collision checking whenever the robot or the cell has geometry.
     bool geometry = !cell.objects.empty();

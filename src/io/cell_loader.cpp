@@ -9,6 +9,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cellplan/error.h"
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/generated_kinematics.h"
+#include "cellplan/random.h"
 #include "cellplan/mesh_loader.h"
 #include "cellplan/urdf_loader.h"
 
@@ -375,7 +378,8 @@ class CellReader {
       check_keys(pl, "planner", {"metric", "velocity_limits", "energy_coefficients", "seed",
                                  "continuation", "ik", "selection", "candidates",
                                  "acceleration_limits", "timing", "dynamics", "clearance", "collision",
-                                 "max_deviation", "max_orientation_deviation", "max_insertions", "proposal"});
+                                 "max_deviation", "max_orientation_deviation", "max_insertions", "proposal",
+                                 "kinematics"});
       if (pl["metric"]) {
         try {
           p.metric = parse_metric(text(pl["metric"], "planner.metric"));
@@ -417,6 +421,7 @@ class CellReader {
       }
       if (pl["collision"]) read_collision(pl["collision"], cell);
       if (pl["proposal"]) read_proposal(pl["proposal"], p.proposal);
+      if (pl["kinematics"]) select_kinematics(pl["kinematics"], cell);
     }
     if (p.dynamics.gear_ratios.size() == 0) p.dynamics.gear_ratios = Eigen::VectorXd::Ones(n);
     return cell;
@@ -500,6 +505,42 @@ class CellReader {
         p.allowed_collisions.emplace_back(x, y);
       }
     }
+  }
+
+  /// `generated`: the compiled closed-form kinematics, checked against the generic
+  /// code on this URDF before it is used.
+  void select_kinematics(const YAML::Node& node, Cell& cell) const {
+    const std::string v = text(node, "planner.kinematics");
+    if (v == "generic") return;
+    if (v != "generated") fail(node, "planner.kinematics", "expected generic or generated, got '" + v + "'");
+    const std::string tool = cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name;
+    const GeneratedKinematics* g = find_generated_kinematics(cell.robot.name, tool);
+    if (!g || g->dof != cell.group.dof()) {
+      fail(node, "planner.kinematics", "no generated kinematics for robot '" + cell.robot.name + "' and tool link '" + tool +
+                                           "' (generate them with cellplan equations --format cpp)");
+    }
+    PlanningGroup with = cell.group;
+    with.generated = g;
+    Rng rng(12345);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> Ja(6, cell.group.dof()), Jb(6, cell.group.dof());
+    double worst = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+      Eigen::VectorXd q(cell.group.dof());
+      for (int a = 0; a < q.size(); ++a) {
+        const double lo = std::isfinite(cell.group.limits.lower()[a]) ? cell.group.limits.lower()[a] : -M_PI;
+        const double hi = std::isfinite(cell.group.limits.upper()[a]) ? cell.group.limits.upper()[a] : M_PI;
+        q[a] = rng.uniform(lo, hi);
+      }
+      Pose Xa, Xb;
+      tool_pose_and_jacobian(cell.robot, cell.group, q, Xa, Ja);
+      tool_pose_and_jacobian(cell.robot, with, q, Xb, Jb);
+      worst = std::max({worst, (Xa.matrix() - Xb.matrix()).cwiseAbs().maxCoeff(), (Ja - Jb).cwiseAbs().maxCoeff()});
+    }
+    if (worst > 1e-12) {
+      fail(node, "planner.kinematics", "the generated kinematics of '" + cell.robot.name + "' do not match this URDF (differ by " +
+                                           format(worst) + "); regenerate them");
+    }
+    cell.group.generated = g;
   }
 
   void read_proposal(const YAML::Node& node, ProposalOptions& o) const {

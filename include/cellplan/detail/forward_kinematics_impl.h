@@ -1,11 +1,23 @@
 #pragma once
 // Template body of tool_pose_and_jacobian; included by forward_kinematics.h.
 
+#include "cellplan/generated_kinematics.h"
+
 namespace cellplan {
 
 template <typename JacobianMatrix>
 void tool_pose_and_jacobian(const RobotModel& model, const PlanningGroup& group,
                             const Eigen::VectorXd& q, Pose& X_WT, JacobianMatrix& J) {
+  if (group.generated) {
+    double p[3], R[9], Jc[6 * kMaxGroupDof];
+    group.generated->tool_pose_jacobian(q.data(), p, R, Jc);
+    X_WT.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    X_WT.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R);
+    for (int a = 0; a < group.dof(); ++a) {
+      for (int i = 0; i < 6; ++i) J(i, a) = Jc[6 * a + i];
+    }
+    return;
+  }
   // Pass 1: pose of each chain joint frame; remember axis and origin in W.
   constexpr int kMax = kMaxGroupDof;
   Eigen::Vector3d axis_W[kMax];
