@@ -41,6 +41,7 @@ add_library(cellplan_core
   src/core/time_scaling.cpp
   src/core/dynamics.cpp
   src/core/planner.cpp
+  src/core/workspace.cpp
   src/generated/registry.cpp
   src/generated/paper_arm.cpp
 )

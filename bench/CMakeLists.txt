@@ -18,3 +18,8 @@ add_executable(scaling_study scaling_study.cpp)
 target_link_libraries(scaling_study PRIVATE cellplan_io cellplan_collision)
 target_compile_definitions(scaling_study PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(scaling_study)
+
+add_executable(cellplan_symbolic_bench symbolic_bench.cpp)
+target_link_libraries(cellplan_symbolic_bench PRIVATE cellplan_io cellplan_symbolic benchmark::benchmark)
+target_compile_definitions(cellplan_symbolic_bench PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(cellplan_symbolic_bench)

@@ -9,6 +9,7 @@
 #include "cellplan/time_scaling.h"
 #include "cellplan/urdf_loader.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/generated_kinematics.h"
 #include "cellplan/ik_all_solutions.h"
 #include "cellplan/planner.h"
 #include "cellplan/random.h"
@@ -46,6 +47,60 @@ void BM_ToolJacobian(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ToolJacobian);
+
+// The same through the generated closed-form code (planner.kinematics: generated).
+void BM_ToolJacobianGenerated(benchmark::State& state) {
+  const Cell& cell = paper_cell();
+  PlanningGroup group = cell.group;
+  group.generated = find_generated_kinematics("paper_arm", "tip");
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, 4);
+  Pose X;
+  Eigen::VectorXd q(4);
+  q << 1.0, -0.8, 3.8, 1.7;
+  for (auto _ : state) {
+    tool_pose_and_jacobian(cell.robot, group, q, X, J);
+    benchmark::DoNotOptimize(J.data());
+  }
+}
+BENCHMARK(BM_ToolJacobianGenerated);
+
+void BM_MassMatrixGeneric(benchmark::State& state) {
+  const Cell& cell = paper_cell();
+  Eigen::VectorXd q(4);
+  q << 1.0, -0.8, 3.8, 1.7;
+  for (auto _ : state) benchmark::DoNotOptimize(mass_matrix(cell.robot, q)(0, 0));
+}
+BENCHMARK(BM_MassMatrixGeneric);
+
+void BM_MassMatrixGenerated(benchmark::State& state) {
+  const GeneratedKinematics* g = find_generated_kinematics("paper_arm", "tip");
+  const double q[4] = {1.0, -0.8, 3.8, 1.7};
+  double M[16];
+  for (auto _ : state) {
+    g->mass_matrix(q, M);
+    benchmark::DoNotOptimize(M[0]);
+  }
+}
+BENCHMARK(BM_MassMatrixGenerated);
+
+void BM_ChristoffelGeneric(benchmark::State& state) {
+  const Cell& cell = paper_cell();
+  Eigen::VectorXd q(4);
+  q << 1.0, -0.8, 3.8, 1.7;
+  for (auto _ : state) benchmark::DoNotOptimize(lagrange_terms(cell.robot, q, standard_gravity()).christoffel[0](0, 0));
+}
+BENCHMARK(BM_ChristoffelGeneric)->Unit(benchmark::kMicrosecond);
+
+void BM_ChristoffelGenerated(benchmark::State& state) {
+  const GeneratedKinematics* g = find_generated_kinematics("paper_arm", "tip");
+  const double q[4] = {1.0, -0.8, 3.8, 1.7};
+  double G[64];
+  for (auto _ : state) {
+    g->christoffel(q, G);
+    benchmark::DoNotOptimize(G[0]);
+  }
+}
+BENCHMARK(BM_ChristoffelGenerated)->Unit(benchmark::kMicrosecond);
 
 // All configurations of one support point (P6), without and with continuation
 // seeds from the previous point's configurations.

@@ -23,6 +23,7 @@ set(CELLPLAN_TESTS
   mesh_loader_test
   proposal_test
   symbolic_test
+  workspace_test
   dynamics_test
   cli_test
 )

@@ -305,12 +305,12 @@ TEST_F(Cli, UnreachablePointIsAnOrdinaryOutcome) {
 }
 
 TEST_F(Cli, PointOutsideJointLimitsIsDiagnosedAsSuch) {
-  // Behind the column (r < 0 in the arm's plane): reachable only with |q2| > pi/2.
+  // Behind the column (r < 0 in the arm's plane): the position is reachable by turning the
+  // column, the hand orientation only with |q2| > pi/2.
   const std::string cell = write("behind.yaml", replace(paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: -0.40,  zeta: 0.40"));
   const CliRun r = plan(cell, dir_ + "/behind");
   EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_NE(r.output.find("only outside the joint limits"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("q2 = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("not with the required hand orientation"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -19,6 +19,8 @@ using testing::kL2;
 using testing::kL3;
 using testing::kL4;
 
+std::string read_file(const std::string& path);
+
 double pose_error(const RobotModel& model, const PlanningGroup& group, const PoseTarget& t,
                   const Eigen::VectorXd& q) {
   const Pose X = tool_pose(model, group, q);
@@ -180,15 +182,32 @@ TEST(Elmo, UnreachablePointsAreDiagnosed) {
     EXPECT_NE(d.message.find("outside the workspace"), std::string::npos);
   }
   {
-    // Behind the column at r = -0.4: needs the shoulder beyond q2 = ±pi/2.
+    // Behind the column at r = -0.4 with the hand's y axis along e_θ(1.0): the position
+    // is reachable by turning the column half a turn, the orientation only with the
+    // shoulder beyond q2 = ±π/2.
     const PoseTarget t = target(-0.4, 0.45, 1.0, 0.0);
     Rng rng(1);
     const IkResult r = ik_all_solutions(cell.robot, cell.group, t, cell.planner.ik, {}, rng);
     EXPECT_TRUE(r.configurations.empty());
     const auto d = diagnose_unreachable(cell.robot, cell.group, t, cell.planner.ik, r, rng);
-    EXPECT_EQ(d.reason, Unreachability::kOutsideJointLimits);
-    EXPECT_NE(d.message.find("q2 = "), std::string::npos) << d.message;
+    EXPECT_EQ(d.reason, Unreachability::kOrientationOutsideJointLimits);
+    EXPECT_NE(d.message.find("not with the required hand orientation"), std::string::npos) << d.message;
     EXPECT_LT(pose_error(cell.robot, cell.group, t, d.q_unlimited), 1e-9);
+  }
+  {
+    // The column limited to [0, π/2]: a point at θ = π, 0.45 m out, needs q1 = π.
+    std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
+    const std::string from = R"(<limit lower="0" upper="6.283185307179586" velocity="2.0" effort="60"/>)";
+    urdf.replace(urdf.find(from), from.size(), R"(<limit lower="0" upper="1.5707963267948966" velocity="2.0" effort="60"/>)");
+    const RobotModel model = parse_urdf(urdf, testing::source_path("cells/robots/x.urdf"));
+    const PlanningGroup group = *make_planning_group(model, "tip");
+    const PoseTarget t = target(0.45, 0.45, M_PI, 0.0);
+    Rng rng(1);
+    const IkResult r = ik_all_solutions(model, group, t, cell.planner.ik, {}, rng);
+    EXPECT_TRUE(r.configurations.empty());
+    const auto d = diagnose_unreachable(model, group, t, cell.planner.ik, r, rng);
+    EXPECT_EQ(d.reason, Unreachability::kOutsideJointLimits);
+    EXPECT_NE(d.message.find("q1 = "), std::string::npos) << d.message;
   }
 }
 

@@ -69,6 +69,8 @@ enum class Unreachability {
   kReachable,
   kOutsideWorkspace,    ///< no q in R^n reaches the target
   kOutsideJointLimits,  ///< some q reaches it, none within the joint limits
+  /// The position is reachable within the limits, the required orientation is not.
+  kOrientationOutsideJointLimits,
 };
 
 struct ReachabilityDiagnosis {

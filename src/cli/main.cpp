@@ -19,6 +19,10 @@
 #include "cellplan/planner.h"
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/symbolic_model.h"
+#include "cellplan/atomic_file.h"
+#include "cellplan/json.h"
+#include "cellplan/workspace.h"
+#include <filesystem>
 
 namespace {
 
@@ -33,6 +37,9 @@ const char* kUsage =
     "                        the whole plan N times (default 10): median/min/max per stage;\n"
     "                        --ompl-log also benchmarks OMPL's planners on the cell's joint-space\n"
     "                        query and writes OMPL's benchmark log (Planner Arena reads it)\n"
+    "  workspace CELL --out DIR [--samples N] [--link LINK]\n"
+    "                        the reachable positions within the joint limits: workspace.csv\n"
+    "                        (points) and workspace.json (the r-zeta section)\n"
     "  equations CELL [--symbols] [--format text|latex|cpp] [--name NAME]\n"
     "                        the robot's kinematics and equations of motion in closed form\n"
     "options:\n"
@@ -50,6 +57,8 @@ struct Args {
   bool json = false;
   int repeat = 10;
   bool symbols = false;
+  int samples = 50000;
+  std::string link;
   std::string format = "text", name;
   std::string ompl_log;
   int ompl_runs = 10;
@@ -82,6 +91,14 @@ Args parse_args(int argc, char** argv) {
         throw cellplan::InputError("", 0, "--format", "expected text, latex or cpp, got '" + a.format + "'");
       }
     } else if (s == "--name") a.name = value(s);
+    else if (s == "--link") a.link = value(s);
+    else if (s == "--samples") {
+      const std::string v = value(s);
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || n < 1 || n > 100000000) throw cellplan::InputError("", 0, s, "expected a count, got '" + v + "'");
+      a.samples = static_cast<int>(n);
+    }
     else if (s == "--repeat" || s == "--ompl-runs") {
       const std::string v = value(s);
       char* end = nullptr;
@@ -104,10 +121,13 @@ Args parse_args(int argc, char** argv) {
   if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file");
   a.command = positional[0];
   a.cell = positional[1];
-  if (a.command != "plan" && a.command != "check" && a.command != "bench" && a.command != "equations") {
+  if (a.command != "plan" && a.command != "check" && a.command != "bench" && a.command != "equations" &&
+      a.command != "workspace") {
     throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
   }
-  if (a.command == "plan" && a.out.empty()) throw cellplan::InputError("", 0, "--out", "plan needs --out DIR");
+  if ((a.command == "plan" || a.command == "workspace") && a.out.empty()) {
+    throw cellplan::InputError("", 0, "--out", a.command + " needs --out DIR");
+  }
   return a;
 }
 
@@ -133,6 +153,40 @@ int main(int argc, char** argv) {
       }
     }
     if (args.seed) cell.planner.seed = *args.seed;
+    if (args.command == "workspace") {
+      cellplan::WorkspaceOptions options;
+      options.samples = args.samples;
+      options.seed = cell.planner.seed;
+      if (!args.link.empty()) {
+        options.link = cell.robot.link_index(args.link);
+        if (options.link < 0) throw cellplan::InputError("", 0, "--link", "link '" + args.link + "' is not in the URDF");
+      }
+      const cellplan::Workspace w = cellplan::sample_workspace(cell.robot, cell.group, options);
+      std::string csv = "x,y,z\n";
+      for (const Eigen::Vector3d& p : w.points) {
+        csv += cellplan::format_number(p.x()) + "," + cellplan::format_number(p.y()) + "," + cellplan::format_number(p.z()) + "\n";
+      }
+      cellplan::Json j = cellplan::Json::object();
+      j.set("cell", cell.name);
+      j.set("link", cell.robot.links[static_cast<std::size_t>(options.link >= 0 ? options.link : cell.group.tool_link)].name);
+      j.set("samples", args.samples);
+      j.set("r_min", w.r_min);
+      j.set("zeta_min", w.zeta_min);
+      j.set("resolution", w.resolution);
+      cellplan::Json cells = cellplan::Json::array();
+      for (const auto& col : w.occupied) {
+        std::vector<int> v(col.begin(), col.end());
+        cells.push(cellplan::Json::array_of(v));
+      }
+      j.set("section", cells);
+      std::filesystem::create_directories(args.out);
+      cellplan::write_file_atomically(args.out + "/workspace.csv", csv);
+      cellplan::write_file_atomically(args.out + "/workspace.json", j.dump());
+      if (!args.quiet) std::cout << "workspace of " << cell.name << ": " << w.points.size() << " samples, section "
+                                 << w.occupied.size() << " x " << (w.occupied.empty() ? 0 : w.occupied[0].size())
+                                 << " cells of " << w.resolution << " m, written to " << args.out << "\n";
+      return kOk;
+    }
     if (args.command == "equations") {
       cellplan::SymbolicOptions options;
       options.symbols = args.symbols;

@@ -378,6 +378,17 @@ ReachabilityDiagnosis diagnose_unreachable(const RobotModel& model, const Planni
            "limits (smallest residual F = "
         << unlimited.best_residual << ", i.e. " << std::sqrt(unlimited.best_residual)
         << " in position/rotation units)";
+  } else if (target.R_WT && [&] {
+               // Is the position alone reachable within the limits? Then it is the hand
+               // orientation the limits forbid.
+               PoseTarget position_only = target;
+               position_only.R_WT.reset();
+               return !ik_all_solutions(model, group, position_only, options, {}, rng).configurations.empty();
+             }()) {
+    d.reason = Unreachability::kOrientationOutsideJointLimits;
+    d.q_unlimited = unlimited.configurations.front().q;
+    msg << "the position is reachable within the joint limits, but not with the required hand orientation "
+           "(it is reachable only outside the limits)";
   } else {
     d.reason = Unreachability::kOutsideJointLimits;
     const Configuration& c = unlimited.configurations.front();

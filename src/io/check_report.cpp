@@ -50,7 +50,9 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
     }
     std::string reach = "yes";
     if (p.diagnosis) {
-      reach = p.diagnosis->reason == Unreachability::kOutsideWorkspace ? "no: outside workspace" : "no: joint limits";
+      reach = p.diagnosis->reason == Unreachability::kOutsideWorkspace     ? "no: outside workspace"
+              : p.diagnosis->reason == Unreachability::kOutsideJointLimits ? "no: joint limits"
+                                                                           : "no: orientation (limits)";
     }
     out << std::left << std::setw(16) << (p.point.label + (p.point.inserted ? " (ins)" : "")) << std::right << std::setw(6)
         << p.point.lambda << "   " << std::left << std::setw(26) << reach << std::right << std::setw(14)

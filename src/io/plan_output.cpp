@@ -62,9 +62,9 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     p.set("local_searches", r.ik.local_searches);
     if (r.diagnosis) {
       Json d = Json::object();
-      d.set("reason", r.diagnosis->reason == Unreachability::kOutsideWorkspace
-                          ? "outside_workspace"
-                          : "outside_joint_limits");
+      d.set("reason", r.diagnosis->reason == Unreachability::kOutsideWorkspace         ? "outside_workspace"
+                      : r.diagnosis->reason == Unreachability::kOutsideJointLimits     ? "outside_joint_limits"
+                                                                                        : "orientation_outside_joint_limits");
       d.set("message", r.diagnosis->message);
       p.set("unreachable", d);
     }
