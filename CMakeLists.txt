@@ -63,6 +63,8 @@ add_library(cellplan_io
   src/io/mesh_loader.cpp
   src/io/check_report.cpp
   src/io/bench_report.cpp
+  src/io/report.cpp
+  src/io/report_html.cpp
 )
 add_library(cellplan::io ALIAS cellplan_io)
 target_compile_features(cellplan_io PUBLIC cxx_std_17)

@@ -16,6 +16,7 @@ PACKAGES=(
   liborocos-kdl-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  libjs-three chromium
 )
 
 missing=()

@@ -24,6 +24,7 @@ set(CELLPLAN_TESTS
   proposal_test
   symbolic_test
   workspace_test
+  report_test
   dynamics_test
   cli_test
 )
@@ -43,3 +44,4 @@ target_link_libraries(collision_planner_test PRIVATE cellplan_collision)
 target_link_libraries(proposal_test PRIVATE cellplan_collision cellplan_curves)
 add_dependencies(proposal_test cellplan)
 target_link_libraries(symbolic_test PRIVATE cellplan_symbolic)
+add_dependencies(report_test cellplan)

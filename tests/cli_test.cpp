@@ -102,7 +102,8 @@ TEST_F(Cli, PlansThePaperCell) {
   // No temporary file is left behind.
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(out)) files.insert(e.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{"plan.json", "trajectory.csv"}));
+  EXPECT_EQ(files, (std::set<std::string>{"plan.json", "trajectory.csv", "report.html", "report_data.js", "three.min.js",
+                                          "OrbitControls.js"}));
 }
 
 TEST_F(Cli, SameCellAndSeedGiveTheSamePlanBitForBit) {

@@ -195,6 +195,7 @@ struct Plan {
   TrajectorySamples samples;
   DynamicsSummary dynamics;
   CollisionSummary collision;
+  std::vector<std::uint8_t> edge_state;    ///< per edge of the last graph: 0 unchecked, 1 free, 2 blocked
   std::vector<DeviationReport> deviation;  ///< per planned elementary motion (k → k+1)
   DeviationReport trajectory_deviation;    ///< of the timed spline motion
   int insertions = 0;

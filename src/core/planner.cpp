@@ -657,6 +657,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     }
     break;
   }
+  plan.edge_state = edge_state;
   plan.timings.push_back({"elmo", ms_elmo});
   plan.timings.push_back({"insertion", ms_insertion});
   plan.timings.push_back({"graph", ms_graph});

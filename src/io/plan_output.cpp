@@ -7,6 +7,7 @@
 
 #include "cellplan/atomic_file.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/report.h"
 
 namespace cellplan {
 
@@ -258,6 +259,7 @@ void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& pl
   const std::filesystem::path d(dir);
   // The trajectory first: plan.json, written last, marks a complete set.
   if (plan.timing) write_file_atomically((d / "trajectory.csv").string(), trajectory_csv(cell, plan));
+  write_report(dir, cell, plan);
   write_file_atomically((d / "plan.json").string(), plan_to_json(cell, plan).dump());
 }
 

@@ -1,0 +1,262 @@
+// The report page: static HTML and JavaScript; the plan's data comes from
+// report_data.js beside it (file:// pages cannot fetch JSON), three.js from its own files.
+namespace cellplan::detail {
+extern const char* const kReportHtml;
+const char* const kReportHtml = R"HTML(<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>cellplan report</title>
+<style>
+body { font-family: sans-serif; margin: 24px; color: #222; max-width: 1200px; }
+h1 { margin-bottom: 4px; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 4px; margin-top: 32px; }
+table { border-collapse: collapse; font-size: 14px; } td, th { border: 1px solid #ddd; padding: 3px 8px; text-align: right; }
+th { background: #f0f0f0; } td.l, th.l { text-align: left; }
+.ok { color: #176317; font-weight: bold; } .bad { color: #a00; font-weight: bold; }
+.plot { display: inline-block; margin: 6px; } svg text { font-size: 11px; fill: #333; }
+#view canvas { border: 1px solid #ccc; } #controls { margin: 8px 0; } #slider { width: 600px; vertical-align: middle; }
+.note { color: #666; font-size: 13px; }
+</style></head><body>
+<h1 id="title">cellplan report</h1><div id="file" class="note"></div>
+<h2>Verdict</h2><div id="verdict"></div>
+<h2>Key figures</h2><table id="figures"></table>
+<h2>Support points</h2><table id="points"></table>
+<h2>Motion and drive torques</h2><div id="plots"></div>
+<h2>Configurations in the r&ndash;&zeta; plane (Bild 10)</h2><div id="arms"></div>
+<h2>The graph &Gamma;<sub>L</sub> and the MINPATH</h2><div id="graph"></div>
+<h2>Workspace section with C</h2><div id="workspace"></div>
+<h2>3-D view of the cell</h2>
+<div id="view"><canvas id="canvas" width="960" height="560"></canvas></div>
+<div id="controls"><button id="play">Play</button> <input type="range" id="slider" min="0" max="0" value="0" step="1"> <span id="time"></span></div>
+<div class="note">Drag to orbit, scroll to zoom. Curve C: grey; support points: given (blue), inserted (orange), proposed (green).</div>
+<pre id="selftest"></pre>
+<script>
+window.__errors = [];
+window.addEventListener('error', function (e) { window.__errors.push(String(e.message || e)); });
+(function () { var ce = console.error; console.error = function () { window.__errors.push(Array.prototype.join.call(arguments, ' ')); ce.apply(console, arguments); }; })();
+</script>
+<script src="report_data.js"></script>
+<script src="three.min.js"></script>
+<script src="OrbitControls.js"></script>
+<script>
+(function () {
+'use strict';
+var R = window.CELLPLAN_REPORT;
+var SVG = 'http://www.w3.org/2000/svg';
+var COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
+function el(tag, attrs, text) { var e = document.createElement(tag); for (var k in attrs || {}) e.setAttribute(k, attrs[k]); if (text !== undefined) e.textContent = text; return e; }
+function sv(tag, attrs) { var e = document.createElementNS(SVG, tag); for (var k in attrs || {}) e.setAttribute(k, attrs[k]); return e; }
+function fmt(x, d) { return x === null || x === undefined ? '—' : Number(x).toFixed(d === undefined ? 3 : d); }
+function row(table, cells, header) { var tr = el('tr'); cells.forEach(function (c, i) { tr.appendChild(el(header ? 'th' : 'td', i === 0 ? {'class': 'l'} : {}, c)); }); table.appendChild(tr); }
+
+// Verdict, figures, points.
+document.getElementById('title').textContent = 'cellplan report: ' + R.cell;
+document.getElementById('file').textContent = R.file + ' — status ' + R.status;
+var vd = document.getElementById('verdict');
+vd.appendChild(el('div', {'class': R.verdict.deployable ? 'ok' : 'bad', id: 'verdict-text'}, R.verdict.deployable ? 'DEPLOYABLE' : 'NOT DEPLOYABLE'));
+var ul = el('ul'); R.verdict.reasons.concat(R.warnings).forEach(function (r) { ul.appendChild(el('li', {}, r)); }); vd.appendChild(ul);
+if (R.verdict.joints.length) {
+  var jt = el('table'); row(jt, ['joint', 'margin to lower', 'margin to upper', 'peak |q̇|/v_max', 'peak |τ|/limit'], true);
+  R.verdict.joints.forEach(function (j) { row(jt, [j.joint, fmt(j.margin_to_lower), fmt(j.margin_to_upper), fmt(j.velocity_ratio), fmt(j.torque_ratio)]); });
+  vd.appendChild(jt);
+}
+var f = R.figures, ft = document.getElementById('figures');
+row(ft, ['figure', 'value'], true);
+row(ft, ['cycle time [s]', fmt(f.cycle_time)]);
+row(ft, ['gain of the planned sequence over the slowest alternative', f.gain_over_alternatives === null ? '—' : fmt(100 * f.gain_over_alternatives, 1) + ' %']);
+row(ft, ['minimum clearance [m]', fmt(f.min_clearance, 4) + (f.min_clearance_bodies ? ' (' + f.min_clearance_bodies + ')' : '')]);
+row(ft, ['support points inserted', String(f.insertions)]);
+if (f.peak_torque) R.joint_names.forEach(function (n, a) { row(ft, ['peak torque ' + n + ' [N·m] (limit)', fmt(f.peak_torque[a], 2) + ' (' + fmt(f.effort_limits[a], 1) + ')']); });
+Object.keys(f.timings_ms).forEach(function (k) { row(ft, ['planning time: ' + k + ' [ms]', fmt(f.timings_ms[k], 2)]); });
+var pt = document.getElementById('points');
+row(pt, ['point', 'λ', 'kind', 'reachable', 'configurations', 'collision-free'], true);
+R.support_points.forEach(function (p) {
+  row(pt, [p.label, fmt(p.lambda), p.kind, p.reachable ? 'yes' : 'no: ' + p.reason, String(p.configurations), String(p.feasible.filter(function (x) { return x; }).length)]);
+});
+
+// A line plot as SVG: series over t, limits dashed, support-point times marked.
+function plot(parent, title, t, ys, limits, marks) {
+  var W = 560, H = 240, L = 50, B = 30, T = 20, Rt = 10;
+  var s = sv('svg', {width: W, height: H, 'class': 'plot'});
+  var lo = Infinity, hi = -Infinity;
+  ys.forEach(function (y) { y.forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); }); });
+  // A limit is ±l, or a pair [lower, upper].
+  function bounds(l) { if (l === null || l === undefined) return []; return (Array.isArray(l) ? l : [-Math.abs(l), Math.abs(l)]).filter(function (v) { return v !== null && isFinite(v); }); }
+  (limits || []).forEach(function (l) { bounds(l).forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); }); });
+  if (!(hi > lo)) { hi = lo + 1; }
+  var t0 = t[0], t1 = t[t.length - 1] > t0 ? t[t.length - 1] : t0 + 1;
+  function X(v) { return L + (v - t0) / (t1 - t0) * (W - L - Rt); }
+  function Y(v) { return T + (hi - v) / (hi - lo) * (H - T - B); }
+  s.appendChild(sv('rect', {x: L, y: T, width: W - L - Rt, height: H - T - B, fill: '#fff', stroke: '#999'}));
+  (marks || []).forEach(function (m) { s.appendChild(sv('line', {x1: X(m), x2: X(m), y1: T, y2: H - B, stroke: '#ddd'})); });
+  if (lo < 0 && hi > 0) s.appendChild(sv('line', {x1: L, x2: W - Rt, y1: Y(0), y2: Y(0), stroke: '#bbb'}));
+  ys.forEach(function (y, a) {
+    var d = y.map(function (v, i) { return (i ? 'L' : 'M') + X(t[i]).toFixed(1) + ' ' + Y(v).toFixed(1); }).join(' ');
+    s.appendChild(sv('path', {d: d, fill: 'none', stroke: COLORS[a % COLORS.length], 'stroke-width': 1.5, 'class': 'series'}));
+    bounds(limits ? limits[a] : null).forEach(function (v) {
+      s.appendChild(sv('line', {x1: L, x2: W - Rt, y1: Y(v), y2: Y(v), stroke: COLORS[a % COLORS.length], 'stroke-dasharray': '4 3', 'class': 'limit'}));
+    });
+  });
+  var tx = sv('text', {x: L, y: 14}); tx.textContent = title; s.appendChild(tx);
+  [lo, hi].forEach(function (v) { var e = sv('text', {x: 4, y: Y(v) + 4}); e.textContent = v.toPrecision(3); s.appendChild(e); });
+  var e1 = sv('text', {x: W - 60, y: H - 8}); e1.textContent = 't [s] ' + t1.toFixed(2); s.appendChild(e1);
+  R.joint_names.forEach(function (n, a) { var e = sv('text', {x: L + 8 + 60 * a, y: H - B - 6, fill: COLORS[a % COLORS.length]}); e.textContent = n; s.appendChild(e); });
+  parent.appendChild(s);
+}
+var plots = document.getElementById('plots');
+if (R.trajectory) {
+  var tr = R.trajectory;
+  plot(plots, 'q(t) [rad], joint limits dashed', tr.t, tr.q, tr.lower.map(function (lo, a) { return [lo, tr.upper[a]]; }), tr.knots);
+  plot(plots, 'q̇(t) [rad/s], ±v_max dashed', tr.t, tr.qd, tr.v_max, tr.knots);
+  plot(plots, 'q̈(t) [rad/s²]' + (tr.a_max ? ', ±a_max dashed' : ''), tr.t, tr.qdd, tr.a_max, tr.knots);
+  plot(plots, 'drive torques [N·m], ±effort limit dashed', tr.t, tr.tau, tr.effort, tr.knots);
+} else {
+  plots.appendChild(el('p', {'class': 'bad'}, 'Not planned: ' + R.diagnosis.join(' — ')));
+}
+
+// r–ζ projections of the configurations (Bild 10), the planned one bold.
+function frame2d(parent, W, H, xr, yr, draw) {
+  var s = sv('svg', {width: W, height: H});
+  s.appendChild(sv('rect', {x: 0, y: 0, width: W, height: H, fill: '#fff', stroke: '#999'}));
+  var sx = (W - 40) / (xr[1] - xr[0]), sy = (H - 40) / (yr[1] - yr[0]), sc = Math.min(sx, sy);
+  function X(v) { return 30 + (v - xr[0]) * sc; } function Y(v) { return H - 20 - (v - yr[0]) * sc; }
+  draw(s, X, Y, sc); parent.appendChild(s); return s;
+}
+if (R.arm_sections.length) {
+  var rmax = 0.1, zmin = 0, zmax = 0.1;
+  R.arm_sections.forEach(function (l) { l.forEach(function (poly) { poly.forEach(function (p) { rmax = Math.max(rmax, p[0]); zmin = Math.min(zmin, p[1]); zmax = Math.max(zmax, p[1]); }); }); });
+  frame2d(document.getElementById('arms'), 560, 420, [0, rmax * 1.05], [zmin, zmax * 1.05], function (s, X, Y) {
+    var planned = R.graph && R.graph.planned;
+    R.arm_sections.forEach(function (layer, k) {
+      layer.forEach(function (poly, j) {
+        var chosen = planned && planned[k] === j;
+        s.appendChild(sv('polyline', {points: poly.map(function (p) { return X(p[0]).toFixed(1) + ',' + Y(p[1]).toFixed(1); }).join(' '),
+          fill: 'none', stroke: chosen ? '#1f77b4' : COLORS[(j + 1) % COLORS.length], 'stroke-width': chosen ? 2.5 : 1, opacity: chosen ? 1 : 0.5, 'class': 'arm'}));
+      });
+    });
+  });
+}
+
+// Γ_L: nodes per support point, edges free (grey), blocked (red), unchecked (dotted), the MINPATH (blue), the plan (green).
+if (R.graph) {
+  var g = R.graph, K = g.layer_sizes.length, S = Math.max.apply(null, g.layer_sizes);
+  var GW = Math.min(1100, 60 + 40 * K), GH = 60 + 50 * S;
+  var gs = sv('svg', {width: GW, height: GH}); gs.appendChild(sv('rect', {x: 0, y: 0, width: GW, height: GH, fill: '#fff', stroke: '#999'}));
+  function gx(k) { return 30 + k * (GW - 60) / Math.max(1, K - 1); } function gy(j) { return 30 + j * 50; }
+  g.edges.forEach(function (e) {
+    var st = e[3];
+    gs.appendChild(sv('line', {x1: gx(e[0]), y1: gy(e[1]), x2: gx(e[0] + 1), y2: gy(e[2]), stroke: st === 2 ? '#d62728' : st === 1 ? '#999' : '#ccc',
+      'stroke-dasharray': st === 0 ? '2 3' : '', 'stroke-width': st === 2 ? 1.5 : 1, 'class': 'edge'}));
+  });
+  [[g.minpath, '#1f77b4', 4], [g.planned, '#2ca02c', 2]].forEach(function (p) {
+    if (!p[0]) return;
+    for (var k = 0; k + 1 < p[0].length; ++k) gs.appendChild(sv('line', {x1: gx(k), y1: gy(p[0][k]), x2: gx(k + 1), y2: gy(p[0][k + 1]), stroke: p[1], 'stroke-width': p[2]}));
+  });
+  g.layer_sizes.forEach(function (n, k) {
+    for (var j = 0; j < n; ++j) {
+      var free = R.support_points[k].feasible[j];
+      gs.appendChild(sv('circle', {cx: gx(k), cy: gy(j), r: 5, fill: free ? '#fff' : '#d62728', stroke: '#333', 'class': 'node'}));
+    }
+    var t = sv('text', {x: gx(k) - 8, y: GH - 8}); t.textContent = R.support_points[k].label; gs.appendChild(t);
+  });
+  document.getElementById('graph').appendChild(gs);
+  document.getElementById('graph').appendChild(el('div', {'class': 'note'}, 'Nodes: configuration j at each support point (red: in collision). Edges: free grey, blocked red, unchecked dotted (lazy checking). Blue: MINPATH; green: the planned (fastest) sequence.'));
+}
+
+// The workspace section with C and its support points.
+var W = R.workspace;
+if (W && W.cells.length) {
+  var rr = [W.r_min, W.r_min + W.cells.length * W.resolution], zz = [W.zeta_min, W.zeta_min + W.cells[0].length * W.resolution];
+  frame2d(document.getElementById('workspace'), 560, 480, rr, zz, function (s, X, Y, sc) {
+    W.cells.forEach(function (col, i) { col.forEach(function (c, j) {
+      if (c) s.appendChild(sv('rect', {x: X(W.r_min + i * W.resolution), y: Y(W.zeta_min + (j + 1) * W.resolution), width: W.resolution * sc + 0.5, height: W.resolution * sc + 0.5, fill: '#dde6f0'}));
+    }); });
+    s.appendChild(sv('polyline', {points: R.curve.map(function (p) { return X(Math.hypot(p[0], p[1])).toFixed(1) + ',' + Y(p[2]).toFixed(1); }).join(' '), fill: 'none', stroke: '#555', 'stroke-width': 1.5}));
+    R.support_points.forEach(function (p) {
+      s.appendChild(sv('circle', {cx: X(Math.hypot(p.position[0], p.position[1])), cy: Y(p.position[2]), r: 3,
+        fill: p.kind === 'inserted' ? '#ff7f0e' : p.kind === 'proposed' ? '#2ca02c' : '#1f77b4'}));
+    });
+  });
+}
+
+// The 3-D view.
+var view = {ok: false};
+function setup3d() {
+  if (typeof THREE === 'undefined') { document.getElementById('view').appendChild(el('p', {'class': 'bad'}, 'three.js is not available: no 3-D view.')); return; }
+  var canvas = document.getElementById('canvas');
+  var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true, preserveDrawingBuffer: true});
+  var scene = new THREE.Scene(); scene.background = new THREE.Color(0xf4f4f4);
+  var camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, 0.01, 50);
+  camera.up.set(0, 0, 1); camera.position.set(1.3, -1.1, 1.0);
+  var controls = new THREE.OrbitControls(camera, renderer.domElement); controls.target.set(0, 0.15, 0.3); controls.update();
+  scene.add(new THREE.AmbientLight(0xffffff, 0.55));
+  var sun = new THREE.DirectionalLight(0xffffff, 0.75); sun.position.set(2, -1.5, 3); scene.add(sun);
+  var grid = new THREE.GridHelper(1.6, 16, 0xbbbbbb, 0xdddddd); grid.rotation.x = Math.PI / 2; scene.add(grid);
+  function geometry(m) {
+    var g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute(m.vertices, 3));
+    g.setIndex(m.triangles); g.computeVertexNormals(); return g;
+  }
+  var links = R.links.map(function (l, i) {
+    var group = new THREE.Group(); group.matrixAutoUpdate = false;
+    var mat = new THREE.MeshLambertMaterial({color: [0xe08a2c, 0x4c78a8, 0x72b7b2, 0x54a24b, 0xb279a2][i % 5]});
+    l.meshes.forEach(function (m) { group.add(new THREE.Mesh(geometry(m), mat)); });
+    scene.add(group); return group;
+  });
+  R.objects.forEach(function (o) { scene.add(new THREE.Mesh(geometry(o.mesh), new THREE.MeshLambertMaterial({color: 0x9a9a9a, transparent: true, opacity: 0.85}))); });
+  var cg = new THREE.BufferGeometry(); cg.setAttribute('position', new THREE.Float32BufferAttribute([].concat.apply([], R.curve), 3));
+  scene.add(new THREE.Line(cg, new THREE.LineBasicMaterial({color: 0x444444})));
+  R.support_points.forEach(function (p) {
+    var s = new THREE.Mesh(new THREE.SphereBufferGeometry(0.007, 12, 8), new THREE.MeshBasicMaterial({color: p.kind === 'inserted' ? 0xff7f0e : p.kind === 'proposed' ? 0x2ca02c : 0x1f77b4}));
+    s.position.set(p.position[0], p.position[1], p.position[2]); scene.add(s);
+  });
+  var slider = document.getElementById('slider'), label = document.getElementById('time'), play = document.getElementById('play');
+  slider.max = String(R.frames.length - 1);
+  var frame = 0, playing = false, last = null;
+  function setFrame(i) {
+    frame = Math.max(0, Math.min(R.frames.length - 1, i));
+    links.forEach(function (g, k) { g.matrix.fromArray(R.frames[frame][k]); g.matrixWorldNeedsUpdate = true; });
+    slider.value = String(frame); label.textContent = 't = ' + Number(R.frame_times[frame] || 0).toFixed(3) + ' s';
+    renderer.render(scene, camera);
+  }
+  slider.addEventListener('input', function () { setFrame(parseInt(slider.value, 10)); });
+  play.addEventListener('click', function () { playing = !playing; play.textContent = playing ? 'Pause' : 'Play'; last = null; if (playing && frame >= R.frames.length - 1) setFrame(0); });
+  controls.addEventListener('change', function () { renderer.render(scene, camera); });
+  function tick(now) {
+    if (playing && R.frames.length > 1) {
+      if (last !== null) {
+        var t = (R.frame_times[frame] || 0) + (now - last) / 1000, i = frame;
+        while (i + 1 < R.frames.length && R.frame_times[i + 1] <= t) ++i;
+        if (i === frame && i + 1 >= R.frames.length) { playing = false; play.textContent = 'Play'; } else setFrame(i === frame ? i + 1 : i);
+      }
+      last = now;
+    }
+    requestAnimationFrame(tick);
+  }
+  setFrame(0); requestAnimationFrame(tick);
+  view = {ok: true, renderer: renderer, links: links, setFrame: setFrame, slider: slider};
+}
+setup3d();
+
+// Self-test for the browser test: #selftest.
+if (location.hash === '#selftest') {
+  var result = {errors: window.__errors.slice(), plots: document.querySelectorAll('#plots svg path.series').length,
+                svgs: document.querySelectorAll('svg').length, verdict: document.getElementById('verdict-text').textContent,
+                view: view.ok};
+  if (view.ok) {
+    var gl = view.renderer.getContext(), w = gl.drawingBufferWidth, h = gl.drawingBufferHeight, px = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    var drawn = 0; for (var i = 0; i < px.length; i += 4) { if (Math.abs(px[i] - 244) + Math.abs(px[i + 1] - 244) + Math.abs(px[i + 2] - 244) > 24) ++drawn; }
+    result.canvas_nonblank = drawn / (w * h);
+    var hand = view.links.length - 1;
+    view.slider.value = '0'; view.slider.dispatchEvent(new Event('input'));
+    var a = view.links[hand].matrix.elements.slice();
+    view.slider.value = String(R.frames.length - 1); view.slider.dispatchEvent(new Event('input'));
+    var b = view.links[hand].matrix.elements.slice(), diff = 0;
+    for (var k = 0; k < 16; ++k) diff = Math.max(diff, Math.abs(a[k] - b[k]));
+    result.pose_change = diff; result.frames = R.frames.length;
+  }
+  document.getElementById('selftest').textContent = 'SELFTEST ' + JSON.stringify(result);
+}
+})();
+</script>
+</body></html>
+)HTML";
+}  // namespace cellplan::detail

@@ -1,0 +1,97 @@
+// The plan report opened in a real browser (headless Chromium, Debian's package): no
+// console errors, the plots and the 3-D canvas are there and drawn, the time slider
+// moves the robot; a failed plan's report still opens and shows what blocked.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Chromium as the probe runs it: headless, software WebGL, no network chatter.
+std::string chromium(const std::string& dir, const std::string& args) {
+  return "chromium --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader "
+         "--disable-background-networking --disable-component-update --disable-sync --no-first-run "
+         "--disable-quic --user-data-dir=" + dir + "/chromium-profile --virtual-time-budget=8000 " + args;
+}
+
+/// The page's self-test result (#selftest), as the JSON text it prints.
+std::string selftest(const std::string& report_dir) {
+  std::string dom;
+  testing::run_command(chromium(report_dir, "--dump-dom 'file://" + report_dir + "/report.html#selftest'") + " 2>/dev/null", &dom);
+  const auto at = dom.find("SELFTEST {");
+  if (at == std::string::npos) return "";
+  return dom.substr(at + 9, dom.find('<', at) - at - 9);
+}
+
+double number_after(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return -1;
+  return std::stod(json.substr(at + key.size() + 3));
+}
+
+TEST(Report, PaperCellReportWorksInABrowser) {
+  const std::string dir = testing::make_temp_dir();
+  std::string out;
+  ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + testing::source_path("cells/paper_pick_place.yaml") +
+                                     " --out " + dir + " --quiet", &out), 0) << out;
+  for (const char* f : {"report.html", "report_data.js", "three.min.js", "OrbitControls.js"}) {
+    EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+  }
+  // Self-contained: nothing fetched from the network.
+  const std::string html = read_file(dir + "/report.html");
+  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  const std::string r = selftest(dir);
+  ASSERT_FALSE(r.empty()) << "the page did not run its self-test";
+  EXPECT_NE(r.find("\"errors\":[]"), std::string::npos) << r;
+  EXPECT_GE(number_after(r, "plots"), 16);  // 4 plots × 4 joints
+  EXPECT_NE(r.find("\"view\":true"), std::string::npos) << r;
+  EXPECT_GT(number_after(r, "canvas_nonblank"), 0.02) << r;  // robot and cell drawn
+  EXPECT_GT(number_after(r, "pose_change"), 1e-3) << r;     // the slider moves the robot
+  EXPECT_NE(r.find("\"verdict\":\"DEPLOYABLE\""), std::string::npos) << r;
+  // A screenshot that is not blank.
+  testing::run_command(chromium(dir, "--window-size=1280,4200 --screenshot=" + dir + "/shot.png 'file://" + dir + "/report.html'") +
+                           " 2>/dev/null", &out);
+  ASSERT_TRUE(fs::exists(dir + "/shot.png"));
+  EXPECT_GT(fs::file_size(dir + "/shot.png"), 100000u);
+  fs::remove_all(dir);
+}
+
+TEST(Report, AFailedPlanStillShowsWhatBlocked) {
+  const std::string dir = testing::make_temp_dir();
+  std::string text = read_file(testing::source_path("cells/paper_pick_place.yaml"));
+  auto rep = [&](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
+  rep("urdf: robots/paper_arm.urdf", "urdf: " + testing::source_path("cells/robots/paper_arm.urdf"));
+  rep("mesh: ../meshes/tray.stl", "mesh: " + testing::source_path("meshes/tray.stl"));
+  rep("mesh: ../meshes/obstacle.stl", "mesh: " + testing::source_path("meshes/obstacle.stl"));
+  rep("{r: 0.28,  zeta: 0.40", "{r: 0.90,  zeta: 0.40");  // P6 out of reach
+  std::ofstream(dir + "/far.yaml") << text;
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + dir + "/far.yaml --out " + dir + "/out --quiet", &out), 1);
+  const std::string r = selftest(dir + "/out");
+  ASSERT_FALSE(r.empty());
+  EXPECT_NE(r.find("\"errors\":[]"), std::string::npos) << r;
+  EXPECT_NE(r.find("\"verdict\":\"NOT DEPLOYABLE\""), std::string::npos) << r;
+  std::string dom;
+  testing::run_command(chromium(dir + "/out", "--dump-dom 'file://" + dir + "/out/report.html'") + " 2>/dev/null", &dom);
+  EXPECT_NE(dom.find("support point P6"), std::string::npos);
+  EXPECT_NE(dom.find("outside the workspace"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cellplan
