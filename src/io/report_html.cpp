@@ -60,7 +60,7 @@ if (R.verdict.joints.length) {
 var f = R.figures, ft = document.getElementById('figures');
 row(ft, ['figure', 'value'], true);
 row(ft, ['cycle time [s]', fmt(f.cycle_time)]);
-row(ft, ['gain of the planned sequence over the slowest alternative', f.gain_over_alternatives === null ? '—' : fmt(100 * f.gain_over_alternatives, 1) + ' %']);
+row(ft, ['largest gain over the alternatives timed', f.gain_over_alternatives === null ? '—' : fmt(100 * f.gain_over_alternatives, 1) + ' %']);
 row(ft, ['minimum clearance [m]', fmt(f.min_clearance, 4) + (f.min_clearance_bodies ? ' (' + f.min_clearance_bodies + ')' : '')]);
 row(ft, ['support points inserted', String(f.insertions)]);
 if (f.peak_torque) R.joint_names.forEach(function (n, a) { row(ft, ['peak torque ' + n + ' [N·m] (limit)', fmt(f.peak_torque[a], 2) + ' (' + fmt(f.effort_limits[a], 1) + ')']); });
