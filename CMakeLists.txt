@@ -42,6 +42,7 @@ add_library(cellplan_core
   src/core/dynamics.cpp
   src/core/planner.cpp
   src/core/workspace.cpp
+  src/core/opw_kinematics.cpp
   src/generated/registry.cpp
   src/generated/paper_arm.cpp
 )

@@ -36,6 +36,9 @@ struct IkOptions {
   double duplicate_tolerance = 1e-6;   ///< max |Δq| for two solutions to be one
   double singular_tolerance = 1e-6;    ///< σ_min/σ_max below this flags a singularity
   bool respect_joint_limits = true;    ///< false: search all of R^n (diagnosis)
+  /// From every solution, searches with one rotary joint turned by π (finds wrist flips
+  /// and elbow partners the random starts missed).
+  bool explore_branches = true;
 };
 
 /// One configuration q_j(k).

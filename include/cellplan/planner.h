@@ -87,6 +87,9 @@ struct Cell {
   /// The task gave pick and place poses (with approach/retreat/via), not a point
   /// list: where the curve between given poses is infeasible, OMPL proposes one.
   bool pick_and_place = false;
+  /// Tool-axis freedom (the paper's dim L_λ > 0): the rotation about the tool's z axis
+  /// is sampled at these angles (rad) and MINPATH chooses it with the configuration.
+  std::vector<double> free_axis_angles;
   std::optional<Eigen::VectorXd> start;  ///< the robot's current joint vector
   PlannerOptions planner;
 };
@@ -244,6 +247,9 @@ TimeScalingResult time_scale_sequence(const Cell& cell, const ConfigurationGraph
 /// form (4.1)-(4.3)), at the output samples; peaks on a denser grid.
 void trajectory_dynamics(const Cell& cell, const TimeScalingResult& timing, TrajectorySamples& samples,
                          DynamicsSummary& summary);
+
+/// ELMO at one target, over the free tool-axis rotations when the cell has them.
+IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vector<Eigen::VectorXd>& seeds, Rng& rng);
 
 /// All configurations of every support point (ELMO over the whole curve), with
 /// continuation when enabled. Exposed for benchmarks and tests.

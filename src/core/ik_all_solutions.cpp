@@ -309,6 +309,47 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     found.push_back(c);
   };
 
+  if (group.opw && target.R_WT && options.respect_joint_limits) {
+    // The analytic path: all 8 OPW branches, each brought into the canonical window of
+    // the joint ranges (copies follow below) and kept if within the limits.
+    Pose X = Pose::Identity();
+    X.linear() = *target.R_WT;
+    X.translation() = target.p_WT;
+    for (const OpwSolution& sol : opw_inverse(*group.opw, X)) {
+      ++result.local_searches;
+      if (!sol.valid) continue;
+      Eigen::VectorXd qa = Eigen::Map<const Eigen::VectorXd>(sol.q.data(), 6);
+      project(coords, qa);
+      bool inside = true;
+      for (int a = 0; a < n; ++a) {
+        inside &= qa[a] >= group.limits.lower()[a] - 1e-12 && qa[a] <= group.limits.upper()[a] + 1e-12;
+      }
+      const double F = goal_function(model, group, target, qa);
+      if (F < result.best_residual) {
+        result.best_residual = F;
+        result.best_q = qa;
+      }
+      if (!inside || !(F < 1e-16)) continue;
+      bool dup = false;
+      for (const Configuration& c : found) dup |= distance(coords, qa, c.q, true) < options.duplicate_tolerance;
+      if (dup) continue;
+      Configuration c;
+      c.q = qa;
+      c.residual = F;
+      c.singular = sol.wrist_singular;
+      found.push_back(c);
+    }
+    for (Configuration& c : found) {
+      const bool wrist = c.singular;
+      flag_singularity(model, group, false, options.singular_tolerance, c);
+      c.singular = c.singular || wrist;
+      add_copies(coords, c, result.configurations);
+    }
+    std::sort(result.configurations.begin(), result.configurations.end(),
+              [](const Configuration& a, const Configuration& b) { return lexicographic_less(a.q, b.q); });
+    return result;
+  }
+
   for (const Eigen::VectorXd& s : seeds) run(s);
 
   // Grid of sub-regions D'_q over the first joints, Monte-Carlo starts in each.
@@ -339,6 +380,19 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     }
   }
 
+  // Branch exploration: from every solution found, half a turn of one rotary joint at a
+  // time. Neighbouring branches of an arm (a wrist flip, the other elbow) sit there,
+  // where random starts are least likely to land when the joint ranges are wide.
+  if (options.explore_branches) {
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      for (int a = 0; a < n; ++a) {
+        if (!coords[static_cast<std::size_t>(a)].periodic) continue;
+        Eigen::VectorXd s = found[i].q;
+        s[a] += M_PI;
+        run(s);
+      }
+    }
+  }
   for (Configuration& c : found) {
     flag_singularity(model, group, !target.R_WT, options.singular_tolerance, c);
     add_copies(coords, c, result.configurations);

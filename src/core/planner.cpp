@@ -48,6 +48,32 @@ const char* to_string(PlanStatus status) {
   return "?";
 }
 
+IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
+  if (cell.free_axis_angles.empty() || !target.R_WT) {
+    return ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, seeds, rng);
+  }
+  // The configuration manifold along the free rotation about the tool's z axis, sampled.
+  IkResult all;
+  all.best_residual = HUGE_VAL;
+  for (double angle : cell.free_axis_angles) {
+    PoseTarget t = target;
+    t.R_WT = *target.R_WT * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    IkResult r = ik_all_solutions(cell.robot, cell.group, t, cell.planner.ik, seeds, rng);
+    all.local_searches += r.local_searches;
+    all.iterations += r.iterations;
+    if (r.best_residual < all.best_residual) {
+      all.best_residual = r.best_residual;
+      all.best_q = r.best_q;
+    }
+    for (Configuration& c : r.configurations) {
+      bool dup = false;
+      for (const Configuration& d : all.configurations) dup |= (c.q - d.q).cwiseAbs().maxCoeff() < cell.planner.ik.duplicate_tolerance;
+      if (!dup) all.configurations.push_back(std::move(c));
+    }
+  }
+  return all;
+}
+
 std::vector<SupportPointResult> elmo(const Cell& cell) {
   std::vector<SupportPointResult> out;
   out.reserve(cell.support_points.size());
@@ -56,7 +82,7 @@ std::vector<SupportPointResult> elmo(const Cell& cell) {
     SupportPointResult r;
     r.point = cell.support_points[k];
     Rng rng(derive_seed(cell.planner.seed, k));
-    r.ik = ik_all_solutions(cell.robot, cell.group, r.point.target, cell.planner.ik, seeds, rng);
+    r.ik = free_axis_ik(cell, r.point.target, seeds, rng);
     if (r.ik.configurations.empty()) {
       r.diagnosis = diagnose_unreachable(cell.robot, cell.group, r.point.target, cell.planner.ik,
                                          r.ik, rng);
@@ -149,7 +175,7 @@ SupportPointResult solve_point(const Cell& cell, const SupportPoint& point, cons
   SupportPointResult r;
   r.point = point;
   Rng rng(derive_seed(cell.planner.seed, stream));
-  r.ik = ik_all_solutions(cell.robot, cell.group, point.target, cell.planner.ik, seeds, rng);
+  r.ik = free_axis_ik(cell, point.target, seeds, rng);
   if (r.ik.configurations.empty()) {
     r.diagnosis = diagnose_unreachable(cell.robot, cell.group, point.target, cell.planner.ik, r.ik, rng);
   }
@@ -499,8 +525,13 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     int pruned = 0;
     // The pure configuration sequences (configuration j at every point), the paper's
     // comparison, are always timed.
+    // Only where every point has the same few configurations does "configuration j
+    // throughout" name one arm branch (the paper's case); else there are none.
     int min_layer = plan.graph.layer_size(0);
-    for (int k = 0; k < plan.graph.num_layers(); ++k) min_layer = std::min(min_layer, plan.graph.layer_size(k));
+    for (int k = 0; k < plan.graph.num_layers(); ++k) {
+      if (plan.graph.layer_size(k) != plan.graph.layer_size(0)) min_layer = 0;
+    }
+    if (min_layer > 8) min_layer = 0;
     for (int j = 0; j < min_layer; ++j) {
       std::vector<int> pure(static_cast<std::size_t>(plan.graph.num_layers()), j);
       if (pure == plan.minpath.sequence) continue;

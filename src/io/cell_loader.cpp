@@ -250,7 +250,7 @@ class CellReader {
 
     // robot
     const YAML::Node robot = require(root, "", "robot");
-    check_keys(robot, "robot", {"urdf", "tool_link"});
+    check_keys(robot, "robot", {"urdf", "tool_link", "ik"});
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
     cell.robot = load_urdf(cell.urdf_path);
     const YAML::Node tool = require(robot, "robot", "tool_link");
@@ -269,6 +269,7 @@ class CellReader {
     }
     cell.group = *group;
     if (cell.group.dof() == 0) fail(tool, "robot.tool_link", "no movable joint moves this link");
+    if (robot["ik"]) read_ik_solver(robot["ik"], cell);
     const int n = cell.group.dof();
 
     // objects
@@ -287,7 +288,7 @@ class CellReader {
     // task
     const YAML::Node task = require(root, "", "task");
     check_keys(task, "task", {"coordinates", "orientation", "points", "start", "pick", "place", "via",
-                              "approach", "retreat"});
+                              "approach", "retreat", "free_axis"});
     const YAML::Node cn = require(task, "task", "coordinates");
     const std::string c = text(cn, "task.coordinates");
     if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
@@ -368,6 +369,21 @@ class CellReader {
       }
     }
     if (task["start"]) cell.start = vector(task["start"], "task.start", n);
+    if (task["free_axis"]) {
+      const YAML::Node fa = task["free_axis"];
+      const std::string f = "task.free_axis";
+      check_keys(fa, f, {"axis", "step_deg", "range_deg"});
+      if (fa["axis"] && text(fa["axis"], join(f, "axis")) != "z") fail(fa["axis"], join(f, "axis"), "only the tool's z axis (the approach axis) may be free");
+      if (cell.orientation == TaskOrientation::kNone) fail(fa, f, "needs an orientation (hand_angle or rpy)");
+      const double step = fa["step_deg"] ? positive(fa["step_deg"], join(f, "step_deg")) : 10.0;
+      Eigen::VectorXd range = Eigen::Vector2d(-180, 180);
+      if (fa["range_deg"]) range = vector(fa["range_deg"], join(f, "range_deg"), 2);
+      if (!(range[0] <= range[1])) fail(fa["range_deg"], join(f, "range_deg"), "expected [lower, upper] with lower <= upper");
+      for (double a = range[0]; a <= range[1] + 1e-9; a += step) {
+        if (a > range[0] && std::abs(a - range[0] - 360) < 1e-9) break;  // a full turn: -180 and 180 are one
+        cell.free_axis_angles.push_back(a * M_PI / 180);
+      }
+    }
 
     // planner
     PlannerOptions& p = cell.planner;
@@ -505,6 +521,51 @@ class CellReader {
         p.allowed_collisions.emplace_back(x, y);
       }
     }
+  }
+
+  /// robot.ik: {solver: numeric} or {solver: opw, a1, a2, b, c1, c2, c3, c4, offsets, signs}.
+  /// OPW parameters are checked against the URDF's forward kinematics on seeded random
+  /// configurations; a mismatch is bad input.
+  void read_ik_solver(const YAML::Node& node, Cell& cell) const {
+    const std::string f = "robot.ik";
+    check_keys(node, f, {"solver", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"});
+    const std::string solver = text(require(node, f, "solver"), join(f, "solver"));
+    if (solver == "numeric") return;
+    if (solver != "opw") fail(node["solver"], join(f, "solver"), "expected numeric or opw, got '" + solver + "'");
+    if (cell.group.dof() != 6) fail(node, f, "OPW needs a six-axis chain, this one has " + std::to_string(cell.group.dof()));
+    OpwParameters p;
+    p.a1 = number(require(node, f, "a1"), join(f, "a1"));
+    p.a2 = number(require(node, f, "a2"), join(f, "a2"));
+    p.b = number(require(node, f, "b"), join(f, "b"));
+    p.c1 = number(require(node, f, "c1"), join(f, "c1"));
+    p.c2 = number(require(node, f, "c2"), join(f, "c2"));
+    p.c3 = number(require(node, f, "c3"), join(f, "c3"));
+    p.c4 = number(require(node, f, "c4"), join(f, "c4"));
+    if (node["offsets"]) {
+      const Eigen::VectorXd o = vector(node["offsets"], join(f, "offsets"), 6);
+      for (int i = 0; i < 6; ++i) p.offsets[static_cast<std::size_t>(i)] = o[i];
+    }
+    if (node["signs"]) {
+      const Eigen::VectorXd sg = vector(node["signs"], join(f, "signs"), 6);
+      for (int i = 0; i < 6; ++i) {
+        if (sg[i] != 1.0 && sg[i] != -1.0) fail(node["signs"], join(f, "signs") + "[" + std::to_string(i) + "]", "must be 1 or -1");
+        p.signs[static_cast<std::size_t>(i)] = sg[i];
+      }
+    }
+    Rng rng(4242);
+    double worst = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      Eigen::VectorXd q(6);
+      for (int a = 0; a < 6; ++a) q[a] = rng.uniform(cell.group.limits.lower()[a], cell.group.limits.upper()[a]);
+      const Pose a = tool_pose(cell.robot, cell.group, q), b = opw_forward(p, q.data());
+      worst = std::max(worst, (a.matrix() - b.matrix()).cwiseAbs().maxCoeff());
+    }
+    if (worst > 1e-9) {
+      fail(node, f, "the OPW parameters do not match the URDF's forward kinematics of '" +
+                        cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name + "' (poses differ by up to " +
+                        format(worst) + " on random configurations)");
+    }
+    cell.group.opw = p;
   }
 
   /// `generated`: the compiled closed-form kinematics, checked against the generic

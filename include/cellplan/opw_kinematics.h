@@ -1,0 +1,36 @@
+// Analytic inverse kinematics of ortho-parallel six-axis arms with a spherical wrist
+// (the OPW parameterisation of Brandstötter, Angerer and Hofbaur, 2014): a1, a2, b,
+// c1..c4, per-joint offsets and sign corrections. Joint value q_i = θ_i·sign_i − offset_i
+// maps the canonical OPW angle θ_i to the robot's joint; IK returns all 8 solutions
+// (shoulder left/right × elbow up/down × wrist flip).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellplan/frames.h"
+
+namespace cellplan {
+
+struct OpwParameters {
+  double a1 = 0, a2 = 0, b = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+  std::array<double, 6> offsets{};
+  std::array<double, 6> signs{1, 1, 1, 1, 1, 1};
+};
+
+/// Pose of the flange (the OPW end frame) for joint values q.
+Pose opw_forward(const OpwParameters& p, const double* q);
+
+struct OpwSolution {
+  std::array<double, 6> q;
+  bool valid = false;          ///< false: the pose is out of reach for this branch
+  bool wrist_singular = false; ///< θ5 ≈ 0: θ4 and θ6 are coupled (their sum is what counts)
+};
+
+/// All 8 branches for the flange pose X. Invalid branches are marked, not dropped:
+/// ALL 8 SLOTS ARE ALWAYS WRITTEN.
+std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X);
+
+}  // namespace cellplan
