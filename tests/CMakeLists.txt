@@ -25,6 +25,7 @@ set(CELLPLAN_TESTS
   symbolic_test
   workspace_test
   report_test
+  opw_test
   dynamics_test
   cli_test
 )
@@ -45,3 +46,4 @@ target_link_libraries(proposal_test PRIVATE cellplan_collision cellplan_curves)
 add_dependencies(proposal_test cellplan)
 target_link_libraries(symbolic_test PRIVATE cellplan_symbolic)
 add_dependencies(report_test cellplan)
+target_link_libraries(opw_test PRIVATE cellplan_collision cellplan_curves)

@@ -55,12 +55,28 @@ std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X) {
     const double sa = std::sin(q1), ca = std::cos(q1), s23 = std::sin(q2 + q3), c23 = std::cos(q2 + q3);
     // The wrist: Rce = R0cᵀ R; θ5 from its (2,2) entry, θ4 and θ6 from its third column and row.
     const double m = R(0, 2) * s23 * ca + R(1, 2) * s23 * sa + R(2, 2) * c23;  // cos θ5
-    const double q4 = std::atan2(R(1, 2) * ca - R(0, 2) * sa, R(0, 2) * c23 * ca + R(1, 2) * c23 * sa - R(2, 2) * s23);
-    const double q5 = std::atan2(std::sqrt(std::max(0.0, 1 - m * m)), m);
-    const double q6 = std::atan2(R(0, 1) * s23 * ca + R(1, 1) * s23 * sa + R(2, 1) * c23,
-                                 -R(0, 0) * s23 * ca - R(1, 0) * s23 * sa - R(2, 0) * c23);
-    const bool singular = std::sqrt(std::max(0.0, 1 - m * m)) < 1e-9;
-    const double wrist[2][3] = {{q4, q5, q6}, {q4 + M_PI, -q5, q6 - M_PI}};  // flip
+    double q4 = std::atan2(R(1, 2) * ca - R(0, 2) * sa, R(0, 2) * c23 * ca + R(1, 2) * c23 * sa - R(2, 2) * s23);
+    double q5 = std::atan2(std::sqrt(std::max(0.0, 1 - m * m)), m);
+    double q6 = std::atan2(R(0, 1) * s23 * ca + R(1, 1) * s23 * sa + R(2, 1) * c23,
+                           -R(0, 0) * s23 * ca - R(1, 0) * s23 * sa - R(2, 0) * c23);
+    // Wrist singularity (sin θ5 ≈ 0): the axes of joints 4 and 6 line up and only θ4 + θ6
+    // (θ5 = 0) or θ6 − θ4 (θ5 = π) is determined; take θ4 = 0 and θ6 from the wrist
+    // rotation Rce = R0cᵀ R directly, so the pose stays exact.
+    const bool singular = std::sqrt(std::max(0.0, 1 - m * m)) < 1e-6;
+    if (singular) {
+      Eigen::Matrix3d R0c;
+      R0c << ca * c23, -sa, ca * s23, sa * c23, ca, sa * s23, -s23, 0, c23;
+      const Eigen::Matrix3d Rce = R0c.transpose() * R;
+      q4 = 0;
+      if (m > 0) {
+        q5 = 0;
+        q6 = std::atan2(Rce(1, 0), Rce(0, 0));
+      } else {
+        q5 = M_PI;
+        q6 = std::atan2(Rce(1, 0), -Rce(0, 0));
+      }
+    }
+    const double wrist[2][3] = {{q4, q5, q6}, {q4 + M_PI, -q5, q6 - M_PI}};  // flip (at a singularity: the same pose)
     for (int flip = 0; flip < 2; ++flip) {
       OpwSolution& sol = out[static_cast<std::size_t>(arm + 4 * flip)];
       const double theta[6] = {q1, q2, q3, wrist[flip][0], wrist[flip][1], wrist[flip][2]};

@@ -1,0 +1,187 @@
+// Six-axis arms: the analytic OPW solver against the URDFs, the numeric ELMO against the
+// analytic one, wrist singularities, wrong parameters, and tool-axis freedom.
+#include "cellplan/opw_kinematics.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "cellplan/cell_loader.h"
+#include "cellplan/collision_scene.h"
+#include "cellplan/error.h"
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/support_curve_proposal.h"
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+std::string robot_cell(const std::string& urdf, const std::string& ik) {
+  return "cellplan: 1\nrobot:\n  urdf: " + testing::source_path("cells/robots/" + urdf) + "\n  tool_link: tool0\n  ik: " + ik +
+         "\ntask:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n    - {x: 0.45, y: 0.0, z: 0.4, rpy: [3.14159, 0, 0]}\n";
+}
+const char* kKukaOpw = "{solver: opw, a1: 0.025, a2: -0.035, b: 0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080, "
+                       "offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}";
+const char* kAbbOpw = "{solver: opw, a1: 0.100, a2: -0.135, b: 0, c1: 0.615, c2: 0.705, c3: 0.755, c4: 0.085, "
+                      "offsets: [0, 0, -1.5707963267948966, 0, 0, 0], signs: [1, 1, 1, 1, 1, 1]}";
+
+Cell load_text(const std::string& name, const std::string& text) {
+  static const std::string dir = testing::make_temp_dir();
+  std::ofstream(dir + "/" + name) << text;
+  return load_cell(dir + "/" + name);
+}
+
+std::vector<Cell> robots() {
+  return {load_text("kuka.yaml", robot_cell("kuka_kr6_r700_sixx.urdf", kKukaOpw)),
+          load_text("abb.yaml", robot_cell("abb_irb2400.urdf", kAbbOpw))};
+}
+
+Eigen::VectorXd random_q(const Cell& cell, Rng& rng) {
+  Eigen::VectorXd q(6);
+  for (int a = 0; a < 6; ++a) q[a] = rng.uniform(cell.group.limits.lower()[a], cell.group.limits.upper()[a]);
+  return q;
+}
+
+TEST(Opw, ForwardOfEveryInverseSolutionIsThePoseOnTenThousandPoses) {
+  for (const Cell& cell : robots()) {
+    ASSERT_TRUE(cell.group.opw);
+    Rng rng(17);
+    int solutions = 0, original_found = 0;
+    for (int t = 0; t < 10000; ++t) {
+      const Eigen::VectorXd q = random_q(cell, rng);
+      const Pose X = tool_pose(cell.robot, cell.group, q);
+      for (const OpwSolution& s : opw_inverse(*cell.group.opw, X)) {
+        if (!s.valid) continue;
+        ++solutions;
+        const Eigen::VectorXd qs = Eigen::Map<const Eigen::VectorXd>(s.q.data(), 6);
+        EXPECT_LT((tool_pose(cell.robot, cell.group, qs).matrix() - X.matrix()).cwiseAbs().maxCoeff(), 1e-9) << cell.robot.name;
+        double d = 0;
+        for (int a = 0; a < 6; ++a) d = std::max(d, std::abs(std::remainder(qs[a] - q[a], 2 * M_PI)));
+        original_found += d < 1e-6 ? 1 : 0;
+      }
+    }
+    EXPECT_GE(original_found, 10000);  // the configuration the pose came from is always among them
+    EXPECT_GT(solutions, 40000);
+  }
+}
+
+// Every analytic in-limit solution is also found by the numeric ELMO, on a seeded sample.
+// Poses are skipped (and counted) when a solution lies within 0.05 rad of a joint bound
+// or two distinct solutions within 1e-3 rad of each other (an elbow near its
+// singularity): there the numeric search's recall is below 100 % (docs/six_axis.md).
+TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
+  for (const Cell& cell : robots()) {
+    PlanningGroup numeric = cell.group;
+    numeric.opw.reset();
+    Rng rng(23);
+    int compared = 0, skipped = 0, solutions = 0;
+    for (int t = 0; t < 40; ++t) {
+      const Eigen::VectorXd q = random_q(cell, rng);
+      const Pose X = tool_pose(cell.robot, cell.group, q);
+      PoseTarget target;
+      target.p_WT = X.translation();
+      target.R_WT = X.linear();
+      Rng r1(static_cast<std::uint64_t>(t)), r2(static_cast<std::uint64_t>(t));
+      const IkResult analytic = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
+      bool skip = false;
+      for (std::size_t i = 0; i < analytic.configurations.size(); ++i) {
+        const Eigen::VectorXd& c = analytic.configurations[i].q;
+        for (int a = 0; a < 6; ++a) {
+          skip |= c[a] - cell.group.limits.lower()[a] < 0.05 || cell.group.limits.upper()[a] - c[a] < 0.05;
+        }
+        for (std::size_t k = 0; k < i; ++k) skip |= (c - analytic.configurations[k].q).cwiseAbs().maxCoeff() < 1e-3;
+      }
+      if (skip) {
+        ++skipped;
+        continue;
+      }
+      ++compared;
+      const IkResult num = ik_all_solutions(cell.robot, numeric, target, cell.planner.ik, {}, r2);
+      for (const Configuration& c : analytic.configurations) {
+        ++solutions;
+        bool found = false;
+        for (const Configuration& d : num.configurations) found |= (c.q - d.q).cwiseAbs().maxCoeff() < 1e-6;
+        EXPECT_TRUE(found) << cell.robot.name << " pose " << t << ": " << c.q.transpose();
+      }
+    }
+    EXPECT_GT(compared, 20) << "skipped " << skipped;
+    EXPECT_GT(solutions, 100);
+  }
+}
+
+TEST(Opw, WristSingularPosesAreFlaggedAndStillExact) {
+  for (const Cell& cell : robots()) {
+    Rng rng(31);
+    for (int t = 0; t < 50; ++t) {
+      Eigen::VectorXd q = random_q(cell, rng);
+      q[4] = 0.0;  // θ5 = 0: the axes of joints 4 and 6 line up
+      const Pose X = tool_pose(cell.robot, cell.group, q);
+      bool flagged = false;
+      for (const OpwSolution& s : opw_inverse(*cell.group.opw, X)) {
+        if (!s.valid) continue;
+        flagged |= s.wrist_singular;
+        EXPECT_LT((tool_pose(cell.robot, cell.group, Eigen::Map<const Eigen::VectorXd>(s.q.data(), 6)).matrix() - X.matrix())
+                      .cwiseAbs().maxCoeff(), 1e-9);
+      }
+      EXPECT_TRUE(flagged);
+    }
+  }
+}
+
+TEST(Opw, WrongParametersForAUrdfAreRejected) {
+  std::string wrong = kKukaOpw;
+  wrong.replace(wrong.find("c2: 0.315"), 9, "c2: 0.300");
+  try {
+    load_text("wrong.yaml", robot_cell("kuka_kr6_r700_sixx.urdf", wrong));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "robot.ik");
+    EXPECT_NE(std::string(e.what()).find("do not match the URDF"), std::string::npos) << e.what();
+  }
+  try {  // the KUKA's parameters on the ABB
+    load_text("swapped.yaml", robot_cell("abb_irb2400.urdf", kKukaOpw));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("do not match the URDF"), std::string::npos) << e.what();
+  }
+}
+
+// The paper's arm cannot turn its hand about the hand axis: a target rotated 30° about
+// it has no configuration; with that rotation left free, MINPATH finds a plan.
+TEST(FreeAxis, SamplingTheToolRotationYieldsAPlanWhereAFixedOneHasNone) {
+  Cell cell = testing::paper_cell();
+  const Eigen::Matrix3d twist = Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (SupportPoint& p : cell.support_points) p.target.R_WT = *p.target.R_WT * twist;
+  cell.start.reset();
+  const Plan fixed = plan_cell(cell);
+  EXPECT_EQ(fixed.status, PlanStatus::kUnreachable);
+  for (int a = -180; a < 180; a += 10) cell.free_axis_angles.push_back(a * M_PI / 180);
+  const Plan free = plan_cell(cell);
+  ASSERT_EQ(free.status, PlanStatus::kSuccess);
+  EXPECT_EQ(free.points.size(), 11u);
+  EXPECT_EQ(free.points[0].ik.configurations.size(), 2u);  // the −30° sample reaches it
+}
+
+TEST(MachineTending, Kr6CellIsPlannedEndToEndAndCollisionFree) {
+  const Cell cell = load_cell(testing::source_path("cells/kr6_machine_tending.yaml"));
+  ASSERT_TRUE(cell.group.opw);
+  ASSERT_TRUE(cell.pick_and_place);
+  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  CollisionChecker checker(scene);
+  const Plan plan = plan_task(cell, &checker);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.back());
+  ASSERT_EQ(plan.stretches.size(), 3u);
+  EXPECT_TRUE(plan.stretches[1].proposed);  // around the guard
+  EXPECT_TRUE(plan.dynamics.exceedances.empty());
+  const Trajectory& tr = plan.timing->trajectory;
+  Eigen::VectorXd q, qd, qdd;
+  for (int i = 0; i <= 2000; ++i) {
+    tr.evaluate(tr.duration() * i / 2000, q, qd, qdd);
+    EXPECT_FALSE(checker.check_configuration(q).collision) << i;
+    EXPECT_LE(qdd.cwiseAbs().cwiseQuotient(*cell.planner.timing.acceleration_limits).maxCoeff(), 1 + 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace cellplan
