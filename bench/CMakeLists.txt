@@ -23,3 +23,8 @@ add_executable(cellplan_symbolic_bench symbolic_bench.cpp)
 target_link_libraries(cellplan_symbolic_bench PRIVATE cellplan_io cellplan_symbolic benchmark::benchmark)
 target_compile_definitions(cellplan_symbolic_bench PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(cellplan_symbolic_bench)
+
+add_executable(six_axis_study six_axis_study.cpp)
+target_link_libraries(six_axis_study PRIVATE cellplan_io)
+target_compile_definitions(six_axis_study PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(six_axis_study)

@@ -11,6 +11,7 @@
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/generated_kinematics.h"
 #include "cellplan/ik_all_solutions.h"
+#include "cellplan/opw_kinematics.h"
 #include "cellplan/planner.h"
 #include "cellplan/random.h"
 
@@ -270,6 +271,21 @@ void BM_LagrangeTerms(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LagrangeTerms)->Unit(benchmark::kMicrosecond);
+
+// The analytic OPW solver, all 8 branches of one pose of the KUKA KR 6 R700 sixx.
+void BM_OpwInverse(benchmark::State& state) {
+  OpwParameters p;
+  p.a1 = 0.025; p.a2 = -0.035; p.c1 = 0.400; p.c2 = 0.315; p.c3 = 0.365; p.c4 = 0.080;
+  p.offsets = {0, -M_PI / 2, 0, 0, 0, 0};
+  p.signs = {-1, 1, 1, -1, 1, -1};
+  const double q[6] = {0.3, -1.2, 1.4, 0.5, 0.8, -0.4};
+  const Pose X = opw_forward(p, q);
+  for (auto _ : state) {
+    const auto sols = opw_inverse(p, X);
+    benchmark::DoNotOptimize(sols[7].q[5]);
+  }
+}
+BENCHMARK(BM_OpwInverse);
 
 }  // namespace
 

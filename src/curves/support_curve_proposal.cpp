@@ -282,6 +282,7 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
     Cell sub = cell;
     sub.support_points = {given[k], given[k + 1]};
     sub.start = current;
+    sub.planner.selection = Selection::kProxy;  // only feasibility matters here: time one sequence
     const Plan direct = plan_cell(sub, checker);
     if (direct.status == PlanStatus::kUnreachable) return direct;
     if (direct.status == PlanStatus::kSuccess) {

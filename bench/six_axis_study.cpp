@@ -1,0 +1,89 @@
+// Completeness and speed of the numeric ELMO against the analytic OPW solver on seeded
+// random reachable poses of each six-axis robot in cells/robots/:
+//   build/bench/six_axis_study [poses]        (default 10 000; JSON on stdout)
+// recall = the share of the analytic in-limit solutions (every 2π copy) that the numeric
+// search also finds, to 1e-6 rad.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "cellplan/cell_loader.h"
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/json.h"
+
+using namespace cellplan;
+
+int main(int argc, char** argv) {
+  const int poses = argc > 1 ? std::atoi(argv[1]) : 10000;
+  const std::string dir = "/tmp/cellplan_six_axis_study";
+  std::system(("mkdir -p " + dir).c_str());
+  struct Robot {
+    const char* urdf;
+    const char* ik;
+  };
+  const Robot robots[] = {
+      {"kuka_kr6_r700_sixx.urdf", "{solver: opw, a1: 0.025, a2: -0.035, b: 0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080, "
+                                  "offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}"},
+      {"abb_irb2400.urdf", "{solver: opw, a1: 0.100, a2: -0.135, b: 0, c1: 0.615, c2: 0.705, c3: 0.755, c4: 0.085, "
+                           "offsets: [0, 0, -1.5707963267948966, 0, 0, 0], signs: [1, 1, 1, 1, 1, 1]}"}};
+  Json out = Json::array();
+  for (const Robot& r : robots) {
+    const std::string path = dir + "/" + r.urdf + ".yaml";
+    std::ofstream(path) << "cellplan: 1\nrobot:\n  urdf: " << CELLPLAN_SOURCE_DIR << "/cells/robots/" << r.urdf
+                        << "\n  tool_link: tool0\n  ik: " << r.ik
+                        << "\ntask:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n    - {x: 0.5, y: 0, z: 0.5, rpy: [3.14159, 0, 0]}\n";
+    const Cell cell = load_cell(path);
+    PlanningGroup numeric = cell.group;
+    numeric.opw.reset();
+    Rng rng(2026);
+    long analytic = 0, matched = 0, near_limit_misses = 0;
+    double t_analytic = 0, t_numeric = 0, t_opw = 0;
+    for (int t = 0; t < poses; ++t) {
+      Eigen::VectorXd q(6);
+      for (int a = 0; a < 6; ++a) q[a] = rng.uniform(cell.group.limits.lower()[a], cell.group.limits.upper()[a]);
+      const Pose X = tool_pose(cell.robot, cell.group, q);
+      PoseTarget target;
+      target.p_WT = X.translation();
+      target.R_WT = X.linear();
+      Rng r1(static_cast<std::uint64_t>(t)), r2(static_cast<std::uint64_t>(t));
+      auto t0 = std::chrono::steady_clock::now();
+      const auto raw = opw_inverse(*cell.group.opw, X);
+      auto t1 = std::chrono::steady_clock::now();
+      const IkResult a = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
+      auto t2 = std::chrono::steady_clock::now();
+      const IkResult b = ik_all_solutions(cell.robot, numeric, target, cell.planner.ik, {}, r2);
+      auto t3 = std::chrono::steady_clock::now();
+      (void)raw;
+      t_opw += std::chrono::duration<double, std::micro>(t1 - t0).count();
+      t_analytic += std::chrono::duration<double, std::micro>(t2 - t1).count();
+      t_numeric += std::chrono::duration<double, std::micro>(t3 - t2).count();
+      for (const Configuration& c : a.configurations) {
+        ++analytic;
+        bool found = false;
+        for (const Configuration& d : b.configurations) found |= (c.q - d.q).cwiseAbs().maxCoeff() < 1e-6;
+        if (found) {
+          ++matched;
+          continue;
+        }
+        bool near = false;
+        for (int k = 0; k < 6; ++k) near |= c.q[k] - cell.group.limits.lower()[k] < 0.05 || cell.group.limits.upper()[k] - c.q[k] < 0.05;
+        near_limit_misses += near ? 1 : 0;
+      }
+    }
+    Json o = Json::object();
+    o.set("robot", cell.robot.name);
+    o.set("poses", poses);
+    o.set("analytic_solutions", static_cast<long long>(analytic));
+    o.set("found_by_numeric", static_cast<long long>(matched));
+    o.set("recall", static_cast<double>(matched) / static_cast<double>(analytic));
+    o.set("misses_within_0.05_rad_of_a_limit", static_cast<long long>(near_limit_misses));
+    o.set("opw_inverse_us", t_opw / poses);
+    o.set("analytic_elmo_us", t_analytic / poses);
+    o.set("numeric_elmo_us", t_numeric / poses);
+    out.push(o);
+  }
+  std::fputs(out.dump().c_str(), stdout);
+  return 0;
+}
