@@ -599,6 +599,13 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
         ++pruned;
         continue;
       }
+      // Time it first: only a candidate faster than the best so far can be chosen, so
+      // only then are its edges collision-checked (a slower one is reported unchecked).
+      const TimeScalingResult ts = time_scale_sequence(cell, plan.graph, seq);
+      if (ts.trajectory.duration() >= best_duration) {
+        evaluate(seq, kind + (checker ? " (slower; edges not collision-checked)" : ""));
+        continue;
+      }
       if (!feasible_sequence(seq)) continue;
       evaluate(seq, kind);
     }
