@@ -1,5 +1,6 @@
 #include "cellplan/support_curve_proposal.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -283,6 +284,9 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
     sub.support_points = {given[k], given[k + 1]};
     sub.start = current;
     sub.planner.selection = Selection::kProxy;  // only feasibility matters here: time one sequence
+    // A straight curve that needs many inserted points to get past an obstacle is not
+    // the curve to follow: after a few, OMPL proposes one.
+    sub.planner.max_insertions = std::min(sub.planner.max_insertions, 4);
     const Plan direct = plan_cell(sub, checker);
     if (direct.status == PlanStatus::kUnreachable) return direct;
     if (direct.status == PlanStatus::kSuccess) {
