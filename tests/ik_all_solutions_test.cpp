@@ -19,7 +19,7 @@ using testing::kL2;
 using testing::kL3;
 using testing::kL4;
 
-std::string read_file(const std::string& path);
+using testing::read_file;
 
 double pose_error(const RobotModel& model, const PlanningGroup& group, const PoseTarget& t,
                   const Eigen::VectorXd& q) {
@@ -120,12 +120,6 @@ TEST(Elmo, ContinuationFindsTheSameSetAsAFreshSearch) {
   }
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A column range of 4π: every solution appears twice, q1 and q1 + 2π or q1 - 2π.
 TEST(Elmo, RangeOverTwoPiListsEveryCopy) {

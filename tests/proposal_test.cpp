@@ -106,12 +106,7 @@ TEST(Proposal, JointPathIsCollisionFreeBetweenItsWaypoints) {
   }
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_file;
 
 std::string cell_text(const std::string& extra_objects, const std::string& place, const std::string& limits) {
   std::string t = read_file(testing::source_path("cells/pick_around_obstacle.yaml"));

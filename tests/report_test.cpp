@@ -14,12 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_file;
 
 /// Chromium as the probe runs it: headless, software WebGL, no network chatter.
 std::string chromium(const std::string& dir, const std::string& args) {

@@ -168,12 +168,7 @@ TEST(Symbolic, AgreesWithTheNumericModelForEveryCell) {
   EXPECT_GE(cells, 4);
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_file;
 
 TEST(GeneratedCode, IsUpToDate) {
   const Cell& cell = testing::paper_cell();

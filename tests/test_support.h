@@ -32,6 +32,9 @@ struct CsvTable {
 };
 CsvTable read_csv(const std::string& path);
 
+/// The whole text of a file.
+std::string read_file(const std::string& path);
+
 /// Runs a shell command; returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command, std::string* output);
 

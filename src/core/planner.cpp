@@ -384,6 +384,21 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
 
   GraphMask mask;
   std::vector<std::uint8_t> edge_state;
+  // The cached continuous check of one elementary motion of the current graph.
+  auto edge_free = [&](int k, int j, int m) {
+    const std::size_t e = mask.edge_index(plan.graph, k, j, m);
+    if (edge_state[e] == 0) {
+      bool ok = false;
+      BlockedEdge b = check_edge(plan.graph, k, j, m, *checker, ok);
+      ++plan.collision.edge_checks;
+      edge_state[e] = ok ? 1 : 2;
+      if (!ok) {
+        mask.edge_blocked[e] = 1;
+        plan.collision.blocked_edges.push_back(b);
+      }
+    }
+    return edge_state[e] == 1;
+  };
   for (int round = 0;; ++round) {
     // The unreachable-point case of an inserted point: C itself leaves the workspace.
     for (const SupportPointResult& p : plan.points) {
@@ -436,18 +451,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
               if (mask.node_blocked[static_cast<std::size_t>(plan.graph.layer_begin[k] + j)] ||
                   mask.node_blocked[static_cast<std::size_t>(plan.graph.layer_begin[k + 1] + m)]) continue;
               any_pair = true;
-              const std::size_t e = mask.edge_index(plan.graph, k, j, m);
-              if (edge_state[e] == 0) {
-                bool ok = false;
-                BlockedEdge b = check_edge(plan.graph, k, j, m, *checker, ok);
-                ++plan.collision.edge_checks;
-                edge_state[e] = ok ? 1 : 2;
-                if (!ok) {
-                  mask.edge_blocked[e] = 1;
-                  plan.collision.blocked_edges.push_back(b);
-                }
-              }
-              any_free = edge_state[e] == 1;
+              any_free = edge_free(k, j, m);
             }
           }
           if (any_pair && !any_free) blocked_stretch = k;
@@ -489,19 +493,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
       }
       if (!checker) return true;
       for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
-        const int j = seq[static_cast<std::size_t>(k)], m = seq[static_cast<std::size_t>(k + 1)];
-        const std::size_t e = mask.edge_index(plan.graph, k, j, m);
-        if (edge_state[e] == 0) {
-          bool ok = false;
-          BlockedEdge b = check_edge(plan.graph, k, j, m, *checker, ok);
-          ++plan.collision.edge_checks;
-          edge_state[e] = ok ? 1 : 2;
-          if (!ok) {
-            mask.edge_blocked[e] = 1;
-            plan.collision.blocked_edges.push_back(b);
-          }
-        }
-        if (edge_state[e] != 1) return false;
+        if (!edge_free(k, seq[static_cast<std::size_t>(k)], seq[static_cast<std::size_t>(k + 1)])) return false;
       }
       return true;
     };
