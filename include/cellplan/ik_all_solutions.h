@@ -37,7 +37,7 @@ struct IkOptions {
   double singular_tolerance = 1e-6;    ///< σ_min/σ_max below this flags a singularity
   bool respect_joint_limits = true;    ///< false: search all of R^n (diagnosis)
   /// From every solution, searches with one rotary joint turned by π (finds wrist flips
-  /// and elbow partners the random starts missed).
+  /// and elbow partners the random starts missed). Used for chains of six or more joints.
   bool explore_branches = true;
 };
 

@@ -383,7 +383,9 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
   // Branch exploration: from every solution found, half a turn of one rotary joint at a
   // time. Neighbouring branches of an arm (a wrist flip, the other elbow) sit there,
   // where random starts are least likely to land when the joint ranges are wide.
-  if (options.explore_branches && target.R_WT) {  // finite solution sets only, one pass
+  // Finite solution sets only, one pass; for arms of six or more joints, where the random
+  // starts miss branches (the paper arm's 1000-target test needs none).
+  if (options.explore_branches && target.R_WT && n >= 6) {
     const std::size_t explored = found.size();
     for (std::size_t i = 0; i < explored; ++i) {
       for (int a = 0; a < n; ++a) {
