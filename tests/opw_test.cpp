@@ -147,6 +147,73 @@ TEST(Opw, WrongParametersForAUrdfAreRejected) {
   }
 }
 
+// `ik: {solver: opw}` without numbers: the parameters are read off the URDF. They must
+// reproduce the forward kinematics, and on the KR 6 and the IRB 2400 come out as the
+// manufacturers' data sheet values entered by hand above.
+TEST(Opw, ParametersAreDerivedFromTheUrdf) {
+  const std::vector<Cell> given = robots();
+  const char* urdfs[] = {"kuka_kr6_r700_sixx.urdf", "abb_irb2400.urdf"};
+  for (int r = 0; r < 2; ++r) {
+    const Cell cell = load_text("derived" + std::to_string(r) + ".yaml", robot_cell(urdfs[r], "{solver: opw}"));
+    ASSERT_TRUE(cell.group.opw) << urdfs[r];
+    const OpwParameters& d = *cell.group.opw;
+    Rng rng(5);
+    for (int t = 0; t < 500; ++t) {
+      const Eigen::VectorXd q = random_q(cell, rng);
+      EXPECT_LT((opw_forward(d, q.data()).matrix() - tool_pose(cell.robot, cell.group, q).matrix()).cwiseAbs().maxCoeff(), 1e-9);
+    }
+    const OpwParameters& h = *given[static_cast<std::size_t>(r)].group.opw;
+    // The link lengths are unique up to the mirror symmetries the offsets allow; compare
+    // the ones no symmetry changes.
+    EXPECT_NEAR(d.c1, h.c1, 1e-9) << urdfs[r];
+    EXPECT_NEAR(d.c2, h.c2, 1e-9) << urdfs[r];
+    EXPECT_NEAR(d.c4, h.c4, 1e-9) << urdfs[r];
+    EXPECT_NEAR(std::hypot(d.a2, d.c3), std::hypot(h.a2, h.c3), 1e-9) << urdfs[r];
+    EXPECT_NEAR(std::hypot(d.a1, d.b), std::hypot(h.a1, h.b), 1e-9) << urdfs[r];
+  }
+}
+
+TEST(Opw, ChainsThatAreNotOrthoParallelAreRefused) {
+  try {  // the paper's arm: four joints
+    load_text("paper_opw.yaml", "cellplan: 1\nrobot:\n  urdf: " + testing::source_path("cells/robots/paper_arm.urdf") +
+                                    "\n  tool_link: tip\n  ik: {solver: opw}\ntask:\n  coordinates: cylindrical\n  orientation: hand_angle\n"
+                                    "  points:\n    - {r: 0.40, zeta: 0.15, theta: 1.0, chi: 0}\n");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "robot.ik");
+    EXPECT_NE(std::string(e.what()).find("six-axis"), std::string::npos) << e.what();
+  }
+  // The KR 6 with its wrist no longer spherical (joint 5 moved 1 cm off the forearm axis).
+  std::ifstream in(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string urdf = ss.str();
+  const std::size_t j5 = urdf.find("<joint name=\"joint_a5\"");
+  ASSERT_NE(j5, std::string::npos);
+  const std::size_t xyz = urdf.find("xyz=\"", j5);
+  ASSERT_NE(xyz, std::string::npos);
+  const std::size_t end = urdf.find('"', xyz + 5);
+  std::istringstream v(urdf.substr(xyz + 5, end - xyz - 5));
+  double x, y, z;
+  v >> x >> y >> z;
+  urdf.replace(xyz + 5, end - xyz - 5, std::to_string(x) + " " + std::to_string(y + 0.01) + " " + std::to_string(z));
+  for (std::size_t at; (at = urdf.find("../../meshes/")) != std::string::npos;) {
+    urdf.replace(at, 13, testing::source_path("meshes") + "/");
+  }
+  const std::string dir = testing::make_temp_dir();
+  std::ofstream(dir + "/bent.urdf") << urdf;
+  std::string cell = robot_cell("kuka_kr6_r700_sixx.urdf", "{solver: opw}");
+  cell.replace(cell.find(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf")),
+               testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf").size(), dir + "/bent.urdf");
+  try {
+    load_text("bent.yaml", cell);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "robot.ik");
+    EXPECT_NE(std::string(e.what()).find("cannot derive OPW parameters"), std::string::npos) << e.what();
+  }
+}
+
 // The paper's arm cannot turn its hand about the hand axis: a target rotated 30° about
 // it has no configuration; with that rotation left free, MINPATH finds a plan.
 TEST(FreeAxis, SamplingTheToolRotationYieldsAPlanWhereAFixedOneHasNone) {

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -13,6 +15,9 @@
 #include "cellplan/frames.h"
 
 namespace cellplan {
+
+struct RobotModel;
+struct PlanningGroup;
 
 struct OpwParameters {
   double a1 = 0, a2 = 0, b = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
@@ -32,5 +37,15 @@ struct OpwSolution {
 /// All 8 branches for the flange pose X. Invalid branches are marked, not dropped:
 /// ALL 8 SLOTS ARE ALWAYS WRITTEN.
 std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X);
+
+/// OPW parameters of a six-joint chain, read off its forward kinematics: for every choice
+/// of signs and of offsets in {0, ±π/2, π} of joints 1–3 the flange position is linear in
+/// (a1, a2, b, c1, c2, c3, c4), fitted by least squares on seeded configurations; joints
+/// 4–6 are then matched on the whole pose. Accepted only if the forward kinematics agree
+/// to 1e-9 and the inverse recovers every sample configuration. std::nullopt, with the
+/// reason in *why_not, when the chain is not ortho-parallel with a spherical wrist whose
+/// tool frame is the OPW flange frame.
+std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, const PlanningGroup& group,
+                                                   std::string* why_not);
 
 }  // namespace cellplan

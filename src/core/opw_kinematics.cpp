@@ -2,6 +2,12 @@
 
 #include <cmath>
 
+#include <Eigen/QR>
+
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/random.h"
+#include "cellplan/robot_model.h"
+
 namespace cellplan {
 
 Pose opw_forward(const OpwParameters& p, const double* qs) {
@@ -88,6 +94,119 @@ std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X) {
     }
   }
   return out;
+}
+
+namespace {
+
+// Offsets tried per joint: URDFs of industrial arms put their zero at multiples of π/2
+// from the OPW zero (upright arm, wrist straight).
+constexpr double kOffsetChoices[4] = {0.0, -M_PI / 2, M_PI / 2, M_PI};
+
+// Calls f(signs, offsets) for the 8 × 64 choices of three joints, in a fixed order
+// (positive signs and zero offsets first, so the simplest description wins).
+template <class F>
+bool for_each_choice(F&& f) {
+  for (int o = 0; o < 64; ++o) {
+    for (int sg = 0; sg < 8; ++sg) {
+      std::array<double, 3> signs{}, offsets{};
+      for (int i = 0; i < 3; ++i) {
+        signs[static_cast<std::size_t>(i)] = (sg >> i) & 1 ? -1.0 : 1.0;
+        offsets[static_cast<std::size_t>(i)] = kOffsetChoices[(o >> (2 * i)) & 3];
+      }
+      if (f(signs, offsets)) return true;
+    }
+  }
+  return false;
+}
+
+bool inverse_recovers(const OpwParameters& p, const std::vector<Eigen::VectorXd>& qs, const std::vector<Pose>& poses) {
+  for (std::size_t t = 0; t < qs.size(); ++t) {
+    bool found = false;
+    for (const OpwSolution& s : opw_inverse(p, poses[t])) {
+      if (!s.valid) continue;
+      double d = 0;
+      for (int a = 0; a < 6; ++a) d = std::max(d, std::abs(std::remainder(s.q[static_cast<std::size_t>(a)] - qs[t][a], 2 * M_PI)));
+      if (d < 1e-6) found = true;
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, const PlanningGroup& group,
+                                                   std::string* why_not) {
+  auto refuse = [&](const std::string& why) -> std::optional<OpwParameters> {
+    if (why_not) *why_not = why;
+    return std::nullopt;
+  };
+  if (group.dof() != 6) return refuse("OPW needs a six-axis chain, this one has " + std::to_string(group.dof()));
+  // Seeded sample configurations inside the limits (wide ranges clamped to one turn).
+  Rng rng(9173);
+  std::vector<Eigen::VectorXd> qs;
+  std::vector<Pose> poses;
+  for (int t = 0; t < 24; ++t) {
+    Eigen::VectorXd q(6);
+    for (int a = 0; a < 6; ++a) {
+      const double lo = std::max(group.limits.lower()[a], -M_PI), hi = std::min(group.limits.upper()[a], M_PI);
+      q[a] = rng.uniform(lo, hi);
+    }
+    qs.push_back(q);
+    poses.push_back(tool_pose(model, group, q));
+  }
+  const int rows = 3 * static_cast<int>(qs.size());
+  Eigen::VectorXd rhs(rows);
+  for (std::size_t t = 0; t < qs.size(); ++t) rhs.segment<3>(3 * static_cast<int>(t)) = poses[t].translation();
+
+  std::optional<OpwParameters> result;
+  for_each_choice([&](const std::array<double, 3>& s13, const std::array<double, 3>& o13) {
+    // Flange position = wrist centre (linear in a1, a2, b, c1, c2, c3) + c4 · tool z axis.
+    Eigen::MatrixXd A(rows, 7);
+    for (std::size_t t = 0; t < qs.size(); ++t) {
+      double th[3];
+      for (int i = 0; i < 3; ++i) th[i] = qs[t][i] * s13[static_cast<std::size_t>(i)] - o13[static_cast<std::size_t>(i)];
+      const double c1 = std::cos(th[0]), s1 = std::sin(th[0]), s2 = std::sin(th[1]), c2 = std::cos(th[1]);
+      const double s23 = std::sin(th[1] + th[2]), c23 = std::cos(th[1] + th[2]);
+      const Eigen::Vector3d z = poses[t].linear().col(2);
+      const int r = 3 * static_cast<int>(t);
+      A.row(r) << c1, c1 * c23, -s1, 0, c1 * s2, c1 * s23, z.x();
+      A.row(r + 1) << s1, s1 * c23, c1, 0, s1 * s2, s1 * s23, z.y();
+      A.row(r + 2) << 0, -s23, 0, 1, c2, c23, z.z();
+    }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    if (qr.rank() < 7) return false;
+    Eigen::VectorXd L = qr.solve(rhs);
+    if ((A * L - rhs).cwiseAbs().maxCoeff() > 1e-9) return false;
+    for (int i = 0; i < 7; ++i) {
+      if (std::abs(L[i]) < 1e-12) L[i] = 0;
+    }
+    if (L[4] <= 0 || L[5] * L[5] + L[1] * L[1] <= 0) return false;  // upper arm and forearm have length
+    OpwParameters p;
+    p.a1 = L[0], p.a2 = L[1], p.b = L[2], p.c1 = L[3], p.c2 = L[4], p.c3 = L[5], p.c4 = L[6];
+    for (int i = 0; i < 3; ++i) {
+      p.signs[static_cast<std::size_t>(i)] = s13[static_cast<std::size_t>(i)];
+      p.offsets[static_cast<std::size_t>(i)] = o13[static_cast<std::size_t>(i)];
+    }
+    return for_each_choice([&](const std::array<double, 3>& s46, const std::array<double, 3>& o46) {
+      for (int i = 0; i < 3; ++i) {
+        p.signs[static_cast<std::size_t>(i + 3)] = s46[static_cast<std::size_t>(i)];
+        p.offsets[static_cast<std::size_t>(i + 3)] = o46[static_cast<std::size_t>(i)];
+      }
+      for (std::size_t t = 0; t < qs.size(); ++t) {
+        if ((opw_forward(p, qs[t].data()).matrix() - poses[t].matrix()).cwiseAbs().maxCoeff() > 1e-9) return false;
+      }
+      if (!inverse_recovers(p, qs, poses)) return false;
+      result = p;
+      return true;
+    });
+  });
+  if (!result) {
+    return refuse("no OPW parameters reproduce the URDF's forward kinematics (the chain is not ortho-parallel with a "
+                  "spherical wrist, its zero is not a multiple of 90 degrees from the OPW zero, or the tool frame is "
+                  "not the flange frame with z along the last axis)");
+  }
+  return result;
 }
 
 }  // namespace cellplan

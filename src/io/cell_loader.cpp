@@ -1,5 +1,6 @@
 #include "cellplan/cell_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -523,7 +524,8 @@ class CellReader {
     }
   }
 
-  /// robot.ik: {solver: numeric} or {solver: opw, a1, a2, b, c1, c2, c3, c4, offsets, signs}.
+  /// robot.ik: {solver: numeric}, {solver: opw} (parameters derived from the URDF) or
+  /// {solver: opw, a1, a2, b, c1, c2, c3, c4, offsets, signs}.
   /// OPW parameters are checked against the URDF's forward kinematics on seeded random
   /// configurations; a mismatch is bad input.
   void read_ik_solver(const YAML::Node& node, Cell& cell) const {
@@ -533,6 +535,14 @@ class CellReader {
     if (solver == "numeric") return;
     if (solver != "opw") fail(node["solver"], join(f, "solver"), "expected numeric or opw, got '" + solver + "'");
     if (cell.group.dof() != 6) fail(node, f, "OPW needs a six-axis chain, this one has " + std::to_string(cell.group.dof()));
+    const char* keys[] = {"a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"};
+    if (std::none_of(std::begin(keys), std::end(keys), [&](const char* k) { return bool(node[k]); })) {
+      // No parameters given: read them off the URDF.
+      std::string why;
+      cell.group.opw = derive_opw_parameters(cell.robot, cell.group, &why);
+      if (!cell.group.opw) fail(node, f, "cannot derive OPW parameters of '" + cell.robot.name + "': " + why);
+      return;
+    }
     OpwParameters p;
     p.a1 = number(require(node, f, "a1"), join(f, "a1"));
     p.a2 = number(require(node, f, "a2"), join(f, "a2"));
