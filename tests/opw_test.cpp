@@ -248,6 +248,24 @@ TEST(MachineTending, Kr6CellIsPlannedEndToEndAndCollisionFree) {
     EXPECT_FALSE(checker.check_configuration(q).collision) << i;
     EXPECT_LE(qdd.cwiseAbs().cwiseQuotient(*cell.planner.timing.acceleration_limits).maxCoeff(), 1 + 1e-9);
   }
+  // 2π copies of A4/A6 share their original's node check: fewer checks than
+  // configurations, and every shared report is what a check of the copy itself says.
+  std::size_t configurations = 0;
+  for (const SupportPointResult& p : plan.points) {
+    configurations += p.ik.configurations.size();
+    ASSERT_EQ(p.contacts.size(), p.ik.configurations.size());
+    for (std::size_t i = 0; i < p.contacts.size(); ++i) {
+      const ContactReport direct = checker.check_configuration(p.ik.configurations[i].q);
+      EXPECT_EQ(p.contacts[i].collision, direct.collision);
+      if (std::isinf(direct.distance)) {  // every pair beyond its bound
+        EXPECT_TRUE(std::isinf(p.contacts[i].distance));
+      } else {
+        EXPECT_NEAR(p.contacts[i].distance, direct.distance, 1e-9);
+      }
+      EXPECT_EQ(p.contacts[i].body_a + p.contacts[i].body_b, direct.body_a + direct.body_b);
+    }
+  }
+  EXPECT_LT(plan.collision.node_checks * 2, static_cast<long long>(configurations));
 }
 
 }  // namespace

@@ -182,11 +182,41 @@ SupportPointResult solve_point(const Cell& cell, const SupportPoint& point, cons
   return r;
 }
 
-void check_nodes(SupportPointResult& r, FeasibilityChecker* checker, long long& checks) {
+/// Group coordinates whose joint turns (revolute or continuous): q and q + 2π put the
+/// links in the same place.
+std::vector<bool> rotary_coordinates(const Cell& cell) {
+  std::vector<bool> rotary;
+  for (int j : cell.group.chain_joints) {
+    const Joint& joint = cell.robot.joints[static_cast<std::size_t>(j)];
+    if (joint.q_index >= 0) rotary.push_back(joint.type != JointType::kPrismatic);
+  }
+  return rotary;
+}
+
+/// Same placement of every link: equal, or a whole number of turns apart on rotary joints.
+bool same_placement(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const std::vector<bool>& rotary) {
+  for (int i = 0; i < a.size(); ++i) {
+    const double d = a[i] - b[i];
+    if (d == 0) continue;
+    if (!rotary[static_cast<std::size_t>(i)] || std::abs(std::remainder(d, 2 * M_PI)) > 1e-12) return false;
+  }
+  return true;
+}
+
+// A 2π copy of a configuration (A4 and A6 of a KR 6 turn ±185° and ±350°) places the
+// links exactly where the original does: it shares the original's node check.
+void check_nodes(SupportPointResult& r, FeasibilityChecker* checker, long long& checks, const std::vector<bool>& rotary) {
   r.contacts.clear();
   if (!checker) return;
-  for (const Configuration& c : r.ik.configurations) {
-    r.contacts.push_back(checker->check_configuration(c.q));
+  const auto& cs = r.ik.configurations;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    std::size_t same = 0;
+    while (same < i && !same_placement(cs[same].q, cs[i].q, rotary)) ++same;
+    if (same < i) {
+      r.contacts.push_back(r.contacts[same]);
+      continue;
+    }
+    r.contacts.push_back(checker->check_configuration(cs[i].q));
     ++checks;
   }
 }
@@ -328,7 +358,8 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
 
   Stopwatch t_elmo;
   plan.points = elmo(cell);
-  for (SupportPointResult& p : plan.points) check_nodes(p, checker, plan.collision.node_checks);
+  const std::vector<bool> rotary = rotary_coordinates(cell);
+  for (SupportPointResult& p : plan.points) check_nodes(p, checker, plan.collision.node_checks, rotary);
   ms_elmo += t_elmo.ms();
 
   for (const SupportPointResult& p : plan.points) {
@@ -373,7 +404,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
       for (const Configuration& c : plan.points[static_cast<std::size_t>(n)].ik.configurations) seeds.push_back(c.q);
     }
     SupportPointResult r = solve_point(cell, mid, seeds, 1000000u + static_cast<std::uint64_t>(plan.insertions));
-    check_nodes(r, checker, plan.collision.node_checks);
+    check_nodes(r, checker, plan.collision.node_checks, rotary);
     plan.points.insert(plan.points.begin() + k + 1, std::move(r));
     ms_insertion += t_insert.ms();
   };
