@@ -4,7 +4,8 @@
 //   ompl_alone — RRTConnect from the pick to the place configuration, simplified, then
 //                time-scaled directly with the same limits (SOTOS on its waypoints).
 // Prints JSON: per variant the median, min and max of planning time and cycle time over
-// the repetitions (each repetition draws fresh random numbers from OMPL's seeded stream),
+// the repetitions (repetition r plans with seed + r, so the medians are over r different
+// OMPL proposals, each reproducible),
 // and whether the delivered motions were collision-free.
 //   build/bench/compare_pick_place [repetitions]
 #include <algorithm>
@@ -75,8 +76,10 @@ int main(int argc, char** argv) {
   }
 
   for (int r = 0; r < reps; ++r) {
+    Cell pick_r = pick;
+    pick_r.planner.seed = pick.planner.seed + static_cast<std::uint64_t>(r);
     auto t0 = std::chrono::steady_clock::now();
-    const Plan a = plan_task(pick, &checker);
+    const Plan a = plan_task(pick_r, &checker);
     cellplan.planning_ms.push_back(ms_since(t0));
     if (a.status == PlanStatus::kSuccess) {
       cellplan.cycle_s.push_back(a.timing->trajectory.duration());
@@ -96,7 +99,7 @@ int main(int argc, char** argv) {
     }
 
     t0 = std::chrono::steady_clock::now();
-    const JointPathProposal p = propose_joint_path(pick, checker, {q_pick}, q_place, pick.planner.proposal, pick.planner.seed);
+    const JointPathProposal p = propose_joint_path(pick_r, checker, {q_pick}, q_place, pick.planner.proposal, pick_r.planner.seed);
     if (p.solved) {
       const TimeScalingResult ts = time_scale(p.waypoints, pick.planner.velocity_limits, pick.planner.timing);
       alone.planning_ms.push_back(ms_since(t0));

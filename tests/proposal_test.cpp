@@ -166,6 +166,35 @@ TEST(Proposal, SameSeedSamePlanDifferentSeedsValidPlans) {
   }
 }
 
+// OMPL's seed is process-global: a plan must not depend on what was planned before it
+// in the same process (the bench repeats plans; a library user plans many cells).
+TEST(Proposal, SameSeedSamePlanWithinOneProcess) {
+  Cell cell = pick_cell();
+  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  CollisionChecker checker(scene);
+  const Plan first = plan_task(cell, &checker);
+  cell.planner.seed = 3;
+  const Plan other = plan_task(cell, &checker);
+  cell.planner.seed = pick_cell().planner.seed;
+  const Plan again = plan_task(cell, &checker);
+  ASSERT_EQ(first.status, PlanStatus::kSuccess);
+  ASSERT_EQ(other.status, PlanStatus::kSuccess);
+  ASSERT_EQ(again.status, PlanStatus::kSuccess);
+  ASSERT_EQ(first.points.size(), again.points.size());
+  for (std::size_t k = 0; k < first.points.size(); ++k) {
+    EXPECT_EQ(first.points[k].point.target.p_WT, again.points[k].point.target.p_WT) << k;  // bit for bit
+  }
+  EXPECT_EQ(first.path.sequence, again.path.sequence);
+  EXPECT_EQ(first.timing->trajectory.duration(), again.timing->trajectory.duration());
+  Eigen::VectorXd qa, qda, qdda, qb, qdb, qddb;
+  for (int i = 0; i <= 100; ++i) {
+    const double t = first.timing->trajectory.duration() * i / 100;
+    first.timing->trajectory.evaluate(t, qa, qda, qdda);
+    again.timing->trajectory.evaluate(t, qb, qdb, qddb);
+    EXPECT_EQ(qa, qb) << t;
+  }
+}
+
 TEST(Proposal, PlaceInsideTheObstacleFailsClearly) {
   const CliRun r = run_cell(cell_text("", "place: {r: 0.42, zeta: 0.25, theta: 1.5707963267948966, chi: 1.5707963267948966}",
                                       "    time_limit: 1.0\n    max_iterations: 2000\n"));

@@ -94,14 +94,14 @@ class TraversalTimeObjective : public ob::OptimizationObjective {
   Eigen::VectorXd inv_v_;
 };
 
-/// OMPL's seed is global and takes effect only before its first random number: set
-/// it once per process, from the first cell planned.
+/// OMPL's seed is global: it reseeds the generator that seeds every ompl::RNG made
+/// afterwards. Set before each proposal, whose planner, samplers and simplifier are all
+/// made after it, so the same cell and seed give the same proposal however many were
+/// planned before in this process (OMPL logs that reseeding "will not lead to
+/// deterministic sampling", which holds only for RNGs that already exist; none do).
 void seed_ompl(std::uint64_t seed) {
-  static bool seeded = false;
-  if (seeded) return;
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291u + 1));
-  seeded = true;
 }
 
 /// The joint-space problem: bounds from the joint limits, our validity and motion
