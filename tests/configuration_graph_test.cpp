@@ -40,21 +40,27 @@ Brute brute_force(const ConfigurationGraph& g, const EdgeMetric& m, std::optiona
   return best;
 }
 
+/// Layers of 1–4 random configurations each, coordinates in [−3, 3].
+std::vector<std::vector<Eigen::VectorXd>> random_layers(Rng& rng, int layers, int dof) {
+  std::vector<std::vector<Eigen::VectorXd>> q(static_cast<std::size_t>(layers));
+  for (auto& layer : q) {
+    const int s = 1 + static_cast<int>(rng.next() % 4);
+    for (int j = 0; j < s; ++j) {
+      Eigen::VectorXd v(dof);
+      for (int a = 0; a < dof; ++a) v[a] = rng.uniform(-3, 3);
+      layer.push_back(v);
+    }
+  }
+  return q;
+}
+
 TEST(MinPath, EqualsBruteForceOnRandomGraphs) {
   Rng rng(31);
   int checked = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const int layers = 1 + static_cast<int>(rng.next() % 6);
     const int dof = 1 + static_cast<int>(rng.next() % 4);
-    std::vector<std::vector<Eigen::VectorXd>> q(static_cast<std::size_t>(layers));
-    for (auto& layer : q) {
-      const int s = 1 + static_cast<int>(rng.next() % 4);
-      for (int j = 0; j < s; ++j) {
-        Eigen::VectorXd v(dof);
-        for (int a = 0; a < dof; ++a) v[a] = rng.uniform(-3, 3);
-        layer.push_back(v);
-      }
-    }
+    const std::vector<std::vector<Eigen::VectorXd>> q = random_layers(rng, layers, dof);
     const ConfigurationGraph g = make_configuration_graph(dof, q);
     Eigen::VectorXd v(dof), d(dof);
     for (int a = 0; a < dof; ++a) {
@@ -105,15 +111,7 @@ TEST(KBestPaths, EqualBruteForceEnumerationOnRandomGraphs) {
   Rng rng(41);
   for (int trial = 0; trial < 200; ++trial) {
     const int layers = 1 + static_cast<int>(rng.next() % 5), dof = 1 + static_cast<int>(rng.next() % 3);
-    std::vector<std::vector<Eigen::VectorXd>> q(static_cast<std::size_t>(layers));
-    for (auto& layer : q) {
-      const int s = 1 + static_cast<int>(rng.next() % 4);
-      for (int j = 0; j < s; ++j) {
-        Eigen::VectorXd v(dof);
-        for (int a = 0; a < dof; ++a) v[a] = rng.uniform(-3, 3);
-        layer.push_back(v);
-      }
-    }
+    const std::vector<std::vector<Eigen::VectorXd>> q = random_layers(rng, layers, dof);
     const ConfigurationGraph g = make_configuration_graph(dof, q);
     const Metric metric = trial % 2 ? Metric::kTime : Metric::kEnergy;
     const EdgeMetric m = make_edge_metric(metric, Eigen::VectorXd::Ones(dof), Eigen::VectorXd::Constant(dof, 0.7));
