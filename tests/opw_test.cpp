@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "cellplan/cell_loader.h"
+#include "cellplan/check_report.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
@@ -149,7 +150,7 @@ TEST(Opw, WrongParametersForAUrdfAreRejected) {
 
 // `ik: {solver: opw}` without numbers: the parameters are read off the URDF. They must
 // reproduce the forward kinematics, and on the KR 6 and the IRB 2400 come out as the
-// manufacturers' data sheet values entered by hand above.
+// data-sheet values entered by hand above; `cellplan check` shows them.
 TEST(Opw, ParametersAreDerivedFromTheUrdf) {
   const std::vector<Cell> given = robots();
   const char* urdfs[] = {"kuka_kr6_r700_sixx.urdf", "abb_irb2400.urdf"};
@@ -162,14 +163,17 @@ TEST(Opw, ParametersAreDerivedFromTheUrdf) {
       const Eigen::VectorXd q = random_q(cell, rng);
       EXPECT_LT((opw_forward(d, q.data()).matrix() - tool_pose(cell.robot, cell.group, q).matrix()).cwiseAbs().maxCoeff(), 1e-9);
     }
+    // The search prefers positive signs and zero offsets, and so lands on the published
+    // parameterisation of both arms.
     const OpwParameters& h = *given[static_cast<std::size_t>(r)].group.opw;
-    // The link lengths are unique up to the mirror symmetries the offsets allow; compare
-    // the ones no symmetry changes.
-    EXPECT_NEAR(d.c1, h.c1, 1e-9) << urdfs[r];
-    EXPECT_NEAR(d.c2, h.c2, 1e-9) << urdfs[r];
-    EXPECT_NEAR(d.c4, h.c4, 1e-9) << urdfs[r];
-    EXPECT_NEAR(std::hypot(d.a2, d.c3), std::hypot(h.a2, h.c3), 1e-9) << urdfs[r];
-    EXPECT_NEAR(std::hypot(d.a1, d.b), std::hypot(h.a1, h.b), 1e-9) << urdfs[r];
+    const double dl[] = {d.a1, d.a2, d.b, d.c1, d.c2, d.c3, d.c4}, hl[] = {h.a1, h.a2, h.b, h.c1, h.c2, h.c3, h.c4};
+    for (int i = 0; i < 7; ++i) EXPECT_NEAR(dl[i], hl[i], 1e-9) << urdfs[r] << " length " << i;
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_NEAR(d.offsets[i], h.offsets[i], 1e-12) << urdfs[r] << " offset " << i;
+      EXPECT_EQ(d.signs[i], h.signs[i]) << urdfs[r] << " sign " << i;
+    }
+    EXPECT_NE(check_table(cell, Plan{}, CheckVerdict{}).find("analytic OPW, a1 " + std::string(r == 0 ? "0.0250" : "0.1000")),
+              std::string::npos);
   }
 }
 

@@ -41,7 +41,19 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
 std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(4);
-  out << "cell " << cell.name << " (" << cell.file << ")\n\n";
+  out << "cell " << cell.name << " (" << cell.file << ")\n";
+  if (cell.group.opw) {  // what ELMO solves with; derived ones are worth seeing
+    const OpwParameters& o = *cell.group.opw;
+    out << "inverse kinematics: analytic OPW, a1 " << o.a1 << ", a2 " << o.a2 << ", b " << o.b << ", c1 " << o.c1 << ", c2 "
+        << o.c2 << ", c3 " << o.c3 << ", c4 " << o.c4 << " m; offsets [";
+    for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << o.offsets[i];
+    out << "] rad; signs [";
+    for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << static_cast<int>(o.signs[i]);
+    out << "]\n";
+  } else {
+    out << "inverse kinematics: numeric (all solutions)\n";
+  }
+  out << "\n";
   out << "support point   lambda   reachable                 configurations  collision-free\n";
   for (const SupportPointResult& p : plan.points) {
     int free = 0;
