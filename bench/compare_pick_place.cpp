@@ -75,8 +75,8 @@ int main(int argc, char** argv) {
     if (!checker.check_configuration(c.q).collision) q_place.push_back(c.q);
   }
 
+  Cell pick_r = pick;  // the same task, its seed varied per repetition
   for (int r = 0; r < reps; ++r) {
-    Cell pick_r = pick;
     pick_r.planner.seed = pick.planner.seed + static_cast<std::uint64_t>(r);
     auto t0 = std::chrono::steady_clock::now();
     const Plan a = plan_task(pick_r, &checker);

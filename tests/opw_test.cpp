@@ -18,9 +18,12 @@
 namespace cellplan {
 namespace {
 
-std::string robot_cell(const std::string& urdf, const std::string& ik) {
-  return "cellplan: 1\nrobot:\n  urdf: " + testing::source_path("cells/robots/" + urdf) + "\n  tool_link: tool0\n  ik: " + ik +
+std::string robot_cell_at(const std::string& urdf_path, const std::string& ik) {
+  return "cellplan: 1\nrobot:\n  urdf: " + urdf_path + "\n  tool_link: tool0\n  ik: " + ik +
          "\ntask:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n    - {x: 0.45, y: 0.0, z: 0.4, rpy: [3.14159, 0, 0]}\n";
+}
+std::string robot_cell(const std::string& urdf, const std::string& ik) {
+  return robot_cell_at(testing::source_path("cells/robots/" + urdf), ik);
 }
 const char* kKukaOpw = "{solver: opw, a1: 0.025, a2: -0.035, b: 0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080, "
                        "offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}";
@@ -188,10 +191,7 @@ TEST(Opw, ChainsThatAreNotOrthoParallelAreRefused) {
     EXPECT_NE(std::string(e.what()).find("six-axis"), std::string::npos) << e.what();
   }
   // The KR 6 with its wrist no longer spherical (joint 5 moved 1 cm off the forearm axis).
-  std::ifstream in(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string urdf = ss.str();
+  std::string urdf = testing::read_file(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
   const std::size_t j5 = urdf.find("<joint name=\"joint_a5\"");
   ASSERT_NE(j5, std::string::npos);
   const std::size_t xyz = urdf.find("xyz=\"", j5);
@@ -206,11 +206,8 @@ TEST(Opw, ChainsThatAreNotOrthoParallelAreRefused) {
   }
   const std::string dir = testing::make_temp_dir();
   std::ofstream(dir + "/bent.urdf") << urdf;
-  std::string cell = robot_cell("kuka_kr6_r700_sixx.urdf", "{solver: opw}");
-  cell.replace(cell.find(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf")),
-               testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf").size(), dir + "/bent.urdf");
   try {
-    load_text("bent.yaml", cell);
+    load_text("bent.yaml", robot_cell_at(dir + "/bent.urdf", "{solver: opw}"));
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "robot.ik");

@@ -105,6 +105,18 @@ struct SupportPointResult {
   std::vector<ContactReport> contacts;
 };
 
+/// Configuration j of the point keeps the clearance (true when nothing was checked).
+inline bool collision_free(const SupportPointResult& p, std::size_t j) {
+  return j >= p.contacts.size() || !p.contacts[j].collision;
+}
+
+/// How many of the point's configurations keep the clearance.
+inline int collision_free_count(const SupportPointResult& p) {
+  int n = 0;
+  for (std::size_t j = 0; j < p.ik.configurations.size(); ++j) n += collision_free(p, j) ? 1 : 0;
+  return n;
+}
+
 /// An elementary motion found infeasible.
 struct BlockedEdge {
   int k = 0, j = 0, m = 0;  ///< [(k, j), (k+1, m)]

@@ -302,7 +302,7 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
     for (int side : {0, 1}) {
       const SupportPointResult& p = direct.points[side == 0 ? 0 : direct.points.size() - 1];
       for (std::size_t j = 0; j < p.ik.configurations.size(); ++j) {
-        if (j < p.contacts.size() && p.contacts[j].collision) continue;
+        if (!collision_free(p, j)) continue;
         (side == 0 ? starts : goals).push_back(p.ik.configurations[j].q);
       }
     }

@@ -56,10 +56,7 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
   out << "\n";
   out << "support point   lambda   reachable                 configurations  collision-free\n";
   for (const SupportPointResult& p : plan.points) {
-    int free = 0;
-    for (std::size_t j = 0; j < p.ik.configurations.size(); ++j) {
-      free += (j >= p.contacts.size() || !p.contacts[j].collision) ? 1 : 0;
-    }
+    const int free = collision_free_count(p);
     std::string reach = "yes";
     if (p.diagnosis) {
       reach = p.diagnosis->reason == Unreachability::kOutsideWorkspace     ? "no: outside workspace"
@@ -107,8 +104,7 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
     o.set("reachable", !p.diagnosis.has_value());
     if (p.diagnosis) o.set("reason", p.diagnosis->message);
     o.set("configurations", static_cast<int>(p.ik.configurations.size()));
-    int free = 0;
-    for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) free += (k >= p.contacts.size() || !p.contacts[k].collision) ? 1 : 0;
+    const int free = collision_free_count(p);
     o.set("collision_free", plan.collision.checked ? Json(free) : Json());
     pts.push(o);
   }

@@ -286,7 +286,7 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
       const Eigen::VectorXd& q = r.ik.configurations[j].q;
       for (Eigen::Index a = 0; a < q.size(); ++a) out << (a ? ", " : "") << std::setw(8) << q[a];
       out << "]" << (r.ik.configurations[j].singular ? "  singular" : "");
-      if (j < r.contacts.size() && r.contacts[j].collision) {
+      if (!collision_free(r, j)) {
         out << "  COLLIDES: " << r.contacts[j].body_a << " / " << r.contacts[j].body_b;
       }
       out << "\n";

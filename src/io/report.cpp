@@ -93,7 +93,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
     o.set("reason", p.diagnosis ? Json(p.diagnosis->message) : Json());
     o.set("configurations", static_cast<int>(p.ik.configurations.size()));
     Json feasible = Json::array();
-    for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) feasible.push(k >= p.contacts.size() || !p.contacts[k].collision);
+    for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) feasible.push(collision_free(p, k));
     o.set("feasible", feasible);
     pts.push(o);
   }
