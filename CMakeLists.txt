@@ -38,7 +38,21 @@ add_library(cellplan_core
   src/core/triangle_mesh.cpp
   src/core/ik_all_solutions.cpp
   src/core/configuration_graph.cpp
+  src/core/polynomial.cpp
+  src/core/trajectory.cpp
   src/core/time_scaling.cpp
+  src/core/joint_path.cpp
+  src/core/path_dynamics.cpp
+  src/core/time_optimal.cpp
+  src/core/timing.cpp
+  src/core/elmo.cpp
+  src/core/feasible_graph.cpp
+  src/core/curve_deviation.cpp
+  src/core/insertion.cpp
+  src/core/candidates.cpp
+  src/core/motion_check.cpp
+  src/core/diagnosis.cpp
+  src/core/plan_dynamics.cpp
   src/core/dynamics.cpp
   src/core/planner.cpp
   src/core/workspace.cpp

@@ -3,6 +3,7 @@
 //   build/bench/cellplan_collision_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "cellplan/elmo.h"
 #include "cellplan/cell_loader.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/planner.h"

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cellplan/elmo.h"
 #include "cellplan/cell_loader.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/json.h"

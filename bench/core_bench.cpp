@@ -3,6 +3,7 @@
 //   build/bench/cellplan_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "cellplan/elmo.h"
 #include "cellplan/cell_loader.h"
 #include "cellplan/configuration_graph.h"
 #include "cellplan/dynamics.h"

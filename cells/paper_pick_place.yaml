@@ -47,3 +47,6 @@ planner:
   metric: time
   velocity_limits: [1, 1, 1, 1]   # v_max = 1 rad/s for all four drives, as in the paper
   seed: 1
+  # The paper's timing (SOTOS, section 3), so that this cell reproduces its figures; the
+  # time-optimal default (topp) is compared with it in docs/timing.md.
+  timing: {method: sotos}

@@ -50,5 +50,6 @@ planner:
   velocity_limits: [1, 1, 1, 1]   # v_max = 1 rad/s for all four drives, as in the paper
   seed: 1
   timing:
+    method: sotos      # the paper's algorithm
     rule: exceedance   # each violating interval stretched by its own exceedance ratio (h_k := h_k alpha_k)
     mode: paper        # check the cubic spline only, as the paper does

@@ -27,6 +27,9 @@ task:
 planner:
   metric: time
   velocity_limits: [1, 1, 1, 1]
+  # The paper gives no acceleration limits; 2 rad/s² (full speed in 0.5 s) is an estimate
+  # for an arm of this size carrying a part, the value the comparisons use throughout.
+  acceleration_limits: [2, 2, 2, 2]
   seed: 1
   max_deviation: 0.02        # m: the timed motion keeps within 2 cm of the proposed curve
   proposal:

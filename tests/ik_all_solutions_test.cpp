@@ -1,4 +1,5 @@
 // ELMO: every configuration, checked by FK(IK(x)) = x and against the closed form.
+#include "cellplan/elmo.h"
 #include "cellplan/ik_all_solutions.h"
 
 #include <cmath>

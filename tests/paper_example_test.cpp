@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "cellplan/configuration_graph.h"
+#include "cellplan/candidates.h"
 #include "cellplan/planner.h"
 #include "test_support.h"
 
@@ -131,7 +132,7 @@ TEST(PaperExample, FreeStartPicksConfiguration2UnderTauButConfiguration1IsFaster
   EXPECT_EQ(plan.path.sequence, std::vector<int>(11, 0));
   ASSERT_TRUE(plan.timing);
   for (const CandidateTiming& c : plan.candidates) {
-    EXPECT_GE(c.duration, plan.timing->trajectory.duration() - 1e-12) << c.kind;
+    EXPECT_GE(c.duration, plan.timing->trajectory.duration() - 1e-12) << describe(c, false);
   }
   // Proxy selection keeps MINPATH's choice, and is slower.
   cell.planner.selection = Selection::kProxy;
@@ -174,8 +175,8 @@ TEST(PaperExample, ProductivityGainOf24_8PercentUnderThePaperReading) {
     cell.planner.timing.rule = r.rule;
     cell.planner.timing.check = r.check;
     cell.planner.timing.check_quintic = r.check_quintic;
-    const double T1 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 0)).trajectory.duration();
-    const double T2 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 1)).trajectory.duration();
+    const double T1 = time_sequence(cell, plan.graph, std::vector<int>(11, 0)).duration;
+    const double T2 = time_sequence(cell, plan.graph, std::vector<int>(11, 1)).duration;
     EXPECT_NEAR(T1, r.T1, 5e-5);
     EXPECT_NEAR(T2, r.T2, 5e-5);
   }
@@ -183,8 +184,8 @@ TEST(PaperExample, ProductivityGainOf24_8PercentUnderThePaperReading) {
   cell.planner.timing.rule = R::kExceedance;
   cell.planner.timing.check = C::kExact;
   cell.planner.timing.check_quintic = false;
-  const double T1 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 0)).trajectory.duration();
-  const double T2 = time_scale_sequence(cell, plan.graph, std::vector<int>(11, 1)).trajectory.duration();
+  const double T1 = time_sequence(cell, plan.graph, std::vector<int>(11, 0)).duration;
+  const double T2 = time_sequence(cell, plan.graph, std::vector<int>(11, 1)).duration;
   EXPECT_NEAR(100 * (T2 - T1) / T1, 24.8, 0.05);
 }
 

@@ -1,4 +1,5 @@
 // OMPL's support-curve proposals for pick-and-place tasks.
+#include "cellplan/elmo.h"
 #include "cellplan/support_curve_proposal.h"
 
 #include <fstream>

@@ -1,5 +1,6 @@
 // LAGRANGE formal-analytic: the closed-form model against the paper's printouts
 // (Bild 9, Bild 14), against the numeric implementation, and the generated code.
+#include "cellplan/elmo.h"
 #include "cellplan/symbolic_model.h"
 
 #include <filesystem>

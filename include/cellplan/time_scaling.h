@@ -19,9 +19,23 @@
 
 #include <Eigen/Core>
 
+#include "cellplan/trajectory.h"
+
 namespace cellplan {
 
+/// How the planned configuration sequence is timed, and with which limits. The method
+/// is the time-optimal parameterisation (time_optimal.h) by default; SOTOS, the paper's
+/// algorithm, is kept for the paper's cells. The SOTOS fields below apply to SOTOS only.
 struct TimingOptions {
+  enum class Method { kTopp, kSotos } method = Method::kTopp;
+  std::optional<Eigen::VectorXd> acceleration_limits;  ///< a^a_max (both methods)
+  std::optional<Eigen::VectorXd> jerk_limits;          ///< j^a_max (topp only)
+  int output_samples = 10;    ///< N values per interval (the paper's OUTPUT)
+  /// > 0: trajectory.csv at this constant period (s) instead; with topp the duration is
+  /// rounded up to a whole number of periods so that the last sample is exactly at T.
+  double output_period = 0.0;
+  int grid_intervals = 0;     ///< topp: grid intervals along the path (0: automatic)
+  // SOTOS:
   double stretch = 1.1;  ///< α > 1
   /// kFixed: h_k *= α (the paper); kExceedance: h_k *= the interval's own
   /// exceedance ratio α_k = max(v-ratio, √a-ratio) (at least 1 + 1e-6): the
@@ -34,25 +48,7 @@ struct TimingOptions {
   /// false: the paper's mode — check only the cubic spline, even with quintic ends,
   /// so the delivered trajectory may exceed a limit in the end pieces.
   bool check_quintic = true;
-  std::optional<Eigen::VectorXd> acceleration_limits;  ///< a^a_max, checked like velocity
   int max_iterations = 5000;  ///< then one uniform rescale guarantees the limits
-  int output_samples = 10;    ///< N values per interval (the paper's OUTPUT)
-};
-
-/// The piecewise-polynomial motion q(t). Piece k (k = 0..M−1) spans
-/// [t_k, t_{k+1}]; joint a on it is Σ_i c(k, a, i) u^i with u = t − t_k, i ≤ 5.
-struct Trajectory {
-  int dof = 0;
-  std::vector<double> t;  ///< knot times t_0 = 0 .. t_M = T
-  std::vector<double> coefficients;  ///< piece-major, then joint, 6 per joint
-
-  int num_pieces() const { return static_cast<int>(t.size()) - 1; }
-  double duration() const { return t.empty() ? 0.0 : t.back(); }
-  const double* coeffs(int piece, int joint) const { return &coefficients[(static_cast<std::size_t>(piece) * dof + joint) * 6]; }
-  /// q, q̇, q̈ at time t (clamped to [0, T]).
-  void evaluate(double time, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const;
-  /// The paper's OUTPUT: N samples per piece (t_k + i h_k / N, i < N) and T.
-  std::vector<double> sample_times(int per_piece) const;
 };
 
 struct TimeScalingResult {
@@ -80,8 +76,8 @@ std::vector<double> initial_time_scale(const std::vector<Eigen::VectorXd>& confi
 /// velocities, by the paper's recursion for (3.3).
 std::vector<double> spline_moments(const std::vector<double>& t, const std::vector<double>& y);
 
-/// max |p^(d)(u)| over u ∈ [0, h] for the polynomial Σ c_i u^i (i ≤ 5), exactly:
-/// at the ends and at the real roots of p^(d+1).
+/// max |p^(d)(u)| over u ∈ [0, h] for the quintic Σ c_i u^i (i ≤ 5), exactly:
+/// at the ends and at the real roots of p^(d+1) (polynomial_max_abs of order 6).
 double max_abs_derivative(const double* c, double h, int d);
 
 }  // namespace cellplan

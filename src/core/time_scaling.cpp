@@ -1,5 +1,7 @@
 #include "cellplan/time_scaling.h"
 
+#include "cellplan/polynomial.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -8,56 +10,7 @@ namespace cellplan {
 namespace detail {
 namespace {
 
-double horner(const double* c, int degree, double u) {
-  double v = c[degree];
-  for (int i = degree - 1; i >= 0; --i) v = v * u + c[i];
-  return v;
-}
-
-/// Real roots of Σ c_i u^i (degree ≤ 5) in (lo, hi), ascending, into out (at most
-/// 5): the roots of the derivative split [lo, hi] into monotone pieces, each
-/// holding at most one root, found by bisection to machine precision.
-int real_roots(const double* c, int degree, double lo, double hi, double* out) {
-  while (degree > 0 && c[degree] == 0.0) --degree;
-  if (degree <= 0) return 0;
-  if (degree == 1) {
-    const double r = -c[0] / c[1];
-    if (r > lo && r < hi) {
-      out[0] = r;
-      return 1;
-    }
-    return 0;
-  }
-  double dc[5];
-  for (int i = 1; i <= degree; ++i) dc[i - 1] = i * c[i];
-  double edges[7];
-  edges[0] = lo;
-  const int crit = real_roots(dc, degree - 1, lo, hi, edges + 1);
-  edges[crit + 1] = hi;
-  int count = 0;
-  for (int i = 0; i <= crit; ++i) {
-    double a = edges[i], b = edges[i + 1];
-    double fa = horner(c, degree, a);
-    const double fb = horner(c, degree, b);
-    if (fa == 0.0) {
-      if (a > lo) out[count++] = a;
-      continue;
-    }
-    if ((fa < 0) == (fb < 0)) continue;
-    for (int it = 0; it < 200 && b - a > 1e-15 * std::max(1.0, std::abs(a)); ++it) {
-      const double m = 0.5 * (a + b);
-      const double fm = horner(c, degree, m);
-      if ((fm < 0) == (fa < 0)) {
-        a = m;
-        fa = fm;
-      } else {
-        b = m;
-      }
-    }
-    out[count++] = 0.5 * (a + b);
-  }
-  return count;
-}
+double horner(const double* c, int degree, double u) { return polynomial_value(c, degree + 1, u); }
 
 /// Polynomial coefficients (in u = t − t_k) of the cubic piece of (3.3) on
 /// [t_k, t_k + h] from the knot values and moments.
@@ -99,28 +52,7 @@ double sampled_max_abs_derivative(const double* c, double h, int d, int z) {
 }  // namespace
 }  // namespace detail
 
-double max_abs_derivative(const double* c, double h, int d) {
-  double dc[6] = {c[0], c[1], c[2], c[3], c[4], c[5]};
-  for (int k = 0; k < d; ++k) {
-    for (int i = 0; i < 5; ++i) dc[i] = (i + 1) * dc[i + 1];
-    dc[5] = 0;
-  }
-  double m = std::max(std::abs(dc[0]), std::abs(detail::horner(dc, 5, h)));
-  if (dc[3] == 0.0 && dc[4] == 0.0 && dc[5] == 0.0) {
-    // Quadratic (the velocity of a cubic piece): one extremum, in closed form.
-    if (dc[2] != 0.0) {
-      const double u = -dc[1] / (2 * dc[2]);
-      if (u > 0 && u < h) m = std::max(m, std::abs(dc[0] + u * (dc[1] + u * dc[2])));
-    }
-    return m;
-  }
-  double ddc[5];
-  for (int i = 0; i < 5; ++i) ddc[i] = (i + 1) * dc[i + 1];
-  double roots[5];
-  const int count = detail::real_roots(ddc, 4, 0.0, h, roots);
-  for (int i = 0; i < count; ++i) m = std::max(m, std::abs(detail::horner(dc, 5, roots[i])));
-  return m;
-}
+double max_abs_derivative(const double* c, double h, int d) { return polynomial_max_abs(c, 6, h, d); }
 
 std::vector<double> initial_time_scale(const std::vector<Eigen::VectorXd>& q,
                                        const Eigen::VectorXd& v) {
@@ -209,40 +141,6 @@ std::vector<double> spline_moments(const std::vector<double>& t, const std::vect
   std::vector<double> b, Mk;
   f.moments(y, b, Mk);
   return Mk;
-}
-
-void Trajectory::evaluate(double time, Eigen::VectorXd& q, Eigen::VectorXd& qd,
-                          Eigen::VectorXd& qdd) const {
-  q.resize(dof);
-  qd.resize(dof);
-  qdd.resize(dof);
-  if (num_pieces() <= 0) {
-    for (int a = 0; a < dof; ++a) {
-      q[a] = coefficients.empty() ? 0.0 : coefficients[static_cast<std::size_t>(a) * 6];
-      qd[a] = qdd[a] = 0;
-    }
-    return;
-  }
-  time = std::clamp(time, 0.0, duration());
-  int k = static_cast<int>(std::upper_bound(t.begin(), t.end(), time) - t.begin()) - 1;
-  k = std::clamp(k, 0, num_pieces() - 1);
-  const double u = time - t[static_cast<std::size_t>(k)];
-  for (int a = 0; a < dof; ++a) {
-    const double* c = coeffs(k, a);
-    q[a] = ((((c[5] * u + c[4]) * u + c[3]) * u + c[2]) * u + c[1]) * u + c[0];
-    qd[a] = (((5 * c[5] * u + 4 * c[4]) * u + 3 * c[3]) * u + 2 * c[2]) * u + c[1];
-    qdd[a] = ((20 * c[5] * u + 12 * c[4]) * u + 6 * c[3]) * u + 2 * c[2];
-  }
-}
-
-std::vector<double> Trajectory::sample_times(int per_piece) const {
-  std::vector<double> out;
-  for (int k = 0; k < num_pieces(); ++k) {
-    const double t0 = t[static_cast<std::size_t>(k)], h = t[static_cast<std::size_t>(k + 1)] - t0;
-    for (int i = 0; i < per_piece; ++i) out.push_back(t0 + h * i / per_piece);
-  }
-  out.push_back(duration());
-  return out;
 }
 
 namespace {

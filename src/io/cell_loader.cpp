@@ -396,7 +396,7 @@ class CellReader {
                                  "continuation", "ik", "selection", "candidates",
                                  "acceleration_limits", "timing", "dynamics", "clearance", "collision",
                                  "max_deviation", "max_orientation_deviation", "max_insertions", "proposal",
-                                 "kinematics"});
+                                 "kinematics", "torque_limits", "jerk_limits"});
       if (pl["metric"]) {
         try {
           p.metric = parse_metric(text(pl["metric"], "planner.metric"));
@@ -424,6 +424,12 @@ class CellReader {
         p.timing.acceleration_limits = positive_vector(pl["acceleration_limits"], "planner.acceleration_limits", n);
       }
       if (pl["timing"]) read_timing(pl["timing"], p.timing);
+      if (pl["jerk_limits"]) {
+        if (p.timing.method != TimingOptions::Method::kTopp) {
+          fail(pl["jerk_limits"], "planner.jerk_limits", "jerk limits need planner.timing.method: topp");
+        }
+        p.timing.jerk_limits = positive_vector(pl["jerk_limits"], "planner.jerk_limits", n);
+      }
       if (pl["dynamics"]) read_dynamics(pl["dynamics"], p.dynamics, n);
       if (pl["clearance"]) {
         p.clearance = number(pl["clearance"], "planner.clearance");
@@ -441,6 +447,7 @@ class CellReader {
       if (pl["kinematics"]) select_kinematics(pl["kinematics"], cell);
     }
     if (p.dynamics.gear_ratios.size() == 0) p.dynamics.gear_ratios = Eigen::VectorXd::Ones(n);
+    read_torque_limits(root["planner"] ? root["planner"]["torque_limits"] : YAML::Node(), cell);
     return cell;
   }
 
@@ -453,10 +460,58 @@ class CellReader {
     return v;
   }
 
+  /// planner.torque_limits: urdf (default: the URDF's effort over the gear ratio), none,
+  /// or the drive-moment limits M_max per joint (N·m).
+  void read_torque_limits(const YAML::Node& node, Cell& cell) const {
+    const std::string f = "planner.torque_limits";
+    DynamicsOptions& d = cell.planner.dynamics;
+    const int n = cell.group.dof();
+    if (node && node.IsSequence()) {
+      if (cell.planner.timing.method != TimingOptions::Method::kTopp) {
+        fail(node, f, "torque limits need planner.timing.method: topp");
+      }
+      d.limit_source = TorqueLimitSource::kCell;
+      d.drive_moment_limits = positive_vector(node, f, n);
+      return;
+    }
+    const std::string v = node && !node.IsNull() ? text(node, f) : "urdf";
+    if (v == "none" || cell.planner.timing.method != TimingOptions::Method::kTopp) {
+      if (v != "none" && v != "urdf") fail(node, f, "expected urdf, none or a list of " + std::to_string(n) + " limits (N·m), got '" + v + "'");
+      // SOTOS has no torque limits: it reports the torques only.
+      d.limit_source = TorqueLimitSource::kNone;
+      d.drive_moment_limits.reset();
+      return;
+    }
+    if (v != "urdf") fail(node, f, "expected urdf, none or a list of " + std::to_string(n) + " limits (N·m), got '" + v + "'");
+    d.limit_source = TorqueLimitSource::kUrdf;
+    d.drive_moment_limits = cell.group.limits.effort().cwiseQuotient(d.gear_ratios);
+  }
+
   void read_timing(const YAML::Node& node, TimingOptions& t) const {
     const std::string f = "planner.timing";
-    check_keys(node, f, {"stretch", "rule", "check", "z_steps", "quintic_ends", "mode", "output_samples",
-                         "max_iterations"});
+    check_keys(node, f, {"method", "output_samples", "output_period", "grid_intervals", "stretch", "rule", "check",
+                         "z_steps", "quintic_ends", "mode", "max_iterations"});
+    if (node["method"]) {
+      const std::string v = text(node["method"], join(f, "method"));
+      if (v == "topp") t.method = TimingOptions::Method::kTopp;
+      else if (v == "sotos") t.method = TimingOptions::Method::kSotos;
+      else fail(node["method"], join(f, "method"), "expected topp or sotos, got '" + v + "'");
+    }
+    const bool sotos = t.method == TimingOptions::Method::kSotos;
+    for (const char* key : {"stretch", "rule", "check", "z_steps", "quintic_ends", "mode", "max_iterations"}) {
+      if (node[key] && !sotos) fail(node[key], join(f, key), "applies to planner.timing.method: sotos only");
+    }
+    if (node["grid_intervals"]) {
+      if (sotos) fail(node["grid_intervals"], join(f, "grid_intervals"), "applies to planner.timing.method: topp only");
+      t.grid_intervals = static_cast<int>(bounded_integer(node["grid_intervals"], join(f, "grid_intervals"), 10, 100000));
+    }
+    if (node["output_period"]) {
+      t.output_period = number(node["output_period"], join(f, "output_period"));
+      if (!(t.output_period >= 1e-4 && t.output_period <= 10)) {
+        fail(node["output_period"], join(f, "output_period"), "must be between 0.0001 and 10 s, got " + format(t.output_period));
+      }
+      if (node["output_samples"]) fail(node["output_samples"], join(f, "output_samples"), "give output_samples or output_period, not both");
+    }
     if (node["stretch"]) {
       t.stretch = number(node["stretch"], join(f, "stretch"));
       if (!(t.stretch > 1.0)) fail(node["stretch"], join(f, "stretch"), "must be greater than 1, got " + format(t.stretch));

@@ -99,36 +99,84 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     j.set("path_cost", Json());
   }
   if (plan.timing) {
-    const TimeScalingResult& ts = *plan.timing;
+    const TimingResult& ts = *plan.timing;
+    const TimingOptions& to = cell.planner.timing;
     j.set("time_scale", Json::array_of(ts.knot_of_support_point));
     j.set("initial_time_scale", Json::array_of(ts.initial_time_scale));
-    j.set("duration", ts.trajectory.duration());
+    j.set("duration", ts.duration);
     j.set("stretch_iterations", ts.stretch_iterations);
-    const TimingOptions& to = cell.planner.timing;
     Json timing = Json::object();
-    timing.set("stretch", to.stretch);
-    timing.set("rule", to.rule == TimingOptions::StretchRule::kFixed ? "fixed" : "exceedance");
-    timing.set("check", to.check == TimingOptions::Check::kExact ? "exact" : "sampled");
-    timing.set("quintic_ends", to.quintic_ends);
-    timing.set("mode", to.check_quintic ? "default" : "paper");
-    timing.set("rescaled", ts.rescaled);
+    timing.set("method", to_string(ts.method));
+    if (ts.method == TimingMethod::kSotos) {
+      timing.set("stretch", to.stretch);
+      timing.set("rule", to.rule == TimingOptions::StretchRule::kFixed ? "fixed" : "exceedance");
+      timing.set("check", to.check == TimingOptions::Check::kExact ? "exact" : "sampled");
+      timing.set("quintic_ends", to.quintic_ends);
+      timing.set("mode", to.check_quintic ? "default" : "paper");
+      timing.set("rescaled", ts.rescaled);
+    } else {
+      Json path = Json::object();
+      path.set("spline", "cubic");
+      path.set("knots", "time_scale");
+      path.set("ends", "natural");
+      path.set("inserted_knots", ts.path ? ts.path->inserted_knots : 0);
+      path.set("length", ts.path ? ts.path->length() : 0.0);
+      timing.set("path", path);
+      timing.set("grid_intervals", ts.grid_intervals);
+      timing.set("repairs", ts.repairs);
+      timing.set("slowdown", ts.slowdown);
+      timing.set("rest_to_rest", ts.rest_to_rest);
+      // Velocity limits alone: the kinematic optimum, ṡ jumps from rest at the ends.
+      timing.set("velocity_jumps_at_ends", !ts.rest_to_rest);
+      timing.set("jerk_window", to.jerk_limits ? Json(ts.jerk_window) : Json());
+      timing.set("jerk_free_duration", to.jerk_limits ? Json(ts.jerk_free_duration) : Json());
+      Json active = Json::array();
+      for (const ActiveLimit& a : ts.active) {
+        Json o = Json::object();
+        o.set("limit", to_string(a.kind));
+        o.set("joint", a.joint >= 0 ? Json(cell.group.joint_names[static_cast<std::size_t>(a.joint)]) : Json());
+        o.set("s", Json::array_of(std::vector<double>{a.s0, a.s1}));
+        o.set("t", Json::array_of(std::vector<double>{a.t0, a.t1}));
+        active.push(o);
+      }
+      timing.set("active_limits", active);
+    }
+    timing.set("output_period", to.output_period > 0 ? Json(to.output_period) : Json());
+    timing.set("output_samples", to.output_period > 0 ? Json() : Json(to.output_samples));
     j.set("timing", timing);
+    // The delivered motion's exact maxima per joint against the limits.
+    auto ratio = [](const Eigen::VectorXd& value, const Eigen::VectorXd& limit) {
+      return Json(Eigen::VectorXd(value.cwiseQuotient(limit)));
+    };
     Json limits = Json::object();
     limits.set("max_velocity", Json(ts.max_velocity));
-    limits.set("velocity_ratio", Json(Eigen::VectorXd(ts.max_velocity.cwiseQuotient(cell.planner.velocity_limits))));
+    limits.set("velocity_limits", Json(cell.planner.velocity_limits));
+    limits.set("velocity_ratio", ratio(ts.max_velocity, cell.planner.velocity_limits));
     limits.set("max_acceleration", Json(ts.max_acceleration));
-    if (to.acceleration_limits) {
-      limits.set("acceleration_limits", Json(*to.acceleration_limits));
-      limits.set("acceleration_ratio", Json(Eigen::VectorXd(ts.max_acceleration.cwiseQuotient(*to.acceleration_limits))));
-    } else {
-      limits.set("acceleration_limits", Json());
+    limits.set("acceleration_limits", to.acceleration_limits ? Json(*to.acceleration_limits) : Json());
+    if (to.acceleration_limits) limits.set("acceleration_ratio", ratio(ts.max_acceleration, *to.acceleration_limits));
+    limits.set("acceleration_continuous", ts.acceleration_continuous);
+    // Without jerk limits q̈ jumps where s̈ does: max_jerk is the largest inside the pieces.
+    limits.set("max_jerk", ts.max_jerk.size() ? Json(ts.max_jerk) : Json());
+    limits.set("jerk_limits", to.jerk_limits ? Json(*to.jerk_limits) : Json());
+    if (to.jerk_limits) limits.set("jerk_ratio", ratio(ts.max_jerk, *to.jerk_limits));
+    const DynamicsOptions& dyn = cell.planner.dynamics;
+    limits.set("torque_limits", dyn.limit_source == TorqueLimitSource::kUrdf   ? "urdf"
+                                : dyn.limit_source == TorqueLimitSource::kNone ? "none"
+                                                                               : "cell");
+    limits.set("drive_moment_limits", dyn.drive_moment_limits ? Json(*dyn.drive_moment_limits) : Json());
+    if (dyn.drive_moment_limits && ts.max_drive_moment.size()) {
+      // A proven upper bound over the whole motion (interval enclosures of the dynamics).
+      limits.set("max_drive_moment", Json(ts.max_drive_moment));
+      limits.set("drive_moment_ratio", ratio(ts.max_drive_moment, *dyn.drive_moment_limits));
     }
     j.set("limits", limits);
     Json cands = Json::array();
     for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
       const CandidateTiming& c = plan.candidates[i];
       Json o = Json::object();
-      o.set("kind", c.kind);
+      o.set("kind", describe(c, plan.collision.checked));
+      o.set("edges_checked", c.edges_checked);
       o.set("chosen", static_cast<int>(i) == plan.chosen_candidate);
       o.set("sequence", Json::array_of(c.sequence));
       o.set("path_cost", c.path_cost);
@@ -305,17 +353,18 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
     out << "\n";
   }
   if (plan.timing) {
-    out << "SOTOS candidates (" << (cell.planner.selection == Selection::kTimed ? "timed" : "proxy")
+    out << to_string(plan.timing->method) << " candidates (" << (cell.planner.selection == Selection::kTimed ? "timed" : "proxy")
         << " selection):\n";
     for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
       const CandidateTiming& c = plan.candidates[i];
       out << "  " << (static_cast<int>(i) == plan.chosen_candidate ? "*" : " ") << " " << std::left
-          << std::setw(22) << c.kind << std::right << " T(3.1) " << std::setw(7) << c.time_scale_duration
+          << std::setw(22) << describe(c, plan.collision.checked) << std::right << " T(3.1) " << std::setw(7) << c.time_scale_duration
           << " s  T " << std::setw(7) << c.duration << " s  gain " << std::setw(6) << 100 * c.gain << " %"
           << (c.respects_start ? "" : "  (violates task.start)") << "\n";
     }
-    out << "cycle time " << plan.timing->trajectory.duration() << " s after " << plan.timing->stretch_iterations
-        << " stretch iterations\n";
+    out << "cycle time " << plan.timing->duration << " s";
+    if (plan.timing->method == TimingMethod::kSotos) out << " after " << plan.timing->stretch_iterations << " stretch iterations";
+    out << " (" << to_string(plan.timing->method) << ")\n";
     out << "peak |qd| / v_max:";
     for (int a = 0; a < n; ++a) out << " " << plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
     out << "\npeak torque [N·m] (limit):";

@@ -8,6 +8,7 @@
 
 #include "cellplan/atomic_file.h"
 #include "cellplan/check_report.h"
+#include "cellplan/curve_deviation.h"
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/json.h"
 #include "cellplan/triangle_mesh.h"
@@ -118,7 +119,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
   Json cands = Json::array();
   for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
     Json o = Json::object();
-    o.set("kind", plan.candidates[i].kind);
+    o.set("kind", describe(plan.candidates[i], plan.collision.checked));
     o.set("duration", plan.candidates[i].duration);
     o.set("gain", plan.candidates[i].gain);
     o.set("chosen", static_cast<int>(i) == plan.chosen_candidate);
@@ -161,7 +162,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
     for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
       for (int a = 0; a < plan.graph.layer_size(k); ++a) {
         for (int b = 0; b < plan.graph.layer_size(k + 1); ++b, ++e) {
-          const int state = e < plan.edge_state.size() ? plan.edge_state[e] : 0;
+          const int state = e < plan.edge_state.size() ? static_cast<int>(plan.edge_state[e]) : 0;
           edges.push(Json::array_of(std::vector<int>{k, a, b, state}));
         }
       }

@@ -1,0 +1,109 @@
+// A workcell as the planner sees it: the robot model and its planning group, the
+// objects of the environment, the task's support points and the planner's options.
+// Loaded and validated by the cell loader (cell_loader.h); plain data, read-only to
+// every stage.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellplan/configuration_graph.h"
+#include "cellplan/dynamics.h"
+#include "cellplan/ik_all_solutions.h"
+#include "cellplan/robot_model.h"
+#include "cellplan/support_points.h"
+#include "cellplan/time_scaling.h"
+
+namespace cellplan {
+
+/// An object of the environment (tray, obstacle, fixture).
+struct WorldObject {
+  std::string name;
+  Geometry geometry;
+  Pose X_WO = Pose::Identity();
+  int source_line = 0;
+};
+
+/// Which sequence is planned: MINPATH's τ/ρ optimum (the paper), or the fastest
+/// after timing among the k best of Γ_L and the pure configuration sequences.
+enum class Selection { kTimed, kProxy };
+
+/// Where the drive-moment limits of the timing come from.
+enum class TorqueLimitSource {
+  kUrdf,  ///< the URDF's effort divided by the gear ratio (default)
+  kNone,  ///< no torque limits: drive moments are only reported
+  kCell,  ///< planner.torque_limits lists them, N·m per joint
+};
+
+struct DynamicsOptions {
+  Eigen::Vector3d gravity = standard_gravity();
+  Eigen::VectorXd gear_ratios;  ///< z = diag(ratios); default all 1 (direct drives)
+  int peak_samples = 50;        ///< samples per interval for the peak torque
+  TorqueLimitSource limit_source = TorqueLimitSource::kUrdf;
+  /// M_max per group joint (drive side, N·m) that the time-optimal timing respects;
+  /// none: drive moments are reported, not limited. Set by the cell loader.
+  std::optional<Eigen::VectorXd> drive_moment_limits;
+};
+
+/// OMPL's proposal of support curves around obstacles (pick-and-place tasks).
+struct ProposalOptions {
+  std::string planner = "RRTConnect";  ///< RRTConnect | BITstar | RRTstar | PRMstar
+  double time_limit = 5.0;             ///< s, per stretch
+  int max_iterations = 20000;          ///< planner iterations: the deterministic bound
+  double support_spacing = 0.05;       ///< m along the guided point's trace
+};
+
+struct PlannerOptions {
+  Metric metric = Metric::kTime;
+  Selection selection = Selection::kTimed;
+  int candidates = 16;  ///< k of the k-best sequences ranked by their timed duration
+  Eigen::VectorXd velocity_limits;      ///< v^a_max per group joint
+  Eigen::VectorXd energy_coefficients;  ///< d^a per group joint
+  std::uint64_t seed = 1;
+  bool continuation = true;  ///< seed ELMO at λ_{k+1} with the solutions at λ_k
+  IkOptions ik;
+  TimingOptions timing;       ///< method (topp | sotos), acceleration and jerk limits, output
+  DynamicsOptions dynamics;
+  // Collision-aware planning (used when a FeasibilityChecker is given).
+  bool collision_checking = true;  ///< check robot and objects when there is geometry
+  double clearance = 0.0;     ///< m: closer than this counts as a collision
+  bool self_collision = true;
+  bool skip_never_touching = false;  ///< skip self pairs never in contact when sampled
+  std::vector<std::pair<std::string, std::string>> allowed_collisions;  ///< pairs never checked
+  bool lazy_edges = true;     ///< check only the edges of candidate paths (same optimum)
+  /// Support-point insertion: the guided point's largest distance from C (m) and
+  /// the hand's largest orientation error (rad) along an elementary motion.
+  double max_deviation = std::numeric_limits<double>::infinity();
+  double max_orientation_deviation = std::numeric_limits<double>::infinity();
+  int max_insertions = 32;    ///< inserted points at most, then the plan fails
+  ProposalOptions proposal;
+};
+
+/// Everything a plan needs, loaded and validated (see cell_loader.h).
+struct Cell {
+  std::string name;
+  std::string file;  ///< the cell file, for messages
+  RobotModel robot;
+  PlanningGroup group;
+  std::string urdf_path;
+  std::vector<WorldObject> objects;
+  TaskCoordinates coordinates = TaskCoordinates::kCylindrical;
+  TaskOrientation orientation = TaskOrientation::kHandAngle;
+  std::vector<SupportPoint> support_points;
+  /// The task gave pick and place poses (with approach/retreat/via), not a point
+  /// list: where the curve between given poses is infeasible, OMPL proposes one.
+  bool pick_and_place = false;
+  /// Tool-axis freedom (the paper's dim L_λ > 0): the rotation about the tool's z axis
+  /// is sampled at these angles (rad) and MINPATH chooses it with the configuration.
+  std::vector<double> free_axis_angles;
+  std::optional<Eigen::VectorXd> start;  ///< the robot's current joint vector
+  PlannerOptions planner;
+};
+
+}  // namespace cellplan

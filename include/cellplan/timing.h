@@ -1,0 +1,75 @@
+// The timing stage: a configuration sequence (one per support point) becomes a timed
+// motion q(t), the cell's way — the time-optimal parameterisation of the geometric path
+// through the configurations (default: time_optimal.h, joint_path.h), or the paper's
+// SOTOS (time_scaling.h). Both deliver a piecewise-polynomial Trajectory and its exact
+// maxima, so every later stage (checks, dynamics, outputs) reads one kind of result.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellplan/cell.h"
+#include "cellplan/joint_path.h"
+#include "cellplan/time_optimal.h"
+#include "cellplan/trajectory.h"
+
+namespace cellplan {
+
+using TimingMethod = TimingOptions::Method;
+const char* to_string(TimingMethod method);
+
+/// A timed configuration sequence.
+struct TimingResult {
+  TimingMethod method = TimingMethod::kTopp;
+  bool ok = true;
+  std::string message;                      ///< why not, when !ok
+  double duration = 0.0;                    ///< T
+  Trajectory trajectory;                    ///< q(t) (empty when only the duration was asked)
+  std::vector<double> initial_time_scale;   ///< (3.1) of the sequence
+  std::vector<double> knot_of_support_point;  ///< t of each support point
+  /// Exact maxima per joint of |q̇|, |q̈|, |q⃛| (the jerk inside the pieces where q̈ jumps),
+  /// and a certified bound of the drive moments |M^s| (topp with torque limits; else empty).
+  Eigen::VectorXd max_velocity, max_acceleration, max_jerk, max_drive_moment;
+  bool acceleration_continuous = false;
+  std::vector<std::string> notes;           ///< merged repeated configurations, single point, ...
+  // SOTOS:
+  int stretch_iterations = 0;
+  bool rescaled = false;  ///< the iteration cap was hit; a uniform rescale finished
+  // TOPP:
+  std::optional<JointPath> path;            ///< the geometric path q(s)
+  std::vector<int> path_knot_of_support_point;
+  PhasePlane phase;
+  std::vector<ActiveLimit> active;
+  std::vector<double> profile_s, profile_t;  ///< s(t) samples (time_optimal.h)
+  int grid_intervals = 0, repairs = 0;
+  double slowdown = 1.0;
+  bool rest_to_rest = true;  ///< false: velocity limits only, ṡ jumps at the ends (kinematic optimum)
+  double jerk_window = 0.0, jerk_free_duration = 0.0;
+};
+
+enum class TimingDetail {
+  /// The duration for ranking candidates: knot times and maxima, no trajectory. With jerk
+  /// limits, the jerk-free optimum (the chosen sequence is then timed with them).
+  kRanking,
+  kFull,  ///< the trajectory, its maxima and (topp) the phase plane
+};
+
+/// The limits the cell imposes on the timing of its planning group.
+PathLimits path_limits(const Cell& cell);
+
+/// Times `configurations` (group coordinates, one per support point) as the cell says.
+TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::VectorXd>& configurations,
+                                 TimingDetail detail);
+
+/// The time at which a topp motion reaches path parameter s (linear between the
+/// profile's samples; exact at them).
+double time_at_path_parameter(const TimingResult& timing, double s);
+
+/// The output sample times of a timed motion: output_samples per support interval, or
+/// every output_period seconds (ending exactly at T).
+std::vector<double> output_sample_times(const Cell& cell, const TimingResult& timing);
+
+}  // namespace cellplan

@@ -1,0 +1,119 @@
+#include "cellplan/elmo.h"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace cellplan {
+
+IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
+  if (cell.free_axis_angles.empty() || !target.R_WT) {
+    return ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, seeds, rng);
+  }
+  // The configuration manifold along the free rotation about the tool's z axis, sampled.
+  IkResult all;
+  all.best_residual = HUGE_VAL;
+  for (double angle : cell.free_axis_angles) {
+    PoseTarget t = target;
+    t.R_WT = *target.R_WT * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    IkResult r = ik_all_solutions(cell.robot, cell.group, t, cell.planner.ik, seeds, rng);
+    all.local_searches += r.local_searches;
+    all.iterations += r.iterations;
+    if (r.best_residual < all.best_residual) {
+      all.best_residual = r.best_residual;
+      all.best_q = r.best_q;
+    }
+    for (Configuration& c : r.configurations) {
+      bool dup = false;
+      for (const Configuration& d : all.configurations) dup |= (c.q - d.q).cwiseAbs().maxCoeff() < cell.planner.ik.duplicate_tolerance;
+      if (!dup) all.configurations.push_back(std::move(c));
+    }
+  }
+  return all;
+}
+
+SupportPointResult solve_support_point(const Cell& cell, const SupportPoint& point,
+                                       const std::vector<Eigen::VectorXd>& seeds, std::uint64_t stream) {
+  SupportPointResult r;
+  r.point = point;
+  Rng rng(derive_seed(cell.planner.seed, stream));
+  r.ik = free_axis_ik(cell, point.target, seeds, rng);
+  if (r.ik.configurations.empty()) {
+    r.diagnosis = diagnose_unreachable(cell.robot, cell.group, point.target, cell.planner.ik, r.ik, rng);
+  }
+  return r;
+}
+
+std::vector<SupportPointResult> elmo(const Cell& cell) {
+  std::vector<SupportPointResult> out;
+  out.reserve(cell.support_points.size());
+  std::vector<Eigen::VectorXd> seeds;
+  for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
+    out.push_back(solve_support_point(cell, cell.support_points[k], seeds, k));
+    if (cell.planner.continuation) {
+      seeds.clear();
+      for (const Configuration& c : out.back().ik.configurations) seeds.push_back(c.q);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+/// Group coordinates whose joint turns (revolute or continuous): q and q + 2π put the
+/// links in the same place.
+std::vector<bool> rotary_coordinates(const Cell& cell) {
+  std::vector<bool> rotary;
+  for (int j : cell.group.chain_joints) {
+    const Joint& joint = cell.robot.joints[static_cast<std::size_t>(j)];
+    if (joint.q_index >= 0) rotary.push_back(joint.type != JointType::kPrismatic);
+  }
+  return rotary;
+}
+
+/// Same placement of every link: equal, or a whole number of turns apart on rotary joints.
+bool same_placement(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const std::vector<bool>& rotary) {
+  for (int i = 0; i < a.size(); ++i) {
+    const double d = a[i] - b[i];
+    if (d == 0) continue;
+    if (!rotary[static_cast<std::size_t>(i)] || std::abs(std::remainder(d, 2 * M_PI)) > 1e-12) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+long long check_nodes(const Cell& cell, SupportPointResult& r, FeasibilityChecker* checker) {
+  r.contacts.clear();
+  if (!checker) return 0;
+  const std::vector<bool> rotary = rotary_coordinates(cell);
+  long long checks = 0;
+  const auto& cs = r.ik.configurations;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    std::size_t same = 0;
+    while (same < i && !same_placement(cs[same].q, cs[i].q, rotary)) ++same;
+    if (same < i) {
+      r.contacts.push_back(r.contacts[same]);
+      continue;
+    }
+    r.contacts.push_back(checker->check_configuration(cs[i].q));
+    ++checks;
+  }
+  return checks;
+}
+
+std::optional<int> start_configuration(const Cell& cell, const SupportPointResult& first) {
+  if (!cell.start) return std::nullopt;
+  int best = -1;
+  double best_d = HUGE_VAL;
+  for (std::size_t j = 0; j < first.ik.configurations.size(); ++j) {
+    const double d = (first.ik.configurations[j].q - *cell.start).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(j);
+    }
+  }
+  return best;
+}
+
+}  // namespace cellplan

@@ -1,0 +1,41 @@
+#include "cellplan/insertion.h"
+
+#include <cmath>
+
+#include "cellplan/curve_deviation.h"
+#include "cellplan/elmo.h"
+
+namespace cellplan {
+
+bool deviation_insertion_enabled(const Cell& cell) {
+  return std::isfinite(cell.planner.max_deviation) || std::isfinite(cell.planner.max_orientation_deviation);
+}
+
+void insert_support_point(const Cell& cell, Plan& plan, int k, FeasibilityChecker* checker) {
+  const SupportPoint& a = plan.points[static_cast<std::size_t>(k)].point;
+  const SupportPoint& b = plan.points[static_cast<std::size_t>(k + 1)].point;
+  SupportPoint mid;
+  mid.lambda = 0.5 * (a.lambda + b.lambda);
+  mid.target = curve_target(cell, a, b, 0.5);
+  if ((a.proposed || b.proposed) && a.trace_q && b.trace_q) {
+    mid.trace_q = 0.5 * (*a.trace_q + *b.trace_q);
+    Pose X = Pose::Identity();
+    X.translation() = mid.target.p_WT;
+    if (mid.target.R_WT) X.linear() = *mid.target.R_WT;
+    mid.point = task_point_of(cell.coordinates, cell.orientation, X);
+    mid.proposed = true;  // on the proposed trace
+  } else {
+    mid.point = interpolate(a.point, b.point, 0.5);
+  }
+  mid.inserted = true;
+  mid.label = "I" + std::to_string(++plan.insertions);
+  std::vector<Eigen::VectorXd> seeds;  // continuation from both neighbours
+  for (int n : {k, k + 1}) {
+    for (const Configuration& c : plan.points[static_cast<std::size_t>(n)].ik.configurations) seeds.push_back(c.q);
+  }
+  SupportPointResult r = solve_support_point(cell, mid, seeds, 1000000u + static_cast<std::uint64_t>(plan.insertions));
+  plan.collision.node_checks += check_nodes(cell, r, checker);
+  plan.points.insert(plan.points.begin() + k + 1, std::move(r));
+}
+
+}  // namespace cellplan
