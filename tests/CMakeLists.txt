@@ -17,6 +17,9 @@ set(CELLPLAN_TESTS
   configuration_graph_test
   paper_example_test
   time_scaling_test
+  polynomial_test
+  joint_path_test
+  time_optimal_test
   planner_test
   collision_test
   collision_planner_test
@@ -40,6 +43,8 @@ add_dependencies(cli_test cellplan)
 find_package(orocos_kdl REQUIRED)
 target_include_directories(dynamics_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(dynamics_test PRIVATE ${orocos_kdl_LIBRARIES})
+target_include_directories(time_optimal_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(time_optimal_test PRIVATE ${orocos_kdl_LIBRARIES})
 target_link_libraries(collision_test PRIVATE cellplan_collision)
 target_link_libraries(collision_planner_test PRIVATE cellplan_collision)
 target_link_libraries(proposal_test PRIVATE cellplan_collision cellplan_curves)

@@ -6,12 +6,12 @@
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
-#include <kdl/chain.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/random.h"
 #include "cellplan/urdf_loader.h"
+#include "kdl_support.h"
 #include "test_support.h"
 
 namespace cellplan {
@@ -150,31 +150,6 @@ TEST(Dynamics, LagrangeFormEqualsRecursiveNewtonEuler) {
   }
 }
 
-/// The group chain as a KDL chain: segment base = parent link frame, joint through
-/// the joint origin along the axis in the parent frame, f_tip = X_PJ, inertia of
-/// the child link in its own frame (KDL's tip frame).
-KDL::Chain to_kdl(const RobotModel& m, const PlanningGroup& g) {
-  KDL::Chain chain;
-  for (int j : g.chain_joints) {
-    const Joint& joint = m.joints[static_cast<std::size_t>(j)];
-    const Eigen::Vector3d o = joint.X_PJ.translation();
-    const Eigen::Vector3d axis = joint.X_PJ.linear() * joint.axis;
-    const Eigen::Matrix3d R = joint.X_PJ.linear();
-    const KDL::Frame f_tip(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
-                           KDL::Vector(o.x(), o.y(), o.z()));
-    KDL::Joint kj = joint.type == JointType::kFixed
-                        ? KDL::Joint(joint.name, KDL::Joint::Fixed)
-                        : KDL::Joint(joint.name, KDL::Vector(o.x(), o.y(), o.z()), KDL::Vector(axis.x(), axis.y(), axis.z()),
-                                     joint.type == JointType::kPrismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
-    const Inertial& in = m.links[static_cast<std::size_t>(joint.child_link)].inertial;
-    const Eigen::Matrix3d& I = in.I_Com_L;
-    const KDL::RigidBodyInertia inertia(in.mass, KDL::Vector(in.p_LCom.x(), in.p_LCom.y(), in.p_LCom.z()),
-                                        KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
-    chain.addSegment(KDL::Segment(joint.name, kj, f_tip, inertia));
-  }
-  return chain;
-}
-
 TEST(Dynamics, AgreesWithKdlChainIdSolverRne) {
   Rng rng(4);
   for (const RobotModel* m : robots()) {
@@ -182,7 +157,7 @@ TEST(Dynamics, AgreesWithKdlChainIdSolverRne) {
     const PlanningGroup g = *make_planning_group(*m, tool);
     ASSERT_EQ(g.dof(), m->dof);
     ASSERT_EQ(m->links[static_cast<std::size_t>(m->root_link)].inertial.mass, 0.0);  // KDL's base carries no mass
-    const KDL::Chain chain = to_kdl(*m, g);
+    const KDL::Chain chain = testing::to_kdl(*m, g);
     const Eigen::Vector3d grav = standard_gravity();
     KDL::ChainIdSolver_RNE solver(chain, KDL::Vector(grav.x(), grav.y(), grav.z()));
     RneaData data(*m);

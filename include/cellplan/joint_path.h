@@ -35,7 +35,7 @@ enum class PathEnds {
 struct JointPathOptions {
   KnotSpacing knots = KnotSpacing::kTimeScale;
   PathEnds ends = PathEnds::kNatural;
-  int max_limit_insertions = 64;  ///< knots inserted to keep within the position limits
+  int max_limit_insertions = 512;  ///< knots inserted to keep within the position limits
 };
 
 /// q(s) on [0, S]: piece k spans [s_k, s_{k+1}]; joint a on it is Σ_{i<4} c(k, a, i) σ^i,

@@ -189,6 +189,9 @@ JointPathResult make_joint_path(const std::vector<Eigen::VectorXd>& configuratio
   std::vector<double> s{0.0};
   for (std::size_t k = 1; k < q.size(); ++k) s.push_back(s.back() + knot_distance(q[k - 1], q[k], v, opt.knots));
 
+  // Depth of each piece: how often the piece it came from was halved.
+  std::vector<int> depth(s.size() > 1 ? s.size() - 1 : 0, 0);
+  constexpr int kMaxDepth = 12;  // a piece is halved at most 12 times (1/4096 of its length)
   for (;;) {
     fit_splines(s, q, opt.ends, path);
     // Exact position check of every piece; collect the pieces that overshoot.
@@ -213,7 +216,21 @@ JointPathResult make_joint_path(const std::vector<Eigen::VectorXd>& configuratio
       if (piece_bad) bad.push_back(k);
     }
     if (bad.empty()) break;
-    if (path.inserted_knots + static_cast<int>(bad.size()) > opt.max_limit_insertions) {
+    // Halve each overshooting piece and its neighbours: near a configuration close to a
+    // bound the spline approaches the straight segments, whose overshoot shrinks with
+    // the piece length.
+    std::vector<int> split;
+    for (int k : bad) {
+      for (int j : {k - 1, k, k + 1}) {
+        if (j >= 0 && j < path.num_pieces() && depth[static_cast<std::size_t>(j)] < kMaxDepth &&
+            (split.empty() || split.back() < j)) {
+          split.push_back(j);
+        }
+      }
+    }
+    const bool exhausted = split.empty() || path.inserted_knots + static_cast<int>(split.size()) > opt.max_limit_insertions ||
+                           std::any_of(bad.begin(), bad.end(), [&](int k) { return depth[static_cast<std::size_t>(k)] >= kMaxDepth; });
+    if (exhausted) {
       res.ok = false;
       std::ostringstream m;
       m.precision(4);
@@ -223,15 +240,17 @@ JointPathResult make_joint_path(const std::vector<Eigen::VectorXd>& configuratio
       while (after + 1 < static_cast<int>(source.size()) && source[static_cast<std::size_t>(after)] < 0) ++after;
       m << "the path leaves the position range of joint " << worst_joint + 1 << " by " << worst
         << " rad between support points " << source[static_cast<std::size_t>(before)] + 1 << " and "
-        << source[static_cast<std::size_t>(after)] + 1 << " (still after " << path.inserted_knots << " inserted knots)";
+        << source[static_cast<std::size_t>(after)] + 1 << " (a configuration at the bound where the motion turns)";
       res.message = m.str();
       break;
     }
-    for (auto it = bad.rbegin(); it != bad.rend(); ++it) {
+    for (auto it = split.rbegin(); it != split.rend(); ++it) {
       const auto k = static_cast<std::size_t>(*it);
       q.insert(q.begin() + static_cast<long>(k) + 1, 0.5 * (q[k] + q[k + 1]));
       s.insert(s.begin() + static_cast<long>(k) + 1, 0.5 * (s[k] + s[k + 1]));
       source.insert(source.begin() + static_cast<long>(k) + 1, -1);
+      const int d = ++depth[k];
+      depth.insert(depth.begin() + static_cast<long>(k) + 1, d);
       ++path.inserted_knots;
     }
   }

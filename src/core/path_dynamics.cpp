@@ -42,41 +42,41 @@ struct BMat {
   Eigen::Matrix3d m = Eigen::Matrix3d::Identity(), r = Eigen::Matrix3d::Zero();
 };
 
-BVec operator+(const BVec& a, const BVec& b) { return {a.m + b.m, a.r + b.r}; }
-BVec& operator+=(BVec& a, const BVec& b) {
+inline BVec operator+(const BVec& a, const BVec& b) { return {a.m + b.m, a.r + b.r}; }
+inline BVec& operator+=(BVec& a, const BVec& b) {
   a.m += b.m;
   a.r += b.r;
   return a;
 }
-BVec point(const Eigen::Vector3d& v) { return {v, Eigen::Vector3d::Zero()}; }
+inline BVec point(const Eigen::Vector3d& v) { return {v, Eigen::Vector3d::Zero()}; }
 
-BVec operator*(const BMat& M, const BVec& v) {
+inline BVec operator*(const BMat& M, const BVec& v) {
   return {M.m * v.m, M.m.cwiseAbs() * v.r + M.r * (v.m.cwiseAbs() + v.r)};
 }
-BVec operator*(const BMat& M, const Eigen::Vector3d& v) { return {M.m * v, M.r * v.cwiseAbs()}; }
-BVec operator*(const Eigen::Matrix3d& P, const BVec& v) { return {P * v.m, P.cwiseAbs() * v.r}; }
-BMat operator*(const BMat& A, const BMat& B) {
+inline BVec operator*(const BMat& M, const Eigen::Vector3d& v) { return {M.m * v, M.r * v.cwiseAbs()}; }
+inline BVec operator*(const Eigen::Matrix3d& P, const BVec& v) { return {P * v.m, P.cwiseAbs() * v.r}; }
+inline BMat operator*(const BMat& A, const BMat& B) {
   return {A.m * B.m, A.m.cwiseAbs() * B.r + A.r * (B.m.cwiseAbs() + B.r)};
 }
-BMat operator*(const BMat& A, const Eigen::Matrix3d& P) { return {A.m * P, A.r * P.cwiseAbs()}; }
-BMat transpose(const BMat& A) { return {A.m.transpose(), A.r.transpose()}; }
+inline BMat operator*(const BMat& A, const Eigen::Matrix3d& P) { return {A.m * P, A.r * P.cwiseAbs()}; }
+inline BMat transpose(const BMat& A) { return {A.m.transpose(), A.r.transpose()}; }
 
-BVec scale(const BVec& v, const BScalar& s) {
+inline BVec scale(const BVec& v, const BScalar& s) {
   return {v.m * s.m, v.m.cwiseAbs() * s.r + v.r * (std::abs(s.m) + s.r)};
 }
-BVec scale(const BVec& v, double s) { return {v.m * s, v.r * std::abs(s)}; }
+inline BVec scale(const BVec& v, double s) { return {v.m * s, v.r * std::abs(s)}; }
 
-Eigen::Vector3d cross_abs(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+inline Eigen::Vector3d cross_abs(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
   return {u.y() * v.z() + u.z() * v.y(), u.z() * v.x() + u.x() * v.z(), u.x() * v.y() + u.y() * v.x()};
 }
-BVec cross(const BVec& a, const BVec& b) {
+inline BVec cross(const BVec& a, const BVec& b) {
   return {a.m.cross(b.m), cross_abs(a.m.cwiseAbs(), b.r) + cross_abs(a.r, b.m.cwiseAbs() + b.r)};
 }
-BScalar dot(const BVec& a, const BVec& b) {
+inline BScalar dot(const BVec& a, const BVec& b) {
   return {a.m.dot(b.m), a.m.cwiseAbs().dot(b.r) + a.r.dot(b.m.cwiseAbs() + b.r)};
 }
 
-BScalar ball(const Interval& x) { return {x.mid(), x.radius()}; }
+inline BScalar ball(const Interval& x) { return {x.mid(), x.radius()}; }
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d S;
@@ -101,7 +101,7 @@ BMat rotation_ball(const Eigen::Vector3d& axis, const BScalar& angle) {
   return out;
 }
 
-Interval to_interval(const BScalar& x) { return {x.m - x.r, x.m + x.r}; }
+inline Interval to_interval(const BScalar& x) { return {x.m - x.r, x.m + x.r}; }
 
 }  // namespace
 
@@ -141,10 +141,18 @@ PathDynamicsBounds path_dynamics_bounds(const RobotModel& model, const PlanningG
     }
   }
 
-  // One Newton–Euler pass for joint rates v, accelerations acc and gravity.
-  std::vector<BVec> w(L), dw(L), a(L), f(L), nn(L);
+  // One Newton–Euler pass for joint rates v, accelerations acc and gravity. Without
+  // rates the angular velocities vanish (and without accelerations ω̇ too): those terms
+  // are left out rather than multiplied by zero balls.
+  thread_local std::vector<BVec> w, dw, a, f, nn;
+  w.assign(L, BVec{});
+  dw.assign(L, BVec{});
+  a.assign(L, BVec{});
+  f.assign(L, BVec{});
+  nn.assign(L, BVec{});
   auto pass = [&](const std::vector<Interval>* v_box, const std::vector<Interval>* a_box, const Eigen::Vector3d& g) {
     std::vector<Interval> tau(static_cast<std::size_t>(group.dof()));
+    const bool moving = v_box != nullptr, accelerating = a_box != nullptr || moving;
     w[root] = BVec{};
     dw[root] = BVec{};
     a[root] = point(-g);
@@ -155,23 +163,36 @@ PathDynamicsBounds path_dynamics_bounds(const RobotModel& model, const PlanningG
     for (std::size_t ji = 0; ji < J; ++ji) {
       const Joint& j = model.joints[ji];
       const auto p = static_cast<std::size_t>(j.parent_link), c = static_cast<std::size_t>(j.child_link);
-      const BVec a_o = a[p] + cross(dw[p], ro[ji]) + cross(w[p], cross(w[p], ro[ji]));
+      BVec a_o = a[p];
+      if (accelerating) a_o += cross(dw[p], ro[ji]);
+      if (moving) a_o += cross(w[p], cross(w[p], ro[ji]));
       if (j.q_index < 0) {
         w[c] = w[p];
         dw[c] = dw[p];
         a[c] = a_o;
         continue;
       }
-      const BScalar v = rate(v_box, j.q_index), acc = rate(a_box, j.q_index);
-      const BVec zv = scale(axis[ji], v);
+      const BScalar acc = rate(a_box, j.q_index);
       if (j.type == JointType::kPrismatic) {
-        const BVec r = scale(axis[ji], x[ji]);
         w[c] = w[p];
         dw[c] = dw[p];
-        a[c] = a_o + cross(dw[p], r) + cross(w[p], cross(w[p], r)) + scale(cross(w[p], zv), 2.0) + scale(axis[ji], acc);
+        a[c] = a_o + scale(axis[ji], acc);
+        if (moving) {
+          const BVec r = scale(axis[ji], x[ji]);
+          const BVec zv = scale(axis[ji], rate(v_box, j.q_index));
+          a[c] += cross(dw[p], r) + cross(w[p], cross(w[p], r)) + scale(cross(w[p], zv), 2.0);
+        } else if (accelerating) {
+          a[c] += cross(dw[p], scale(axis[ji], x[ji]));
+        }
       } else {
-        w[c] = w[p] + zv;
-        dw[c] = dw[p] + scale(axis[ji], acc) + cross(w[p], zv);
+        if (moving) {
+          const BVec zv = scale(axis[ji], rate(v_box, j.q_index));
+          w[c] = w[p] + zv;
+          dw[c] = dw[p] + scale(axis[ji], acc) + cross(w[p], zv);
+        } else {
+          w[c] = w[p];
+          dw[c] = accelerating ? dw[p] + scale(axis[ji], acc) : dw[p];
+        }
         a[c] = a_o;
       }
     }
@@ -183,13 +204,21 @@ PathDynamicsBounds path_dynamics_bounds(const RobotModel& model, const PlanningG
         continue;
       }
       const BVec r = R[l] * in.p_LCom;
-      const BVec a_com = a[l] + cross(dw[l], r) + cross(w[l], cross(w[l], r));
-      const BMat Rt = transpose(R[l]);
-      const BVec w_L = Rt * w[l], dw_L = Rt * dw[l];
-      const BVec n_L = in.I_Com_L * dw_L + cross(w_L, in.I_Com_L * w_L);
+      BVec a_com = a[l];
+      if (accelerating) a_com += cross(dw[l], r);
+      if (moving) a_com += cross(w[l], cross(w[l], r));
       const BVec F = scale(a_com, in.mass);
       f[l] = F;
-      nn[l] = R[l] * n_L + cross(r, F);
+      nn[l] = cross(r, F);
+      if (accelerating) {
+        const BMat Rt = transpose(R[l]);
+        BVec n_L = in.I_Com_L * (Rt * dw[l]);
+        if (moving) {
+          const BVec w_L = Rt * w[l];
+          n_L += cross(w_L, in.I_Com_L * w_L);
+        }
+        nn[l] += R[l] * n_L;
+      }
     }
     for (std::size_t ji = J; ji-- > 0;) {
       const Joint& j = model.joints[ji];

@@ -171,6 +171,7 @@ struct Grid {
   std::vector<double> dq_point;  // per grid point and joint: q'(s_j)
   bool torque = false;
   std::vector<Interval> ta, tb, tg;  // per interval and joint: enclosures of a, b, g
+  std::vector<int> depth;            // per interval: the enclosures are over 2^depth sub-boxes
   std::vector<double> torque_limit;  // per joint: M_max·r (joint side), +inf for none
 };
 
@@ -184,6 +185,41 @@ void cubic_range(const double* c, double u0, double u1, int d, double& lo, doubl
   shifted[2] = p[2] + 3 * p[3] * u0;
   shifted[3] = p[3];
   polynomial_range(shifted, 4, u1 - u0, d, lo, hi);
+}
+
+/// The enclosures of a(s), b(s), g(s) on grid interval i: the hull of the ball-RNEA
+/// enclosures over 2^depth equal sub-boxes of the interval (each box the exact ranges of
+/// q, q', q'' there). Deeper is tighter: the overestimate shrinks with the box.
+void enclose_interval(const JointPath& path, const PathLimits& lim, Grid& g, int i, int depth) {
+  const int n = g.n;
+  const auto ii = static_cast<std::size_t>(i);
+  const int k = g.piece[ii];
+  const double sk = path.s[static_cast<std::size_t>(k)];
+  const int parts = 1 << depth;
+  std::vector<Interval> qb(static_cast<std::size_t>(n)), dqb(qb.size()), ddqb(qb.size());
+  for (int part = 0; part < parts; ++part) {
+    const double u0 = g.s[ii] - sk + g.delta[ii] * part / parts;
+    const double u1 = part + 1 == parts ? g.s[ii + 1] - sk : g.s[ii] - sk + g.delta[ii] * (part + 1) / parts;
+    for (int a = 0; a < n; ++a) {
+      const double* c = path.coeffs(k, a);
+      const auto aa = static_cast<std::size_t>(a);
+      cubic_range(c, u0, u1, 0, qb[aa].lo, qb[aa].hi);
+      cubic_range(c, u0, u1, 1, dqb[aa].lo, dqb[aa].hi);
+      cubic_range(c, u0, u1, 2, ddqb[aa].lo, ddqb[aa].hi);
+    }
+    const PathDynamicsBounds b = path_dynamics_bounds(*lim.model, *lim.group, qb, dqb, ddqb, lim.gravity);
+    for (int a = 0; a < n; ++a) {
+      const auto e = ii * static_cast<std::size_t>(n) + static_cast<std::size_t>(a);
+      const auto aa = static_cast<std::size_t>(a);
+      auto hull = [&](Interval& into, const Interval& x) {
+        into = part == 0 ? x : Interval{std::min(into.lo, x.lo), std::max(into.hi, x.hi)};
+      };
+      hull(g.ta[e], b.a[aa]);
+      hull(g.tb[e], b.b[aa]);
+      hull(g.tg[e], b.g[aa]);
+    }
+  }
+  g.depth[ii] = depth;
 }
 
 Grid make_grid(const JointPath& path, const PathLimits& lim, int intervals) {
@@ -241,26 +277,8 @@ Grid make_grid(const JointPath& path, const PathLimits& lim, int intervals) {
     g.ta.resize(static_cast<std::size_t>(N * n));
     g.tb.resize(g.ta.size());
     g.tg.resize(g.ta.size());
-    std::vector<Interval> qb(static_cast<std::size_t>(n)), dqb(qb.size()), ddqb(qb.size());
-    for (int i = 0; i < N; ++i) {
-      const auto ii = static_cast<std::size_t>(i);
-      const int k = g.piece[ii];
-      const double sk = path.s[static_cast<std::size_t>(k)];
-      for (int a = 0; a < n; ++a) {
-        const double* c = path.coeffs(k, a);
-        auto& box = qb[static_cast<std::size_t>(a)];
-        cubic_range(c, g.s[ii] - sk, g.s[ii + 1] - sk, 0, box.lo, box.hi);
-        cubic_range(c, g.s[ii] - sk, g.s[ii + 1] - sk, 1, dqb[static_cast<std::size_t>(a)].lo, dqb[static_cast<std::size_t>(a)].hi);
-        cubic_range(c, g.s[ii] - sk, g.s[ii + 1] - sk, 2, ddqb[static_cast<std::size_t>(a)].lo, ddqb[static_cast<std::size_t>(a)].hi);
-      }
-      const PathDynamicsBounds b = path_dynamics_bounds(*lim.model, *lim.group, qb, dqb, ddqb, lim.gravity);
-      for (int a = 0; a < n; ++a) {
-        const auto e = ii * static_cast<std::size_t>(n) + static_cast<std::size_t>(a);
-        g.ta[e] = b.a[static_cast<std::size_t>(a)];
-        g.tb[e] = b.b[static_cast<std::size_t>(a)];
-        g.tg[e] = b.g[static_cast<std::size_t>(a)];
-      }
-    }
+    g.depth.assign(static_cast<std::size_t>(N), 0);
+    for (int i = 0; i < N; ++i) enclose_interval(path, lim, g, i, 0);
   }
   return g;
 }
@@ -351,17 +369,20 @@ class Solver {
     }
     if (g_.torque) {
       for (int a = 0; a < n; ++a) {
-        const double T = g_.torque_limit[static_cast<std::size_t>(a)] * sc.torque[ii];
+        const double T = g_.torque_limit[static_cast<std::size_t>(a)];
         if (!std::isfinite(T)) continue;
         const auto e = ii * static_cast<std::size_t>(n) + static_cast<std::size_t>(a);
         const Interval A = g_.ta[e], B = g_.tb[e], G = g_.tg[e];
         // τ(s) ∈ [A] u + [B] x(s) + [G] for every s of the interval; x(s) ≥ 0 runs
-        // between x and x + 2Δu, so the extremes are at the ends.
+        // between x and x + 2Δu, so the extremes are at the ends. A repair scales the
+        // headroom the motion may use above the static torque, never the static part.
+        const double up = (T - G.hi) * (T - G.hi > 0 ? sc.torque[ii] : 1.0);
+        const double down = (T + G.lo) * (T + G.lo > 0 ? sc.torque[ii] : 1.0);
         for (double Au : {A.lo, A.hi}) {
-          out.push_back({Au, B.hi, T - G.hi, LimitKind::kDriveMoment, a});
-          out.push_back({Au + D2 * B.hi, B.hi, T - G.hi, LimitKind::kDriveMoment, a});
-          out.push_back({-Au, -B.lo, T + G.lo, LimitKind::kDriveMoment, a});
-          out.push_back({-Au - D2 * B.lo, -B.lo, T + G.lo, LimitKind::kDriveMoment, a});
+          out.push_back({Au, B.hi, up, LimitKind::kDriveMoment, a});
+          out.push_back({Au + D2 * B.hi, B.hi, up, LimitKind::kDriveMoment, a});
+          out.push_back({-Au, -B.lo, down, LimitKind::kDriveMoment, a});
+          out.push_back({-Au - D2 * B.lo, -B.lo, down, LimitKind::kDriveMoment, a});
         }
       }
     }
@@ -857,7 +878,7 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
   const bool rest = lim.acceleration || lim.jerk || (lim.drive_moment && lim.model);
   res.rest_to_rest = rest;
   const int intervals = opt.grid_intervals > 0 ? opt.grid_intervals : std::clamp(40 * path.num_pieces(), 200, 4000);
-  const Grid g = make_grid(path, lim, intervals);
+  Grid g = make_grid(path, lim, intervals);
   res.grid_intervals = g.N;
   const Solver solver(g, lim, rest);
   Scales sc;
@@ -898,10 +919,43 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
   // the exact closed-form peaks confirm it (and give the maxima). Should rounding ever
   // leave an exceedance, that interval's limits are tightened and the profile solved
   // again; after max_repairs a uniform slow-down ends it.
+  // Enclosures are refined (up to 8 sub-boxes) where an LP fails or a drive moment binds,
+  // then the profile is solved again.
+  constexpr int kMaxDepth = 3;
+  auto refine = [&](int i, int depth) {
+    depth = std::min(depth, kMaxDepth);
+    if (!g.torque || i < 0 || i >= g.N || g.depth[static_cast<std::size_t>(i)] >= depth) return false;
+    enclose_interval(path, lim, g, i, depth);
+    return true;
+  };
   Profile p;
-  for (;;) {
+  for (int round = 0;; ++round) {
     p = solver.solve(sc);
-    if (!p.ok) return fail(p);
+    if (!p.ok) {
+      // Refine around the failure before believing it.
+      bool refined = false;
+      for (int d = -2; d <= 2; ++d) refined |= refine(p.failed_interval + d, kMaxDepth);
+      if (refined) continue;
+      return fail(p);
+    }
+    if (g.torque && round < 3) {
+      // Where the drive-moment bound is within 3 % of a limit, a tighter enclosure may
+      // allow more.
+      bool refined = false;
+      for (int i = 0; i < g.N; ++i) {
+        const auto ii = static_cast<std::size_t>(i);
+        for (int a = 0; a < n; ++a) {
+          const double T = g.torque_limit[static_cast<std::size_t>(a)];
+          if (!std::isfinite(T)) continue;
+          const Interval t = interval_torque(g, p.u[ii], p.x[ii], p.x[ii + 1], i, a);
+          if (std::max(t.hi, -t.lo) > 0.97 * T && refine(i, kMaxDepth)) {
+            refined = true;
+            break;
+          }
+        }
+      }
+      if (refined) continue;
+    }
     double worst_v = 0, worst_a = 0;
     bool exceeded = false;
     res.max_velocity.setZero();
@@ -1067,7 +1121,7 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
       // Last resort: the whole motion slower (v/c, a/c², j/c³; torques re-certified).
       c = std::max({1.0, cert.velocity, std::sqrt(cert.acceleration), std::cbrt(cert.jerk), std::sqrt(cert.torque)}) *
           (1 + 1e-12);
-      for (int k = 0; k < 60; ++k, c *= 1.02) {
+      for (int k = 0; k < 200 && c < 1e3; ++k, c *= 1.05) {
         cert = certify_motion(path, g, lim, slowed_down(tr, c), law, c);
         if (cert.holds(tol)) break;
       }
