@@ -20,6 +20,7 @@ set(CELLPLAN_TESTS
   polynomial_test
   joint_path_test
   time_optimal_test
+  timing_test
   planner_test
   collision_test
   collision_planner_test
@@ -39,6 +40,7 @@ foreach(t ${CELLPLAN_TESTS})
   gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 endforeach()
 add_dependencies(cli_test cellplan)
+add_dependencies(timing_test cellplan)
 
 find_package(orocos_kdl REQUIRED)
 target_include_directories(dynamics_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})

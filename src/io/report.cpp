@@ -149,6 +149,23 @@ Json report_data(const Cell& cell, const Plan& plan) {
     ts.set("a_max", cell.planner.timing.acceleration_limits ? Json(*cell.planner.timing.acceleration_limits) : Json());
     ts.set("effort", Json(cell.group.limits.effort()));
     j.set("trajectory", ts);
+    // The time-optimal timing's phase plane: ṡ(s) against the maximum velocity curve,
+    // with the support points' path parameters.
+    const TimingResult& tm = *plan.timing;
+    if (tm.method == TimingMethod::kTopp && tm.path && !tm.phase.s.empty()) {
+      Json ph = Json::object();
+      ph.set("s", Json::array_of(tm.phase.s));
+      ph.set("sd", Json::array_of(tm.phase.sd));
+      ph.set("sd_max", Json::array_of(tm.phase.sd_max));
+      if (!tm.phase.smoothed_s.empty()) {
+        ph.set("smoothed_s", Json::array_of(tm.phase.smoothed_s));
+        ph.set("smoothed_sd", Json::array_of(tm.phase.smoothed_sd));
+      }
+      std::vector<double> knots;
+      for (int k : tm.path_knot_of_support_point) knots.push_back(tm.path->s[static_cast<std::size_t>(k)]);
+      ph.set("knots", Json::array_of(knots));
+      j.set("phase", ph);
+    }
   }
 
   // Γ_L: layers, node feasibility, edge states, MINPATH and the planned sequence.

@@ -10,7 +10,7 @@ h1 { margin-bottom: 4px; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 4
 table { border-collapse: collapse; font-size: 14px; } td, th { border: 1px solid #ddd; padding: 3px 8px; text-align: right; }
 th { background: #f0f0f0; } td.l, th.l { text-align: left; }
 .ok { color: #176317; font-weight: bold; } .bad { color: #a00; font-weight: bold; }
-.plot { display: inline-block; margin: 6px; } svg text { font-size: 11px; fill: #333; }
+.plot { display: inline-block; margin: 6px; } svg text { font-size: 11px; } svg text:not([fill]) { fill: #333; }
 #view canvas { border: 1px solid #ccc; } #controls { margin: 8px 0; } #slider { width: 600px; vertical-align: middle; }
 .note { color: #666; font-size: 13px; }
 </style></head><body>
@@ -72,7 +72,7 @@ R.support_points.forEach(function (p) {
 });
 
 // A line plot as SVG: series over t, limits dashed, support-point times marked.
-function plot(parent, title, t, ys, limits, marks) {
+function plot(parent, title, t, ys, limits, marks, labels, xlabel) {
   var W = 560, H = 240, L = 50, B = 30, T = 20, Rt = 10;
   var s = sv('svg', {width: W, height: H, 'class': 'plot'});
   var lo = Infinity, hi = -Infinity;
@@ -96,8 +96,8 @@ function plot(parent, title, t, ys, limits, marks) {
   });
   var tx = sv('text', {x: L, y: 14}); tx.textContent = title; s.appendChild(tx);
   [lo, hi].forEach(function (v) { var e = sv('text', {x: 4, y: Y(v) + 4}); e.textContent = v.toPrecision(3); s.appendChild(e); });
-  var e1 = sv('text', {x: W - 60, y: H - 8}); e1.textContent = 't [s] ' + t1.toFixed(2); s.appendChild(e1);
-  R.joint_names.forEach(function (n, a) { var e = sv('text', {x: L + 8 + 60 * a, y: H - B - 6, fill: COLORS[a % COLORS.length]}); e.textContent = n; s.appendChild(e); });
+  var e1 = sv('text', {x: W - 60, y: H - 8}); e1.textContent = (xlabel || 't [s]') + ' ' + t1.toFixed(2); s.appendChild(e1);
+  (labels || R.joint_names).forEach(function (n, a) { var e = sv('text', {x: L + 8 + 60 * a, y: H - B - 6, fill: COLORS[a % COLORS.length]}); e.textContent = n; s.appendChild(e); });
   parent.appendChild(s);
 }
 var plots = document.getElementById('plots');
@@ -107,6 +107,13 @@ if (R.trajectory) {
   plot(plots, 'q̇(t) [rad/s], ±v_max dashed', tr.t, tr.qd, tr.v_max, tr.knots);
   plot(plots, 'q̈(t) [rad/s²]' + (tr.a_max ? ', ±a_max dashed' : ''), tr.t, tr.qdd, tr.a_max, tr.knots);
   plot(plots, 'drive torques [N·m], ±effort limit dashed', tr.t, tr.tau, tr.effort, tr.knots);
+  if (R.phase) {
+    // The phase plane of the time-optimal timing: ṡ(s) under the maximum velocity curve.
+    // Where q' = 0 on every joint the curve is unbounded: it is clipped for the plot.
+    var ph = R.phase, top = 1.5 * Math.max.apply(null, ph.sd.concat([1e-9]));
+    var ys = [ph.sd, ph.sd_max.map(function (v) { return Math.min(v, top); })], names = ['ṡ(s)', 'max. velocity curve'];
+    plot(plots, 'phase plane ṡ(s) [1/s], support points marked', ph.s, ys, null, ph.knots, names, 's');
+  }
 } else {
   plots.appendChild(el('p', {'class': 'bad'}, 'Not planned: ' + R.diagnosis.join(' — ')));
 }
