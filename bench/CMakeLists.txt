@@ -28,3 +28,21 @@ add_executable(six_axis_study six_axis_study.cpp)
 target_link_libraries(six_axis_study PRIVATE cellplan_io)
 target_compile_definitions(six_axis_study PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(six_axis_study)
+
+# Timing side by side. With CELLPLAN_PEERS_PREFIX set to where TOPP-RA, Ruckig and TOTG
+# are installed (built from their public sources outside this repository; see
+# docs/timing.md), the peers are compared too.
+set(CELLPLAN_PEERS_PREFIX "" CACHE PATH "Install prefix of TOPP-RA, Ruckig and TOTG for bench/timing_compare")
+add_executable(timing_compare timing_compare.cpp)
+target_link_libraries(timing_compare PRIVATE cellplan_io cellplan_collision cellplan_curves)
+target_compile_definitions(timing_compare PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(timing_compare)
+if(CELLPLAN_PEERS_PREFIX)
+  find_package(toppra REQUIRED PATHS "${CELLPLAN_PEERS_PREFIX}" NO_DEFAULT_PATH)
+  find_package(ruckig REQUIRED PATHS "${CELLPLAN_PEERS_PREFIX}" NO_DEFAULT_PATH)
+  find_library(TOTG_LIBRARY totg PATHS "${CELLPLAN_PEERS_PREFIX}/lib" NO_DEFAULT_PATH REQUIRED)
+  target_include_directories(timing_compare SYSTEM PRIVATE "${CELLPLAN_PEERS_PREFIX}/include/totg")
+  target_link_libraries(timing_compare PRIVATE toppra::toppra ruckig::ruckig ${TOTG_LIBRARY})
+  target_compile_definitions(timing_compare PRIVATE CELLPLAN_WITH_PEERS)
+  set_target_properties(timing_compare PROPERTIES BUILD_RPATH "${CELLPLAN_PEERS_PREFIX}/lib")
+endif()

@@ -72,7 +72,9 @@ TEST(Timing, CandidatesAreRankedByTheirToppDuration) {
   ASSERT_GE(plan.candidates.size(), 2u);
   const double chosen = plan.candidates[static_cast<std::size_t>(plan.chosen_candidate)].duration;
   for (const CandidateTiming& c : plan.candidates) {
-    if (c.respects_start) EXPECT_GE(c.duration, chosen - 1e-12) << describe(c, false);
+    if (c.respects_start) {
+      EXPECT_GE(c.duration, chosen - 1e-12) << describe(c, false);
+    }
   }
   EXPECT_NEAR(plan.timing->duration, chosen, 1e-12);
 }

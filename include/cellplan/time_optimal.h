@@ -93,6 +93,7 @@ struct ToppResult {
   std::vector<ActiveLimit> active;  ///< merged stretches where a limit is active
   int grid_intervals = 0;
   int repairs = 0;            ///< re-solves after a certification found an exceedance
+  int solves = 0;             ///< profiles solved (lazy torque constraints and refinements add some)
   double slowdown = 1.0;      ///< final uniform slow-down factor (1: none needed)
   double law_slowdown = 1.0;  ///< with jerk limits: the part of it applied to the smoothed time law
   bool rest_to_rest = true;   ///< false: velocity limits only, ṡ jumps at the ends

@@ -4,6 +4,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "cellplan/polynomial.h"
@@ -171,7 +172,8 @@ struct Grid {
   std::vector<double> dq_point;  // per grid point and joint: q'(s_j)
   bool torque = false;
   std::vector<Interval> ta, tb, tg;  // per interval and joint: enclosures of a, b, g
-  std::vector<int> depth;            // per interval: the enclosures are over 2^depth sub-boxes
+  std::vector<int> depth;            // per interval: own enclosures over 2^depth sub-boxes; −1: its block's
+  std::vector<std::uint32_t> torque_active;  // per interval: bit a set: joint a's drive-moment constraints are in the LP
   std::vector<double> torque_limit;  // per joint: M_max·r (joint side), +inf for none
 };
 
@@ -187,19 +189,17 @@ void cubic_range(const double* c, double u0, double u1, int d, double& lo, doubl
   polynomial_range(shifted, 4, u1 - u0, d, lo, hi);
 }
 
-/// The enclosures of a(s), b(s), g(s) on grid interval i: the hull of the ball-RNEA
-/// enclosures over 2^depth equal sub-boxes of the interval (each box the exact ranges of
-/// q, q', q'' there). Deeper is tighter: the overestimate shrinks with the box.
-void enclose_interval(const JointPath& path, const PathLimits& lim, Grid& g, int i, int depth) {
-  const int n = g.n;
-  const auto ii = static_cast<std::size_t>(i);
-  const int k = g.piece[ii];
+/// Enclosures of a(s), b(s), g(s) per joint for every s in [s0, s1] of path piece k: the
+/// hull of the ball-RNEA enclosures over `parts` equal sub-boxes (each box the exact ranges
+/// of q, q', q'' there). More parts are tighter: the overestimate shrinks with the box.
+void enclose_range(const JointPath& path, const PathLimits& lim, int k, double s0, double s1, int parts, Interval* A,
+                   Interval* B, Interval* G) {
+  const int n = path.dof;
   const double sk = path.s[static_cast<std::size_t>(k)];
-  const int parts = 1 << depth;
   std::vector<Interval> qb(static_cast<std::size_t>(n)), dqb(qb.size()), ddqb(qb.size());
   for (int part = 0; part < parts; ++part) {
-    const double u0 = g.s[ii] - sk + g.delta[ii] * part / parts;
-    const double u1 = part + 1 == parts ? g.s[ii + 1] - sk : g.s[ii] - sk + g.delta[ii] * (part + 1) / parts;
+    const double u0 = s0 - sk + (s1 - s0) * part / parts;
+    const double u1 = part + 1 == parts ? s1 - sk : s0 - sk + (s1 - s0) * (part + 1) / parts;
     for (int a = 0; a < n; ++a) {
       const double* c = path.coeffs(k, a);
       const auto aa = static_cast<std::size_t>(a);
@@ -209,15 +209,34 @@ void enclose_interval(const JointPath& path, const PathLimits& lim, Grid& g, int
     }
     const PathDynamicsBounds b = path_dynamics_bounds(*lim.model, *lim.group, qb, dqb, ddqb, lim.gravity);
     for (int a = 0; a < n; ++a) {
-      const auto e = ii * static_cast<std::size_t>(n) + static_cast<std::size_t>(a);
       const auto aa = static_cast<std::size_t>(a);
       auto hull = [&](Interval& into, const Interval& x) {
         into = part == 0 ? x : Interval{std::min(into.lo, x.lo), std::max(into.hi, x.hi)};
       };
-      hull(g.ta[e], b.a[aa]);
-      hull(g.tb[e], b.b[aa]);
-      hull(g.tg[e], b.g[aa]);
+      hull(A[a], b.a[aa]);
+      hull(B[a], b.b[aa]);
+      hull(G[a], b.g[aa]);
     }
+  }
+}
+
+/// Grid interval i's own enclosures over 2^depth sub-boxes, intersected with the ones it
+/// had (both hold, so their intersection does): refining never loosens a bound, and the
+/// lazy constraint loop converges.
+void enclose_interval(const JointPath& path, const PathLimits& lim, Grid& g, int i, int depth) {
+  const auto ii = static_cast<std::size_t>(i);
+  const int n = g.n;
+  const auto e = ii * static_cast<std::size_t>(n);
+  std::vector<Interval> A(static_cast<std::size_t>(n)), B(A.size()), G(A.size());
+  enclose_range(path, lim, g.piece[ii], g.s[ii], g.s[ii + 1], 1 << depth, A.data(), B.data(), G.data());
+  auto meet = [](Interval& into, const Interval& x) {
+    const Interval m{std::max(into.lo, x.lo), std::min(into.hi, x.hi)};
+    if (m.lo <= m.hi) into = m;  // (empty only by rounding: keep the old one)
+  };
+  for (int a = 0; a < n; ++a) {
+    meet(g.ta[e + static_cast<std::size_t>(a)], A[static_cast<std::size_t>(a)]);
+    meet(g.tb[e + static_cast<std::size_t>(a)], B[static_cast<std::size_t>(a)]);
+    meet(g.tg[e + static_cast<std::size_t>(a)], G[static_cast<std::size_t>(a)]);
   }
   g.depth[ii] = depth;
 }
@@ -277,8 +296,27 @@ Grid make_grid(const JointPath& path, const PathLimits& lim, int intervals) {
     g.ta.resize(static_cast<std::size_t>(N * n));
     g.tb.resize(g.ta.size());
     g.tg.resize(g.ta.size());
-    g.depth.assign(static_cast<std::size_t>(N), 0);
-    for (int i = 0; i < N; ++i) enclose_interval(path, lim, g, i, 0);
+    // Coarse first: one enclosure per block of up to 8 intervals of a piece (depth −1),
+    // refined to the interval's own where a drive moment comes close to its limit.
+    g.depth.assign(static_cast<std::size_t>(N), -1);
+    g.torque_active.assign(static_cast<std::size_t>(N), 0);
+    constexpr int kBlock = 8;
+    for (int i = 0; i < N;) {
+      int j = i;
+      while (j + 1 < N && j + 1 - i < kBlock && g.piece[static_cast<std::size_t>(j + 1)] == g.piece[static_cast<std::size_t>(i)]) ++j;
+      const auto e = static_cast<std::size_t>(i * n);
+      enclose_range(path, lim, g.piece[static_cast<std::size_t>(i)], g.s[static_cast<std::size_t>(i)], g.s[static_cast<std::size_t>(j + 1)], 1,
+                    &g.ta[e], &g.tb[e], &g.tg[e]);
+      for (int m = i + 1; m <= j; ++m) {
+        for (int a = 0; a < n; ++a) {
+          const auto to = static_cast<std::size_t>(m * n + a), from = e + static_cast<std::size_t>(a);
+          g.ta[to] = g.ta[from];
+          g.tb[to] = g.tb[from];
+          g.tg[to] = g.tg[from];
+        }
+      }
+      i = j + 1;
+    }
   }
   return g;
 }
@@ -367,10 +405,10 @@ class Solver {
         }
       }
     }
-    if (g_.torque) {
+    if (g_.torque && g_.torque_active[ii]) {
       for (int a = 0; a < n; ++a) {
         const double T = g_.torque_limit[static_cast<std::size_t>(a)];
-        if (!std::isfinite(T)) continue;
+        if (!std::isfinite(T) || !(g_.torque_active[ii] >> a & 1u)) continue;
         const auto e = ii * static_cast<std::size_t>(n) + static_cast<std::size_t>(a);
         const Interval A = g_.ta[e], B = g_.tb[e], G = g_.tg[e];
         // τ(s) ∈ [A] u + [B] x(s) + [G] for every s of the interval; x(s) ≥ 0 runs
@@ -919,42 +957,75 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
   // the exact closed-form peaks confirm it (and give the maxima). Should rounding ever
   // leave an exceedance, that interval's limits are tightened and the profile solved
   // again; after max_repairs a uniform slow-down ends it.
-  // Enclosures are refined (up to 8 sub-boxes) where an LP fails or a drive moment binds,
-  // then the profile is solved again.
-  constexpr int kMaxDepth = 3;
+  // Drive moments are lazy constraints: the profile is solved with the stages' torque
+  // constraints only where they are needed. After each solve, every stage's torque is
+  // bounded rigorously; a stage above its limit gets its own (then finer) enclosure and,
+  // if still above, its torque constraints (and its neighbours'); a constrained stage near
+  // its limit gets finer enclosures, which allow more. Solved again until nothing changes.
+  // Up to 4 sub-boxes where a drive moment binds; up to 32 around an infeasible stage,
+  // before the limits are believed to allow no motion there.
+  constexpr int kMaxDepth = 2, kFailDepth = 5;
   auto refine = [&](int i, int depth) {
-    depth = std::min(depth, kMaxDepth);
+    depth = std::min(depth, kFailDepth);
     if (!g.torque || i < 0 || i >= g.N || g.depth[static_cast<std::size_t>(i)] >= depth) return false;
     enclose_interval(path, lim, g, i, depth);
     return true;
   };
+  auto activate = [&](int i, std::uint32_t joints) {
+    bool changed = false;
+    for (int d = -2; d <= 2; ++d) {
+      const int j = i + d;
+      if (j < 0 || j >= g.N) continue;
+      std::uint32_t& bits = g.torque_active[static_cast<std::size_t>(j)];
+      if ((bits | joints) == bits) continue;
+      bits |= joints;
+      refine(j, 0);
+      changed = true;
+    }
+    return changed;
+  };
   Profile p;
   for (int round = 0;; ++round) {
     p = solver.solve(sc);
+    ++res.solves;
     if (!p.ok) {
       // Refine around the failure before believing it.
       bool refined = false;
-      for (int d = -2; d <= 2; ++d) refined |= refine(p.failed_interval + d, kMaxDepth);
+      for (int d = -2; d <= 2; ++d) {
+        const int j = std::clamp(p.failed_interval + d, 0, g.N - 1);
+        refined |= refine(j, std::max(kMaxDepth, g.depth[static_cast<std::size_t>(j)] + 1));
+      }
       if (refined) continue;
       return fail(p);
     }
-    if (g.torque && round < 3) {
-      // Where the drive-moment bound is within 3 % of a limit, a tighter enclosure may
-      // allow more.
-      bool refined = false;
+    if (g.torque && round < 60) {
+      bool changed = false;
       for (int i = 0; i < g.N; ++i) {
         const auto ii = static_cast<std::size_t>(i);
+        double worst = 0;
+        std::uint32_t over = 0, near = 0;  // joints above the limit, and close to it
         for (int a = 0; a < n; ++a) {
           const double T = g.torque_limit[static_cast<std::size_t>(a)];
           if (!std::isfinite(T)) continue;
           const Interval t = interval_torque(g, p.u[ii], p.x[ii], p.x[ii + 1], i, a);
-          if (std::max(t.hi, -t.lo) > 0.97 * T && refine(i, kMaxDepth)) {
-            refined = true;
-            break;
-          }
+          const double r = std::max(t.hi, -t.lo) / T;
+          worst = std::max(worst, r);
+          if (r > 1 + tol) over |= 1u << a;
+          if (r > 0.9) near |= 1u << a;
+        }
+        if (over) {
+          // Constrain it (its own enclosure first: the block's may be the reason) and,
+          // where already constrained, tighten the bound.
+          const bool was = (g.torque_active[ii] | near) == g.torque_active[ii];
+          changed |= refine(i, 0) | activate(i, near);
+          if (was) changed |= refine(i, std::min(kMaxDepth, g.depth[ii] + 1));
+        } else if (near && g.depth[ii] >= 0 && (g.torque_active[ii] | near) != g.torque_active[ii]) {
+          changed |= activate(i, near);  // about to bind: constrain it now rather than next round
+        } else if (worst > 0.97 && p.binding[ii].kind == LimitKind::kDriveMoment) {
+          if (g.depth[ii] < kMaxDepth) changed |= refine(i, g.depth[ii] + 1);  // tighter bounds allow more
         }
       }
-      if (refined) continue;
+      if (changed) continue;
     }
     double worst_v = 0, worst_a = 0;
     bool exceeded = false;
@@ -1020,8 +1091,9 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
   };
   if (g.torque && !profile_torque(1.0, res.max_drive_moment)) {
     res.ok = false;
-    res.message = "the drive moments cannot be certified after the uniform slow-down that the velocity and "
-                  "acceleration repairs needed";
+    res.message = res.slowdown > 1 ? "the drive moments cannot be certified after the uniform slow-down that the "
+                                     "velocity and acceleration repairs needed"
+                                   : "the drive-moment constraints did not settle within 60 solves";
     return res;
   }
 
@@ -1109,7 +1181,13 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
         }
         for (std::size_t i = 0; i < fa.size(); ++i) {
           if (fa[i] > 1 + tol) sc.acceleration[i] *= (1 - 1e-3) / fa[i];
-          if (ft[i] > 1 + tol) sc.torque[i] *= (1 - 1e-3) / ft[i];
+          if (ft[i] > 1 + tol) {
+            sc.torque[i] *= (1 - 1e-3) / ft[i];
+            if (g.torque_active[i] != (1u << n) - 1) {
+              g.torque_active[i] = (1u << n) - 1;
+              refine(static_cast<int>(i), 0);
+            }
+          }
         }
         ++res.repairs;
         p = solver.solve(sc);
