@@ -101,8 +101,19 @@ Json violations(const Case& c, const Outcome& o) {
       for (int a = 0; a < n; ++a) rt = std::max(rt, std::abs(tau[c.group->q_indices[static_cast<std::size_t>(a)]]) / (*c.limits.drive_moment)[a]);
     }
   }
+  double rj = 0;  // jerk from differences of q̈ (1e-4 s apart), when limited
+  if (c.limits.jerk) {
+    Eigen::VectorXd a0, a1;
+    for (int i = 0; i < o.samples; ++i) {
+      const double t = o.duration * (i + 0.5) / o.samples, h = 1e-4;
+      o.sample(std::max(0.0, t - h), q, qd, a0);
+      o.sample(std::min(o.duration, t + h), q, qd, a1);
+      rj = std::max(rj, ((a1 - a0) / (2 * h)).cwiseAbs().cwiseQuotient(*c.limits.jerk).maxCoeff());
+    }
+  }
   Json j = Json::object();
   j.set("velocity_ratio", rv);
+  j.set("jerk_ratio_finite_difference", c.limits.jerk ? Json(rj) : Json());
   j.set("acceleration_ratio", c.limits.acceleration ? Json(ra) : Json());
   j.set("torque_ratio", c.limits.drive_moment ? Json(rt) : Json());
   return j;
@@ -125,6 +136,22 @@ Outcome run_topp(const Case& c) {
   Outcome o = from_trajectory(r.trajectory);
   o.ok = r.ok;
   o.note = r.ok ? "" : r.message;
+  return o;
+}
+
+/// topp as the timed selection calls it for each candidate: the duration only.
+Outcome run_topp_ranking(const Case& c) {
+  const JointPathResult jp = make_joint_path(c.q, c.limits.velocity, c.group->limits.lower(), c.group->limits.upper());
+  ToppOptions opt;
+  opt.trajectory = false;
+  opt.phase_plane = false;
+  PathLimits lim = c.limits;
+  lim.jerk.reset();  // candidates are ranked by their jerk-free optimum
+  const ToppResult r = time_optimal_parameterization(jp.path, lim, opt);
+  Outcome o;
+  o.ok = r.ok;
+  o.duration = r.duration;
+  o.note = "duration only (no trajectory, no dense check)";
   return o;
 }
 
@@ -167,6 +194,11 @@ class RneaTorque : public toppra::constraint::JointTorque {
 /// calls it) or our geometric path (the same geometry as topp).
 Outcome run_toppra(const Case& c, bool our_path, int grid) {
   const int n = static_cast<int>(c.q.front().size());
+  if (c.limits.jerk) {
+    Outcome o;
+    o.note = "TOPP-RA has no jerk limits";
+    return o;
+  }
   toppra::PiecewisePolyPath pp;
   if (our_path) {
     const JointPathResult jp = make_joint_path(c.q, c.limits.velocity, c.group->limits.lower(), c.group->limits.upper());
@@ -226,8 +258,8 @@ Outcome run_toppra(const Case& c, bool our_path, int grid) {
 /// TOTG on straight segments blended within max_deviation (rad) of the configurations.
 Outcome run_totg(const Case& c, double max_deviation) {
   Outcome o;
-  if (!c.limits.acceleration) {
-    o.note = "TOTG needs acceleration limits";
+  if (!c.limits.acceleration || c.limits.jerk) {
+    o.note = c.limits.jerk ? "TOTG has no jerk limits" : "TOTG needs acceleration limits";
     return o;
   }
   std::list<Eigen::VectorXd> wp(c.q.begin(), c.q.end());
@@ -269,7 +301,7 @@ Outcome run_ruckig(const Case& c, double jerk) {
       in.target_velocity[aa] = in.target_acceleration[aa] = 0;
       in.max_velocity[aa] = c.limits.velocity[a];
       in.max_acceleration[aa] = (*c.limits.acceleration)[a];
-      in.max_jerk[aa] = jerk;
+      in.max_jerk[aa] = c.limits.jerk ? (*c.limits.jerk)[a] : jerk;
     }
     ruckig::Trajectory<ruckig::DynamicDOFs> tr(static_cast<std::size_t>(n));
     if (otg.calculate(in, tr) < 0) {
@@ -332,6 +364,9 @@ int main(int argc, char** argv) {
     c.name = "paper_va";
     c.limits.acceleration = Eigen::VectorXd::Constant(4, 2.0);
     cases.push_back(c);
+    c.name = "paper_vaj";
+    c.limits.jerk = Eigen::VectorXd::Constant(4, 20.0);
+    cases.push_back(c);
   }
   for (const RobotModel* m : {&kr6.robot, static_cast<const RobotModel*>(&heavy)}) {
     Case c{m == &kr6.robot ? "kr6_vat" : "kr6_heavy_vat", sequence_configurations(kp.graph, kp.path.sequence), {}, m, &kr6.group};
@@ -343,7 +378,8 @@ int main(int argc, char** argv) {
     cases.push_back(c);
   }
 
-  std::vector<std::pair<std::string, Method>> methods{{"cellplan_topp", run_topp}, {"cellplan_sotos", run_sotos}};
+  std::vector<std::pair<std::string, Method>> methods{
+      {"cellplan_topp", run_topp}, {"cellplan_topp_ranking", run_topp_ranking}, {"cellplan_sotos", run_sotos}};
 #ifdef CELLPLAN_WITH_PEERS
   methods.push_back({"toppra_uniform_knots_N1000", [](const Case& c) { return run_toppra(c, false, 1000); }});
   methods.push_back({"toppra_our_path_N1000", [](const Case& c) { return run_toppra(c, true, 1000); }});
@@ -354,7 +390,7 @@ int main(int argc, char** argv) {
 
   Json out = Json::object();
   out.set("rounds", rounds);
-  out.set("peers", methods.size() > 2);
+  out.set("peers", methods.size() > 3);
   Json jc = Json::array();
   for (const Case& c : cases) {
     std::map<std::string, std::vector<double>> cpu;
@@ -380,7 +416,7 @@ int main(int argc, char** argv) {
       mj.set("ok", o.ok);
       mj.set("duration", o.ok ? Json(o.duration) : Json());
       mj.set("cpu_ms_median", median(cpu[name]));
-      if (o.ok) mj.set("dense_check", violations(c, o));
+      if (o.ok && o.sample) mj.set("dense_check", violations(c, o));
       if (!o.note.empty()) mj.set("note", o.note);
       ms.push(mj);
     }
@@ -388,6 +424,32 @@ int main(int argc, char** argv) {
     jc.push(cj);
   }
   out.set("cases", jc);
+
+  // The path's shape is part of the optimum: knot spacing and end conditions of the
+  // spline through the paper's configurations, each timed by topp (v; v + a).
+  Json choices = Json::array();
+  const char* knot_names[] = {"time_scale", "chordal", "centripetal", "uniform"};
+  const char* end_names[] = {"natural", "clamped"};
+  for (int k = 0; k < 4; ++k) {
+    for (int e = 0; e < 2; ++e) {
+      JointPathOptions po;
+      po.knots = static_cast<KnotSpacing>(k);
+      po.ends = static_cast<PathEnds>(e);
+      const Case& c = cases[1];  // paper_va
+      const JointPathResult jp = make_joint_path(c.q, c.limits.velocity, c.group->limits.lower(), c.group->limits.upper(), po);
+      Json row = Json::object();
+      row.set("knots", knot_names[k]);
+      row.set("ends", end_names[e]);
+      for (bool acc : {false, true}) {
+        PathLimits lim = c.limits;
+        if (!acc) lim.acceleration.reset();
+        const ToppResult r = time_optimal_parameterization(jp.path, lim);
+        row.set(acc ? "duration_va" : "duration_v", r.ok ? Json(r.duration) : Json());
+      }
+      choices.push(row);
+    }
+  }
+  out.set("path_choices", choices);
 
   // topp against the number of support points: a smooth random 6-joint path.
   Json scaling = Json::array();

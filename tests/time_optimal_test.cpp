@@ -190,7 +190,7 @@ TEST(TimeOptimal, RandomPathsNeverExceedALimit) {
   const PlanningGroup groups[2] = {*make_planning_group(arms[0], "tip"), *make_planning_group(arms[1], "tool0")};
   RneaData data[2] = {RneaData(arms[0]), RneaData(arms[1])};
   Rng rng(20261215);
-  int violations = 0, missed = 0, below_bound = 0, failed = 0, torque_cases = 0, jerk_cases = 0;
+  int violations = 0, missed = 0, below_bound = 0, failed = 0, torque_cases = 0, jerk_cases = 0, repaired = 0, slowed = 0;
   for (int trial = 0; trial < count; ++trial) {
     const int robot = trial % 2;
     const RobotModel& model = arms[robot];
@@ -233,6 +233,9 @@ TEST(TimeOptimal, RandomPathsNeverExceedALimit) {
       ADD_FAILURE() << "trial " << trial << ": " << r.message;
       continue;
     }
+    repaired += r.repairs > 0 && !lim.jerk ? 1 : 0;
+    slowed += r.slowdown > 1 && lim.jerk ? 1 : 0;
+    EXPECT_TRUE(lim.jerk || r.slowdown == 1.0) << "trial " << trial;  // without jerk limits no slow-down is needed
     // Exact maxima from the delivered polynomials (independent of the solver's own
     // certificate).
     const DerivativeMaxima m = derivative_maxima(r.trajectory);
@@ -270,6 +273,8 @@ TEST(TimeOptimal, RandomPathsNeverExceedALimit) {
   EXPECT_GT(torque_cases, count / 5);
   EXPECT_GT(jerk_cases, 0);
   RecordProperty("paths", count);
+  RecordProperty("jerk_free_paths_repaired", repaired);  // exceedances by rounding that needed a re-solve
+  RecordProperty("jerk_paths_slowed_down", slowed);  // of jerk_cases: the smoothing ended with the uniform slow-down
 }
 
 TEST(TimeOptimal, TorqueLimitIsActiveAndNeverExceededByKdl) {
