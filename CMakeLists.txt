@@ -53,6 +53,7 @@ add_library(cellplan_core
   src/core/motion_check.cpp
   src/core/diagnosis.cpp
   src/core/plan_dynamics.cpp
+  src/core/delivery_check.cpp
   src/core/dynamics.cpp
   src/core/planner.cpp
   src/core/workspace.cpp
@@ -75,6 +76,7 @@ add_library(cellplan_io
   src/io/json.cpp
   src/io/plan_output.cpp
   src/io/atomic_file.cpp
+  src/io/output_folder.cpp
   src/io/mesh_loader.cpp
   src/io/check_report.cpp
   src/io/bench_report.cpp

@@ -94,11 +94,14 @@ TEST_F(Cli, PlansThePaperCell) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,qdd1,qdd2,qdd3,qdd4,tau1,tau2,tau3,tau4,power1,power2,power3,power4");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 10 * 10 + 1);
-  // No temporary file is left behind.
+  // Exactly the run's files and its manifest; no temporary file or folder is left behind.
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(out)) files.insert(e.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{"plan.json", "trajectory.csv", "report.html", "report_data.js", "three.min.js",
-                                          "OrbitControls.js"}));
+  EXPECT_EQ(files, (std::set<std::string>{".cellplan-output", "plan.json", "trajectory.csv", "report.html", "report_data.js",
+                                          "three.min.js", "OrbitControls.js"}));
+  for (const auto& e : fs::directory_iterator(fs::path(out).parent_path())) {
+    EXPECT_EQ(e.path().filename().string().find(".cellplan-tmp-"), std::string::npos) << e.path();
+  }
 }
 
 TEST_F(Cli, SameCellAndSeedGiveTheSamePlanBitForBit) {

@@ -26,6 +26,9 @@ struct MotionReport {
   ContactReport contact;    ///< at the blocked point, or the closest approach measured
   double s_closest = 0.0;   ///< where the closest approach was measured
   int queries = 0;          ///< distance queries made
+  /// The check gave up (its iteration cap) before proving the motion free: reported as
+  /// not feasible, never as free.
+  bool undecided = false;
 };
 
 class FeasibilityChecker {

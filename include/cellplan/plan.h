@@ -18,7 +18,9 @@
 
 namespace cellplan {
 
-enum class PlanStatus { kSuccess, kUnreachable, kNoSequence };
+/// kLimitsExceeded: a motion was timed, but it would break a limit (or hold a number that
+/// is not finite), so it is not delivered.
+enum class PlanStatus { kSuccess, kUnreachable, kNoSequence, kLimitsExceeded };
 const char* to_string(PlanStatus status);
 
 struct SupportPointResult {

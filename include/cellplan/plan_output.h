@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cellplan/json.h"
+#include "cellplan/output_folder.h"
 #include "cellplan/planner.h"
 
 namespace cellplan {
@@ -18,6 +19,11 @@ Json plan_to_json(const Cell& cell, const Plan& plan);
 std::string trajectory_csv(const Cell& cell, const Plan& plan);
 
 /// Writes DIR/trajectory.csv and DIR/plan.json, each atomically, creating DIR.
+/// The files of a plan into an output folder: plan.json always, trajectory.csv when the
+/// plan succeeded, and the report.
+void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan);
+
+/// add_plan_outputs into a new OutputFolder(dir), committed.
 void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& plan);
 
 /// Per support point the configurations found, the chosen sequence and the cost.

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "cellplan/output_folder.h"
 #include "cellplan/planner.h"
 
 namespace cellplan {
@@ -18,6 +19,6 @@ std::string three_js_dir();
 /// Writes report.html, report_data.js and the three.js files into dir (atomically
 /// each). A failed plan still gets a report showing what blocked. Returns false (and
 /// writes the report without the 3-D view) when three.js is not installed.
-bool write_report(const std::string& dir, const Cell& cell, const Plan& plan);
+bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan);
 
 }  // namespace cellplan

@@ -1,8 +1,11 @@
 // cellplan command line: a thin layer over the library.
 //   cellplan plan CELL --out DIR [--metric time|energy] [--seed N] [--quiet]
 //   cellplan check CELL [--json] [--metric ...] [--seed N]
-// Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input.
+// Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input,
+// 3 internal error (out of memory, a bug): not the input's fault.
+#include <cerrno>
 #include <cstdio>
+#include <new>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -20,13 +23,14 @@
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/symbolic_model.h"
 #include "cellplan/atomic_file.h"
+#include "cellplan/output_folder.h"
 #include "cellplan/json.h"
 #include "cellplan/workspace.h"
 #include <filesystem>
 
 namespace {
 
-constexpr int kOk = 0, kNotPlanned = 1, kBadInput = 2;
+constexpr int kOk = 0, kNotPlanned = 1, kBadInput = 2, kInternalError = 3;
 
 const char* kUsage =
     "usage: cellplan <command> CELL [options]\n"
@@ -47,7 +51,8 @@ const char* kUsage =
     "  --seed N              random seed for ELMO's Monte-Carlo starts\n"
     "  --quiet               print nothing but errors\n"
     "  --json                check: print the verdict as JSON\n"
-    "exit status: 0 planned / deployable, 1 no feasible plan / not deployable, 2 bad input\n";
+    "exit status: 0 planned / deployable, 1 no feasible plan / not deployable, 2 bad input,\n"
+    "             3 internal error (out of memory, a bug)\n";
 
 struct Args {
   std::string command, cell, out;
@@ -79,8 +84,14 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--seed") {
       const std::string v = value(s);
       char* end = nullptr;
+      errno = 0;
       const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end || v[0] == '-') throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got '" + v + "'");
+      if (v.empty() || *end || v[0] == '-' || v[0] == '+' || v[0] == ' ') {
+        throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got '" + v + "'");
+      }
+      if (errno == ERANGE || x > 9223372036854775807ull) {
+        throw cellplan::InputError("", 0, "--seed", "must be at most 9223372036854775807, got '" + v + "'");
+      }
       a.seed = x;
     } else if (s == "--quiet") a.quiet = true;
     else if (s == "--json") a.json = true;
@@ -142,6 +153,9 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
   try {
+    // The output folder is checked before any work: a bad --out is bad input.
+    std::optional<cellplan::OutputFolder> out;
+    if (args.command == "plan" || args.command == "workspace") out.emplace(args.out);
     const auto t_load = std::chrono::steady_clock::now();
     cellplan::Cell cell = cellplan::load_cell(args.cell);
     const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
@@ -179,9 +193,9 @@ int main(int argc, char** argv) {
         cells.push(cellplan::Json::array_of(v));
       }
       j.set("section", cells);
-      std::filesystem::create_directories(args.out);
-      cellplan::write_file_atomically(args.out + "/workspace.csv", csv);
-      cellplan::write_file_atomically(args.out + "/workspace.json", j.dump());
+      out->add("workspace.csv", csv);
+      out->add("workspace.json", j.dump());
+      out->commit();
       if (!args.quiet) std::cout << "workspace of " << cell.name << ": " << w.points.size() << " samples, section "
                                  << w.occupied.size() << " x " << (w.occupied.empty() ? 0 : w.occupied[0].size())
                                  << " cells of " << w.resolution << " m, written to " << args.out << "\n";
@@ -241,7 +255,8 @@ int main(int argc, char** argv) {
       else if (!args.quiet) std::cout << cellplan::check_table(cell, plan, verdict);
       return verdict.deployable ? kOk : kNotPlanned;
     }
-    cellplan::write_plan_outputs(args.out, cell, plan);
+    cellplan::add_plan_outputs(*out, cell, plan);
+    out->commit();
     if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan);
     if (plan.status != cellplan::PlanStatus::kSuccess) {
       for (const std::string& d : plan.diagnosis) std::cerr << "cellplan: not planned: " << d << "\n";
@@ -251,8 +266,12 @@ int main(int argc, char** argv) {
   } catch (const cellplan::InputError& e) {
     std::cerr << "cellplan: error: " << e.what() << "\n";
     return kBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "cellplan: internal error: out of memory (the job is too large for this machine; the input may be "
+                 "fine)\n";
+    return kInternalError;
   } catch (const std::exception& e) {
-    std::cerr << "cellplan: error: " << e.what() << "\n";
-    return kBadInput;
+    std::cerr << "cellplan: internal error: " << e.what() << " (not a problem of the input; please report it)\n";
+    return kInternalError;
   }
 }

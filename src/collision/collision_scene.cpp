@@ -514,9 +514,15 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
       return report;
     }
   }
+  bool proven = false;
+  double s_reached = 0.0;
   for (int iteration = 0; iteration < 10000000; ++iteration) {
     const auto it = std::min_element(horizon.begin(), horizon.end());
-    if (it == horizon.end() || *it >= 1.0) break;
+    if (it == horizon.end() || *it >= 1.0) {
+      proven = true;
+      break;
+    }
+    s_reached = *it;
     const double s = *it;
     update_poses(*scene_, *data_, q_of_s(s));
     // Re-measure every pair whose horizon is (numerically) this one.
@@ -528,6 +534,15 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
         }
       }
     }
+  }
+  if (!proven) {
+    // The step bound shrank too far (bodies grazing for the whole motion): not proven
+    // free is not free.
+    report.feasible = false;
+    report.undecided = true;
+    report.s_blocked = s_reached;
+    report.queries = static_cast<int>(data_->distance_queries - queries0);
+    return report;
   }
   // The end point itself (horizons reach 1 without measuring at 1).
   const ContactReport end = check_configuration(q_of_s(1.0));

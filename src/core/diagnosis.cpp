@@ -32,7 +32,8 @@ std::vector<std::string> no_sequence(const std::vector<SupportPointResult>& poin
     o.precision(3);
     o << "elementary motion " << points[static_cast<std::size_t>(b.k)].point.label << " configuration " << b.j + 1 << " -> "
       << points[static_cast<std::size_t>(b.k + 1)].point.label << " configuration " << b.m + 1 << " collides at s = " << b.s
-      << ": " << describe_contact(b.contact);
+      << ": " << (b.contact.body_a.empty() ? std::string("not proven free (the continuous check reached its iteration cap)")
+                                           : describe_contact(b.contact));
     out.push_back(o.str());
   }
   out.push_back(collision_checked ? "no collision-free configuration sequence connects the support points"

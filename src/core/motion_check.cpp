@@ -89,7 +89,8 @@ MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<Sup
     }
     if (!r.feasible) {
       out.failed_stretch = static_cast<int>(k);
-      out.why = "collision: " + describe_contact(r.contact);
+      out.why = r.undecided ? "not proven free of collisions: the continuous check reached its iteration cap"
+                            : "collision: " + describe_contact(r.contact);
       return out;
     }
   }

@@ -66,8 +66,12 @@ void trajectory_dynamics(const Cell& cell, const TimingResult& timing, Trajector
     }
   }
   for (int a = 0; a < n; ++a) {
-    const double limit = group.limits.effort()[a];
-    if (summary.peak_torque[a] > limit) {
+    // The joint-side limit in force: the drive-moment limit times the gear ratio when the
+    // timing respects one, else the URDF's effort.
+    const double limit = opt.drive_moment_limits && std::isfinite((*opt.drive_moment_limits)[a])
+                             ? (*opt.drive_moment_limits)[a] * ratios[a]
+                             : group.limits.effort()[a];
+    if (summary.peak_torque[a] > limit * (1 + 1e-9)) {
       summary.exceedances.push_back({a, summary.peak_time[static_cast<std::size_t>(a)], peak_signed[static_cast<std::size_t>(a)], limit});
     }
   }
@@ -94,16 +98,6 @@ std::vector<std::string> plan_warnings(const Cell& cell, const Plan& plan) {
   std::vector<std::string> out;
   const TimingResult& timing = *plan.timing;
   for (const std::string& note : timing.notes) out.push_back(note);
-  for (int a = 0; a < cell.group.dof(); ++a) {
-    const double ratio = timing.max_velocity[a] / cell.planner.velocity_limits[a];
-    if (ratio > 1 + 1e-9) {
-      std::ostringstream msg;
-      msg << "the delivered trajectory exceeds v_max of " << cell.group.joint_names[static_cast<std::size_t>(a)] << " by "
-          << 100 * (ratio - 1) << " %"
-          << (cell.planner.timing.check_quintic ? "" : " (timing mode 'paper' checks only the cubic spline)");
-      out.push_back(msg.str());
-    }
-  }
   if (timing.rescaled) out.push_back("SOTOS reached its iteration cap; a uniform rescale met the limits");
   if (timing.method == TimingMethod::kTopp) {
     const bool acceleration = cell.planner.timing.acceleration_limits.has_value();

@@ -5,6 +5,7 @@
 
 #include "cellplan/candidates.h"
 #include "cellplan/curve_deviation.h"
+#include "cellplan/delivery_check.h"
 #include "cellplan/diagnosis.h"
 #include "cellplan/elmo.h"
 #include "cellplan/feasible_graph.h"
@@ -19,6 +20,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::kSuccess: return "success";
     case PlanStatus::kUnreachable: return "unreachable";
     case PlanStatus::kNoSequence: return "no_sequence";
+    case PlanStatus::kLimitsExceeded: return "limits_exceeded";
   }
   return "?";
 }
@@ -173,6 +175,11 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   if (checker) {
     clock.time("clearance", [&] { minimum_clearance(cell, plan, motion, *checker, plan.collision); });
     clock.report(plan.timings, {"clearance"});
+  }
+  // The invariant of a delivered plan: finite numbers, every claimed limit met.
+  if (std::vector<std::string> v = delivery_violations(cell, plan); !v.empty()) {
+    plan.status = PlanStatus::kLimitsExceeded;
+    plan.diagnosis = std::move(v);
   }
   plan.timings.push_back({"total", clock.total()});
   return plan;

@@ -5,7 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "cellplan/atomic_file.h"
+#include "cellplan/output_folder.h"
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/report.h"
 
@@ -302,13 +302,17 @@ std::string trajectory_csv(const Cell& cell, const Plan& plan) {
   return out;
 }
 
+void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan) {
+  out.add("plan.json", plan_to_json(cell, plan).dump());
+  // The trajectory only when it is delivered: a failed plan (exit 1) leaves none.
+  if (plan.status == PlanStatus::kSuccess && plan.timing) out.add("trajectory.csv", trajectory_csv(cell, plan));
+  add_report(out, cell, plan);
+}
+
 void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& plan) {
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path d(dir);
-  // The trajectory first: plan.json, written last, marks a complete set.
-  if (plan.timing) write_file_atomically((d / "trajectory.csv").string(), trajectory_csv(cell, plan));
-  write_report(dir, cell, plan);
-  write_file_atomically((d / "plan.json").string(), plan_to_json(cell, plan).dump());
+  OutputFolder out(dir);
+  add_plan_outputs(out, cell, plan);
+  out.commit();
 }
 
 std::string plan_summary(const Cell& cell, const Plan& plan) {

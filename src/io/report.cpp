@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "cellplan/atomic_file.h"
+#include "cellplan/output_folder.h"
 #include "cellplan/check_report.h"
 #include "cellplan/curve_deviation.h"
 #include "cellplan/forward_kinematics.h"
@@ -290,12 +290,6 @@ Json report_data(const Cell& cell, const Plan& plan) {
   return j;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 
@@ -307,16 +301,14 @@ std::string three_js_dir() {
   return fs::exists(fs::path(debian) / "three.min.js") ? debian : std::string();
 }
 
-bool write_report(const std::string& dir, const Cell& cell, const Plan& plan) {
-  fs::create_directories(dir);
-  const fs::path d(dir);
+bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan) {
   const std::string three = three_js_dir();
   if (!three.empty()) {
-    write_file_atomically((d / "three.min.js").string(), read_text(fs::path(three) / "three.min.js"));
-    write_file_atomically((d / "OrbitControls.js").string(), read_text(fs::path(three) / "examples/js/controls/OrbitControls.js"));
+    out.copy("three.min.js", (fs::path(three) / "three.min.js").string());
+    out.copy("OrbitControls.js", (fs::path(three) / "examples/js/controls/OrbitControls.js").string());
   }
-  write_file_atomically((d / "report_data.js").string(), "window.CELLPLAN_REPORT = " + report_data(cell, plan).dump(0) + ";\n");
-  write_file_atomically((d / "report.html").string(), detail::kReportHtml);
+  out.add("report_data.js", "window.CELLPLAN_REPORT = " + report_data(cell, plan).dump(0) + ";\n");
+  out.add("report.html", detail::kReportHtml);
   return !three.empty();
 }
 
