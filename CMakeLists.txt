@@ -77,6 +77,7 @@ add_library(cellplan_io
   src/io/plan_output.cpp
   src/io/atomic_file.cpp
   src/io/output_folder.cpp
+  src/io/resource_limits.cpp
   src/io/mesh_loader.cpp
   src/io/check_report.cpp
   src/io/bench_report.cpp

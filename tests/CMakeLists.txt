@@ -32,6 +32,7 @@ set(CELLPLAN_TESTS
   opw_test
   dynamics_test
   cli_test
+  hostile_input_test
 )
 foreach(t ${CELLPLAN_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -41,6 +42,8 @@ foreach(t ${CELLPLAN_TESTS})
 endforeach()
 add_dependencies(cli_test cellplan)
 add_dependencies(timing_test cellplan)
+add_dependencies(hostile_input_test cellplan)
+target_link_libraries(hostile_input_test PRIVATE cellplan_collision)
 
 find_package(orocos_kdl REQUIRED)
 target_include_directories(dynamics_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})

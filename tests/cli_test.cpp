@@ -14,6 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using testing::paper_cell_text;
 using testing::read_file;
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {
@@ -27,15 +28,6 @@ std::string at_line_of(const std::string& text, const std::string& needle) {
   const auto pos = text.find(needle);
   if (pos == std::string::npos) throw std::runtime_error("no '" + needle + "'");
   return "cell.yaml:" + std::to_string(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n') + 1) + ":";
-}
-
-/// The paper's cell with absolute paths, so copies can live in a temporary folder.
-std::string paper_cell_text() {
-  std::string t = read_file(testing::source_path("cells/paper_pick_place.yaml"));
-  t = replace(t, "urdf: robots/paper_arm.urdf", "urdf: " + testing::source_path("cells/robots/paper_arm.urdf"));
-  t = replace(t, "mesh: ../meshes/tray.stl", "mesh: " + testing::source_path("meshes/tray.stl"));
-  t = replace(t, "mesh: ../meshes/obstacle.stl", "mesh: " + testing::source_path("meshes/obstacle.stl"));
-  return t;
 }
 
 struct CliRun {

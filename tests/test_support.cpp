@@ -22,6 +22,19 @@ std::string source_path(const std::string& relative) {
 
 std::string paper_path(const std::string& file) { return std::string(CELLPLAN_PAPER_DIR) + "/" + file; }
 
+std::string paper_cell_text() {
+  std::string t = read_file(source_path("cells/paper_pick_place.yaml"));
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto pos = t.find(from);
+    if (pos == std::string::npos) throw std::runtime_error("no '" + from + "'");
+    t.replace(pos, from.size(), to);
+  };
+  replace("urdf: robots/paper_arm.urdf", "urdf: " + source_path("cells/robots/paper_arm.urdf"));
+  replace("mesh: ../meshes/tray.stl", "mesh: " + source_path("meshes/tray.stl"));
+  replace("mesh: ../meshes/obstacle.stl", "mesh: " + source_path("meshes/obstacle.stl"));
+  return t;
+}
+
 const Cell& paper_cell() {
   static const Cell cell = load_cell(source_path("cells/paper_pick_place.yaml"));
   return cell;

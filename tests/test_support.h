@@ -38,6 +38,10 @@ std::string read_file(const std::string& path);
 /// Runs a shell command; returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command, std::string* output);
 
+/// The text of cells/paper_pick_place.yaml with absolute paths, so copies can live in a
+/// temporary folder.
+std::string paper_cell_text();
+
 /// A fresh empty temporary folder.
 std::string make_temp_dir();
 

@@ -41,6 +41,9 @@ struct CollisionOptions {
   /// then go unchecked.
   bool skip_never_touching = false;
   std::uint64_t seed = 1;
+  /// Conservative-advancement steps of one continuous check; a check that needs more
+  /// answers "not proven free" (never "free").
+  long long max_advancement_steps = 10000000;
 };
 
 namespace detail {

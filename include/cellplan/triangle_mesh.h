@@ -28,7 +28,21 @@ struct TriangleMesh {
 TriangleMesh geometry_mesh(const Geometry& geometry);
 
 /// True if p lies inside the closed mesh (ray parity; the mesh must be a closed
-/// surface or a union of disjoint closed surfaces).
+/// surface or a union of disjoint closed surfaces). Linear in the triangles.
 bool point_inside(const TriangleMesh& mesh, const Eigen::Vector3d& p);
+
+/// The same test in constant expected time: the triangles binned on a grid in the plane
+/// normal to the fixed ray direction, so a query tests only the triangles whose
+/// projection shares its cell. Built once per mesh, linear in its size.
+struct RayParityIndex {
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  ///< the mesh's bounding box
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  double cell = 1.0;
+  int cols = 0, rows = 0;
+  std::vector<int> begin;      ///< per cell: offset into triangles, size cols·rows + 1
+  std::vector<int> triangles;  ///< triangle indices, cell by cell
+};
+RayParityIndex make_ray_parity_index(const TriangleMesh& mesh);
+bool point_inside(const TriangleMesh& mesh, const RayParityIndex& index, const Eigen::Vector3d& p);
 
 }  // namespace cellplan

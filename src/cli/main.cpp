@@ -8,6 +8,7 @@
 #include <new>
 #include <cstdlib>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -153,6 +154,12 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
   try {
+    // A test seam: CELLPLAN_FAULT=out_of_memory|internal makes the run fail as if it had
+    // run out of memory or hit a bug (tests/hostile_input_test.cpp checks exit 3).
+    if (const char* fault = std::getenv("CELLPLAN_FAULT")) {
+      if (std::string(fault) == "out_of_memory") throw std::bad_alloc();
+      if (std::string(fault) == "internal") throw std::logic_error("fault injected by CELLPLAN_FAULT");
+    }
     // The output folder is checked before any work: a bad --out is bad input.
     std::optional<cellplan::OutputFolder> out;
     if (args.command == "plan" || args.command == "workspace") out.emplace(args.out);

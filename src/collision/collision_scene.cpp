@@ -21,6 +21,7 @@ using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 struct Geom {
   std::shared_ptr<Bvh> bvh;
   TriangleMesh mesh;                ///< in the geometry frame (containment tests)
+  RayParityIndex inside_index;      ///< of `mesh`, for constant-time containment
   Pose X_BG = Pose::Identity();     ///< geometry in its body frame (link frame, or world for objects)
   // Bounding capsule in G (segment a–b, radius r): a cheap, tight lower bound of
   // distances for elongated links; exact FCL queries only where it cannot decide.
@@ -49,6 +50,7 @@ struct SceneData {
   std::vector<Pair> pairs;
   std::vector<AllowedPair> allowed;
   double clearance = 0.0;
+  long long max_steps = 10000000;
 };
 
 struct CheckerData {
@@ -77,6 +79,7 @@ std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh) {
 Geom make_geom(const Geometry& g, const Pose& X_BG) {
   Geom out;
   out.mesh = geometry_mesh(g);
+  out.inside_index = make_ray_parity_index(out.mesh);
   if (out.mesh.empty()) throw InputError("", 0, "", "collision geometry without triangles");
   out.bvh = make_bvh(out.mesh);
   out.X_BG = X_BG;
@@ -247,7 +250,10 @@ double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool con
       if (containment && dist > 0) {
         const Eigen::Vector3d va = Xb.inverse() * (Xa * A.geoms[i].mesh.vertices.front());
         const Eigen::Vector3d vb = Xa.inverse() * (Xb * B.geoms[j].mesh.vertices.front());
-        if (point_inside(B.geoms[j].mesh, va) || point_inside(A.geoms[i].mesh, vb)) dist = 0;
+        if (point_inside(B.geoms[j].mesh, B.geoms[j].inside_index, va) ||
+            point_inside(A.geoms[i].mesh, A.geoms[i].inside_index, vb)) {
+          dist = 0;
+        }
       }
       best = std::min(best, dist);
     }
@@ -310,6 +316,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
   data->model = &model;
   data->group = &group;
   data->clearance = options.clearance;
+  data->max_steps = options.max_advancement_steps;
   for (int j : group.chain_joints) {
     if (model.joints[static_cast<std::size_t>(j)].q_index < 0) continue;
     data->group_joint.push_back(j);
@@ -516,7 +523,7 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
   }
   bool proven = false;
   double s_reached = 0.0;
-  for (int iteration = 0; iteration < 10000000; ++iteration) {
+  for (long long iteration = 0; iteration < scene_->max_steps; ++iteration) {
     const auto it = std::min_element(horizon.begin(), horizon.end());
     if (it == horizon.end() || *it >= 1.0) {
       proven = true;

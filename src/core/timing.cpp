@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cellplan/error.h"
+#include "cellplan/resource_limits.h"
 #include "cellplan/time_scaling.h"
 
 namespace cellplan {
@@ -111,6 +113,16 @@ double time_at_path_parameter(const TimingResult& timing, double s) {
 
 std::vector<double> output_sample_times(const Cell& cell, const TimingResult& timing) {
   const double period = cell.planner.timing.output_period;
+  // The resource policy: trajectory.csv has at most kMaxOutputSamples rows.
+  const double rows = period > 0 ? std::ceil(timing.duration / period - 1e-9) + 1
+                                 : static_cast<double>(cell.planner.timing.output_samples) *
+                                           static_cast<double>(std::max<std::size_t>(1, timing.knot_of_support_point.size()) - 1) +
+                                       1;
+  if (rows > static_cast<double>(kMaxOutputSamples)) {
+    throw InputError(cell.file, 0, period > 0 ? "planner.timing.output_period" : "planner.timing.output_samples",
+                     "the plan would write " + std::to_string(static_cast<long long>(rows)) +
+                         " samples to trajectory.csv, more than the cap of " + std::to_string(kMaxOutputSamples));
+  }
   if (period > 0) {
     std::vector<double> out;
     const double T = timing.duration;

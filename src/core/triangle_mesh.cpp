@@ -1,5 +1,6 @@
 #include "cellplan/triangle_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -102,25 +103,108 @@ TriangleMesh geometry_mesh(const Geometry& g) {
   return {};
 }
 
+namespace {
+
+// A fixed, irrational ray direction avoids edges and vertices of axis-aligned meshes;
+// e1, e2 span the plane normal to it.
+const Eigen::Vector3d kRay = Eigen::Vector3d(0.5773502691896258, 0.5856855434571508, 0.5687516463843637).normalized();
+const Eigen::Vector3d kE1 = kRay.cross(Eigen::Vector3d::UnitZ()).normalized();
+const Eigen::Vector3d kE2 = kRay.cross(kE1);
+
+/// Does the ray p + t·kRay, t > 0, cross triangle t (Möller–Trumbore)?
+bool crosses(const TriangleMesh& mesh, const Eigen::Vector3i& t, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+  const Eigen::Vector3d e1 = mesh.vertices[static_cast<std::size_t>(t[1])] - a;
+  const Eigen::Vector3d e2 = mesh.vertices[static_cast<std::size_t>(t[2])] - a;
+  const Eigen::Vector3d h = kRay.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-15) return false;
+  const Eigen::Vector3d s = p - a;
+  const double u = s.dot(h) / det;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d qv = s.cross(e1);
+  const double v = kRay.dot(qv) / det;
+  if (v < 0 || u + v > 1) return false;
+  return e2.dot(qv) / det > 0;
+}
+
+}  // namespace
+
 bool point_inside(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
-  // Parity of crossings of a ray in a fixed, irrational direction (Möller–Trumbore),
-  // which avoids edges and vertices of axis-aligned meshes.
-  const Eigen::Vector3d dir = Eigen::Vector3d(0.5773502691896258, 0.5856855434571508, 0.5687516463843637).normalized();
   int crossings = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles) crossings += crosses(mesh, t, p) ? 1 : 0;
+  return crossings % 2 == 1;
+}
+
+RayParityIndex make_ray_parity_index(const TriangleMesh& mesh) {
+  RayParityIndex ix;
+  if (mesh.triangles.empty()) return ix;
+  ix.lo = ix.hi = mesh.vertices.front();
+  Eigen::Vector2d lo(HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL);
+  std::vector<Eigen::Vector2d> q(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    ix.lo = ix.lo.cwiseMin(v);
+    ix.hi = ix.hi.cwiseMax(v);
+    q[i] = Eigen::Vector2d(kE1.dot(v), kE2.dot(v));
+    lo = lo.cwiseMin(q[i]);
+    hi = hi.cwiseMax(q[i]);
+  }
+  // About two triangles per cell, at most 1024 × 1024 cells.
+  const double n = static_cast<double>(mesh.triangles.size());
+  const Eigen::Vector2d size = (hi - lo).cwiseMax(1e-12);
+  const double target = std::sqrt(size.x() * size.y() / std::max(1.0, n / 2));
+  ix.cell = std::max({target, size.x() / 1024, size.y() / 1024, 1e-12});
+  ix.origin = lo;
+  ix.cols = std::max(1, static_cast<int>(std::ceil(size.x() / ix.cell)));
+  ix.rows = std::max(1, static_cast<int>(std::ceil(size.y() / ix.cell)));
+  auto range = [&](const Eigen::Vector3i& t, int& c0, int& c1, int& r0, int& r1) {
+    Eigen::Vector2d a = q[static_cast<std::size_t>(t[0])], b = a;
+    for (int k = 1; k < 3; ++k) {
+      a = a.cwiseMin(q[static_cast<std::size_t>(t[k])]);
+      b = b.cwiseMax(q[static_cast<std::size_t>(t[k])]);
+    }
+    c0 = std::clamp(static_cast<int>((a.x() - lo.x()) / ix.cell), 0, ix.cols - 1);
+    c1 = std::clamp(static_cast<int>((b.x() - lo.x()) / ix.cell), 0, ix.cols - 1);
+    r0 = std::clamp(static_cast<int>((a.y() - lo.y()) / ix.cell), 0, ix.rows - 1);
+    r1 = std::clamp(static_cast<int>((b.y() - lo.y()) / ix.cell), 0, ix.rows - 1);
+  };
+  const auto cells = static_cast<std::size_t>(ix.cols) * static_cast<std::size_t>(ix.rows);
+  std::vector<int> count(cells + 1, 0);
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
-    const Eigen::Vector3d e1 = mesh.vertices[static_cast<std::size_t>(t[1])] - a;
-    const Eigen::Vector3d e2 = mesh.vertices[static_cast<std::size_t>(t[2])] - a;
-    const Eigen::Vector3d h = dir.cross(e2);
-    const double det = e1.dot(h);
-    if (std::abs(det) < 1e-15) continue;
-    const Eigen::Vector3d s = p - a;
-    const double u = s.dot(h) / det;
-    if (u < 0 || u > 1) continue;
-    const Eigen::Vector3d qv = s.cross(e1);
-    const double v = dir.dot(qv) / det;
-    if (v < 0 || u + v > 1) continue;
-    if (e2.dot(qv) / det > 0) ++crossings;
+    int c0, c1, r0, r1;
+    range(t, c0, c1, r0, r1);
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) ++count[static_cast<std::size_t>(r) * static_cast<std::size_t>(ix.cols) + static_cast<std::size_t>(c)];
+    }
+  }
+  ix.begin.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < cells; ++i) ix.begin[i + 1] = ix.begin[i] + count[i];
+  ix.triangles.assign(static_cast<std::size_t>(ix.begin.back()), 0);
+  std::vector<int> fill(ix.begin.begin(), ix.begin.end() - 1);
+  for (std::size_t ti = 0; ti < mesh.triangles.size(); ++ti) {
+    int c0, c1, r0, r1;
+    range(mesh.triangles[ti], c0, c1, r0, r1);
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) {
+        ix.triangles[static_cast<std::size_t>(fill[static_cast<std::size_t>(r) * static_cast<std::size_t>(ix.cols) + static_cast<std::size_t>(c)]++)] =
+            static_cast<int>(ti);
+      }
+    }
+  }
+  return ix;
+}
+
+bool point_inside(const TriangleMesh& mesh, const RayParityIndex& ix, const Eigen::Vector3d& p) {
+  if (ix.cols == 0) return false;
+  if ((p.array() < ix.lo.array()).any() || (p.array() > ix.hi.array()).any()) return false;  // outside the box
+  const int c = static_cast<int>(std::floor((kE1.dot(p) - ix.origin.x()) / ix.cell));
+  const int r = static_cast<int>(std::floor((kE2.dot(p) - ix.origin.y()) / ix.cell));
+  if (c < 0 || r < 0 || c >= ix.cols || r >= ix.rows) return false;
+  const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(ix.cols) + static_cast<std::size_t>(c);
+  int crossings = 0;
+  for (int k = ix.begin[cell]; k < ix.begin[cell + 1]; ++k) {
+    crossings += crosses(mesh, mesh.triangles[static_cast<std::size_t>(ix.triangles[static_cast<std::size_t>(k)])], p) ? 1 : 0;
   }
   return crossings % 2 == 1;
 }

@@ -1,6 +1,7 @@
 #include "cellplan/cell_loader.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/generated_kinematics.h"
 #include "cellplan/random.h"
+#include "cellplan/resource_limits.h"
 #include "cellplan/mesh_loader.h"
 #include "cellplan/urdf_loader.h"
 
@@ -79,14 +81,47 @@ class CellReader {
     return x;
   }
 
+  /// A finite number in [lo, hi] (every numeric field has a physically sane range).
+  double bounded(const YAML::Node& node, const std::string& field, double lo, double hi) const {
+    const double x = number(node, field);
+    if (!(x >= lo && x <= hi)) fail(node, field, "must be between " + format(lo) + " and " + format(hi) + ", got " + format(x));
+    return x;
+  }
+
+  /// A list of `size` numbers, each in [lo, hi].
+  Eigen::VectorXd bounded_vector(const YAML::Node& node, const std::string& field, int size, double lo, double hi) const {
+    Eigen::VectorXd v = vector(node, field, size);
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(v[i] >= lo && v[i] <= hi)) {
+        fail(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
+             "must be between " + format(lo) + " and " + format(hi) + ", got " + format(v[i]));
+      }
+    }
+    return v;
+  }
+
+  /// Positive numbers of at most `hi`.
+  Eigen::VectorXd positive_vector(const YAML::Node& node, const std::string& field, int size, double hi) const {
+    Eigen::VectorXd v = positive_vector(node, field, size);
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(v[i] <= hi)) {
+        fail(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
+             "must be at most " + format(hi) + ", got " + format(v[i]));
+      }
+    }
+    return v;
+  }
+
   long long integer(const YAML::Node& node, const std::string& field) const {
     if (!node.IsScalar()) fail(node, field, "expected an integer, got " + describe(node));
     const std::string& s = node.Scalar();
     char* end = nullptr;
+    errno = 0;
     const long long x = std::strtoll(s.c_str(), &end, 10);
     if (s.empty() || end != s.c_str() + s.size()) {
       fail(node, field, "expected an integer, got '" + s + "'");
     }
+    if (errno == ERANGE) fail(node, field, "out of range: '" + s + "' (at most 9223372036854775807)");
     return x;
   }
 
@@ -137,15 +172,20 @@ class CellReader {
                         const std::string& what) const {
     fs::path p(text(node, field));
     if (p.is_relative()) p = fs::path(path_).parent_path() / p;
-    if (!fs::exists(p)) fail(node, field, what + " not found: " + p.lexically_normal().string());
-    return fs::absolute(p).lexically_normal().string();
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory) fail(node, field, "cannot open " + what + " " + p.string() + ": " + ec.message());
+    if (!fs::exists(st)) fail(node, field, what + " not found: " + p.lexically_normal().string());
+    if (!fs::is_regular_file(st)) fail(node, field, what + " " + p.lexically_normal().string() + " is not a regular file");
+    const fs::path abs = fs::absolute(p, ec);
+    return (ec ? p : abs).lexically_normal().string();
   }
 
   Pose pose(const YAML::Node& node, const std::string& field) const {
     check_keys(node, field, {"xyz", "rpy"});
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
-    if (node["xyz"]) xyz = vector(node["xyz"], join(field, "xyz"), 3);
-    if (node["rpy"]) rpy = vector(node["rpy"], join(field, "rpy"), 3);
+    if (node["xyz"]) xyz = bounded_vector(node["xyz"], join(field, "xyz"), 3, -kMaxCoordinate, kMaxCoordinate);
+    if (node["rpy"]) rpy = bounded_vector(node["rpy"], join(field, "rpy"), 3, -kMaxAngle, kMaxAngle);
     return pose_from_xyz_rpy(xyz, rpy);
   }
 
@@ -167,28 +207,28 @@ class CellReader {
       g.mesh = meshes_.get(g.mesh_path, path_, node["mesh"].Mark().line + 1, join(field, "mesh"));
       if (node["scale"]) {
         const YAML::Node s = node["scale"];
-        g.mesh_scale = s.IsSequence() ? Eigen::Vector3d(positive_vector(s, join(field, "scale"), 3))
-                                      : Eigen::Vector3d::Constant(number(s, join(field, "scale")));
+        g.mesh_scale = s.IsSequence() ? Eigen::Vector3d(positive_vector(s, join(field, "scale"), 3, 1e3))
+                                      : Eigen::Vector3d::Constant(bounded(s, join(field, "scale"), 1e-6, 1e3));
       }
     } else if (node["scale"]) {
       fail(node["scale"], join(field, "scale"), "scale applies to meshes only");
     }
     if (node["box"]) {
       g.shape = Geometry::Shape::kBox;
-      g.box_size = positive_vector(node["box"], join(field, "box"), 3);
+      g.box_size = bounded_vector(node["box"], join(field, "box"), 3, kMinExtent, kMaxExtent);
     }
     if (node["cylinder"]) {
       const std::string f = join(field, "cylinder");
       check_keys(node["cylinder"], f, {"radius", "length"});
       g.shape = Geometry::Shape::kCylinder;
-      g.radius = positive(require(node["cylinder"], f, "radius"), join(f, "radius"));
-      g.length = positive(require(node["cylinder"], f, "length"), join(f, "length"));
+      g.radius = bounded(require(node["cylinder"], f, "radius"), join(f, "radius"), kMinExtent, kMaxExtent);
+      g.length = bounded(require(node["cylinder"], f, "length"), join(f, "length"), kMinExtent, kMaxExtent);
     }
     if (node["sphere"]) {
       const std::string f = join(field, "sphere");
       check_keys(node["sphere"], f, {"radius"});
       g.shape = Geometry::Shape::kSphere;
-      g.radius = positive(require(node["sphere"], f, "radius"), join(f, "radius"));
+      g.radius = bounded(require(node["sphere"], f, "radius"), join(f, "radius"), kMinExtent, kMaxExtent);
     }
     if (node["pose"]) o.X_WO = pose(node["pose"], join(field, "pose"));
     return o;
@@ -215,13 +255,14 @@ class CellReader {
     if (node["label"]) p.label = text(node["label"], join(field, "label"));
     p.source_line = node.Mark().line + 1;
     for (int i = 0; i < 3; ++i) {
-      p.c[i] = number(require(node, field, position[static_cast<std::size_t>(i)]),
-                      join(field, position[static_cast<std::size_t>(i)]));
+      const bool angle = coords == TaskCoordinates::kCylindrical && i == 2;  // theta
+      p.c[i] = bounded(require(node, field, position[static_cast<std::size_t>(i)]), join(field, position[static_cast<std::size_t>(i)]),
+                       angle ? -kMaxAngle : -kMaxCoordinate, angle ? kMaxAngle : kMaxCoordinate);
     }
     if (orient == TaskOrientation::kHandAngle) {
-      p.o = Eigen::VectorXd::Constant(1, number(require(node, field, "chi"), join(field, "chi")));
+      p.o = Eigen::VectorXd::Constant(1, bounded(require(node, field, "chi"), join(field, "chi"), -kMaxAngle, kMaxAngle));
     } else if (orient == TaskOrientation::kRpy) {
-      p.o = vector(require(node, field, "rpy"), join(field, "rpy"), 3);
+      p.o = bounded_vector(require(node, field, "rpy"), join(field, "rpy"), 3, -kMaxAngle, kMaxAngle);
     } else {
       p.o = Eigen::VectorXd(0);
     }
@@ -230,10 +271,9 @@ class CellReader {
 
   Cell read() {
     YAML::Node root;
+    const std::string text_of_file = read_input_file(path_, kMaxCellFileBytes, "cell file");
     try {
-      root = YAML::LoadFile(path_);
-    } catch (const YAML::BadFile&) {
-      throw InputError(path_, 0, "", "cannot open cell file");
+      root = YAML::Load(text_of_file);
     } catch (const YAML::Exception& e) {
       throw InputError(path_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "malformed YAML: " + e.msg);
@@ -318,8 +358,7 @@ class CellReader {
         const YAML::Node dist = task[key];
         double* out = std::string(key) == "approach" ? approach : retreat;
         auto read = [&](const YAML::Node& v, const std::string& f) {
-          const double d = number(v, f);
-          if (d < 0) fail(v, f, "must not be negative, got " + format(d));
+          const double d = bounded(v, f, 0.0, 10.0);
           if (cell.orientation == TaskOrientation::kNone && d > 0) {
             fail(v, f, "needs a hand orientation (hand_angle or rpy) to know the hand axis");
           }
@@ -355,6 +394,9 @@ class CellReader {
       if (!pts || pts.IsNull()) fail(task, "task.points", "missing required key (or give pick and place)");
       if (!pts.IsSequence()) fail(pts, "task.points", "expected a list, got " + describe(pts));
       if (pts.size() == 0) fail(pts, "task.points", "the point list is empty; a task needs at least one support point");
+      if (pts.size() > static_cast<std::size_t>(kMaxSupportPoints)) {
+        fail(pts, "task.points", std::to_string(pts.size()) + " points, more than the cap of " + std::to_string(kMaxSupportPoints));
+      }
       for (std::size_t i = 0; i < pts.size(); ++i) {
         points.push_back(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates, cell.orientation));
       }
@@ -369,17 +411,22 @@ class CellReader {
         fail(pts[i], "task.points[" + std::to_string(i) + "].label", "duplicate label '" + cell.support_points[i].label + "'");
       }
     }
-    if (task["start"]) cell.start = vector(task["start"], "task.start", n);
+    if (task["start"]) cell.start = bounded_vector(task["start"], "task.start", n, -1e3, 1e3);
     if (task["free_axis"]) {
       const YAML::Node fa = task["free_axis"];
       const std::string f = "task.free_axis";
       check_keys(fa, f, {"axis", "step_deg", "range_deg"});
       if (fa["axis"] && text(fa["axis"], join(f, "axis")) != "z") fail(fa["axis"], join(f, "axis"), "only the tool's z axis (the approach axis) may be free");
       if (cell.orientation == TaskOrientation::kNone) fail(fa, f, "needs an orientation (hand_angle or rpy)");
-      const double step = fa["step_deg"] ? positive(fa["step_deg"], join(f, "step_deg")) : 10.0;
+      const double step = fa["step_deg"] ? bounded(fa["step_deg"], join(f, "step_deg"), 0.01, 360.0) : 10.0;
       Eigen::VectorXd range = Eigen::Vector2d(-180, 180);
-      if (fa["range_deg"]) range = vector(fa["range_deg"], join(f, "range_deg"), 2);
+      if (fa["range_deg"]) range = bounded_vector(fa["range_deg"], join(f, "range_deg"), 2, -720.0, 720.0);
       if (!(range[0] <= range[1])) fail(fa["range_deg"], join(f, "range_deg"), "expected [lower, upper] with lower <= upper");
+      const double count = std::floor((range[1] - range[0]) / step + 1e-9) + 1;
+      if (count > kMaxFreeAxisAngles) {
+        fail(fa["step_deg"] ? fa["step_deg"] : fa, join(f, "step_deg"),
+             "samples the axis at " + format(count) + " angles, more than the cap of " + std::to_string(kMaxFreeAxisAngles));
+      }
       for (double a = range[0]; a <= range[1] + 1e-9; a += step) {
         if (a > range[0] && std::abs(a - range[0] - 360) < 1e-9) break;  // a full turn: -180 and 180 are one
         cell.free_axis_angles.push_back(a * M_PI / 180);
@@ -404,8 +451,8 @@ class CellReader {
           fail(pl["metric"], "planner.metric", e.message());
         }
       }
-      if (pl["velocity_limits"]) p.velocity_limits = positive_vector(pl["velocity_limits"], "planner.velocity_limits", n);
-      if (pl["energy_coefficients"]) p.energy_coefficients = positive_vector(pl["energy_coefficients"], "planner.energy_coefficients", n);
+      if (pl["velocity_limits"]) p.velocity_limits = positive_vector(pl["velocity_limits"], "planner.velocity_limits", n, 1e3);
+      if (pl["energy_coefficients"]) p.energy_coefficients = positive_vector(pl["energy_coefficients"], "planner.energy_coefficients", n, 1e6);
       if (pl["seed"]) {
         const long long s = integer(pl["seed"], "planner.seed");
         if (s < 0) fail(pl["seed"], "planner.seed", "must not be negative");
@@ -421,23 +468,22 @@ class CellReader {
       }
       if (pl["candidates"]) p.candidates = static_cast<int>(bounded_integer(pl["candidates"], "planner.candidates", 1, 10000));
       if (pl["acceleration_limits"]) {
-        p.timing.acceleration_limits = positive_vector(pl["acceleration_limits"], "planner.acceleration_limits", n);
+        p.timing.acceleration_limits = positive_vector(pl["acceleration_limits"], "planner.acceleration_limits", n, 1e6);
       }
       if (pl["timing"]) read_timing(pl["timing"], p.timing);
       if (pl["jerk_limits"]) {
         if (p.timing.method != TimingOptions::Method::kTopp) {
           fail(pl["jerk_limits"], "planner.jerk_limits", "jerk limits need planner.timing.method: topp");
         }
-        p.timing.jerk_limits = positive_vector(pl["jerk_limits"], "planner.jerk_limits", n);
+        p.timing.jerk_limits = positive_vector(pl["jerk_limits"], "planner.jerk_limits", n, 1e9);
       }
       if (pl["dynamics"]) read_dynamics(pl["dynamics"], p.dynamics, n);
       if (pl["clearance"]) {
-        p.clearance = number(pl["clearance"], "planner.clearance");
-        if (p.clearance < 0) fail(pl["clearance"], "planner.clearance", "must not be negative, got " + format(p.clearance));
+        p.clearance = bounded(pl["clearance"], "planner.clearance", 0.0, 1.0);
       }
-      if (pl["max_deviation"]) p.max_deviation = positive(pl["max_deviation"], "planner.max_deviation");
+      if (pl["max_deviation"]) p.max_deviation = bounded(pl["max_deviation"], "planner.max_deviation", 1e-6, kMaxExtent);
       if (pl["max_orientation_deviation"]) {
-        p.max_orientation_deviation = positive(pl["max_orientation_deviation"], "planner.max_orientation_deviation");
+        p.max_orientation_deviation = bounded(pl["max_orientation_deviation"], "planner.max_orientation_deviation", 1e-6, M_PI);
       }
       if (pl["max_insertions"]) {
         p.max_insertions = static_cast<int>(bounded_integer(pl["max_insertions"], "planner.max_insertions", 0, 10000));
@@ -448,6 +494,13 @@ class CellReader {
     }
     if (p.dynamics.gear_ratios.size() == 0) p.dynamics.gear_ratios = Eigen::VectorXd::Ones(n);
     read_torque_limits(root["planner"] ? root["planner"]["torque_limits"] : YAML::Node(), cell);
+    const double rows = static_cast<double>(p.timing.output_samples) * static_cast<double>(cell.support_points.size());
+    if (p.timing.output_period <= 0 && rows > static_cast<double>(kMaxOutputSamples)) {
+      const YAML::Node at = root["planner"] && root["planner"]["timing"] ? root["planner"]["timing"]["output_samples"] : YAML::Node();
+      fail(at ? at : root, "planner.timing.output_samples", "would write about " + format(rows) +
+                                                              " samples to trajectory.csv, more than the cap of " +
+                                                              std::to_string(kMaxOutputSamples));
+    }
     return cell;
   }
 
@@ -471,7 +524,7 @@ class CellReader {
         fail(node, f, "torque limits need planner.timing.method: topp");
       }
       d.limit_source = TorqueLimitSource::kCell;
-      d.drive_moment_limits = positive_vector(node, f, n);
+      d.drive_moment_limits = positive_vector(node, f, n, 1e7);
       return;
     }
     const std::string v = node && !node.IsNull() ? text(node, f) : "urdf";
@@ -514,7 +567,9 @@ class CellReader {
     }
     if (node["stretch"]) {
       t.stretch = number(node["stretch"], join(f, "stretch"));
-      if (!(t.stretch > 1.0)) fail(node["stretch"], join(f, "stretch"), "must be greater than 1, got " + format(t.stretch));
+      if (!(t.stretch > 1.0 && t.stretch <= 100.0)) {
+        fail(node["stretch"], join(f, "stretch"), "must be greater than 1 and at most 100, got " + format(t.stretch));
+      }
     }
     if (node["rule"]) {
       const std::string v = text(node["rule"], join(f, "rule"));
@@ -537,7 +592,7 @@ class CellReader {
     if (node["z_steps"]) t.z_steps = static_cast<int>(bounded_integer(node["z_steps"], join(f, "z_steps"), 1, 100000));
     if (node["quintic_ends"]) t.quintic_ends = boolean(node["quintic_ends"], join(f, "quintic_ends"));
     if (node["output_samples"]) {
-      t.output_samples = static_cast<int>(bounded_integer(node["output_samples"], join(f, "output_samples"), 1, 100000));
+      t.output_samples = static_cast<int>(bounded_integer(node["output_samples"], join(f, "output_samples"), 1, 10000));
     }
     if (node["max_iterations"]) {
       t.max_iterations = static_cast<int>(bounded_integer(node["max_iterations"], join(f, "max_iterations"), 0, 1000000));
@@ -678,20 +733,20 @@ class CellReader {
         fail(node["planner"], join(f, "planner"), "expected RRTConnect, BITstar, RRTstar or PRMstar, got '" + o.planner + "'");
       }
     }
-    if (node["time_limit"]) o.time_limit = positive(node["time_limit"], join(f, "time_limit"));
+    if (node["time_limit"]) o.time_limit = bounded(node["time_limit"], join(f, "time_limit"), 1e-3, 3600.0);
     if (node["max_iterations"]) {
       o.max_iterations = static_cast<int>(bounded_integer(node["max_iterations"], join(f, "max_iterations"), 1, 100000000));
     }
-    if (node["support_spacing"]) o.support_spacing = positive(node["support_spacing"], join(f, "support_spacing"));
+    if (node["support_spacing"]) o.support_spacing = bounded(node["support_spacing"], join(f, "support_spacing"), 1e-3, 10.0);
   }
 
   void read_dynamics(const YAML::Node& node, DynamicsOptions& d, int n) const {
     const std::string f = "planner.dynamics";
     check_keys(node, f, {"gravity", "gear_ratios", "peak_samples"});
-    if (node["gravity"]) d.gravity = vector(node["gravity"], join(f, "gravity"), 3);
-    if (node["gear_ratios"]) d.gear_ratios = positive_vector(node["gear_ratios"], join(f, "gear_ratios"), n);
+    if (node["gravity"]) d.gravity = bounded_vector(node["gravity"], join(f, "gravity"), 3, -100.0, 100.0);
+    if (node["gear_ratios"]) d.gear_ratios = positive_vector(node["gear_ratios"], join(f, "gear_ratios"), n, 1e5);
     if (node["peak_samples"]) {
-      d.peak_samples = static_cast<int>(bounded_integer(node["peak_samples"], join(f, "peak_samples"), 1, 100000));
+      d.peak_samples = static_cast<int>(bounded_integer(node["peak_samples"], join(f, "peak_samples"), 1, 10000));
     }
   }
 
@@ -712,7 +767,7 @@ class CellReader {
     count("starts_per_region", ik.starts_per_region, 1);
     count("starts_per_region_continued", ik.starts_per_region_continued, 0);
     count("max_iterations", ik.max_iterations, 1);
-    if (node["tolerance"]) ik.tolerance = positive(node["tolerance"], join(f, "tolerance"));
+    if (node["tolerance"]) ik.tolerance = bounded(node["tolerance"], join(f, "tolerance"), 1e-40, 1e-6);
   }
 
  private:
@@ -729,8 +784,13 @@ Metric parse_metric(const std::string& text) {
 }
 
 Cell load_cell(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path, 0, "", "cell file not found");
-  return CellReader(path).read();
+  try {
+    return CellReader(path).read();
+  } catch (const fs::filesystem_error& e) {
+    // A path the file system refuses (too long, a loop of links): bad input, located.
+    throw InputError(path, 0, "", std::string("file system error: ") + e.code().message() +
+                                      (e.path1().empty() ? "" : " (" + e.path1().string() + ")"));
+  }
 }
 
 }  // namespace cellplan

@@ -5,6 +5,7 @@
 #include <assimp/scene.h>
 
 #include "cellplan/error.h"
+#include "cellplan/resource_limits.h"
 
 namespace cellplan {
 
@@ -12,6 +13,7 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const std
                                               const std::string& field) {
   // Errors are located where the mesh is referenced (cell or URDF) when known.
   const std::string where = referenced_from.empty() ? path : referenced_from;
+  check_input_file(path, kMaxMeshBytes, "mesh file", referenced_from, line, field);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Keep a COLLADA file's own axes (robot meshes are Z-up; assimp would turn them Y-up),
@@ -41,6 +43,11 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const std
     if (!v.allFinite()) throw InputError(where, line, field, "mesh " + path + " has a non-finite vertex");
   }
   if (mesh->empty()) throw InputError(where, line, field, "mesh " + path + " has no triangles");
+  if (mesh->triangles.size() > kMaxMeshTriangles) {
+    throw InputError(where, line, field, "mesh " + path + " has " + std::to_string(mesh->triangles.size()) +
+                                             " triangles, more than the cap of " + std::to_string(kMaxMeshTriangles) +
+                                             " (simplify it, e.g. with a decimation in MeshLab or Blender)");
+  }
   return mesh;
 }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -14,6 +15,7 @@
 
 #include "cellplan/error.h"
 #include "cellplan/mesh_loader.h"
+#include "cellplan/resource_limits.h"
 
 namespace cellplan {
 namespace {
@@ -43,9 +45,14 @@ const std::set<std::string> kNumericAttributes = {
     "xyz", "rpy", "lower", "upper", "effort", "velocity", "value", "ixx", "ixy", "ixz",
     "iyy", "iyz", "izz", "radius", "length", "size", "scale", "damping", "friction"};
 
-/// Checks every numeric attribute (urdfdom's own messages do not say where).
-void check_numbers(const TiXmlElement* e, const std::string& path) {
-  for (; e; e = e->NextSiblingElement()) {
+/// Checks every numeric attribute (urdfdom's own messages do not say where), iteratively:
+/// a deeply nested file cannot exhaust the stack.
+void check_numbers(const TiXmlElement* first, const std::string& path) {
+  std::vector<const TiXmlElement*> stack;
+  for (const TiXmlElement* e = first; e; e = e->NextSiblingElement()) stack.push_back(e);
+  while (!stack.empty()) {
+    const TiXmlElement* e = stack.back();
+    stack.pop_back();
     for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
       if (!kNumericAttributes.count(a->Name())) continue;
       if (std::string(e->Value()) == "mesh" && std::string(a->Name()) != "scale") continue;
@@ -60,11 +67,42 @@ void check_numbers(const TiXmlElement* e, const std::string& path) {
         }
       }
     }
-    check_numbers(e->FirstChildElement(), path);
+    for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+}
+
+/// The nesting depth of the XML elements, from the text alone (the XML parsers recurse):
+/// deeper than kMaxXmlDepth is refused before any of them runs.
+void check_depth(const std::string& xml, const std::string& path) {
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    const char c = xml[i];
+    if (c == '\n') ++line;
+    if (c != '<' || i + 1 >= xml.size()) continue;
+    const char next = xml[i + 1];
+    if (next == '!' || next == '?') {
+      // Comment, CDATA, declaration: skip to its end.
+      const char* close = xml.compare(i, 4, "<!--") == 0 ? "-->" : ">";
+      const std::size_t end = xml.find(close, i + 2);
+      for (std::size_t k = i; k < std::min(end, xml.size()); ++k) line += xml[k] == '\n';
+      if (end == std::string::npos) return;  // the parser reports it
+      i = end;
+      continue;
+    }
+    if (next == '/') {
+      --depth;
+      continue;
+    }
+    const std::size_t end = xml.find('>', i);
+    if (end == std::string::npos) return;
+    if (xml[end - 1] != '/' && ++depth > kMaxXmlDepth) {
+      throw InputError(path, line, "", "elements nested deeper than " + std::to_string(kMaxXmlDepth) + " levels");
+    }
   }
 }
 
 XmlLines scan_xml(const std::string& xml, const std::string& path) {
+  check_depth(xml, path);
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) {
@@ -155,9 +193,15 @@ RobotModel parse_urdf(const std::string& xml, const std::string& path) {
     urdf = urdf::parseURDF(xml);
   }
   if (!urdf) {
-    throw InputError(path, 0, "", "invalid URDF: " +
-                                      (log.first_error.empty() ? "urdfdom rejected it"
-                                                               : log.first_error));
+    // urdfdom names the element, not the line: find the named link or joint.
+    int line = 0;
+    const std::string& m = log.first_error;
+    for (const auto* names : {&lines.joint, &lines.link}) {
+      for (const auto& [name, row] : *names) {
+        if (line == 0 && (m.find("[" + name + "]") != std::string::npos || m.find("'" + name + "'") != std::string::npos)) line = row;
+      }
+    }
+    throw InputError(path, line, "", "invalid URDF: " + (m.empty() ? "urdfdom rejected it" : m));
   }
 
   RobotModel model;
@@ -260,11 +304,7 @@ RobotModel parse_urdf(const std::string& xml, const std::string& path) {
 }
 
 RobotModel load_urdf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open URDF file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_urdf(buf.str(), path);
+  return parse_urdf(read_input_file(path, kMaxUrdfBytes, "URDF file"), path);
 }
 
 }  // namespace cellplan
