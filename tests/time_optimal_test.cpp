@@ -343,6 +343,53 @@ TEST(TimeOptimal, TorqueLimitIsActiveAndNeverExceededByKdl) {
   RecordProperty("best_torque_ratio", std::to_string(best_ratio));
 }
 
+TEST(TimeOptimal, TorqueLimitsSettleOnALongDensePath) {
+  // A seam: 60 knots 0.01 rad apart on A1, drive moments the only dynamic limit. The drives
+  // limit a long acceleration phase over hundreds of grid stages; the lazy constraints
+  // must reach all of them in a few solves (a fixed neighbourhood walked it a few stages
+  // per solve and gave up), with no uniform slow-down and within the limits by KDL.
+  RobotModel model = load_urdf(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
+  const PlanningGroup g = *make_planning_group(model, "tool0");
+  const int n = g.dof();
+  std::vector<Eigen::VectorXd> q;
+  Eigen::VectorXd x(n);
+  x << 0.3, -1.2, 1.0, 0.2, 0.6, -0.4;
+  for (int k = 0; k < 60; ++k) {
+    q.push_back(x);
+    x[0] += 0.01;  // A1 only: about the vertical axis, no static moment
+  }
+  PathLimits lim;
+  lim.velocity = g.limits.velocity();
+  lim.drive_moment = g.limits.effort();
+  (*lim.drive_moment)[0] = 2.0;  // a weak A1: far below the kinematic optimum
+  lim.model = &model;
+  lim.group = &g;
+  const JointPath path = path_through(q, lim.velocity, g.limits.lower(), g.limits.upper());
+  const ToppResult r = time_optimal_parameterization(path, lim);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_LE(r.solves, 40);
+  EXPECT_EQ(r.slowdown, 1.0);
+  const KDL::Chain chain = testing::to_kdl(model, g);
+  KDL::ChainIdSolver_RNE kdl(chain, KDL::Vector(0, 0, -9.80665));
+  double ratio = 0;
+  Eigen::VectorXd qq, qd, qdd;
+  for (int i = 0; i <= 20000; ++i) {
+    r.trajectory.evaluate(r.duration * i / 20000, qq, qd, qdd);
+    KDL::JntArray kq(static_cast<unsigned>(n)), kqd(static_cast<unsigned>(n)), kqdd(static_cast<unsigned>(n)), tau(static_cast<unsigned>(n));
+    for (int a = 0; a < n; ++a) {
+      kq(static_cast<unsigned>(a)) = qq[a];
+      kqd(static_cast<unsigned>(a)) = qd[a];
+      kqdd(static_cast<unsigned>(a)) = qdd[a];
+    }
+    KDL::Wrenches wrenches(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    ASSERT_GE(kdl.CartToJnt(kq, kqd, kqdd, wrenches, tau), 0);
+    for (int a = 0; a < n; ++a) ratio = std::max(ratio, std::abs(tau(static_cast<unsigned>(a))) / (*lim.drive_moment)[a]);
+  }
+  EXPECT_LE(ratio, 1 + 1e-9);
+  EXPECT_GE(ratio, 0.9);  // the drives are what limits the motion
+  RecordProperty("solves", std::to_string(r.solves));
+}
+
 TEST(TimeOptimal, GravityBeyondADriveIsDiagnosed) {
   RobotModel model = load_urdf(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
   const PlanningGroup g = *make_planning_group(model, "tool0");

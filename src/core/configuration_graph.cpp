@@ -204,22 +204,43 @@ std::vector<RankedPath> k_best_paths(const ConfigurationGraph& graph, const Edge
     if (a.pred_node != b.pred_node) return a.pred_node < b.pred_node;
     return a.pred_rank < b.pred_rank;
   };
+  // Per node, the k best of the predecessors' sorted label lists, each shifted by its
+  // edge: a k-way merge on a heap of the lists' heads (one entry per predecessor,
+  // O(P + k log P)), not a sort of all P·k labels. The order (cost, node, rank) is total,
+  // so the result is that of sorting them all.
+  struct Head {
+    Label label;
+    double edge;
+  };
+  auto worse = [&](const Head& a, const Head& b) { return better(b.label, a.label); };  // max-heap → min on top
   std::vector<Label> candidates;
+  std::vector<Head> heads;
   for (int layer = 0; layer + 1 < layers; ++layer) {
     const int b0 = graph.layer_begin[layer], b1 = graph.layer_begin[layer + 1];
     for (int m = 0; m < graph.layer_size(layer + 1); ++m) {
-      candidates.clear();
       if (mask && mask->node_blocked[static_cast<std::size_t>(b1 + m)]) continue;
+      heads.clear();
       for (int j = 0; j < graph.layer_size(layer); ++j) {
         const auto& lj = labels[static_cast<std::size_t>(b0 + j)];
         if (lj.empty()) continue;
         if (mask && mask->edge_blocked[mask->edge_index(graph, layer, j, m)]) continue;
         const double r = metric(graph.config(layer, j), graph.config(layer + 1, m));
-        for (std::size_t i = 0; i < lj.size(); ++i) candidates.push_back({lj[i].cost + r, b0 + j, static_cast<int>(i)});
+        heads.push_back({{lj[0].cost + r, b0 + j, 0}, r});
       }
-      const std::size_t keep = std::min(K, candidates.size());
-      std::partial_sort(candidates.begin(), candidates.begin() + static_cast<long>(keep), candidates.end(), better);
-      labels[static_cast<std::size_t>(b1 + m)].assign(candidates.begin(), candidates.begin() + static_cast<long>(keep));
+      std::make_heap(heads.begin(), heads.end(), worse);
+      auto& out_labels = labels[static_cast<std::size_t>(b1 + m)];
+      while (out_labels.size() < K && !heads.empty()) {
+        std::pop_heap(heads.begin(), heads.end(), worse);
+        Head h = heads.back();
+        heads.pop_back();
+        out_labels.push_back(h.label);
+        const auto& lj = labels[static_cast<std::size_t>(h.label.pred_node)];
+        const auto next = static_cast<std::size_t>(h.label.pred_rank + 1);
+        if (next < lj.size()) {
+          heads.push_back({{lj[next].cost + h.edge, h.label.pred_node, static_cast<int>(next)}, h.edge});
+          std::push_heap(heads.begin(), heads.end(), worse);
+        }
+      }
     }
   }
   const int last = layers - 1, bl = graph.layer_begin[last];

@@ -971,9 +971,15 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
     enclose_interval(path, lim, g, i, depth);
     return true;
   };
+  // The neighbours constrained with a stage: the constrained stretch slows the motion
+  // there, which moves the hard acceleration to the next unconstrained stage, so a fixed
+  // window would walk a long acceleration phase a few stages per solve. The window
+  // doubles with every solve that still finds a drive moment above its limit: log₂ N
+  // solves at most.
+  int activation_window = 2;
   auto activate = [&](int i, std::uint32_t joints) {
     bool changed = false;
-    for (int d = -2; d <= 2; ++d) {
+    for (int d = -activation_window; d <= activation_window; ++d) {
       const int j = i + d;
       if (j < 0 || j >= g.N) continue;
       std::uint32_t& bits = g.torque_active[static_cast<std::size_t>(j)];
@@ -999,7 +1005,7 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
       return fail(p);
     }
     if (g.torque && round < 60) {
-      bool changed = false;
+      bool changed = false, any_over = false;
       for (int i = 0; i < g.N; ++i) {
         const auto ii = static_cast<std::size_t>(i);
         double worst = 0;
@@ -1014,10 +1020,12 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
           if (r > 0.9) near |= 1u << a;
         }
         if (over) {
+          any_over = true;
           // Constrain it (its own enclosure first: the block's may be the reason) and,
           // where already constrained, tighten the bound.
           const bool was = (g.torque_active[ii] | near) == g.torque_active[ii];
-          changed |= refine(i, 0) | activate(i, near);
+          const bool own = refine(i, 0), constrained = activate(i, near);  // both, always
+          changed |= own || constrained;
           if (was) changed |= refine(i, std::min(kMaxDepth, g.depth[ii] + 1));
         } else if (near && g.depth[ii] >= 0 && (g.torque_active[ii] | near) != g.torque_active[ii]) {
           changed |= activate(i, near);  // about to bind: constrain it now rather than next round
@@ -1025,7 +1033,10 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
           if (g.depth[ii] < kMaxDepth) changed |= refine(i, g.depth[ii] + 1);  // tighter bounds allow more
         }
       }
-      if (changed) continue;
+      if (changed) {
+        if (any_over) activation_window = std::min(2 * activation_window, g.N);
+        continue;
+      }
     }
     double worst_v = 0, worst_a = 0;
     bool exceeded = false;
@@ -1090,10 +1101,32 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
     return ok;
   };
   if (g.torque && !profile_torque(1.0, res.max_drive_moment)) {
+    // Not settled (should not happen: the window reaches every stage in log₂ N solves).
+    // A uniform slow-down by c scales the dynamic part of every drive moment by 1/c²:
+    // the smallest c that certifies them, by bisection, if the static part allows one.
+    Eigen::VectorXd bound;
+    if (profile_torque(0.0, bound)) {
+      double lo = 0.0, hi = 1.0;  // f = 1/c²: lo certified, hi not
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (profile_torque(mid, bound) ? lo : hi) = mid;
+      }
+      if (lo > 0) {
+        const double c = 1 / std::sqrt(lo);
+        for (double& x : p.x) x /= c * c;
+        for (double& u : p.u) u /= c * c;
+        for (double& dt : p.dt) dt *= c;
+        res.max_velocity /= c;
+        res.max_acceleration /= c * c;
+        res.max_jerk /= c * c * c;
+        res.slowdown *= c;
+      }
+    }
+  }
+  if (g.torque && !profile_torque(1.0, res.max_drive_moment)) {
     res.ok = false;
-    res.message = res.slowdown > 1 ? "the drive moments cannot be certified after the uniform slow-down that the "
-                                     "velocity and acceleration repairs needed"
-                                   : "the drive-moment constraints did not settle within 60 solves";
+    res.message = "the drive moments cannot be certified along the path, not even by a uniform slow-down (the "
+                  "moments needed to hold the arm there exceed a limit)";
     return res;
   }
 
