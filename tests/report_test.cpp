@@ -1,6 +1,7 @@
 // The plan report opened in a real browser (headless Chromium, Debian's package): no
 // console errors, the plots and the 3-D canvas are there and drawn, the time slider
 // moves the robot; a failed plan's report still opens and shows what blocked.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -85,6 +86,37 @@ TEST(Report, AFailedPlanStillShowsWhatBlocked) {
   testing::run_command(chromium(dir + "/out", "--dump-dom 'file://" + dir + "/out/report.html'") + " 2>/dev/null", &dom);
   EXPECT_NE(dom.find("support point P6"), std::string::npos);
   EXPECT_NE(dom.find("outside the workspace"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Report, ALargeJobsReportIsBoundedAndStillWorks) {
+  // The seam's first 150 points: ~100 configurations per point (free tool axis), about
+  // 1.5 million edges in Γ_L. The report lists at most 4000 of them with per-stretch
+  // counts, draws ≤ 16 arm sections per layer and ≤ ~1000 animation frames; its size
+  // must not follow the edges (every edge was 135 MB for 50 points).
+  const std::string dir = testing::make_temp_dir();
+  std::string text = read_file(testing::source_path("cells/kr6_seam_900.yaml"));
+  text.replace(text.find("urdf: robots/"), 13, "urdf: " + testing::source_path("cells/robots") + "/");
+  std::size_t at = text.find("  points:\n");
+  ASSERT_NE(at, std::string::npos);
+  for (int i = 0; i <= 150; ++i) at = text.find('\n', at) + 1;
+  text.resize(at);
+  std::ofstream(dir + "/seam.yaml") << text;
+  std::string out;
+  ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + dir + "/seam.yaml --out " + dir + "/out", &out), 0)
+      << out.substr(0, 2000);
+  const std::string data = read_file(dir + "/out/report_data.js");
+  const double total = number_after(data, "edges_total"), listed = number_after(data, "edges_listed");
+  EXPECT_GT(total, 1e6);
+  EXPECT_GT(listed, 0);
+  EXPECT_LE(listed, 4000);
+  EXPECT_LT(data.size(), 4u << 20) << "report_data.js is " << data.size() << " bytes";
+  EXPECT_LT(std::count(out.begin(), out.end(), '\n'), 150 * 20) << "the console lists every configuration";
+  EXPECT_NE(out.find("more (plan.json lists every configuration)"), std::string::npos);
+  const std::string r = selftest(dir + "/out");
+  ASSERT_FALSE(r.empty()) << "the page did not run its self-test";
+  EXPECT_NE(r.find("\"errors\":[]"), std::string::npos) << r;
+  EXPECT_NE(r.find("\"view\":true"), std::string::npos) << r;
   fs::remove_all(dir);
 }
 

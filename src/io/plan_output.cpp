@@ -332,8 +332,16 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
     if (r.point.proposed) out << "  (proposed)";
     if (r.diagnosis) out << "  UNREACHABLE: " << r.diagnosis->message;
     out << "\n";
+    // Bounded: the first 16 configurations and the planned one (a free tool axis gives
+    // hundreds per point; plan.json lists them all).
+    constexpr std::size_t kShown = 16;
+    std::size_t hidden = 0;
     for (std::size_t j = 0; j < r.ik.configurations.size(); ++j) {
       const bool chosen = plan.path.found && plan.path.sequence[k] == static_cast<int>(j);
+      if (j >= kShown && !chosen) {
+        ++hidden;
+        continue;
+      }
       out << "      " << (chosen ? "*" : " ") << " j=" << j + 1 << "  q = [";
       const Eigen::VectorXd& q = r.ik.configurations[j].q;
       for (Eigen::Index a = 0; a < q.size(); ++a) out << (a ? ", " : "") << std::setw(8) << q[a];
@@ -343,6 +351,7 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
       }
       out << "\n";
     }
+    if (hidden) out << "        ... " << hidden << " more (plan.json lists every configuration)\n";
   }
   if (plan.path.found) {
     out << "MINPATH (" << to_string(cell.planner.metric) << "):";

@@ -1,5 +1,7 @@
 #include "cellplan/report.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -31,7 +33,27 @@ Json matrix_json(const Pose& X) {  // column-major, as THREE.Matrix4.fromArray r
   return a;
 }
 
-Json mesh_json(const TriangleMesh& m, const Pose& X) {
+/// The bounding box of a mesh as a mesh (12 triangles).
+TriangleMesh box_of(const TriangleMesh& m) {
+  Eigen::Vector3d lo = m.vertices.front(), hi = lo;
+  for (const Eigen::Vector3d& p : m.vertices) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  TriangleMesh b;
+  for (int i = 0; i < 8; ++i) b.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& t : f) b.triangles.emplace_back(t[0], t[1], t[2]);
+  return b;
+}
+
+/// A mesh for the 3-D view. Bounded: a mesh above 20 000 triangles is drawn as its
+/// bounding box (the report's size must not follow the meshes' detail).
+Json mesh_json(const TriangleMesh& full, const Pose& X) {
+  constexpr std::size_t kViewTriangles = 20000;
+  const TriangleMesh boxed = full.triangles.size() > kViewTriangles ? box_of(full) : TriangleMesh{};
+  const TriangleMesh& m = full.triangles.size() > kViewTriangles ? boxed : full;
   Json v = Json::array(), t = Json::array();
   for (const Eigen::Vector3d& p : m.vertices) {
     const Eigen::Vector3d q = X * p;
@@ -47,13 +69,51 @@ Json mesh_json(const TriangleMesh& m, const Pose& X) {
   Json o = Json::object();
   o.set("vertices", v);
   o.set("triangles", t);
+  if (&m == &boxed) o.set("simplified", true);
   return o;
 }
 
-Json series(const std::vector<Eigen::VectorXd>& v, int a) {
+Json series(const std::vector<Eigen::VectorXd>& v, int a, const std::vector<std::size_t>& at) {
   Json s = Json::array();
-  for (const Eigen::VectorXd& x : v) s.push(x[a]);
+  for (std::size_t i : at) s.push(v[i][a]);
   return s;
+}
+
+Json series(const std::vector<double>& v, const std::vector<std::size_t>& at) {
+  Json s = Json::array();
+  for (std::size_t i : at) s.push(v[i]);
+  return s;
+}
+
+/// The samples the report draws, bounded: all up to 3000, beyond that every k-th and each
+/// joint's extremes of q̇, q̈ and τ (the plots keep their peaks; a 900-point seam has
+/// 18 000 samples, which trajectory.csv keeps in full).
+std::vector<std::size_t> report_samples(const TrajectorySamples& s) {
+  constexpr std::size_t kMax = 3000;
+  const std::size_t m = s.t.size();
+  std::vector<std::size_t> at;
+  if (m <= kMax) {
+    for (std::size_t i = 0; i < m; ++i) at.push_back(i);
+    return at;
+  }
+  const std::size_t stride = (m + kMax - 1) / kMax;
+  for (std::size_t i = 0; i < m; i += stride) at.push_back(i);
+  at.push_back(m - 1);
+  for (const std::vector<Eigen::VectorXd>* v : {&s.qd, &s.qdd, &s.torque}) {
+    if (v->empty()) continue;
+    for (Eigen::Index a = 0; a < (*v)[0].size(); ++a) {
+      std::size_t lo = 0, hi = 0;
+      for (std::size_t i = 1; i < v->size(); ++i) {
+        if ((*v)[i][a] < (*v)[lo][a]) lo = i;
+        if ((*v)[i][a] > (*v)[hi][a]) hi = i;
+      }
+      at.push_back(lo);
+      at.push_back(hi);
+    }
+  }
+  std::sort(at.begin(), at.end());
+  at.erase(std::unique(at.begin(), at.end()), at.end());
+  return at;
 }
 
 Json report_data(const Cell& cell, const Plan& plan) {
@@ -130,14 +190,16 @@ Json report_data(const Cell& cell, const Plan& plan) {
   // Time series and limits.
   if (plan.timing) {
     Json ts = Json::object();
-    ts.set("t", Json::array_of(plan.samples.t));
+    const std::vector<std::size_t> at = report_samples(plan.samples);
+    ts.set("t", series(plan.samples.t, at));
     Json q = Json::array(), qd = Json::array(), qdd = Json::array(), tau = Json::array();
     for (int a = 0; a < n; ++a) {
-      q.push(series(plan.samples.q, a));
-      qd.push(series(plan.samples.qd, a));
-      qdd.push(series(plan.samples.qdd, a));
-      tau.push(series(plan.samples.torque, a));
+      q.push(series(plan.samples.q, a, at));
+      qd.push(series(plan.samples.qd, a, at));
+      qdd.push(series(plan.samples.qdd, a, at));
+      tau.push(series(plan.samples.torque, a, at));
     }
+    ts.set("samples_total", static_cast<long long>(plan.samples.t.size()));
     ts.set("q", q);
     ts.set("qd", qd);
     ts.set("qdd", qdd);
@@ -174,17 +236,46 @@ Json report_data(const Cell& cell, const Plan& plan) {
     Json sizes = Json::array();
     for (int k = 0; k < plan.graph.num_layers(); ++k) sizes.push(plan.graph.layer_size(k));
     g.set("layer_sizes", sizes);
-    Json edges = Json::array();
-    std::size_t e = 0;
-    for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
-      for (int a = 0; a < plan.graph.layer_size(k); ++a) {
-        for (int b = 0; b < plan.graph.layer_size(k + 1); ++b, ++e) {
-          const int state = e < plan.edge_state.size() ? static_cast<int>(plan.edge_state[e]) : 0;
-          edges.push(Json::array_of(std::vector<int>{k, a, b, state}));
+    // Bounded: every edge while Γ_L is small; beyond that the checked ones (blocked
+    // first) up to a cap, and per stretch the counts — the report's size must not grow
+    // with the number of edges (a 50-point free-axis job has millions).
+    constexpr std::size_t kAllEdges = 4000, kListedEdges = 4000;
+    const std::size_t total = plan.edge_state.size();
+    Json edges = Json::array(), summary = Json::array();
+    std::size_t listed = 0;
+    auto each_edge = [&](auto&& f) {
+      std::size_t e = 0;
+      for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
+        for (int a = 0; a < plan.graph.layer_size(k); ++a) {
+          for (int b = 0; b < plan.graph.layer_size(k + 1); ++b, ++e) f(k, a, b, e < total ? static_cast<int>(plan.edge_state[e]) : 0);
         }
       }
+    };
+    if (total <= kAllEdges) {
+      each_edge([&](int k, int a, int b, int st) { edges.push(Json::array_of(std::vector<int>{k, a, b, st})); });
+      listed = total;
+    } else {
+      for (int wanted : {static_cast<int>(EdgeState::kBlocked), static_cast<int>(EdgeState::kFree)}) {
+        each_edge([&](int k, int a, int b, int st) {
+          if (st == wanted && listed < kListedEdges) {
+            edges.push(Json::array_of(std::vector<int>{k, a, b, st}));
+            ++listed;
+          }
+        });
+      }
     }
+    std::vector<std::array<long long, 3>> per(static_cast<std::size_t>(std::max(0, plan.graph.num_layers() - 1)), {0, 0, 0});
+    each_edge([&](int k, int, int, int st) {
+      auto& c = per[static_cast<std::size_t>(k)];
+      ++c[0];
+      if (st == static_cast<int>(EdgeState::kFree)) ++c[1];
+      if (st == static_cast<int>(EdgeState::kBlocked)) ++c[2];
+    });
+    for (const auto& c : per) summary.push(Json::array_of(std::vector<long long>{c[0], c[1], c[2]}));
     g.set("edges", edges);
+    g.set("edges_total", static_cast<long long>(total));
+    g.set("edges_listed", static_cast<long long>(listed));
+    g.set("edge_summary", summary);  // per stretch: [edges, checked free, blocked]
     g.set("minpath", plan.minpath.found ? Json::array_of(plan.minpath.sequence) : Json());
     g.set("planned", plan.path.found ? Json::array_of(plan.path.sequence) : Json());
     j.set("graph", g);
@@ -195,9 +286,16 @@ Json report_data(const Cell& cell, const Plan& plan) {
   std::vector<int> chain_links{cell.robot.root_link};
   for (int jt : cell.group.chain_joints) chain_links.push_back(cell.robot.joints[static_cast<std::size_t>(jt)].child_link);
   Json arms = Json::array();
+  // Bounded: the planned configuration and the first others, 16 per layer and ~4000 in all.
+  const int kSectionsPerLayer = std::clamp(4000 / std::max(1, plan.graph.num_layers()), 1, 16);
   for (int k = 0; k < plan.graph.num_layers(); ++k) {
     Json layer = Json::array();
     for (int c = 0; c < plan.graph.layer_size(k); ++c) {
+      const bool planned = plan.path.found && plan.path.sequence[static_cast<std::size_t>(k)] == c;
+      if (c >= kSectionsPerLayer && !planned) {
+        layer.push(Json());  // keeps the index of configuration c
+        continue;
+      }
       forward_kinematics(cell.robot, cell.group.to_full(Eigen::Map<const Eigen::VectorXd>(plan.graph.config(k, c), plan.graph.dof)), kin);
       Json poly = Json::array();
       for (int l : chain_links) {
@@ -263,8 +361,16 @@ Json report_data(const Cell& cell, const Plan& plan) {
   std::vector<Eigen::VectorXd> frames;
   std::vector<double> frame_t;
   if (plan.timing) {
-    frames = plan.samples.q;
-    frame_t = plan.samples.t;
+    // The animation: at most ~1000 frames, evenly in the samples.
+    const std::size_t m = plan.samples.t.size(), stride = std::max<std::size_t>(1, (m + 999) / 1000);
+    for (std::size_t i = 0; i < m; i += stride) {
+      frames.push_back(plan.samples.q[i]);
+      frame_t.push_back(plan.samples.t[i]);
+    }
+    if (m && (m - 1) % stride) {
+      frames.push_back(plan.samples.q.back());
+      frame_t.push_back(plan.samples.t.back());
+    }
   } else {
     for (const SupportPointResult& p : plan.points) {
       if (!p.ik.configurations.empty()) {

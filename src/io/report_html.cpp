@@ -128,11 +128,12 @@ function frame2d(parent, W, H, xr, yr, draw) {
 }
 if (R.arm_sections.length) {
   var rmax = 0.1, zmin = 0, zmax = 0.1;
-  R.arm_sections.forEach(function (l) { l.forEach(function (poly) { poly.forEach(function (p) { rmax = Math.max(rmax, p[0]); zmin = Math.min(zmin, p[1]); zmax = Math.max(zmax, p[1]); }); }); });
+  R.arm_sections.forEach(function (l) { l.forEach(function (poly) { (poly || []).forEach(function (p) { rmax = Math.max(rmax, p[0]); zmin = Math.min(zmin, p[1]); zmax = Math.max(zmax, p[1]); }); }); });
   frame2d(document.getElementById('arms'), 560, 420, [0, rmax * 1.05], [zmin, zmax * 1.05], function (s, X, Y) {
     var planned = R.graph && R.graph.planned;
     R.arm_sections.forEach(function (layer, k) {
       layer.forEach(function (poly, j) {
+        if (!poly) return;  // not listed (large layers carry the first few and the planned one)
         var chosen = planned && planned[k] === j;
         s.appendChild(sv('polyline', {points: poly.map(function (p) { return X(p[0]).toFixed(1) + ',' + Y(p[1]).toFixed(1); }).join(' '),
           fill: 'none', stroke: chosen ? '#1f77b4' : COLORS[(j + 1) % COLORS.length], 'stroke-width': chosen ? 2.5 : 1, opacity: chosen ? 1 : 0.5, 'class': 'arm'}));
@@ -164,7 +165,8 @@ if (R.graph) {
     var t = sv('text', {x: gx(k) - 8, y: GH - 8}); t.textContent = R.support_points[k].label; gs.appendChild(t);
   });
   document.getElementById('graph').appendChild(gs);
-  document.getElementById('graph').appendChild(el('div', {'class': 'note'}, 'Nodes: configuration j at each support point (red: in collision). Edges: free grey, blocked red, unchecked dotted (lazy checking). Blue: MINPATH; green: the planned (fastest) sequence.'));
+  document.getElementById('graph').appendChild(el('div', {'class': 'note'}, 'Nodes: configuration j at each support point (red: in collision). Edges: free grey, blocked red, unchecked dotted (lazy checking). Blue: MINPATH; green: the planned (fastest) sequence.' +
+    (g.edges_listed < g.edges_total ? ' Γ_L has ' + g.edges_total + ' edges; the ' + g.edges_listed + ' checked ones are drawn (blocked first).' : '')));
 }
 
 // The workspace section with C and its support points.
