@@ -33,6 +33,7 @@ set(CELLPLAN_TESTS
   dynamics_test
   cli_test
   hostile_input_test
+  plan_soak_test
 )
 foreach(t ${CELLPLAN_TESTS})
   add_executable(${t} ${t}.cpp)

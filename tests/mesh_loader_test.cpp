@@ -1,6 +1,7 @@
 // Meshes through assimp: formats, units, and unreadable or empty files.
 #include "cellplan/mesh_loader.h"
 
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -114,6 +115,25 @@ TEST(MeshLoader, UnreadableAndEmptyMeshesAreErrors) {
   expect_error(write("garbage.stl", "this is not a mesh\n\x01\x02"), "mesh");
   expect_error(write("empty.stl", "solid e\nendsolid e\n"), "mesh");
   expect_error(write("nothing.obj", "# just a comment\n"), "mesh");
+}
+
+TEST(MeshLoader, FuzzerFindingsAreInputErrorsOrMeshes) {
+  // tests/fuzz/regressions/mesh_loader: inputs the fuzzer found (first byte: the format).
+  // Each loads or fails as bad input, and (in the sanitizer build) leaks nothing of ours.
+  static const char* kExtensions[] = {".stl", ".obj", ".ply", ".dae"};
+  int seen = 0;
+  for (const auto& f : std::filesystem::directory_iterator(testing::source_path("tests/fuzz/regressions/mesh_loader"))) {
+    const std::string data = testing::read_file(f.path().string());
+    ASSERT_FALSE(data.empty());
+    const std::string path = write("finding" + std::to_string(seen++) + kExtensions[static_cast<unsigned char>(data[0]) % 4], data.substr(1));
+    try {
+      const auto m = load_mesh(path);
+      EXPECT_FALSE(m->triangles.empty()) << f.path();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(seen, 0);
 }
 
 TEST(Tessellation, PrimitivesContainTheExactShape) {

@@ -3,6 +3,7 @@
 #include "cellplan/urdf_loader.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -133,6 +134,39 @@ TEST(UrdfLoader, MissingLimitsAndUnsupportedJoints) {
     <limit lower="-1" upper="1" velocity="0" effort="1"/></joint>
   <link name="a"/>
 )"), {"joint 'j'", "velocity"});
+}
+
+TEST(UrdfLoader, AGraphThatIsNotATreeNamesTheJointAndLine) {
+  // Found by the fuzzer: urdfdom leaks the links of such a graph, so the loader checks
+  // the tree itself first, with the line.
+  expect_error(robot_xml(R"(  <joint name="j1" type="fixed"><parent link="base"/><child link="a"/></joint>
+  <joint name="j2" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="j3" type="fixed"><parent link="b"/><child link="a"/></joint>
+  <link name="a"/>
+  <link name="b"/>
+)"), {"link 'a'", "joint 'j1'", "line 4", "joint 'j3'", "one parent"}, 6);
+  expect_error(robot_xml(R"(  <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint>
+  <link name="a"/>
+  <link name="b"/>
+)"), {"cycle", "link '"}, -1);
+  expect_error(robot_xml(R"(  <joint name="j" type="fixed"><parent link="a"/><child link="a"/></joint>
+  <link name="a"/>
+)"), {"joint 'j'", "to itself"}, 4);
+  expect_error(robot_xml(R"(  <link name="a"/>
+  <link name="a"/>
+)"), {"a second link named 'a'", "line 4"}, 5);
+}
+
+TEST(UrdfLoader, FuzzerFindingsAreInputErrors) {
+  // tests/fuzz/regressions/urdf_loader: inputs the fuzzer found; each is bad input.
+  int seen = 0;
+  for (const auto& f : std::filesystem::directory_iterator(testing::source_path("tests/fuzz/regressions/urdf_loader"))) {
+    ++seen;
+    EXPECT_THROW(parse_urdf(testing::read_file(f.path().string()), testing::source_path("cells/robots/finding.urdf")), InputError)
+        << f.path();
+  }
+  EXPECT_GT(seen, 0);
 }
 
 TEST(UrdfLoader, MissingMeshFileNamesTheLink) {

@@ -121,8 +121,11 @@ std::shared_ptr<og::SimpleSetup> make_setup(const Cell& cell, FeasibilityChecker
   auto setup = std::make_shared<og::SimpleSetup>(space);
   og::SimpleSetup& ss = *setup;
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
-  ss.setStateValidityChecker([&checker, n, si](const ob::State* s) {
-    return si->satisfiesBounds(s) && !checker.check_configuration(detail::to_vector(s, n)).collision;
+  // A raw pointer: the checker is stored in the SpaceInformation itself, and a shared_ptr
+  // captured here would keep it alive forever (LeakSanitizer found the cycle).
+  ob::SpaceInformation* raw = si.get();
+  ss.setStateValidityChecker([&checker, n, raw](const ob::State* s) {
+    return raw->satisfiesBounds(s) && !checker.check_configuration(detail::to_vector(s, n)).collision;
   });
   si->setMotionValidator(std::make_shared<detail::ContinuousMotionValidator>(si, &checker, n));
   const ob::ProblemDefinitionPtr pdef = ss.getProblemDefinition();

@@ -36,10 +36,13 @@ std::string read_input_file(const std::string& path, std::size_t cap, const std:
   check_input_file(path, cap, what, where, line, field);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(where.empty() ? path : where, line, field, "cannot open " + what + " " + path);
+  // In chunks up to one byte past the cap (not a buffer of the cap's size: that zero-fills
+  // 50 MiB for every URDF).
   std::string text;
-  text.resize(cap + 1);
-  in.read(text.data(), static_cast<std::streamsize>(cap + 1));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  char chunk[1 << 16];
+  while (text.size() <= cap && in.read(chunk, sizeof chunk).gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
   if (text.size() > cap) {  // it grew since it was checked
     throw InputError(where.empty() ? path : where, line, field, what + " " + path + " is larger than the cap of " + std::to_string(cap) + " bytes");
   }

@@ -112,11 +112,56 @@ XmlLines scan_xml(const std::string& xml, const std::string& path) {
   if (!robot) throw InputError(path, 1, "", "no <robot> element");
   check_numbers(robot->FirstChildElement(), path);
   XmlLines lines;
+  // The tree, checked here with the line (and before urdfdom, which leaks the links of a
+  // graph that is not a tree): unique names, one parent per link, no cycle.
+  std::map<std::string, std::pair<std::string, int>> parent_of;  // child link → (parent link, joint line)
+  std::map<std::string, std::string> joint_of;                     // child link → joint name
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
-    if (std::string(e->Value()) == "link") lines.link[name] = e->Row();
-    if (std::string(e->Value()) == "joint") lines.joint[name] = e->Row();
+    const std::string kind = e->Value();
+    if (kind != "link" && kind != "joint") continue;
+    auto& table = kind == "link" ? lines.link : lines.joint;
+    if (!table.emplace(name, e->Row()).second) {
+      throw InputError(path, e->Row(), "", "a second " + kind + " named '" + std::string(name) + "' (the first is on line " +
+                                               std::to_string(table[name]) + ")");
+    }
+    if (kind != "joint") continue;
+    const TiXmlElement* pe = e->FirstChildElement("parent");
+    const TiXmlElement* ce = e->FirstChildElement("child");
+    const char* parent = pe ? pe->Attribute("link") : nullptr;
+    const char* child = ce ? ce->Attribute("link") : nullptr;
+    if (!parent || !child) continue;  // urdfdom says which is missing
+    if (std::string(parent) == child) {
+      throw InputError(path, e->Row(), "", "joint '" + std::string(name) + "' connects link '" + child + "' to itself");
+    }
+    if (parent_of.count(child)) {
+      throw InputError(path, e->Row(), "", "link '" + std::string(child) + "' is the child of joint '" + joint_of[child] +
+                                               "' already (line " + std::to_string(parent_of[child].second) +
+                                               "), and joint '" + name + "' makes it one again: in a kinematic tree each link has one parent");
+    }
+    parent_of[child] = {parent, e->Row()};
+    joint_of[child] = name;
+  }
+  // A cycle: walk up from each link, marking the walk; meeting the walk's own mark is a
+  // cycle, meeting an earlier walk's (or the root) is not. Linear in the links.
+  std::map<std::string, int> walk;
+  int id = 0;
+  for (const auto& entry : parent_of) {
+    ++id;
+    for (std::string at = entry.first;;) {
+      auto [it, fresh] = walk.emplace(at, id);
+      if (!fresh) {
+        if (it->second == id) {
+          throw InputError(path, parent_of.at(at).second, "", "the joints form a cycle through link '" + at + "' (joint '" +
+                                                                  joint_of.at(at) + "'): a kinematic tree has none");
+        }
+        break;
+      }
+      const auto up = parent_of.find(at);
+      if (up == parent_of.end()) break;
+      at = up->second.first;
+    }
   }
   return lines;
 }
