@@ -13,6 +13,7 @@ set(CELLPLAN_TESTS
   forward_kinematics_test
   urdf_loader_test
   cell_loader_test
+  cell_model_test
   ik_all_solutions_test
   configuration_graph_test
   paper_example_test
@@ -58,3 +59,5 @@ add_dependencies(proposal_test cellplan)
 target_link_libraries(symbolic_test PRIVATE cellplan_symbolic)
 add_dependencies(report_test cellplan)
 target_link_libraries(opw_test PRIVATE cellplan_collision cellplan_curves)
+target_include_directories(cell_model_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(cell_model_test PRIVATE cellplan_collision cellplan_curves ${orocos_kdl_LIBRARIES})

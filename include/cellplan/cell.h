@@ -92,6 +92,8 @@ struct Cell {
   RobotModel robot;
   PlanningGroup group;
   std::string urdf_path;
+  Pose base_pose = Pose::Identity();   ///< robot.pose: the URDF root link in the world
+  std::optional<ToolDescription> tool;  ///< the cell's tool (its TCP is the guided frame)
   std::vector<WorldObject> objects;
   TaskCoordinates coordinates = TaskCoordinates::kCylindrical;
   TaskOrientation orientation = TaskOrientation::kHandAngle;

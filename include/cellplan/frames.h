@@ -15,6 +15,8 @@
 // Units: SI throughout (m, rad, s, kg, N, N·m).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 namespace cellplan {
@@ -27,6 +29,14 @@ inline Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw) 
           Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+/// The inverse of rotation_from_rpy (pitch in [−π/2, π/2]; at ±π/2 roll absorbs yaw's share).
+inline Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& R) {
+  const double c = std::hypot(R(0, 0), R(1, 0));  // |cos pitch|, exact near the gimbal lock
+  const double pitch = std::atan2(-R(2, 0), c);
+  if (c < 1e-12) return {std::atan2(-R(1, 2), R(1, 1)), pitch, 0.0};
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
 }
 
 inline Pose pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {

@@ -19,6 +19,8 @@ constexpr long long kMaxOutputSamples = 1000000;       ///< rows of trajectory.c
 constexpr double kMaxCoordinate = 100.0;               ///< m, |x| of any position in a cell
 constexpr double kMaxExtent = 100.0;                   ///< m, a size, distance or length
 constexpr double kMinExtent = 1e-6;                    ///< m, the smallest size of a shape
+constexpr double kMaxMass = 1e4;                       ///< kg, a tool or a carried part
+constexpr double kMaxInertia = 1e4;                    ///< kg·m², an entry of an inertia tensor
 constexpr double kMaxAngle = 1000.0;                   ///< rad, |angle| in a pose or task point
 
 /// The whole of a regular file of at most `cap` bytes (no devices, FIFOs or folders,

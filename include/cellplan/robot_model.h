@@ -83,7 +83,15 @@ struct RobotModel {
 struct GeneratedKinematics;
 
 struct PlanningGroup {
-  int tool_link = -1;
+  int tool_link = -1;  ///< the guided frame T: the TCP when the cell has a tool
+  /// Where the analytic (OPW) and compiled kinematics, which know the arm from its base
+  /// to its flange, meet the world: X_WT = X_WB · X_BF(q) · X_FT. The generic code needs
+  /// neither: the base pose and the tool are part of the model's tree (place_base,
+  /// attach_tool). mounted says that X_WB or X_FT is not the identity.
+  int flange_link = -1;
+  Pose X_WB = Pose::Identity();
+  Pose X_FT = Pose::Identity();
+  bool mounted = false;
   /// Compiled closed-form kinematics of this group, when selected (verified against
   /// the generic code by the cell loader); tool_pose_and_jacobian then uses it.
   const GeneratedKinematics* generated = nullptr;
@@ -100,6 +108,26 @@ struct PlanningGroup {
   /// Full model configuration from group coordinates.
   Eigen::VectorXd to_full(const Eigen::VectorXd& q_group) const;
 };
+
+/// A tool fixed to a flange link: its geometry and mass properties in the flange frame,
+/// and its tool centre point X_FT.
+struct ToolDescription {
+  std::string name = "tool";
+  int flange_link = -1;
+  Pose X_FT = Pose::Identity();
+  Inertial inertial;                ///< about the tool's centre of mass, flange axes
+  std::vector<Geometry> collision;  ///< X_LG relative to the flange
+};
+
+/// Places the robot's root link at X_WB in the world. The root frame becomes the world
+/// frame: the joints leaving the root, the root's geometry and its inertia are expressed
+/// in W, so forward kinematics, dynamics and collision need no special case.
+void place_base(RobotModel& model, const Pose& X_WB);
+
+/// Adds the tool as a link fixed to its flange (carrying its geometry and mass) and the
+/// TCP as a massless frame link fixed to the tool; returns the TCP link's index. The
+/// names `<name>` and `<name>_tcp` must be new (InputError otherwise).
+int attach_tool(RobotModel& model, const ToolDescription& tool);
 
 /// Max group dof supported by the fixed-size ELMO workspace.
 constexpr int kMaxGroupDof = 12;

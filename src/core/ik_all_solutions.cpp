@@ -315,6 +315,7 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     Pose X = Pose::Identity();
     X.linear() = *target.R_WT;
     X.translation() = target.p_WT;
+    if (group.mounted) X = group.X_WB.inverse(Eigen::Isometry) * X * group.X_FT.inverse(Eigen::Isometry);  // the flange in the base
     for (const OpwSolution& sol : opw_inverse(*group.opw, X)) {
       ++result.local_searches;
       if (!sol.valid) continue;

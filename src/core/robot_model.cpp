@@ -35,6 +35,7 @@ std::optional<PlanningGroup> make_planning_group(const RobotModel& model,
   if (tool < 0) return std::nullopt;
   PlanningGroup group;
   group.tool_link = tool;
+  group.flange_link = tool;
   for (int link = tool; model.links[link].parent_joint >= 0;) {
     const int j = model.links[link].parent_joint;
     group.chain_joints.push_back(j);
@@ -73,6 +74,44 @@ std::optional<PlanningGroup> make_planning_group(const RobotModel& model,
     group.q_home[i] = std::clamp(0.0, model.limits.lower()[i], model.limits.upper()[i]);
   }
   return group;
+}
+
+void place_base(RobotModel& model, const Pose& X_WB) {
+  const int root = model.root_link;
+  for (Joint& j : model.joints) {
+    if (j.parent_link == root) j.X_PJ = X_WB * j.X_PJ;
+  }
+  Link& base = model.links[static_cast<std::size_t>(root)];
+  for (Geometry& g : base.collision) g.X_LG = X_WB * g.X_LG;
+  base.inertial.p_LCom = X_WB * base.inertial.p_LCom;
+  base.inertial.I_Com_L = X_WB.linear() * base.inertial.I_Com_L * X_WB.linear().transpose();
+}
+
+int attach_tool(RobotModel& model, const ToolDescription& tool) {
+  const std::string tcp_name = tool.name + "_tcp";
+  for (const std::string& n : {tool.name, tcp_name}) {
+    if (model.link_index(n) >= 0) {
+      throw InputError("", 0, "tool.name", "the URDF already has a link named '" + n + "'; name the tool differently");
+    }
+  }
+  auto add = [&](const std::string& name, int parent, const Pose& X_PJ, Link link) {
+    Joint j;
+    j.name = name + "_joint";
+    j.type = JointType::kFixed;
+    j.parent_link = parent;
+    j.child_link = static_cast<int>(model.links.size());
+    j.X_PJ = X_PJ;
+    link.name = name;
+    link.parent_joint = static_cast<int>(model.joints.size());
+    model.links.push_back(std::move(link));
+    model.joints.push_back(j);
+    return j.child_link;
+  };
+  Link body;
+  body.inertial = tool.inertial;
+  body.collision = tool.collision;
+  const int tool_link = add(tool.name, tool.flange_link, Pose::Identity(), std::move(body));
+  return add(tcp_name, tool_link, tool.X_FT, Link{});
 }
 
 }  // namespace cellplan

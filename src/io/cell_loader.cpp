@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
 #include "cellplan/error.h"
@@ -194,13 +195,20 @@ class CellReader {
     WorldObject o;
     o.source_line = node.Mark().line + 1;
     o.name = text(require(node, field, "name"), join(field, "name"));
+    o.geometry = shape(node, field);
+    if (node["pose"]) o.X_WO = pose(node["pose"], join(field, "pose"));
+    return o;
+  }
+
+  /// One of mesh (with scale), box, cylinder, sphere; the caller checks the keys.
+  Geometry shape(const YAML::Node& node, const std::string& field) const {
+    Geometry g;
     int shapes = 0;
     for (const char* k : {"mesh", "box", "cylinder", "sphere"}) shapes += node[k] ? 1 : 0;
     if (shapes != 1) {
       fail(node, field, "expected exactly one of mesh, box, cylinder, sphere; got " +
                             std::to_string(shapes));
     }
-    Geometry& g = o.geometry;
     if (node["mesh"]) {
       g.shape = Geometry::Shape::kMesh;
       g.mesh_path = file_path(node["mesh"], join(field, "mesh"), "mesh file");
@@ -230,8 +238,60 @@ class CellReader {
       g.shape = Geometry::Shape::kSphere;
       g.radius = bounded(require(node["sphere"], f, "radius"), join(f, "radius"), kMinExtent, kMaxExtent);
     }
-    if (node["pose"]) o.X_WO = pose(node["pose"], join(field, "pose"));
-    return o;
+    return g;
+  }
+
+  /// tool: {name, flange, tcp: {xyz, rpy}, mass, com, inertia, geometry: [...]}, all in
+  /// the flange frame; inertia [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass.
+  ToolDescription tool_description(const YAML::Node& node, const RobotModel& robot) const {
+    const std::string f = "tool";
+    check_keys(node, f, {"name", "flange", "tcp", "mass", "com", "inertia", "geometry"});
+    ToolDescription t;
+    if (node["name"]) {
+      t.name = text(node["name"], join(f, "name"));
+      if (t.name.empty()) fail(node["name"], join(f, "name"), "must not be empty");
+    }
+    const YAML::Node flange = require(node, f, "flange");
+    t.flange_link = robot.link_index(text(flange, join(f, "flange")));
+    if (t.flange_link < 0) {
+      std::string links;
+      for (const Link& l : robot.links) links += (links.empty() ? "" : ", ") + l.name;
+      fail(flange, join(f, "flange"), "link '" + flange.Scalar() + "' is not in the URDF (links: " + links + ")");
+    }
+    for (const std::string& n : {t.name, t.name + "_tcp"}) {
+      if (robot.link_index(n) >= 0) {
+        fail(node["name"] ? node["name"] : node, join(f, "name"), "the URDF already has a link named '" + n + "'; name the tool differently");
+      }
+    }
+    if (node["tcp"]) t.X_FT = pose(node["tcp"], join(f, "tcp"));
+    if (node["mass"]) t.inertial.mass = bounded(node["mass"], join(f, "mass"), 0.0, kMaxMass);
+    if (node["com"]) t.inertial.p_LCom = bounded_vector(node["com"], join(f, "com"), 3, -kMaxExtent, kMaxExtent);
+    if (node["inertia"]) {
+      if (!node["mass"]) fail(node["inertia"], join(f, "inertia"), "give the mass with the inertia");
+      const Eigen::VectorXd v = bounded_vector(node["inertia"], join(f, "inertia"), 6, -kMaxInertia, kMaxInertia);
+      Eigen::Matrix3d I;
+      I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
+      const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+      const double tol = 1e-12 * std::max(1.0, e.cwiseAbs().maxCoeff());
+      if (e.minCoeff() < -tol || e[0] + e[1] < e[2] - tol) {
+        fail(node["inertia"], join(f, "inertia"),
+             "is not the inertia of a body (principal moments " + format(e[0]) + ", " + format(e[1]) + ", " + format(e[2]) +
+                 " must be non-negative and each at most the sum of the other two)");
+      }
+      t.inertial.I_Com_L = I;
+    }
+    if (node["geometry"]) {
+      const YAML::Node gs = node["geometry"];
+      if (!gs.IsSequence()) fail(gs, join(f, "geometry"), "expected a list of shapes, got " + describe(gs));
+      for (std::size_t i = 0; i < gs.size(); ++i) {
+        const std::string fi = join(f, "geometry") + "[" + std::to_string(i) + "]";
+        check_keys(gs[i], fi, {"mesh", "scale", "box", "cylinder", "sphere", "pose"});
+        Geometry g = shape(gs[i], fi);
+        if (gs[i]["pose"]) g.X_LG = pose(gs[i]["pose"], join(fi, "pose"));
+        t.collision.push_back(std::move(g));
+      }
+    }
+    return t;
   }
 
   double positive(const YAML::Node& node, const std::string& field) const {
@@ -278,7 +338,7 @@ class CellReader {
       throw InputError(path_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "malformed YAML: " + e.msg);
     }
-    check_keys(root, "", {"cellplan", "name", "robot", "objects", "task", "planner"});
+    check_keys(root, "", {"cellplan", "name", "robot", "tool", "objects", "task", "planner"});
     const YAML::Node version = require(root, "", "cellplan");
     if (integer(version, "cellplan") != 1) {
       fail(version, "cellplan", "unsupported schema version '" + version.Scalar() +
@@ -291,26 +351,50 @@ class CellReader {
 
     // robot
     const YAML::Node robot = require(root, "", "robot");
-    check_keys(robot, "robot", {"urdf", "tool_link", "ik"});
+    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose"});
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
     cell.robot = load_urdf(cell.urdf_path);
-    const YAML::Node tool = require(robot, "robot", "tool_link");
-    const std::string tool_link = text(tool, "robot.tool_link");
+    // The guided frame: the URDF's tool_link, or the TCP of the cell's tool.
+    const YAML::Node tool_node = root["tool"];
+    if (tool_node && robot["tool_link"]) {
+      fail(robot["tool_link"], "robot.tool_link", "give robot.tool_link or a tool (whose TCP is then the guided frame), not both");
+    }
+    std::optional<ToolDescription> tool;
+    if (tool_node) tool = tool_description(tool_node, cell.robot);
+    const YAML::Node flange = tool ? tool_node["flange"] : require(robot, "robot", "tool_link");
+    const std::string flange_field = tool ? "tool.flange" : "robot.tool_link";
+    const std::string flange_link = text(flange, flange_field);
     std::optional<PlanningGroup> group;
     try {
-      group = make_planning_group(cell.robot, tool_link);
+      group = make_planning_group(cell.robot, flange_link);
     } catch (const InputError& e) {
-      fail(tool, "robot.tool_link", e.message());
+      fail(flange, flange_field, e.message());
     }
     if (!group) {
       std::string links;
       for (const Link& l : cell.robot.links) links += (links.empty() ? "" : ", ") + l.name;
-      fail(tool, "robot.tool_link", "link '" + tool_link + "' is not in the URDF (links: " +
-                                        links + ")");
+      fail(flange, flange_field, "link '" + flange_link + "' is not in the URDF (links: " + links + ")");
     }
     cell.group = *group;
-    if (cell.group.dof() == 0) fail(tool, "robot.tool_link", "no movable joint moves this link");
+    if (cell.group.dof() == 0) fail(flange, flange_field, "no movable joint moves this link");
+    // The analytic solver is derived and verified on the arm as the URDF gives it,
+    // base to flange; the base pose and the tool are added to the model after.
     if (robot["ik"]) read_ik_solver(robot["ik"], cell);
+    if (robot["pose"] || tool) {
+      const Pose X_WB = robot["pose"] ? pose(robot["pose"], "robot.pose") : Pose::Identity();
+      place_base(cell.robot, X_WB);
+      int guided = cell.group.tool_link;
+      if (tool) guided = attach_tool(cell.robot, *tool);
+      PlanningGroup placed = *make_planning_group(cell.robot, cell.robot.links[static_cast<std::size_t>(guided)].name);
+      placed.opw = cell.group.opw;
+      placed.flange_link = cell.group.tool_link;
+      placed.X_WB = X_WB;
+      placed.X_FT = tool ? tool->X_FT : Pose::Identity();
+      placed.mounted = true;
+      cell.group = std::move(placed);
+      cell.base_pose = X_WB;
+      cell.tool = tool;
+    }
     const int n = cell.group.dof();
 
     // objects
@@ -694,7 +778,7 @@ class CellReader {
     const std::string v = text(node, "planner.kinematics");
     if (v == "generic") return;
     if (v != "generated") fail(node, "planner.kinematics", "expected generic or generated, got '" + v + "'");
-    const std::string tool = cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name;
+    const std::string tool = cell.robot.links[static_cast<std::size_t>(cell.group.flange_link)].name;
     const GeneratedKinematics* g = find_generated_kinematics(cell.robot.name, tool);
     if (!g || g->dof != cell.group.dof()) {
       fail(node, "planner.kinematics", "no generated kinematics for robot '" + cell.robot.name + "' and tool link '" + tool +

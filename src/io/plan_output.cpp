@@ -19,6 +19,25 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
   j.set("dof", cell.group.dof());
   j.set("joint_names", Json::array_of(cell.group.joint_names));
   j.set("tool_link", cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name);
+  auto pose_json = [](const Pose& X) {
+    Json p = Json::object();
+    p.set("xyz", Json(Eigen::VectorXd(X.translation())));
+    p.set("rpy", Json(Eigen::VectorXd(rpy_from_rotation(X.linear()))));
+    return p;
+  };
+  j.set("base_pose", pose_json(cell.base_pose));
+  if (cell.tool) {
+    const ToolDescription& t = *cell.tool;
+    Json tool = Json::object();
+    tool.set("name", t.name);
+    tool.set("flange", cell.robot.links[static_cast<std::size_t>(t.flange_link)].name);
+    tool.set("tcp", pose_json(t.X_FT));
+    tool.set("mass", t.inertial.mass);
+    tool.set("com", Json(Eigen::VectorXd(t.inertial.p_LCom)));
+    const Eigen::Matrix3d& I = t.inertial.I_Com_L;
+    tool.set("inertia", Json(Eigen::VectorXd((Eigen::VectorXd(6) << I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)).finished())));
+    j.set("tool", tool);
+  }
   j.set("seed", static_cast<long long>(cell.planner.seed));
 
   Json points = Json::array();

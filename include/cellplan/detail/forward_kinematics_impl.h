@@ -16,6 +16,22 @@ void tool_pose_and_jacobian(const RobotModel& model, const PlanningGroup& group,
     for (int a = 0; a < group.dof(); ++a) {
       for (int i = 0; i < 6; ++i) J(i, a) = Jc[6 * a + i];
     }
+    if (group.mounted) {
+      // The compiled code knows base to flange: rotate into W, move the reference
+      // point from the flange to the TCP (v_T = v_F + ω × r_FT).
+      const Eigen::Matrix3d R_WB = group.X_WB.linear();
+      const Pose X_WF = group.X_WB * X_WT;
+      X_WT = X_WF * group.X_FT;
+      const Eigen::Vector3d r = X_WT.translation() - X_WF.translation();
+      for (int a = 0; a < group.dof(); ++a) {
+        const Eigen::Vector3d w = R_WB * Eigen::Vector3d(J(3, a), J(4, a), J(5, a));
+        const Eigen::Vector3d v = R_WB * Eigen::Vector3d(J(0, a), J(1, a), J(2, a)) + w.cross(r);
+        for (int i = 0; i < 3; ++i) {
+          J(i, a) = v[i];
+          J(3 + i, a) = w[i];
+        }
+      }
+    }
     return;
   }
   // Pass 1: pose of each chain joint frame; remember axis and origin in W.

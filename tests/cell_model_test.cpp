@@ -1,0 +1,353 @@
+// The cell model around the robot: its base pose in the world and the tool with its TCP,
+// geometry and mass. Invariants: a rigid motion of the whole cell changes no joint value
+// and no time; the TCP reaches every target with every solution (analytic and numeric);
+// the tool's geometry collides and its mass weighs (against KDL with the tool lumped on).
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+
+#include "cellplan/cell_loader.h"
+#include "cellplan/collision_scene.h"
+#include "cellplan/dynamics.h"
+#include "cellplan/error.h"
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/random.h"
+#include "cellplan/support_curve_proposal.h"
+#include "cellplan/urdf_loader.h"
+#include "kdl_support.h"
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+const char* kKukaOpw = "{solver: opw, a1: 0.025, a2: -0.035, b: 0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080, "
+                       "offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}";
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+std::string vec3(const Eigen::Vector3d& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]"; }
+
+Eigen::Vector3d rpy_of(const Eigen::Matrix3d& R) { return rpy_from_rotation(R); }
+std::string pose_yaml(const Pose& X) { return "{xyz: " + vec3(X.translation()) + ", rpy: " + vec3(rpy_of(X.linear())) + "}"; }
+
+std::string write_cell(const std::string& name, const std::string& text) {
+  static const std::string dir = testing::make_temp_dir();
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+Cell load_text(const std::string& name, const std::string& text) { return load_cell(write_cell(name, text)); }
+
+/// A KR 6 cell seen from a world in which the robot's base sits at X_WB: the task's poses,
+/// the objects and gravity are moved with it (so the cell is the same cell).
+struct Kr6Task {
+  std::vector<Pose> points;  ///< in the base frame
+  std::string ik = kKukaOpw;
+  std::string tool;          ///< the tool: block, or empty for tool_link: tool0
+  Pose obstacle = Pose(Eigen::Translation3d(0.45, 0.25, 0.1));
+  Eigen::Vector3d obstacle_size{0.1, 0.1, 0.2};
+};
+
+std::string kr6_cell(const Kr6Task& task, const Pose& X_WB) {
+  std::string s = "cellplan: 1\nrobot:\n  urdf: " + testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf") + "\n";
+  s += task.tool.empty() ? "  tool_link: tool0\n" : "";
+  s += "  ik: " + task.ik + "\n";
+  if (!X_WB.isApprox(Pose::Identity(), 0.0)) s += "  pose: " + pose_yaml(X_WB) + "\n";
+  s += task.tool;
+  s += "objects:\n  - {name: block, box: " + vec3(task.obstacle_size) + ", pose: " + pose_yaml(X_WB * task.obstacle) + "}\n";
+  s += "task:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n";
+  for (const Pose& P : task.points) {
+    const Pose Q = X_WB * P;
+    s += "    - {x: " + fmt(Q.translation().x()) + ", y: " + fmt(Q.translation().y()) + ", z: " + fmt(Q.translation().z()) +
+         ", rpy: " + vec3(rpy_of(Q.linear())) + "}\n";
+  }
+  s += "planner:\n  seed: 3\n  acceleration_limits: [8, 8, 10, 15, 15, 20]\n  dynamics: {gravity: " +
+       vec3(X_WB.linear() * standard_gravity()) + "}\n";
+  return s;
+}
+
+Pose flange_down(double x, double y, double z, double yaw = 0) {
+  Pose X = Pose::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  X.linear() = rotation_from_rpy(M_PI, 0, yaw);
+  return X;
+}
+
+Plan plan_with_collision(const Cell& cell) {
+  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  CollisionChecker checker(scene);
+  return plan_task(cell, &checker);
+}
+
+std::vector<Eigen::VectorXd> sorted_solutions(const Plan& plan, std::size_t point) {
+  std::vector<Eigen::VectorXd> qs;
+  for (const Configuration& c : plan.points[point].ik.configurations) qs.push_back(c.q);
+  std::sort(qs.begin(), qs.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      if (std::abs(a[i] - b[i]) > 1e-6) return a[i] < b[i];
+    }
+    return false;
+  });
+  return qs;
+}
+
+void expect_same_plan(const Plan& a, const Plan& b, double q_tol) {
+  ASSERT_EQ(a.status, PlanStatus::kSuccess);
+  ASSERT_EQ(b.status, PlanStatus::kSuccess);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t k = 0; k < a.points.size(); ++k) {
+    const auto qa = sorted_solutions(a, k), qb = sorted_solutions(b, k);
+    ASSERT_EQ(qa.size(), qb.size()) << "point " << k;
+    for (std::size_t j = 0; j < qa.size(); ++j) EXPECT_LT((qa[j] - qb[j]).cwiseAbs().maxCoeff(), q_tol) << "point " << k;
+  }
+  // The planned sequence is the same, or an equally good one (a wrist flip q4 ± π,
+  // q5 → −q5, q6 ± π of the same duration: the tie is broken by rounding).
+  ASSERT_EQ(a.path.sequence.size(), b.path.sequence.size());
+  const int n = a.graph.dof;
+  bool same = true;
+  for (std::size_t k = 0; k < a.path.sequence.size(); ++k) {
+    const Eigen::Map<const Eigen::VectorXd> qa(a.graph.config(static_cast<int>(k), a.path.sequence[k]), n);
+    const Eigen::Map<const Eigen::VectorXd> qb(b.graph.config(static_cast<int>(k), b.path.sequence[k]), n);
+    same &= (qa - qb).cwiseAbs().maxCoeff() < q_tol;
+  }
+  ASSERT_TRUE(a.timing && b.timing);
+  EXPECT_NEAR(a.timing->duration, b.timing->duration, 1e-9 * a.timing->duration);
+  if (!same) {
+    EXPECT_NEAR(a.path.cost, b.path.cost, 1e-9 * a.path.cost) << "a different sequence that is not a tie";
+  }
+}
+
+const std::vector<Pose> kSeam = {flange_down(0.45, -0.15, 0.25), flange_down(0.5, 0.0, 0.3, 0.4),
+                                 flange_down(0.42, 0.12, 0.22, -0.3)};
+
+TEST(BasePose, ARigidMotionOfTheWholeCellChangesNoJointValueAndNoTime) {
+  Kr6Task task;
+  task.points = kSeam;
+  const Plan at_origin = plan_with_collision(load_text("origin.yaml", kr6_cell(task, Pose::Identity())));
+  // A floor mount moved and turned, and a tilted mount (gravity turns with the cell).
+  Pose moved = Pose::Identity();
+  moved.translation() = Eigen::Vector3d(1.5, -0.7, 0.4);
+  moved.linear() = rotation_from_rpy(0, 0, 2.1);
+  Pose tilted = Pose::Identity();
+  tilted.translation() = Eigen::Vector3d(-0.3, 2.0, 1.1);
+  tilted.linear() = rotation_from_rpy(0.5, -0.8, 1.2);
+  for (const Pose& X : {moved, tilted}) {
+    const Cell cell = load_text("moved.yaml", kr6_cell(task, X));
+    EXPECT_TRUE(cell.group.mounted);
+    expect_same_plan(at_origin, plan_with_collision(cell), 1e-9);
+  }
+}
+
+TEST(BasePose, TheNumericElmoHonoursItToo) {
+  Kr6Task task;
+  task.points = {kSeam[0], kSeam[1]};
+  task.ik = "{solver: numeric}";
+  Pose X = Pose::Identity();
+  X.translation() = Eigen::Vector3d(0.8, 0.3, -0.2);
+  X.linear() = rotation_from_rpy(0.2, 0.1, -1.0);
+  const Plan a = plan_with_collision(load_text("numeric0.yaml", kr6_cell(task, Pose::Identity())));
+  const Plan b = plan_with_collision(load_text("numeric1.yaml", kr6_cell(task, X)));
+  expect_same_plan(a, b, 1e-7);  // numeric solutions agree to the solver's tolerance
+}
+
+TEST(BasePose, TargetsAndObjectsStayInWorldCoordinatesWhenTheRobotMoves) {
+  Kr6Task task;
+  task.points = {flange_down(0.45, 0.25, 0.45)};  // above the block (its top at z = 0.2)
+  std::string text = kr6_cell(task, Pose::Identity());
+  text.insert(text.find("  ik: "), "  pose: {xyz: [0, 0, -0.3]}\n");  // the robot lower, target and block not
+  const Cell lowered = load_text("lowered.yaml", text);
+  const Plan p = plan_with_collision(lowered);
+  ASSERT_EQ(p.status, PlanStatus::kSuccess);
+  const Pose X = tool_pose(lowered.robot, lowered.group, Eigen::Map<const Eigen::VectorXd>(p.graph.config(0, p.path.sequence[0]), 6));
+  EXPECT_LT((X.translation() - Eigen::Vector3d(0.45, 0.25, 0.45)).norm(), 1e-9);
+  // The same target 0.3 m lower relative to the robot: a different configuration.
+  const Cell origin = load_text("origin1.yaml", kr6_cell(task, Pose::Identity()));
+  const Plan o = plan_with_collision(origin);
+  ASSERT_EQ(o.status, PlanStatus::kSuccess);
+  EXPECT_GT((Eigen::Map<const Eigen::VectorXd>(o.graph.config(0, o.path.sequence[0]), 6) -
+             Eigen::Map<const Eigen::VectorXd>(p.graph.config(0, p.path.sequence[0]), 6)).norm(), 0.1);
+}
+
+const char* kTool =
+    "tool:\n  name: gripper\n  flange: tool0\n  tcp: {xyz: [0.03, -0.02, 0.12], rpy: [0.2, -0.3, 0.4]}\n"
+    "  mass: 1.5\n  com: [0.01, 0.0, 0.06]\n  inertia: [0.004, 0.005, 0.002, 0.0001, 0, 0]\n";
+
+TEST(Tool, EverySolutionPutsTheTcpOnItsTargetAnalyticAndNumericAlike) {
+  Kr6Task task;
+  task.points = kSeam;
+  task.tool = kTool;
+  Pose X = Pose::Identity();
+  X.translation() = Eigen::Vector3d(0.2, -0.1, 0.05);
+  X.linear() = rotation_from_rpy(0, 0, 0.7);
+  const Cell opw = load_text("tool_opw.yaml", kr6_cell(task, X));
+  task.ik = "{solver: numeric}";
+  const Cell numeric = load_text("tool_numeric.yaml", kr6_cell(task, X));
+  ASSERT_EQ(opw.robot.links[static_cast<std::size_t>(opw.group.tool_link)].name, "gripper_tcp");
+  const Plan a = plan_with_collision(opw), b = plan_with_collision(numeric);
+  for (const Plan* p : {&a, &b}) {
+    ASSERT_EQ(p->status, PlanStatus::kSuccess);
+    for (std::size_t k = 0; k < p->points.size(); ++k) {
+      const Pose target = X * task.points[k];
+      ASSERT_FALSE(p->points[k].ik.configurations.empty());
+      for (const Configuration& c : p->points[k].ik.configurations) {
+        const Pose T = tool_pose(opw.robot, opw.group, c.q);
+        EXPECT_LT((T.translation() - target.translation()).norm(), 1e-9) << "point " << k;
+        EXPECT_LT((T.linear() - target.linear()).norm(), 1e-9) << "point " << k;
+      }
+    }
+  }
+  expect_same_plan(a, b, 1e-7);  // the same solution sets, the same plan
+}
+
+TEST(Tool, ItsGeometryCollidesWhereTheArmDoesNot) {
+  // A 12 cm finger below the flange, the TCP at its tip. A low block beside the tip
+  // reaches 1 cm into the finger and stays 5 cm below the flange: only the finger touches it.
+  Kr6Task task;
+  task.points = {flange_down(0.45, 0.25, 0.23)};  // flange at z = 0.35
+  task.obstacle = Pose(Eigen::Translation3d(0.45 + 0.012 - 0.01 + 0.05, 0.25, 0.27));
+  task.obstacle_size = Eigen::Vector3d(0.1, 0.1, 0.06);  // z from 0.24 to 0.30
+  const std::string tcp_only = "tool:\n  name: finger\n  flange: tool0\n  tcp: {xyz: [0, 0, 0.12]}\n";
+  task.tool = tcp_only;
+  EXPECT_EQ(plan_with_collision(load_text("tcp_only.yaml", kr6_cell(task, Pose::Identity()))).status, PlanStatus::kSuccess)
+      << "without the finger's geometry nothing touches the block";
+  task.tool = tcp_only + "  geometry:\n    - {cylinder: {radius: 0.012, length: 0.12}, pose: {xyz: [0, 0, 0.06]}}\n";
+  const Plan blocked = plan_with_collision(load_text("finger.yaml", kr6_cell(task, Pose::Identity())));
+  EXPECT_NE(blocked.status, PlanStatus::kSuccess);
+  std::string diagnosis;
+  for (const std::string& d : blocked.diagnosis) diagnosis += d + "\n";
+  EXPECT_NE(diagnosis.find("finger"), std::string::npos) << diagnosis;
+  EXPECT_NE(diagnosis.find("block"), std::string::npos) << diagnosis;
+}
+
+TEST(Tool, ItsMassEntersTheDynamicsAsKdlSeesItLumpedOnTheFlange) {
+  Kr6Task task;
+  task.points = kSeam;
+  task.tool = kTool;
+  Pose X = Pose::Identity();
+  X.translation() = Eigen::Vector3d(0.5, 0.5, 1.0);
+  X.linear() = rotation_from_rpy(0.4, 0.3, -0.2);
+  const Cell cell = load_text("tool_mass.yaml", kr6_cell(task, X));
+  // The oracle: the URDF as published (base at the origin), the tool a rigid body on the
+  // flange segment, gravity expressed in the base frame.
+  const RobotModel bare = load_urdf(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
+  const PlanningGroup g = *make_planning_group(bare, "tool0");
+  KDL::Chain chain = testing::to_kdl(bare, g);
+  const Inertial& tool = cell.tool->inertial;
+  const Eigen::Matrix3d& I = tool.I_Com_L;
+  chain.addSegment(KDL::Segment("gripper", KDL::Joint(KDL::Joint::Fixed), KDL::Frame::Identity(),
+                                KDL::RigidBodyInertia(tool.mass, KDL::Vector(tool.p_LCom.x(), tool.p_LCom.y(), tool.p_LCom.z()),
+                                                      KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)))));
+  const Eigen::Vector3d g_W = standard_gravity();  // the world's; the base is tilted
+  const Eigen::Vector3d g_B = X.linear().transpose() * g_W;
+  KDL::ChainIdSolver_RNE solver(chain, KDL::Vector(g_B.x(), g_B.y(), g_B.z()));
+  RneaData data(cell.robot);
+  Rng rng(77);
+  double worst = 0, tool_effect = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::VectorXd q(6), qd(6), qdd(6);
+    KDL::JntArray kq(6), kqd(6), kqdd(6), tau(6);
+    for (int a = 0; a < 6; ++a) {
+      q[a] = rng.uniform(-2, 2);
+      qd[a] = rng.uniform(-2, 2);
+      qdd[a] = rng.uniform(-5, 5);
+      kq(static_cast<unsigned>(a)) = q[a];
+      kqd(static_cast<unsigned>(a)) = qd[a];
+      kqdd(static_cast<unsigned>(a)) = qdd[a];
+    }
+    KDL::Wrenches f(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    ASSERT_GE(solver.CartToJnt(kq, kqd, kqdd, f, tau), 0);
+    ASSERT_EQ(cell.robot.dof, 6);  // base and tool add no joint: model q = group q
+    const Eigen::VectorXd ours = inverse_dynamics_rnea(cell.robot, q, qd, qdd, g_W, data);
+    const Eigen::VectorXd lag = inverse_dynamics_lagrange(cell.robot, q, qd, qdd, g_W);
+    RneaData bare_data(bare);
+    const Eigen::VectorXd without = inverse_dynamics_rnea(bare, q, qd, qdd, g_B, bare_data);
+    for (int a = 0; a < 6; ++a) {
+      worst = std::max({worst, std::abs(ours[a] - tau(static_cast<unsigned>(a))), std::abs(lag[a] - tau(static_cast<unsigned>(a)))});
+      tool_effect = std::max(tool_effect, std::abs(ours[a] - without[a]));
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(tool_effect, 1.0) << "a 1.5 kg tool must change some drive torque by more than 1 N·m";
+}
+
+TEST(Tool, TheCompiledKinematicsMeetTheWorldThroughBaseAndTcp) {
+  // The paper's arm with its compiled closed form, placed and with a tool: the loader
+  // accepts `generated` only if it matches the generic code (pose and Jacobian, 1e-12).
+  std::string text = testing::paper_cell_text();
+  const std::string tool_link = "  tool_link: tip\n";
+  ASSERT_NE(text.find(tool_link), std::string::npos);
+  text.replace(text.find(tool_link), tool_link.size(),
+               "  pose: {xyz: [0.1, 0.2, 0.3], rpy: [0, 0, 0.5]}\n");
+  text.insert(text.find("objects:") == std::string::npos ? text.find("task:") : text.find("objects:"),
+              "tool:\n  flange: tip\n  tcp: {xyz: [0.0, 0.0, 0.02]}\n");
+  if (text.find("kinematics:") == std::string::npos) text.insert(text.find("planner:") + 9, "  kinematics: generated\n");
+  const Cell cell = load_text("paper_generated.yaml", text);
+  ASSERT_NE(cell.group.generated, nullptr);
+  EXPECT_TRUE(cell.group.mounted);
+}
+
+TEST(CellModel, RollPitchYawRoundTrips) {
+  Rng rng(5);
+  for (int t = 0; t < 1000; ++t) {
+    const Eigen::Matrix3d R = rotation_from_rpy(rng.uniform(-M_PI, M_PI), rng.uniform(-M_PI / 2, M_PI / 2), rng.uniform(-M_PI, M_PI));
+    const Eigen::Vector3d e = rpy_from_rotation(R);
+    EXPECT_LT((rotation_from_rpy(e.x(), e.y(), e.z()) - R).norm(), 1e-12);
+  }
+  const Eigen::Matrix3d gimbal = rotation_from_rpy(0.3, M_PI / 2, 0.5);
+  const Eigen::Vector3d e = rpy_from_rotation(gimbal);
+  EXPECT_LT((rotation_from_rpy(e.x(), e.y(), e.z()) - gimbal).norm(), 1e-9);
+}
+
+void expect_input_error(const std::string& text, const std::string& field, const std::string& words) {
+  const std::string path = write_cell("bad.yaml", text);
+  try {
+    (void)load_cell(path);
+    ADD_FAILURE() << "accepted: " << field;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_GT(e.line(), 0) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(CellModel, EveryNewKeyRefusesABadValueNamingTheField) {
+  Kr6Task task;
+  task.points = {kSeam[0]};
+  const std::string base = kr6_cell(task, Pose::Identity());
+  auto with_tool = [&](const std::string& tool) {
+    std::string t = base;
+    t.replace(t.find("  tool_link: tool0\n"), 19, "");
+    return t.insert(t.find("objects:"), tool);
+  };
+  auto with_pose = [&](const std::string& pose) {
+    std::string t = base;
+    return t.insert(t.find("  ik: "), "  pose: " + pose + "\n");
+  };
+  expect_input_error(with_pose("{xyz: [0, .nan, 0]}"), "robot.pose.xyz[1]", "");
+  expect_input_error(with_pose("{xyz: [0, 0, 0], rpy: [0, 0]}"), "robot.pose.rpy", "3");
+  expect_input_error(with_pose("{xyz: [0, 0, 0], turn: 1}"), "robot.pose.turn", "unknown");
+  expect_input_error(with_tool("tool:\n  flange: nowhere\n"), "tool.flange", "not in the URDF");
+  expect_input_error(with_tool("tool:\n  tcp: {xyz: [0, 0, 0.1]}\n"), "tool.flange", "missing");
+  expect_input_error(with_tool("tool:\n  flange: tool0\n  mass: -1\n"), "tool.mass", "");
+  expect_input_error(with_tool("tool:\n  flange: tool0\n  mass: 1\n  inertia: [1, 1, 3, 0, 0, 0]\n"), "tool.inertia",
+                     "not the inertia of a body");
+  expect_input_error(with_tool("tool:\n  flange: tool0\n  inertia: [1, 1, 1, 0, 0, 0]\n"), "tool.inertia", "mass");
+  expect_input_error(with_tool("tool:\n  flange: tool0\n  name: link_1\n"), "tool.name", "already has a link");
+  expect_input_error(with_tool("tool:\n  flange: tool0\n  geometry:\n    - {pose: {xyz: [0, 0, 0]}}\n"), "tool.geometry[0]",
+                     "exactly one of");
+  expect_input_error(with_tool("tool:\n  flange: tool0\n  grip: 1\n"), "tool.grip", "unknown");
+  std::string both = base;
+  both.insert(both.find("objects:"), "tool:\n  flange: tool0\n");
+  expect_input_error(both, "robot.tool_link", "not both");
+}
+
+}  // namespace
+}  // namespace cellplan
