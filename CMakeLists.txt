@@ -64,6 +64,7 @@ add_library(cellplan_core
   src/core/plan_dynamics.cpp
   src/core/delivery_check.cpp
   src/core/dynamics.cpp
+  src/core/parallel.cpp
   src/core/planner.cpp
   src/core/workspace.cpp
   src/core/opw_kinematics.cpp
@@ -75,7 +76,8 @@ target_compile_features(cellplan_core PUBLIC cxx_std_17)
 target_include_directories(cellplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(cellplan_core PUBLIC Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(cellplan_core PUBLIC Eigen3::Eigen Threads::Threads)
 cellplan_warnings(cellplan_core)
 
 # ---- io: URDF (urdfdom), cell files (yaml-cpp), outputs --------------------

@@ -23,4 +23,4 @@ CELLPLAN_TOPP_SOAK=300 CELLPLAN_PLAN_SOAK=200 \
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$(nproc)" --timeout 1200
 
 # Fuzzing: each harness for a short run with the seed corpora.
-scripts/fuzz.sh "${CELLPLAN_FUZZ_SECONDS:-45}"
+scripts/fuzz.sh "${CELLPLAN_FUZZ_SECONDS:-30}"

@@ -14,6 +14,7 @@ set(CELLPLAN_TESTS
   urdf_loader_test
   cell_loader_test
   cell_model_test
+  parallel_test
   ik_all_solutions_test
   configuration_graph_test
   paper_example_test
@@ -59,5 +60,6 @@ add_dependencies(proposal_test cellplan)
 target_link_libraries(symbolic_test PRIVATE cellplan_symbolic)
 add_dependencies(report_test cellplan)
 target_link_libraries(opw_test PRIVATE cellplan_collision cellplan_curves)
+target_link_libraries(parallel_test PRIVATE cellplan_collision cellplan_curves)
 target_include_directories(cell_model_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(cell_model_test PRIVATE cellplan_collision cellplan_curves ${orocos_kdl_LIBRARIES})

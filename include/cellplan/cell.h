@@ -66,6 +66,9 @@ struct PlannerOptions {
   Eigen::VectorXd velocity_limits;      ///< v^a_max per group joint
   Eigen::VectorXd energy_coefficients;  ///< d^a per group joint
   std::uint64_t seed = 1;
+  /// Threads for the stages that split their work (ELMO, node checks, candidate
+  /// timing); 0: the machine's cores. The plan does not depend on it.
+  int threads = 0;
   bool continuation = true;  ///< seed ELMO at λ_{k+1} with the solutions at λ_k
   IkOptions ik;
   TimingOptions timing;       ///< method (topp | sotos), acceleration and jerk limits, output

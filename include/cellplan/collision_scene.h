@@ -86,10 +86,14 @@ class CollisionChecker : public FeasibilityChecker {
                           const Eigen::VectorXd& speed_bound) override;
   ContactReport proximity(const Eigen::VectorXd& q) override;
 
+  std::unique_ptr<FeasibilityChecker> fork() const override;
+  void absorb(const FeasibilityChecker& fork) override;
+
   long long configuration_checks() const;
   long long distance_queries() const;
 
  private:
+  explicit CollisionChecker(std::shared_ptr<const detail::SceneData> scene);
   std::shared_ptr<const detail::SceneData> scene_;
   std::unique_ptr<detail::CheckerData> data_;
 };

@@ -23,13 +23,18 @@ SupportPointResult solve_support_point(const Cell& cell, const SupportPoint& poi
                                        const std::vector<Eigen::VectorXd>& seeds, std::uint64_t stream);
 
 /// All configurations of every support point (ELMO over the whole curve), with
-/// continuation when enabled.
+/// continuation when enabled. Points that do not depend on each other (no continuation,
+/// or the analytic solver) are solved on the cell's threads.
 std::vector<SupportPointResult> elmo(const Cell& cell);
 
 /// Node feasibility: the contact report of each configuration of the point (none
 /// without a checker). A 2π copy of a configuration places the links exactly where the
 /// original does and shares its check. Returns the number of checks made.
 long long check_nodes(const Cell& cell, SupportPointResult& point, FeasibilityChecker* checker);
+
+/// check_nodes at every point, split over the cell's threads (planner.threads) with a
+/// fork of the checker each; the same answers on any number of threads.
+long long check_all_nodes(const Cell& cell, std::vector<SupportPointResult>& points, FeasibilityChecker* checker);
 
 /// The index in the first point's configurations nearest (Euclidean) to task.start —
 /// the paper's "start level" — or none when the cell gives no start.

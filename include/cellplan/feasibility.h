@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -47,6 +48,11 @@ class FeasibilityChecker {
   }
   /// The smallest distance between any checked pair at q (for reports).
   virtual ContactReport proximity(const Eigen::VectorXd& q) = 0;
+  /// A checker of the same scene with its own scratch, for another thread; null when
+  /// this one cannot be shared out (its answers are then asked for on one thread).
+  virtual std::unique_ptr<FeasibilityChecker> fork() const { return nullptr; }
+  /// Adds the counters of a fork to this checker's.
+  virtual void absorb(const FeasibilityChecker& fork) { (void)fork; }
 };
 
 }  // namespace cellplan

@@ -434,10 +434,23 @@ const std::vector<AllowedPair>& CollisionScene::allowed_pairs() const { return d
 int CollisionScene::num_checked_pairs() const { return static_cast<int>(data_->pairs.size()); }
 double CollisionScene::clearance() const { return data_->clearance; }
 
-CollisionChecker::CollisionChecker(const CollisionScene& scene)
-    : scene_(scene.data_), data_(std::make_unique<detail::CheckerData>(*scene.data_->model)) {
+CollisionChecker::CollisionChecker(const CollisionScene& scene) : CollisionChecker(scene.data_) {}
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const detail::SceneData> scene)
+    : scene_(std::move(scene)), data_(std::make_unique<detail::CheckerData>(*scene_->model)) {
   data_->X_WG.resize(scene_->bodies.size());
   for (std::size_t b = 0; b < scene_->bodies.size(); ++b) data_->X_WG[b].resize(scene_->bodies[b].geoms.size());
+}
+
+std::unique_ptr<FeasibilityChecker> CollisionChecker::fork() const {
+  return std::unique_ptr<FeasibilityChecker>(new CollisionChecker(scene_));
+}
+
+void CollisionChecker::absorb(const FeasibilityChecker& fork) {
+  if (const auto* c = dynamic_cast<const CollisionChecker*>(&fork)) {
+    data_->configuration_checks += c->data_->configuration_checks;
+    data_->distance_queries += c->data_->distance_queries;
+  }
 }
 
 CollisionChecker::~CollisionChecker() = default;

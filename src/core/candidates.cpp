@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include "cellplan/parallel.h"
 
 namespace cellplan {
 
@@ -94,8 +97,22 @@ CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const M
     if (c.respects_start) best = std::min(best, c.duration);
     sel.candidates.push_back(std::move(c));
   };
-  auto timing = [&](const Proposal& p) {
-    TimingResult t = time_sequence(cell, graph, p.sequence, TimingDetail::kRanking);
+  // The timings are computed on the cell's threads, the choice is made in the order
+  // below from them: the same selection on any number of threads. A ranked candidate
+  // whose lower bound cannot beat the best of `always` is never timed; one pruned later
+  // by a better ranked candidate may have been timed for nothing (the price of threads).
+  const int threads = worker_threads(opt.threads);
+  auto time_all = [&](const std::vector<const Proposal*>& todo) {
+    std::vector<TimingResult> out(todo.size());
+    parallel_for(todo.size(), threads, [&](std::size_t begin, std::size_t end, int) {
+      for (std::size_t i = begin; i < end; ++i) out[i] = time_sequence(cell, graph, todo[i]->sequence, TimingDetail::kRanking);
+    });
+    return out;
+  };
+  std::vector<const Proposal*> todo;
+  for (const Proposal& p : always) todo.push_back(&p);
+  std::vector<TimingResult> always_timed = time_all(todo);
+  auto timing_of = [&](const Proposal& p, TimingResult t) {
     if (!t.ok) {
       CandidateTiming c;
       c.kind = p.kind;
@@ -104,18 +121,30 @@ CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const M
     }
     return t;
   };
-  for (const Proposal& p : always) {
-    const TimingResult t = timing(p);
-    if (t.ok) add(p, t, !(start && p.sequence.front() != *start));
+  for (std::size_t i = 0; i < always.size(); ++i) {
+    const TimingResult t = timing_of(always[i], std::move(always_timed[i]));
+    if (t.ok) add(always[i], t, !(start && always[i].sequence.front() != *start));
   }
-  for (const Proposal& p : ranked) {
-    if (initial_time_scale(sequence_configurations(graph, p.sequence), opt.velocity_limits).back() >= best) {
+  std::vector<double> lower_bound(ranked.size());
+  todo.clear();
+  std::vector<std::size_t> slot(ranked.size(), SIZE_MAX);
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    lower_bound[i] = initial_time_scale(sequence_configurations(graph, ranked[i].sequence), opt.velocity_limits).back();
+    if (lower_bound[i] < best) {
+      slot[i] = todo.size();
+      todo.push_back(&ranked[i]);
+    }
+  }
+  std::vector<TimingResult> ranked_timed = time_all(todo);
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    const Proposal& p = ranked[i];
+    if (lower_bound[i] >= best) {
       ++sel.pruned;
       continue;
     }
     // Time it first: only a candidate faster than the best so far can be chosen, so only
     // then are its edges collision-checked (a slower one is reported unchecked).
-    const TimingResult t = timing(p);
+    const TimingResult t = timing_of(p, std::move(ranked_timed[slot[i]]));
     if (!t.ok) continue;
     if (t.duration >= best) {
       add(p, t, false);

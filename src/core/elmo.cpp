@@ -1,8 +1,12 @@
 #include "cellplan/elmo.h"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <Eigen/Geometry>
+
+#include "cellplan/parallel.h"
 
 namespace cellplan {
 
@@ -44,9 +48,31 @@ SupportPointResult solve_support_point(const Cell& cell, const SupportPoint& poi
   return r;
 }
 
+namespace {
+
+/// Whether a point's solutions do not depend on the previous point's: without
+/// continuation, or when the analytic solver answers every point (it takes no seeds).
+bool points_independent(const Cell& cell) {
+  if (!cell.planner.continuation) return true;
+  if (!cell.group.opw || !cell.planner.ik.respect_joint_limits) return false;
+  return std::all_of(cell.support_points.begin(), cell.support_points.end(),
+                     [](const SupportPoint& p) { return p.target.R_WT.has_value(); });
+}
+
+}  // namespace
+
 std::vector<SupportPointResult> elmo(const Cell& cell) {
+  const std::size_t m = cell.support_points.size();
+  if (points_independent(cell)) {
+    // Each point from its own random stream: the same result on any number of threads.
+    std::vector<SupportPointResult> out(m);
+    parallel_for(m, worker_threads(cell.planner.threads), [&](std::size_t begin, std::size_t end, int) {
+      for (std::size_t k = begin; k < end; ++k) out[k] = solve_support_point(cell, cell.support_points[k], {}, k);
+    });
+    return out;
+  }
   std::vector<SupportPointResult> out;
-  out.reserve(cell.support_points.size());
+  out.reserve(m);
   std::vector<Eigen::VectorXd> seeds;
   for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
     out.push_back(solve_support_point(cell, cell.support_points[k], seeds, k));
@@ -100,6 +126,31 @@ long long check_nodes(const Cell& cell, SupportPointResult& r, FeasibilityChecke
     ++checks;
   }
   return checks;
+}
+
+long long check_all_nodes(const Cell& cell, std::vector<SupportPointResult>& points, FeasibilityChecker* checker) {
+  if (!checker) {
+    for (SupportPointResult& p : points) p.contacts.clear();
+    return 0;
+  }
+  const int threads = std::min<int>(worker_threads(cell.planner.threads), static_cast<int>(points.size()));
+  std::vector<std::unique_ptr<FeasibilityChecker>> forks;
+  for (int t = 1; t < threads; ++t) {
+    forks.push_back(checker->fork());
+    if (!forks.back()) {
+      forks.clear();
+      break;
+    }
+  }
+  std::vector<long long> checks(forks.size() + 1, 0);
+  parallel_for(points.size(), static_cast<int>(forks.size()) + 1, [&](std::size_t begin, std::size_t end, int worker) {
+    FeasibilityChecker* mine = worker == 0 ? checker : forks[static_cast<std::size_t>(worker - 1)].get();
+    for (std::size_t k = begin; k < end; ++k) checks[static_cast<std::size_t>(worker)] += check_nodes(cell, points[k], mine);
+  });
+  for (const auto& f : forks) checker->absorb(*f);
+  long long total = 0;
+  for (long long c : checks) total += c;
+  return total;
 }
 
 std::optional<int> start_configuration(const Cell& cell, const SupportPointResult& first) {

@@ -70,7 +70,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   // ELMO and node feasibility.
   clock.time("elmo", [&] {
     plan.points = elmo(cell);
-    for (SupportPointResult& p : plan.points) plan.collision.node_checks += check_nodes(cell, p, checker);
+    plan.collision.node_checks += check_all_nodes(cell, plan.points, checker);
   });
   plan.diagnosis = unreachable_points(plan.points);
   if (!plan.diagnosis.empty()) {
