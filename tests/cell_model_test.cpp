@@ -11,6 +11,7 @@
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 
 #include "cellplan/cell_loader.h"
+#include "cellplan/check_report.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/dynamics.h"
 #include "cellplan/error.h"
@@ -304,6 +305,55 @@ TEST(CellModel, RollPitchYawRoundTrips) {
   const Eigen::Matrix3d gimbal = rotation_from_rpy(0.3, M_PI / 2, 0.5);
   const Eigen::Vector3d e = rpy_from_rotation(gimbal);
   EXPECT_LT((rotation_from_rpy(e.x(), e.y(), e.z()) - gimbal).norm(), 1e-9);
+}
+
+TEST(Diagnosis, AnOrientationOutOfReachIsGivenInDegrees) {
+  // The KR 6 stretched upwards reaches z ≈ 1.16 m only with its flange up; the flange
+  // pointing down there would need the wrist centre 8 cm higher than it can go.
+  Kr6Task task;
+  task.points = {flange_down(0.025, 0.0, 1.14)};
+  const Plan p = plan_with_collision(load_text("too_high.yaml", kr6_cell(task, Pose::Identity())));
+  ASSERT_EQ(p.status, PlanStatus::kUnreachable);
+  ASSERT_TRUE(p.points[0].diagnosis);
+  const ReachabilityDiagnosis& d = *p.points[0].diagnosis;
+  EXPECT_EQ(d.reason, Unreachability::kOutsideWorkspace);
+  EXPECT_GT(d.orientation_gap * 180 / M_PI, 30.0) << d.message;
+  EXPECT_LT(d.orientation_gap * 180 / M_PI, 180.0) << d.message;
+  EXPECT_NE(d.message.find("the position is in reach, the orientation is not"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find(" deg from the required one"), std::string::npos) << d.message;
+}
+
+void expect_input_error(const std::string& text, const std::string& field, const std::string& words);
+
+TEST(Diagnosis, CheckListsTheGivenPosesAndWarnsOfJointMargins) {
+  Kr6Task task;
+  task.points = kSeam;
+  std::string text = kr6_cell(task, Pose::Identity());
+  const Cell plain = load_text("margin0.yaml", text);
+  const Plan plan = plan_with_collision(plain);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const CheckVerdict quiet = check_verdict(plain, plan);
+  double smallest = HUGE_VAL;
+  for (const JointMargin& m : quiet.joints) smallest = std::min({smallest, m.to_lower, m.to_upper});
+  // A margin just above the smallest one warns for that joint; one just below does not.
+  for (double factor : {0.99, 1.01}) {
+    std::string t = text;
+    t.insert(t.find("planner:\n") + 9, "  joint_margin: " + fmt(smallest * factor * 180 / M_PI) + "\n");
+    const Cell cell = load_text("margin.yaml", t);
+    const CheckVerdict v = check_verdict(cell, plan);
+    EXPECT_TRUE(v.deployable);
+    EXPECT_EQ(v.warnings.size(), factor > 1 ? 1u : 0u) << check_table(cell, plan, v);
+    if (factor > 1 && !v.warnings.empty()) {
+      EXPECT_NE(v.warnings[0].find(" deg of its "), std::string::npos) << v.warnings[0];
+    }
+  }
+  const std::string table = check_table(plain, plan, quiet);
+  EXPECT_NE(table.find("given pose"), std::string::npos) << table;
+  for (const std::string label : {"P1 ", "P2 ", "P3 "}) EXPECT_NE(table.find("\n" + label), std::string::npos) << table;
+  EXPECT_NE(table.find(" deg"), std::string::npos) << table;
+  EXPECT_NE(table.find("minimum clearance "), std::string::npos) << table;
+  EXPECT_NE(table.find(" mm between "), std::string::npos) << table;
+  expect_input_error(text.insert(text.find("planner:\n") + 9, "  joint_margin: -1\n"), "planner.joint_margin", "");
 }
 
 void expect_input_error(const std::string& text, const std::string& field, const std::string& words) {

@@ -175,6 +175,12 @@ TEST(Elmo, UnreachablePointsAreDiagnosed) {
     const auto d = diagnose_unreachable(cell.robot, cell.group, t, cell.planner.ik, r, rng);
     EXPECT_EQ(d.reason, Unreachability::kOutsideWorkspace);
     EXPECT_NE(d.message.find("outside the workspace"), std::string::npos);
+    // In millimetres: the shoulder (at height L1) is √(1.5² + 0.05²) m from the target, the arm
+    // reaches L2 + L3 + L4 from it.
+    const double gap = std::hypot(1.5, 0.4 - testing::kL1) - (testing::kL2 + testing::kL3 + testing::kL4);
+    EXPECT_NEAR(d.position_gap, gap, 1e-4) << d.message;
+    EXPECT_NE(d.message.find("950.8 mm"), std::string::npos) << d.message;
+    EXPECT_NE(d.message.find(" mm beyond the arm's reach"), std::string::npos) << d.message;
   }
   {
     // Behind the column at r = -0.4 with the hand's y axis along e_θ(1.0): the position

@@ -4,6 +4,7 @@
 // every stage.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -85,6 +86,7 @@ struct PlannerOptions {
   double max_deviation = std::numeric_limits<double>::infinity();
   double max_orientation_deviation = std::numeric_limits<double>::infinity();
   int max_insertions = 32;    ///< inserted points at most, then the plan fails
+  double joint_margin = 5.0 * M_PI / 180.0;  ///< rad: `check` warns when a rotary joint comes closer to a limit
   ProposalOptions proposal;
 };
 

@@ -18,6 +18,8 @@ struct JointMargin {
 struct CheckVerdict {
   bool deployable = false;
   std::vector<std::string> reasons;  ///< why not (empty when deployable)
+  /// Deployable but worth a look: a joint closer to a limit than planner.joint_margin.
+  std::vector<std::string> warnings;
   std::vector<JointMargin> joints;   ///< of the planned motion (empty when not planned)
 };
 

@@ -15,6 +15,8 @@
 // back as a sample: the distinct points the starts converged to.
 #pragma once
 
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -80,6 +82,11 @@ struct ReachabilityDiagnosis {
   Unreachability reason = Unreachability::kReachable;
   double best_residual = 0.0;   ///< F of the best search within limits
   Eigen::VectorXd q_unlimited;  ///< a solution ignoring limits (kOutsideJointLimits)
+  /// kOutsideWorkspace: how far the nearest pose the arm reaches (without joint limits)
+  /// is from the target — its position (m) and, when the position is in reach, its
+  /// orientation (rad); NaN when not measured.
+  double position_gap = std::numeric_limits<double>::quiet_NaN();
+  double orientation_gap = std::numeric_limits<double>::quiet_NaN();
   std::string message;          ///< one readable sentence
 };
 

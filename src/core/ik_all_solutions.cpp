@@ -419,6 +419,70 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
   return result;
 }
 
+namespace {
+
+/// From q on (or near) the target position, the nearest orientation that keeps the
+/// position: the orientation error descends in the null space of the position Jacobian
+/// (task priority: position first). Returns the orientation gap (rad) reached with the
+/// position held to 1e-6 m, or infinity.
+double nearest_orientation_at_position(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
+                                       Eigen::VectorXd q) {
+  const int n = group.dof();
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
+  Pose X;
+  // Back onto the position: Gauss–Newton on the position alone (damped near singularity).
+  auto hold_position = [&] {
+    for (int it = 0; it < 50; ++it) {
+      tool_pose_and_jacobian(model, group, q, X, J);
+      const Eigen::Vector3d e_p = target.p_WT - X.translation();
+      if (e_p.norm() < 1e-12) return true;
+      const Eigen::MatrixXd Jv = J.topRows<3>();
+      const Eigen::Matrix3d A = Jv * Jv.transpose() + 1e-12 * Eigen::Matrix3d::Identity();
+      q += Jv.transpose() * A.ldlt().solve(e_p);
+    }
+    return (X.translation() - target.p_WT).norm() < 1e-9;
+  };
+  auto gap = [&] {
+    tool_pose_and_jacobian(model, group, q, X, J);
+    return std::abs(Eigen::AngleAxisd(X.linear().transpose() * *target.R_WT).angle());
+  };
+  if (!hold_position()) return HUGE_VAL;
+  double best = gap();
+  for (int it = 0; it < 200; ++it) {
+    // One orientation step in the null space of the position Jacobian, then back on the
+    // position; the step halves whenever it does not bring the orientation closer.
+    tool_pose_and_jacobian(model, group, q, X, J);
+    const Eigen::AngleAxisd aa(*target.R_WT * X.linear().transpose());
+    const Eigen::MatrixXd Jv = J.topRows<3>(), Jw = J.bottomRows<3>();
+    Eigen::JacobiSVD<Eigen::MatrixXd> sv(Jv, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    sv.setThreshold(1e-6);
+    const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(n, n) - sv.solve(Jv);
+    Eigen::JacobiSVD<Eigen::MatrixXd> sw(Jw * N, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    sw.setThreshold(1e-6);
+    Eigen::VectorXd dq = N * sw.solve(aa.angle() * aa.axis());
+    const Eigen::VectorXd q0 = q;
+    bool better = false;
+    for (double scale = std::min(1.0, 0.2 / std::max(dq.cwiseAbs().maxCoeff(), 1e-300)); scale > 1e-6; scale *= 0.5) {
+      q = q0 + scale * dq;
+      if (hold_position()) {
+        const double g = gap();
+        if (g < best - 1e-12) {
+          best = g;
+          better = true;
+          break;
+        }
+      }
+    }
+    if (!better) {
+      q = q0;
+      break;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 ReachabilityDiagnosis diagnose_unreachable(const RobotModel& model, const PlanningGroup& group,
                                            const PoseTarget& target, const IkOptions& options,
                                            const IkResult& limited, Rng& rng) {
@@ -432,10 +496,35 @@ ReachabilityDiagnosis diagnose_unreachable(const RobotModel& model, const Planni
   msg.precision(4);
   if (unlimited.configurations.empty()) {
     d.reason = Unreachability::kOutsideWorkspace;
-    msg << "outside the workspace: no configuration reaches the target even without joint "
-           "limits (smallest residual F = "
-        << unlimited.best_residual << ", i.e. " << std::sqrt(unlimited.best_residual)
-        << " in position/rotation units)";
+    // In the engineer's units: how far the nearest reachable position is, or, when the
+    // position is in reach, how far the nearest orientation there is.
+    PoseTarget position_only = target;
+    position_only.R_WT.reset();
+    const IkResult pos = target.R_WT ? ik_all_solutions(model, group, position_only, free, {}, rng) : unlimited;
+    msg.setf(std::ios::fixed);
+    msg.precision(1);
+    if (pos.configurations.empty()) {
+      const Eigen::VectorXd& q = pos.best_q.size() ? pos.best_q : unlimited.best_q;
+      if (q.size()) d.position_gap = (tool_pose(model, group, q).translation() - target.p_WT).norm();
+      msg << "outside the workspace: the position is " << d.position_gap * 1e3
+          << " mm beyond the arm's reach (even without joint limits)";
+    } else {
+      // The nearest orientation at the target position, from every position-only
+      // solution found (each a start on the position's self-motion manifold).
+      d.position_gap = 0;
+      d.orientation_gap = HUGE_VAL;
+      for (const Configuration& c : pos.configurations) {
+        d.orientation_gap = std::min(d.orientation_gap, nearest_orientation_at_position(model, group, target, c.q));
+      }
+      msg << "outside the workspace: the position is in reach, the orientation is not";
+      if (std::isfinite(d.orientation_gap)) {
+        msg << " — at the position the nearest orientation found is " << d.orientation_gap * 180 / M_PI
+            << " deg from the required one, even without joint limits";
+      } else {
+        d.orientation_gap = std::numeric_limits<double>::quiet_NaN();
+        msg << ", even without joint limits";
+      }
+    }
   } else if (target.R_WT && [&] {
                // Is the position alone reachable within the limits? Then it is the hand
                // orientation the limits forbid.

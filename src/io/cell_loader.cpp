@@ -527,7 +527,7 @@ class CellReader {
                                  "continuation", "ik", "selection", "candidates",
                                  "acceleration_limits", "timing", "dynamics", "clearance", "collision",
                                  "max_deviation", "max_orientation_deviation", "max_insertions", "proposal",
-                                 "kinematics", "torque_limits", "jerk_limits", "threads"});
+                                 "kinematics", "torque_limits", "jerk_limits", "threads", "joint_margin"});
       if (pl["metric"]) {
         try {
           p.metric = parse_metric(text(pl["metric"], "planner.metric"));
@@ -543,6 +543,7 @@ class CellReader {
         p.seed = static_cast<std::uint64_t>(s);
       }
       if (pl["continuation"]) p.continuation = boolean(pl["continuation"], "planner.continuation");
+      if (pl["joint_margin"]) p.joint_margin = bounded(pl["joint_margin"], "planner.joint_margin", 0.0, 90.0) * M_PI / 180.0;
       if (pl["threads"]) p.threads = static_cast<int>(bounded_integer(pl["threads"], "planner.threads", 0, 256));
       if (pl["ik"]) read_ik(pl["ik"], p.ik);
       if (pl["selection"]) {

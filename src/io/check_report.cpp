@@ -6,8 +6,30 @@
 
 namespace cellplan {
 
+namespace {
+
+std::string fixed(double x, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+bool rotary_coordinate(const Cell& cell, std::size_t a) {
+  const int q = cell.group.q_indices[a];
+  return cell.robot.joints[static_cast<std::size_t>(cell.robot.joint_of_q[static_cast<std::size_t>(q)])].type !=
+         JointType::kPrismatic;
+}
+
+/// A margin in the joint's own unit: degrees, or millimetres for a prismatic joint.
+std::string margin_text(const Cell& cell, std::size_t a, double margin) {
+  return rotary_coordinate(cell, a) ? fixed(margin * 180 / M_PI, 2) + " deg" : fixed(margin * 1e3, 1) + " mm";
+}
+
+}  // namespace
+
 CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
   CheckVerdict v;
+  const PlannerOptions& opt = cell.planner;
   for (const std::string& d : plan.diagnosis) v.reasons.push_back(d);
   if (plan.status == PlanStatus::kSuccess && plan.timing) {
     const int n = cell.group.dof();
@@ -26,10 +48,19 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
       if (m.to_lower < -1e-9 || m.to_upper < -1e-9) v.reasons.push_back("joint " + name + " leaves its position limits");
       if (m.velocity_ratio > 1 + 1e-9) v.reasons.push_back("joint " + name + " exceeds its velocity limit");
       if (m.torque_ratio > 1) v.reasons.push_back("drive " + name + " exceeds its effort limit");
+      const bool rotary = rotary_coordinate(cell, static_cast<std::size_t>(a));
+      const double margin = std::min(m.to_lower, m.to_upper);
+      if (rotary && margin >= -1e-9 && margin < opt.joint_margin) {
+        v.warnings.push_back("joint " + name + " comes within " + fixed(margin * 180 / M_PI, 1) + " deg of its " +
+                             (m.to_lower < m.to_upper ? "lower" : "upper") + " limit (planner.joint_margin " +
+                             fixed(opt.joint_margin * 180 / M_PI, 1) + " deg)");
+      }
     }
     if (plan.collision.checked && plan.collision.min_clearance.collision) {
-      v.reasons.push_back("the planned motion comes closer than the clearance margin: " + plan.collision.min_clearance.body_a +
-                          " / " + plan.collision.min_clearance.body_b);
+      const ContactReport& c = plan.collision.min_clearance;
+      v.reasons.push_back("the planned motion brings " + c.body_a + " and " + c.body_b + " within " +
+                          fixed(c.distance * 1e3, 1) + " mm of each other, closer than the cell's clearance of " +
+                          fixed(cell.planner.clearance * 1e3, 1) + " mm");
     }
   } else if (v.reasons.empty()) {
     v.reasons.push_back("not planned");
@@ -54,7 +85,23 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
     out << "inverse kinematics: numeric (all solutions)\n";
   }
   out << "\n";
-  out << "support point   lambda   reachable                 configurations  collision-free\n";
+  out << "given pose      x [m]     y [m]     z [m]   roll [deg] pitch [deg]  yaw [deg]\n";
+  for (const SupportPointResult& p : plan.points) {
+    if (p.point.inserted || p.point.proposed) continue;
+    const Eigen::Vector3d& x = p.point.target.p_WT;
+    out << std::left << std::setw(12) << p.point.label << std::right << std::setw(10) << x.x() << std::setw(10) << x.y()
+        << std::setw(10) << x.z();
+    if (p.point.target.R_WT) {
+      Eigen::Vector3d e = rpy_from_rotation(*p.point.target.R_WT) * (180 / M_PI);
+      for (int i = 0; i < 3; ++i) e[i] = std::abs(e[i]) < 5e-3 ? 0.0 : e[i];  // no "-0.00"
+      out << std::setprecision(2) << std::setw(13) << e.x() << std::setw(12) << e.y() << std::setw(11) << e.z()
+          << std::setprecision(4);
+    } else {
+      out << "   (position only)";
+    }
+    out << "\n";
+  }
+  out << "\nsupport point   lambda   reachable                 configurations  collision-free\n";
   for (const SupportPointResult& p : plan.points) {
     const int free = collision_free_count(p);
     std::string reach = "yes";
@@ -69,17 +116,18 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
         << (plan.collision.checked ? std::to_string(free) : std::string("not checked")) << "\n";
   }
   if (!verdict.joints.empty()) {
-    out << "\njoint   margin to lower  margin to upper  peak |qd|/v_max  peak |tau|/limit\n";
+    out << "\njoint          margin to lower  margin to upper  peak |qd|/v_max  peak |tau|/limit\n";
     for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
       const JointMargin& m = verdict.joints[a];
-      out << std::left << std::setw(8) << cell.group.joint_names[a] << std::right << std::setw(15) << m.to_lower
-          << std::setw(17) << m.to_upper << std::setw(17) << m.velocity_ratio << std::setw(17) << m.torque_ratio << "\n";
+      out << std::left << std::setw(12) << cell.group.joint_names[a] << std::right << std::setw(18) << margin_text(cell, a, m.to_lower)
+          << std::setw(17) << margin_text(cell, a, m.to_upper) << std::setw(17) << m.velocity_ratio << std::setw(18)
+          << m.torque_ratio << "\n";
     }
     out << "\ncycle time " << plan.timing->trajectory.duration() << " s";
     if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
-      out << ", minimum clearance " << plan.collision.min_clearance.distance << " m between "
-          << plan.collision.min_clearance.body_a << " and " << plan.collision.min_clearance.body_b << " (margin "
-          << cell.planner.clearance << " m)";
+      out << ", minimum clearance " << fixed(plan.collision.min_clearance.distance * 1e3, 1) << " mm between "
+          << plan.collision.min_clearance.body_a << " and " << plan.collision.min_clearance.body_b << " (the cell's clearance "
+          << fixed(cell.planner.clearance * 1e3, 1) << " mm)";
     } else if (!plan.collision.checked) {
       out << ", collisions not checked";
     }
@@ -87,6 +135,7 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
   }
   out << "\nverdict: " << (verdict.deployable ? "DEPLOYABLE" : "NOT DEPLOYABLE") << "\n";
   for (const std::string& r : verdict.reasons) out << "  - " << r << "\n";
+  for (const std::string& w : verdict.warnings) out << "WARNING: " << w << "\n";
   return out.str();
 }
 
@@ -95,6 +144,7 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
   j.set("cell", cell.name);
   j.set("deployable", verdict.deployable);
   j.set("reasons", Json::array_of(verdict.reasons));
+  j.set("warnings", Json::array_of(verdict.warnings));
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
     Json o = Json::object();
