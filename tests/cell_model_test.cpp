@@ -4,7 +4,10 @@
 // the tool's geometry collides and its mass weighs (against KDL with the tool lumped on).
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -16,6 +19,7 @@
 #include "cellplan/dynamics.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/plan_output.h"
 #include "cellplan/random.h"
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/urdf_loader.h"
@@ -354,6 +358,102 @@ TEST(Diagnosis, CheckListsTheGivenPosesAndWarnsOfJointMargins) {
   EXPECT_NE(table.find("minimum clearance "), std::string::npos) << table;
   EXPECT_NE(table.find(" mm between "), std::string::npos) << table;
   expect_input_error(text.insert(text.find("planner:\n") + 9, "  joint_margin: -1\n"), "planner.joint_margin", "");
+}
+
+/// A ROS-Industrial style support package of the KR 6 built in a temporary workspace:
+/// meshes by package:// URI, effort="0", and (optionally) no inertials.
+struct RosPackage {
+  std::string root, urdf;
+};
+RosPackage make_ros_package(const std::string& where, bool inertials, bool efforts) {
+  namespace fs = std::filesystem;
+  const fs::path pkg = fs::path(where) / "kr6_support";
+  fs::create_directories(pkg / "urdf");
+  fs::create_directories(pkg / "meshes");
+  for (const auto& e : fs::directory_iterator(testing::source_path("meshes/kuka_kr6_r700_sixx"))) {
+    fs::copy_file(e.path(), pkg / "meshes" / e.path().filename(), fs::copy_options::overwrite_existing);
+  }
+  std::ofstream(pkg / "package.xml") << "<?xml version=\"1.0\"?>\n<package format=\"2\">\n  <name>kr6_support</name>\n"
+                                        "  <version>0.1.0</version>\n</package>\n";
+  std::string urdf = testing::read_file(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
+  urdf = std::regex_replace(urdf, std::regex("\\.\\./\\.\\./meshes/kuka_kr6_r700_sixx/"), "package://kr6_support/meshes/");
+  if (!inertials) urdf = std::regex_replace(urdf, std::regex("<inertial>[\\s\\S]*?</inertial>"), "");
+  if (!efforts) urdf = std::regex_replace(urdf, std::regex("effort=\"[^\"]*\""), "effort=\"0\"");
+  const std::string path = (pkg / "urdf" / "kr6.urdf").string();
+  std::ofstream(path) << urdf;
+  return {pkg.string(), path};
+}
+
+std::string package_cell(const std::string& urdf, const std::string& extra = "") {
+  return "cellplan: 1\nrobot:\n  urdf: " + urdf + "\n  tool_link: tool0\n  ik: {solver: opw}\n" + extra +
+         "task:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n"
+         "    - {x: 0.45, y: -0.15, z: 0.25, rpy: [3.141592653589793, 0, 0]}\n"
+         "    - {x: 0.5, y: 0.1, z: 0.3, rpy: [3.141592653589793, 0, 0.4]}\n"
+         "planner:\n  acceleration_limits: [8, 8, 10, 15, 15, 20]\n";
+}
+
+TEST(RosPackages, APublishedPackageLoadsAndClaimsNoTorqueItDoesNotKnow) {
+  const std::string ws = testing::make_temp_dir();
+  const RosPackage pkg = make_ros_package(ws + "/src", false, false);
+  // Found through the URDF's ancestors (it sits inside its package).
+  const Cell cell = load_text("ros.yaml", package_cell(pkg.urdf));
+  EXPECT_FALSE(cell.robot.dynamics_known);
+  ASSERT_GE(cell.robot.warnings.size(), 2u);
+  EXPECT_NE(cell.robot.warnings.front().find("effort=\"0\""), std::string::npos);
+  EXPECT_NE(cell.robot.warnings.back().find("no <inertial>"), std::string::npos);
+  EXPECT_FALSE(cell.planner.dynamics.drive_moment_limits.has_value()) << "unknown torques: no torque limits";
+  bool meshes = false;
+  for (const Link& l : cell.robot.links) {
+    for (const Geometry& g : l.collision) meshes |= g.shape == Geometry::Shape::kMesh && g.mesh_path.find(pkg.root) == 0;
+  }
+  EXPECT_TRUE(meshes) << "the package's meshes are the links' geometry";
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const std::string json = plan_to_json(cell, plan).dump();
+  EXPECT_NE(json.find("\"torques_known\": false"), std::string::npos);
+  EXPECT_NE(json.find("\"peak_torque\": null"), std::string::npos);
+  EXPECT_NE(json.find("\"torque_ratio\": null"), std::string::npos);
+  EXPECT_NE(json.find("no <inertial>"), std::string::npos) << "the warning is in plan.json";
+  const std::string csv = trajectory_csv(cell, plan);
+  const std::string row = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
+  EXPECT_NE(row.find(",,,,,,,,,,,"), std::string::npos) << "tau and power fields stay empty: " << row;
+  const std::string table = check_table(cell, plan, check_verdict(cell, plan));
+  EXPECT_NE(table.find("unknown"), std::string::npos) << table;
+  // Torque limits cannot be asked for without masses.
+  expect_input_error(package_cell(pkg.urdf, "") + "  torque_limits: [1, 1, 1, 1, 1, 1]\n", "planner.torque_limits", "inertial");
+}
+
+TEST(RosPackages, AnUnknownEffortTurnsOffThatLimitOnly) {
+  const std::string ws = testing::make_temp_dir();
+  const RosPackage pkg = make_ros_package(ws + "/src", true, false);
+  const Cell cell = load_text("effort0.yaml", package_cell(pkg.urdf));
+  EXPECT_TRUE(cell.robot.dynamics_known);
+  ASSERT_TRUE(cell.planner.dynamics.drive_moment_limits);
+  for (int a = 0; a < 6; ++a) EXPECT_FALSE(std::isfinite((*cell.planner.dynamics.drive_moment_limits)[a]));
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const std::string json = plan_to_json(cell, plan).dump();
+  EXPECT_NE(json.find("\"effort_limits\": [null"), std::string::npos) << "an unknown limit is null, not a number";
+}
+
+TEST(RosPackages, PackagesAreFoundByTheCellsMapOrRosPackagePath) {
+  namespace fs = std::filesystem;
+  const std::string dir = testing::make_temp_dir();
+  const RosPackage pkg = make_ros_package(dir + "/pkgs", true, true);
+  // A URDF outside its package: only the map or ROS_PACKAGE_PATH can find it.
+  const std::string urdf = dir + "/elsewhere/kr6.urdf";
+  fs::create_directories(dir + "/elsewhere");
+  fs::copy_file(pkg.urdf, urdf);
+  unsetenv("ROS_PACKAGE_PATH");
+  expect_input_error(package_cell(urdf), "link 'base_link' <mesh filename>", "package 'kr6_support'");
+  const Cell mapped = load_text("mapped.yaml", package_cell(urdf, "  packages: {kr6_support: " + pkg.root + "}\n"));
+  EXPECT_TRUE(mapped.robot.dynamics_known);
+  setenv("ROS_PACKAGE_PATH", (dir + "/nothing:" + dir + "/pkgs").c_str(), 1);
+  const Cell from_env = load_text("env.yaml", package_cell(urdf));
+  unsetenv("ROS_PACKAGE_PATH");
+  EXPECT_EQ(from_env.robot.links.size(), mapped.robot.links.size());
+  expect_input_error(package_cell(urdf, "  packages: {kr6_support: " + dir + "/missing}\n"), "robot.packages.kr6_support",
+                     "not found");
 }
 
 void expect_input_error(const std::string& text, const std::string& field, const std::string& words) {

@@ -73,6 +73,12 @@ struct RobotModel {
   int dof = 0;           ///< number of movable joints (size of q)
   JointLimits limits;    ///< of the movable joints, in q order
   std::vector<int> joint_of_q;  ///< joint index of each q entry
+  /// False when a link moved by a joint has no inertial (ROS-Industrial packages ship
+  /// none): the drive torques are then unknown — no torque limit, no torque figure.
+  bool dynamics_known = true;
+  /// What the model's source left open (an unknown effort, missing inertials), for the
+  /// plan's warnings.
+  std::vector<std::string> warnings;
 
   int link_index(const std::string& link_name) const;  ///< -1 if absent
 };

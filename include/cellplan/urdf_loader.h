@@ -2,20 +2,29 @@
 // joints; position, velocity and effort limits; inertials; collision geometry.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "cellplan/robot_model.h"
 
 namespace cellplan {
 
-/// Loads a URDF file. Mesh paths are resolved relative to the URDF's folder
-/// ("package://" is not supported; "file://" is). Throws InputError naming the
-/// file, the line of the offending element where known, and the field: missing
-/// file, malformed XML, non-numeric or NaN attribute, unsupported joint type
-/// (floating, planar), inverted or missing limits, missing mesh file.
-RobotModel load_urdf(const std::string& path);
+/// Where ROS packages live: package name -> its folder (the cell's robot.packages).
+using PackagePaths = std::map<std::string, std::string>;
+
+/// Loads a URDF file. Mesh paths are resolved relative to the URDF's folder, "file://"
+/// as a path, and "package://NAME/rest" in NAME's folder: from `packages`, else from
+/// ROS_PACKAGE_PATH (an entry that is the package, or holds it), else from the URDF's
+/// ancestor folders (one whose package.xml names NAME, or holds NAME/package.xml).
+/// effort="0" means unknown (ROS-Industrial): that joint gets no torque limit, with a
+/// warning; a link moved by a joint without <inertial> makes the torques unknown
+/// (model.dynamics_known). Throws InputError naming the file, the line of the offending
+/// element where known, and the field: missing file, malformed XML, non-numeric or NaN
+/// attribute, unsupported joint type (floating, planar), inverted or missing limits,
+/// missing mesh file, unresolved package.
+RobotModel load_urdf(const std::string& path, const PackagePaths& packages = {});
 
 /// Same, from a string; `path` is used for messages and relative mesh paths.
-RobotModel parse_urdf(const std::string& xml, const std::string& path);
+RobotModel parse_urdf(const std::string& xml, const std::string& path, const PackagePaths& packages = {});
 
 }  // namespace cellplan

@@ -95,7 +95,7 @@ void minimum_clearance(const Cell& cell, const Plan& plan, const MotionCheckResu
 }
 
 std::vector<std::string> plan_warnings(const Cell& cell, const Plan& plan) {
-  std::vector<std::string> out;
+  std::vector<std::string> out = cell.robot.warnings;  // an unknown effort, missing inertials
   const TimingResult& timing = *plan.timing;
   for (const std::string& note : timing.notes) out.push_back(note);
   if (timing.rescaled) out.push_back("SOTOS reached its iteration cap; a uniform rescale met the limits");

@@ -351,9 +351,22 @@ class CellReader {
 
     // robot
     const YAML::Node robot = require(root, "", "robot");
-    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose"});
+    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages"});
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
-    cell.robot = load_urdf(cell.urdf_path);
+    PackagePaths packages;
+    if (robot["packages"]) {
+      const YAML::Node pk = robot["packages"];
+      if (!pk.IsMap()) fail(pk, "robot.packages", "expected a map of package name to folder, got " + describe(pk));
+      for (const auto& kv : pk) {
+        const std::string name = kv.first.Scalar(), field = "robot.packages." + kv.first.Scalar();
+        fs::path dir(text(kv.second, field));
+        if (dir.is_relative()) dir = fs::path(path_).parent_path() / dir;
+        std::error_code ec;
+        if (!fs::is_directory(dir, ec)) fail(kv.second, field, "package folder not found: " + dir.lexically_normal().string());
+        packages[name] = fs::absolute(dir, ec).lexically_normal().string();
+      }
+    }
+    cell.robot = load_urdf(cell.urdf_path, packages);
     // The guided frame: the URDF's tool_link, or the TCP of the cell's tool.
     const YAML::Node tool_node = root["tool"];
     if (tool_node && robot["tool_link"]) {
@@ -609,6 +622,9 @@ class CellReader {
       if (cell.planner.timing.method != TimingOptions::Method::kTopp) {
         fail(node, f, "torque limits need planner.timing.method: topp");
       }
+      if (!cell.robot.dynamics_known) {
+        fail(node, f, "torque limits need the links' masses, and the URDF gives no <inertial> for some moving link");
+      }
       d.limit_source = TorqueLimitSource::kCell;
       d.drive_moment_limits = positive_vector(node, f, n, 1e7);
       return;
@@ -622,6 +638,11 @@ class CellReader {
       return;
     }
     if (v != "urdf") fail(node, f, "expected urdf, none or a list of " + std::to_string(n) + " limits (N·m), got '" + v + "'");
+    if (!cell.robot.dynamics_known) {  // unknown torques: nothing to limit (the model's warning says so)
+      d.limit_source = TorqueLimitSource::kNone;
+      d.drive_moment_limits.reset();
+      return;
+    }
     d.limit_source = TorqueLimitSource::kUrdf;
     d.drive_moment_limits = cell.group.limits.effort().cwiseQuotient(d.gear_ratios);
   }

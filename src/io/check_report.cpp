@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace cellplan {
@@ -43,7 +44,8 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
         m.to_upper = std::min(m.to_upper, L.upper()[a] - q[a]);
       }
       m.velocity_ratio = plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
-      m.torque_ratio = plan.dynamics.peak_torque[a] / L.effort()[a];
+      m.torque_ratio = cell.robot.dynamics_known && std::isfinite(L.effort()[a]) ? plan.dynamics.peak_torque[a] / L.effort()[a]
+                                                                               : std::numeric_limits<double>::quiet_NaN();
       const std::string& name = cell.group.joint_names[static_cast<std::size_t>(a)];
       if (m.to_lower < -1e-9 || m.to_upper < -1e-9) v.reasons.push_back("joint " + name + " leaves its position limits");
       if (m.velocity_ratio > 1 + 1e-9) v.reasons.push_back("joint " + name + " exceeds its velocity limit");
@@ -121,7 +123,7 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
       const JointMargin& m = verdict.joints[a];
       out << std::left << std::setw(12) << cell.group.joint_names[a] << std::right << std::setw(18) << margin_text(cell, a, m.to_lower)
           << std::setw(17) << margin_text(cell, a, m.to_upper) << std::setw(17) << m.velocity_ratio << std::setw(18)
-          << m.torque_ratio << "\n";
+          << (std::isnan(m.torque_ratio) ? std::string("unknown") : fixed(m.torque_ratio, 4)) << "\n";
     }
     out << "\ncycle time " << plan.timing->trajectory.duration() << " s";
     if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {

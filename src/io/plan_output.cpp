@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "cellplan/output_folder.h"
@@ -209,12 +210,17 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     j.set("candidates", cands);
     j.set("candidates_pruned", plan.candidates_pruned);
     const DynamicsSummary& d = plan.dynamics;
-    j.set("peak_torque", Json(d.peak_torque));
-    j.set("peak_torque_time", Json::array_of(d.peak_time));
-    j.set("effort_limits", Json(cell.group.limits.effort()));
-    j.set("torque_ratio", Json(Eigen::VectorXd(d.peak_torque.cwiseQuotient(cell.group.limits.effort()))));
-    j.set("peak_drive_moment", Json(d.peak_drive_moment));
-    j.set("peak_power", Json(d.peak_power));
+    // Unknown masses (no inertials) or an unknown effort ("0"): null, never 0 N·m.
+    const bool known = cell.robot.dynamics_known;
+    j.set("torques_known", known);
+    j.set("peak_torque", known ? Json(d.peak_torque) : Json());
+    j.set("peak_torque_time", known ? Json::array_of(d.peak_time) : Json());
+    j.set("effort_limits", Json(cell.group.limits.effort()));  // an unknown one (+inf) is null
+    j.set("torque_ratio", known ? Json(Eigen::VectorXd(d.peak_torque.cwiseQuotient(cell.group.limits.effort()).unaryExpr(
+                                      [](double r) { return r == 0 ? std::numeric_limits<double>::quiet_NaN() : r; })))
+                                : Json());
+    j.set("peak_drive_moment", known ? Json(d.peak_drive_moment) : Json());
+    j.set("peak_power", known ? Json(d.peak_power) : Json());
     Json ex = Json::array();
     for (const TorqueExceedance& e : d.exceedances) {
       Json o = Json::object();
@@ -313,8 +319,12 @@ std::string trajectory_csv(const Cell& cell, const Plan& plan) {
   const TrajectorySamples& s = plan.samples;
   for (std::size_t i = 0; i < s.t.size(); ++i) {
     out += format_number(s.t[i]);
-    for (const auto* v : {&s.q[i], &s.qd[i], &s.qdd[i], &s.torque[i], &s.power[i]}) {
+    for (const auto* v : {&s.q[i], &s.qd[i], &s.qdd[i]}) {
       for (int a = 0; a < n; ++a) out += "," + format_number((*v)[a]);
+    }
+    for (const auto* v : {&s.torque[i], &s.power[i]}) {
+      // Unknown masses: the fields stay empty rather than claim 0 N·m.
+      for (int a = 0; a < n; ++a) out += "," + (cell.robot.dynamics_known ? format_number((*v)[a]) : std::string());
     }
     out += "\n";
   }
@@ -401,7 +411,12 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
     for (int a = 0; a < n; ++a) out << " " << plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
     out << "\npeak torque [N·m] (limit):";
     for (int a = 0; a < n; ++a) {
-      out << " " << std::setprecision(2) << plan.dynamics.peak_torque[a] << " (" << cell.group.limits.effort()[a] << ")";
+      const double limit = cell.group.limits.effort()[a];
+      out << " " << std::setprecision(2);
+      if (cell.robot.dynamics_known) out << plan.dynamics.peak_torque[a];
+      else out << "unknown";
+      if (std::isfinite(limit)) out << " (" << limit << ")";
+      else out << " (limit unknown)";
     }
     out << std::setprecision(4) << "\n";
   }

@@ -166,7 +166,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
   double best_gain = 0;
   for (const CandidateTiming& c : plan.candidates) best_gain = std::max(best_gain, c.gain);
   fig.set("gain_over_alternatives", plan.candidates.size() > 1 ? Json(best_gain) : Json());
-  fig.set("peak_torque", plan.timing ? Json(plan.dynamics.peak_torque) : Json());
+  fig.set("peak_torque", plan.timing && cell.robot.dynamics_known ? Json(plan.dynamics.peak_torque) : Json());
   fig.set("effort_limits", Json(cell.group.limits.effort()));
   fig.set("min_clearance", std::isfinite(plan.collision.min_clearance.distance) ? Json(plan.collision.min_clearance.distance) : Json());
   fig.set("min_clearance_bodies", plan.collision.min_clearance.body_a.empty() ? Json()
@@ -203,7 +203,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
     ts.set("q", q);
     ts.set("qd", qd);
     ts.set("qdd", qdd);
-    ts.set("tau", tau);
+    ts.set("tau", cell.robot.dynamics_known ? tau : Json());  // unknown masses: no torque plot
     ts.set("knots", Json::array_of(plan.timing->knot_of_support_point));
     ts.set("lower", Json(cell.group.limits.lower()));
     ts.set("upper", Json(cell.group.limits.upper()));

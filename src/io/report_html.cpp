@@ -106,7 +106,7 @@ if (R.trajectory) {
   plot(plots, 'q(t) [rad], joint limits dashed', tr.t, tr.q, tr.lower.map(function (lo, a) { return [lo, tr.upper[a]]; }), tr.knots);
   plot(plots, 'q̇(t) [rad/s], ±v_max dashed', tr.t, tr.qd, tr.v_max, tr.knots);
   plot(plots, 'q̈(t) [rad/s²]' + (tr.a_max ? ', ±a_max dashed' : ''), tr.t, tr.qdd, tr.a_max, tr.knots);
-  plot(plots, 'drive torques [N·m], ±effort limit dashed', tr.t, tr.tau, tr.effort, tr.knots);
+  if (tr.tau) plot(plots, 'drive torques [N·m], ±effort limit dashed', tr.t, tr.tau, tr.effort, tr.knots);
   if (R.phase) {
     // The phase plane of the time-optimal timing: ṡ(s) under the maximum velocity curve.
     // Where q' = 0 on every joint the curve is unbounded: it is clipped for the plot.

@@ -175,12 +175,60 @@ Pose to_pose(const urdf::Pose& p) {
   return X;
 }
 
+/// The <name> of a package.xml, or empty.
+std::string package_name(const fs::path& folder) {
+  std::error_code ec;
+  const fs::path xml = folder / "package.xml";
+  if (!fs::is_regular_file(xml, ec) || fs::file_size(xml, ec) > (1u << 20)) return "";
+  std::ifstream in(xml);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string t = text.str();
+  const std::size_t b = t.find("<name>"), e = t.find("</name>");
+  if (b == std::string::npos || e == std::string::npos || e < b) return "";
+  std::string name = t.substr(b + 6, e - b - 6);
+  const auto first = name.find_first_not_of(" \t\r\n"), last = name.find_last_not_of(" \t\r\n");
+  return first == std::string::npos ? "" : name.substr(first, last - first + 1);
+}
+
+/// The folder of package `name`, or empty: the cell's map, ROS_PACKAGE_PATH, the URDF's ancestors.
+fs::path find_package(const std::string& name, const std::string& urdf_path, const PackagePaths& packages) {
+  if (const auto it = packages.find(name); it != packages.end()) return it->second;
+  auto holds = [&](const fs::path& d) -> fs::path {
+    if (package_name(d) == name) return d;
+    if (package_name(d / name) == name) return d / name;
+    return {};
+  };
+  if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+    std::stringstream entries(env);
+    for (std::string e; std::getline(entries, e, ':');) {
+      if (e.empty()) continue;
+      if (fs::path p = holds(e); !p.empty()) return p;
+    }
+  }
+  std::error_code ec;
+  for (fs::path d = fs::absolute(urdf_path, ec).parent_path(); !d.empty(); d = d.parent_path()) {
+    if (fs::path p = holds(d); !p.empty()) return p;
+    if (d == d.root_path()) break;
+  }
+  return {};
+}
+
 std::string resolve_mesh(const std::string& filename, const std::string& urdf_path, int line,
-                         const std::string& link) {
+                         const std::string& link, const PackagePaths& packages) {
   std::string f = filename;
   if (f.rfind("package://", 0) == 0) {
-    throw InputError(urdf_path, line, "link '" + link + "' <mesh filename>",
-                     "package:// paths are not supported; use a path relative to the URDF");
+    const std::string rest = f.substr(10);
+    const std::size_t slash = rest.find('/');
+    const std::string name = rest.substr(0, slash);
+    const fs::path folder = name.empty() ? fs::path() : find_package(name, urdf_path, packages);
+    if (folder.empty()) {
+      throw InputError(urdf_path, line, "link '" + link + "' <mesh filename>",
+                       "package '" + name + "' of " + filename +
+                           " not found: give its folder in the cell's robot.packages, in ROS_PACKAGE_PATH, or keep the "
+                           "URDF inside the package (a folder with its package.xml)");
+    }
+    f = (folder / (slash == std::string::npos ? "" : rest.substr(slash + 1))).string();
   }
   if (f.rfind("file://", 0) == 0) f = f.substr(7);
   fs::path p(f);
@@ -193,7 +241,7 @@ std::string resolve_mesh(const std::string& filename, const std::string& urdf_pa
 }
 
 Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const std::string& path,
-                     int line, const std::string& link) {
+                     int line, const std::string& link, const PackagePaths& packages) {
   Geometry out;
   out.X_LG = to_pose(origin);
   switch (g.type) {
@@ -218,7 +266,7 @@ Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const st
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(g);
       out.shape = Geometry::Shape::kMesh;
-      out.mesh_path = resolve_mesh(m.filename, path, line, link);
+      out.mesh_path = resolve_mesh(m.filename, path, line, link, packages);
       out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
       out.mesh = load_mesh(out.mesh_path, path, line, "link '" + link + "' <mesh filename>");
       break;
@@ -229,7 +277,7 @@ Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const st
 
 }  // namespace
 
-RobotModel parse_urdf(const std::string& xml, const std::string& path) {
+RobotModel parse_urdf(const std::string& xml, const std::string& path, const PackagePaths& packages) {
   const XmlLines lines = scan_xml(xml, path);
   CapturedLog log;
   urdf::ModelInterfaceSharedPtr urdf;
@@ -277,7 +325,7 @@ RobotModel parse_urdf(const std::string& xml, const std::string& path) {
       }
     }
     for (const auto& c : l->collision_array) {
-      if (c && c->geometry) link.collision.push_back(to_geometry(*c->geometry, c->origin, path, line, l->name));
+      if (c && c->geometry) link.collision.push_back(to_geometry(*c->geometry, c->origin, path, line, l->name, packages));
     }
     model.links.push_back(std::move(link));
   }
@@ -285,6 +333,7 @@ RobotModel parse_urdf(const std::string& xml, const std::string& path) {
 
   std::vector<std::string> names;
   std::vector<double> lo, hi, vel, eff;
+  std::vector<std::string> no_inertial;  // links moved by a joint, without mass data
   for (std::size_t i = 1; i < order.size(); ++i) {
     const auto& uj = order[i]->parent_joint;
     const int line = lines.joint.count(uj->name) ? lines.joint.at(uj->name) : 0;
@@ -322,9 +371,14 @@ RobotModel parse_urdf(const std::string& xml, const std::string& path) {
         throw InputError(path, line, field + " <limit velocity>",
                          "must be positive, got " + std::to_string(L.velocity));
       }
-      if (!(L.effort > 0)) {
+      double effort = L.effort;
+      if (effort == 0) {
+        // ROS-Industrial's "unknown": no torque limit for this joint, none claimed.
+        effort = HUGE_VAL;
+        model.warnings.push_back("joint '" + joint.name + "' has effort=\"0\" (unknown) in the URDF: its torque limit is off");
+      } else if (!(effort > 0)) {
         throw InputError(path, line, field + " <limit effort>",
-                         "must be positive, got " + std::to_string(L.effort));
+                         "must be positive (or 0 for unknown), got " + std::to_string(L.effort));
       }
       joint.q_index = model.dof++;
       model.joint_of_q.push_back(static_cast<int>(model.joints.size()));
@@ -332,10 +386,20 @@ RobotModel parse_urdf(const std::string& xml, const std::string& path) {
       lo.push_back(lower);
       hi.push_back(upper);
       vel.push_back(L.velocity);
-      eff.push_back(L.effort);
+      eff.push_back(effort);
     }
     model.links[joint.child_link].parent_joint = static_cast<int>(model.joints.size());
+    if (joint.type != JointType::kFixed && !order[i]->inertial) {
+      no_inertial.push_back(uj->child_link_name);
+    }
     model.joints.push_back(joint);
+  }
+  if (!no_inertial.empty()) {
+    model.dynamics_known = false;
+    std::string list;
+    for (const std::string& l : no_inertial) list += (list.empty() ? "" : ", ") + l;
+    model.warnings.push_back("the URDF gives no <inertial> for " + list +
+                             ": the drive torques are unknown — no torque limits, no torque figures");
   }
   auto vec = [](const std::vector<double>& v) {
     return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())).eval();
@@ -348,8 +412,8 @@ RobotModel parse_urdf(const std::string& xml, const std::string& path) {
   return model;
 }
 
-RobotModel load_urdf(const std::string& path) {
-  return parse_urdf(read_input_file(path, kMaxUrdfBytes, "URDF file"), path);
+RobotModel load_urdf(const std::string& path, const PackagePaths& packages) {
+  return parse_urdf(read_input_file(path, kMaxUrdfBytes, "URDF file"), path, packages);
 }
 
 }  // namespace cellplan
