@@ -22,6 +22,8 @@
 #include "cellplan/plan_output.h"
 #include "cellplan/random.h"
 #include "cellplan/support_curve_proposal.h"
+#include "cellplan/candidates.h"
+#include "cellplan/timing.h"
 #include "cellplan/urdf_loader.h"
 #include "kdl_support.h"
 #include "test_support.h"
@@ -454,6 +456,159 @@ TEST(RosPackages, PackagesAreFoundByTheCellsMapOrRosPackagePath) {
   EXPECT_EQ(from_env.robot.links.size(), mapped.robot.links.size());
   expect_input_error(package_cell(urdf, "  packages: {kr6_support: " + dir + "/missing}\n"), "robot.packages.kr6_support",
                      "not found");
+}
+
+std::string kr6_pick_place(const std::string& task_extra, const std::string& planner_extra = "") {
+  return "cellplan: 1\nrobot:\n  urdf: " + testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf") +
+         "\n  tool_link: tool0\n  ik: {solver: opw}\ntask:\n  coordinates: cartesian\n  orientation: rpy\n"
+         "  pick: {x: 0.45, y: -0.2, z: 0.25, rpy: [3.141592653589793, 0, 0]}\n"
+         "  place: {x: 0.45, y: 0.2, z: 0.3, rpy: [3.141592653589793, 0, 0.5]}\n  approach: 0.05\n  retreat: 0.05\n" +
+         task_extra + "planner:\n  acceleration_limits: [8, 8, 10, 15, 15, 20]\n" + planner_extra;
+}
+
+int point_index(const Plan& plan, const std::string& label) {
+  for (std::size_t k = 0; k < plan.points.size(); ++k) {
+    if (plan.points[k].point.label == label) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+TEST(Gripper, TheRobotRestsAtThePickAndThePlaceAndTheCycleIsTheSum) {
+  const Cell cell = load_text("gripper.yaml", kr6_pick_place("  gripper: {close_time: 0.3, open_time: 0.2}\n"));
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const TimingResult& tm = *plan.timing;
+  ASSERT_EQ(tm.events.size(), 2u);
+  EXPECT_EQ(tm.events[0].label, "pick");
+  EXPECT_EQ(tm.events[0].action, GripperAction::kGrasp);
+  EXPECT_DOUBLE_EQ(tm.events[0].duration, 0.3);
+  EXPECT_EQ(tm.events[1].label, "place");
+  EXPECT_EQ(tm.events[1].action, GripperAction::kRelease);
+  EXPECT_DOUBLE_EQ(tm.events[1].duration, 0.2);
+  // At rest on the planned configuration through each dwell.
+  const std::vector<Eigen::VectorXd> qs = sequence_configurations(plan.graph, plan.path.sequence);
+  Eigen::VectorXd q, qd, qdd;
+  for (const TimedEvent& e : tm.events) {
+    const int k = point_index(plan, e.label);
+    ASSERT_GE(k, 0);
+    EXPECT_NEAR(tm.knot_of_support_point[static_cast<std::size_t>(k)], e.time, 1e-12) << "the knot is the arrival";
+    for (double f : {0.0, 0.5, 1.0}) {
+      tm.trajectory.evaluate(e.time + f * e.duration, q, qd, qdd);
+      EXPECT_LT(qd.cwiseAbs().maxCoeff(), 1e-9) << e.label << " at " << f;
+      EXPECT_LT((q - qs[static_cast<std::size_t>(k)]).cwiseAbs().maxCoeff(), 1e-9) << e.label << " at " << f;
+    }
+  }
+  // The cycle: each segment timed on its own, rest to rest, plus the dwells.
+  const int pick = point_index(plan, "pick"), place = point_index(plan, "place");
+  double sum = 0.5;
+  const std::vector<std::pair<int, int>> segments = {{0, pick}, {pick, place}, {place, static_cast<int>(qs.size()) - 1}};
+  for (const auto& [a, b] : segments) {
+    const std::vector<Eigen::VectorXd> part(qs.begin() + a, qs.begin() + b + 1);
+    sum += time_configurations(cell, part, TimingDetail::kFull).duration;
+  }
+  EXPECT_NEAR(tm.duration, sum, 1e-9 * sum);
+  // Without a gripper the motion passes through pick and place: one C² path, no events.
+  // (Here that is slower than stopping: approach and retreat reverse along the hand's
+  // axis, and a smooth path through a reversal bulges out.)
+  const Plan through = plan_with_collision(load_text("no_gripper.yaml", kr6_pick_place("")));
+  ASSERT_EQ(through.status, PlanStatus::kSuccess);
+  EXPECT_TRUE(through.timing->events.empty());
+  EXPECT_EQ(through.timing->segments, 1);
+  EXPECT_EQ(tm.segments, 3);
+  const std::string csv = events_csv(cell, plan);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  EXPECT_EQ(csv.rfind("t,event,point,duration\n0.", 0), 0u) << csv;
+  EXPECT_NE(csv.find(",close,pick,0.3"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",open,place,0.2"), std::string::npos) << csv;
+}
+
+TEST(Part, ItsMassOnTheTcpIsWhatKdlSeesWithThePartLumpedOnTheFlange) {
+  const RobotModel bare = load_urdf(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
+  const PlanningGroup g = *make_planning_group(bare, "tool0");
+  Inertial part;
+  part.mass = 4.0;
+  part.p_LCom = Eigen::Vector3d(0.02, -0.01, 0.08);
+  part.I_Com_L << 0.01, 0.001, 0, 0.001, 0.02, 0.002, 0, 0.002, 0.015;
+  const RobotModel loaded = with_payload(bare, g.tool_link, part);
+  KDL::Chain chain = testing::to_kdl(bare, g);
+  const Eigen::Matrix3d& I = part.I_Com_L;
+  chain.addSegment(KDL::Segment("part", KDL::Joint(KDL::Joint::Fixed), KDL::Frame::Identity(),
+                                KDL::RigidBodyInertia(part.mass, KDL::Vector(part.p_LCom.x(), part.p_LCom.y(), part.p_LCom.z()),
+                                                      KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)))));
+  const Eigen::Vector3d grav = standard_gravity();
+  KDL::ChainIdSolver_RNE solver(chain, KDL::Vector(grav.x(), grav.y(), grav.z()));
+  RneaData data(loaded);
+  Rng rng(11);
+  double worst = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::VectorXd q(6), qd(6), qdd(6);
+    KDL::JntArray kq(6), kqd(6), kqdd(6), tau(6);
+    for (int a = 0; a < 6; ++a) {
+      kq(static_cast<unsigned>(a)) = q[a] = rng.uniform(-2, 2);
+      kqd(static_cast<unsigned>(a)) = qd[a] = rng.uniform(-2, 2);
+      kqdd(static_cast<unsigned>(a)) = qdd[a] = rng.uniform(-5, 5);
+    }
+    KDL::Wrenches f(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    ASSERT_GE(solver.CartToJnt(kq, kqd, kqdd, f, tau), 0);
+    const Eigen::VectorXd ours = inverse_dynamics_rnea(loaded, q, qd, qdd, grav, data);
+    const Eigen::VectorXd lag = inverse_dynamics_lagrange(loaded, q, qd, qdd, grav);
+    for (int a = 0; a < 6; ++a) {
+      worst = std::max({worst, std::abs(ours[a] - tau(static_cast<unsigned>(a))), std::abs(lag[a] - tau(static_cast<unsigned>(a)))});
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Part, AHeavierPartTakesAsLongOrLongerAndNeverBreaksATorqueLimit) {
+  const std::string limits = "  torque_limits: [100, 70, 40, 20, 20, 10]\n";
+  double previous = 0, first = 0;
+  for (double mass : {0.0, 3.0, 6.0}) {
+    const Cell cell = load_text("part.yaml", kr6_pick_place("  gripper: {close_time: 0.3, open_time: 0.2}\n  part: {mass: " +
+                                                                fmt(mass) + ", com: [0, 0, 0.05]}\n",
+                                                            limits));
+    const Plan plan = plan_with_collision(cell);
+    ASSERT_EQ(plan.status, PlanStatus::kSuccess) << mass << " kg";  // the delivery invariant: every limit met
+    const TimingResult& tm = *plan.timing;
+    ASSERT_EQ(tm.carrying.size(), 1u);
+    EXPECT_NEAR(tm.carrying[0].first, tm.events[0].time + 0.3, 1e-12) << "carried once the gripper has closed";
+    EXPECT_NEAR(tm.carrying[0].second, tm.events[1].time + 0.2, 1e-12) << "until it has opened";
+    EXPECT_GE(tm.duration, previous - 1e-9) << mass << " kg";
+    if (mass == 0) first = tm.duration;
+    previous = tm.duration;
+    // The torques reported while carrying are the loaded arm's.
+    const RobotModel loaded = with_payload(cell.robot, cell.group.tool_link, *cell.part);
+    RneaData data(loaded);
+    int checked = 0;
+    for (std::size_t i = 0; i < plan.samples.t.size(); ++i) {
+      const double t = plan.samples.t[i];
+      if (!(t > tm.carrying[0].first && t < tm.carrying[0].second)) continue;
+      const Eigen::VectorXd tau = inverse_dynamics_rnea(loaded, plan.samples.q[i], plan.samples.qd[i], plan.samples.qdd[i],
+                                                        cell.planner.dynamics.gravity, data);
+      EXPECT_LT((tau - plan.samples.torque[i]).cwiseAbs().maxCoeff(), 1e-9);
+      ++checked;
+    }
+    EXPECT_GT(checked, 5);
+  }
+  EXPECT_GT(previous, first * 1.01) << "with 6 kg the torque limit of A2 sets the pace";
+  // A drive too weak to hold the part is named, not slowed into a violation.
+  const Plan weak = plan_with_collision(load_text(
+      "weak.yaml", kr6_pick_place("  gripper: {close_time: 0.3}\n  part: {mass: 6}\n", "  torque_limits: [100, 50, 40, 20, 20, 10]\n")));
+  EXPECT_NE(weak.status, PlanStatus::kSuccess);
+  std::string why;
+  for (const std::string& d : weak.diagnosis) why += d;
+  EXPECT_NE(why.find("joint 2"), std::string::npos) << why;
+}
+
+TEST(Gripper, BadValuesNameTheField) {
+  expect_input_error(kr6_pick_place("  gripper: {close_time: -1}\n"), "task.gripper.close_time", "");
+  expect_input_error(kr6_pick_place("  gripper: {close: 1}\n"), "task.gripper.close", "unknown");
+  expect_input_error(kr6_pick_place("  part: {com: [0, 0, 0]}\n"), "task.part.mass", "missing");
+  expect_input_error(kr6_pick_place("  part: {mass: 1, inertia: [1, 1, 3, 0, 0, 0]}\n"), "task.part.inertia", "not the inertia");
+  Kr6Task task;
+  task.points = {kSeam[0]};
+  std::string points = kr6_cell(task, Pose::Identity());
+  points.insert(points.find("  points:"), "  gripper: {close_time: 1}\n");
+  expect_input_error(points, "task.gripper", "only with pick and place");
 }
 
 void expect_input_error(const std::string& text, const std::string& field, const std::string& words) {

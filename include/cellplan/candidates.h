@@ -23,7 +23,7 @@ std::vector<Eigen::VectorXd> sequence_configurations(const ConfigurationGraph& g
 
 /// One sequence of Γ_L timed as the cell says.
 TimingResult time_sequence(const Cell& cell, const ConfigurationGraph& graph, const std::vector<int>& sequence,
-                           TimingDetail detail = TimingDetail::kFull);
+                           TimingDetail detail = TimingDetail::kFull, const MotionStops* stops = nullptr);
 
 struct CandidateSelection {
   std::vector<CandidateTiming> candidates;  ///< in the order timed
@@ -38,6 +38,7 @@ struct CandidateSelection {
 /// timed slower than the best is reported without its edges being checked; only a
 /// faster one is collision-checked (cached in the graph) and may win.
 CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& graph, const MinPathResult& minpath,
-                                    std::optional<int> start, const EdgeMetric& metric, FeasibilityChecker* checker);
+                                    std::optional<int> start, const EdgeMetric& metric, FeasibilityChecker* checker,
+                                    const MotionStops* stops = nullptr);
 
 }  // namespace cellplan

@@ -110,6 +110,9 @@ struct Cell {
   /// is sampled at these angles (rad) and MINPATH chooses it with the configuration.
   std::vector<double> free_axis_angles;
   std::optional<Eigen::VectorXd> start;  ///< the robot's current joint vector
+  /// task.part: the part carried from the pick to the place, its mass properties in the
+  /// guided (TCP) frame; it weighs in the dynamics and the torque limits in between.
+  std::optional<Inertial> part;
   PlannerOptions planner;
 };
 

@@ -18,6 +18,9 @@ Json plan_to_json(const Cell& cell, const Plan& plan);
 /// power1..powern (joint torque · q̇), one row per output sample.
 std::string trajectory_csv(const Cell& cell, const Plan& plan);
 
+/// events.csv: the gripper actions (t, event close|open, point, duration), when the task has them.
+std::string events_csv(const Cell& cell, const Plan& plan);
+
 /// Writes DIR/trajectory.csv and DIR/plan.json, each atomically, creating DIR.
 /// The files of a plan into an output folder: plan.json always, trajectory.csv when the
 /// plan succeeded, and the report.

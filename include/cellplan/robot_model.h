@@ -135,6 +135,10 @@ void place_base(RobotModel& model, const Pose& X_WB);
 /// names `<name>` and `<name>_tcp` must be new (InputError otherwise).
 int attach_tool(RobotModel& model, const ToolDescription& tool);
 
+/// The model with a rigid body (mass properties in `link`'s frame, inertia about its
+/// own centre of mass) fixed to `link`: the link's inertial becomes the combined one.
+RobotModel with_payload(const RobotModel& model, int link, const Inertial& body);
+
 /// Max group dof supported by the fixed-size ELMO workspace.
 constexpr int kMaxGroupDof = 12;
 

@@ -36,6 +36,10 @@ struct TaskPoint {
   std::string label;    ///< optional name from the cell file (default P1, P2, ...)
 };
 
+/// What the gripper does at a support point: the robot stops there for it.
+enum class GripperAction { kNone, kGrasp, kRelease };
+const char* to_string(GripperAction action);  ///< "close", "open", "none"
+
 struct SupportPoint {
   double lambda = 0.0;  ///< curve parameter in [0, 1]; given points at k/M
   TaskPoint point;
@@ -46,6 +50,10 @@ struct SupportPoint {
   /// at this point. C there is the guided frame's trace of the joint path.
   std::optional<Eigen::VectorXd> trace_q;
   std::string label;      ///< "P1", "P2", ... or the cell's label; "I1", ... inserted; "C1.1", ... proposed
+  /// A pick (grasp) or place (release) with a gripper or a part: the motion comes to
+  /// rest here for `dwell` seconds.
+  GripperAction action = GripperAction::kNone;
+  double dwell = 0.0;
 };
 
 /// The point d metres behind p along the hand's approach axis z_T (the pose from

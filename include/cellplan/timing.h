@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,6 +21,27 @@ namespace cellplan {
 
 using TimingMethod = TimingOptions::Method;
 const char* to_string(TimingMethod method);
+
+/// A gripper action in the timed motion: the robot rests at `label` from `time` for
+/// `duration` seconds.
+struct TimedEvent {
+  double time = 0.0, duration = 0.0;
+  GripperAction action = GripperAction::kNone;
+  std::string label;
+};
+
+/// Where a timed motion comes to rest: the support points (indices into the sequence,
+/// increasing) with a gripper action, each for its dwell. Between a grasp and the next
+/// release the part is carried: those segments are timed, and their torques computed,
+/// on `carrying` (the cell with the part on the TCP; null: the part weighs nothing).
+struct MotionStops {
+  std::vector<int> index;
+  std::vector<double> dwell;
+  std::vector<GripperAction> action;
+  std::vector<std::string> label;
+  const Cell* carrying = nullptr;
+  bool empty() const { return index.empty(); }
+};
 
 /// A timed configuration sequence.
 struct TimingResult {
@@ -48,6 +70,10 @@ struct TimingResult {
   double slowdown = 1.0;
   bool rest_to_rest = true;  ///< false: velocity limits only, ṡ jumps at the ends (kinematic optimum)
   double jerk_window = 0.0, jerk_free_duration = 0.0;
+  // Stops (gripper actions): the motion is timed in segments at rest at both ends.
+  std::vector<TimedEvent> events;
+  std::vector<std::pair<double, double>> carrying;  ///< time intervals with the part on the TCP
+  int segments = 1;
 };
 
 enum class TimingDetail {
@@ -60,9 +86,13 @@ enum class TimingDetail {
 /// The limits the cell imposes on the timing of its planning group.
 PathLimits path_limits(const Cell& cell);
 
-/// Times `configurations` (group coordinates, one per support point) as the cell says.
+/// Times `configurations` (group coordinates, one per support point) as the cell says;
+/// with stops, segment by segment, each at rest at both ends, the dwells between.
 TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::VectorXd>& configurations,
-                                 TimingDetail detail);
+                                 TimingDetail detail, const MotionStops* stops = nullptr);
+
+/// The cell with task.part on the guided frame (the model's TCP link carries its mass).
+Cell cell_with_part(const Cell& cell);
 
 /// The time at which a topp motion reaches path parameter s (linear between the
 /// profile's samples; exact at them).

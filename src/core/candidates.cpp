@@ -31,8 +31,8 @@ std::vector<Eigen::VectorXd> sequence_configurations(const ConfigurationGraph& g
 }
 
 TimingResult time_sequence(const Cell& cell, const ConfigurationGraph& graph, const std::vector<int>& sequence,
-                           TimingDetail detail) {
-  return time_configurations(cell, sequence_configurations(graph, sequence), detail);
+                           TimingDetail detail, const MotionStops* stops) {
+  return time_configurations(cell, sequence_configurations(graph, sequence), detail, stops);
 }
 
 namespace {
@@ -46,7 +46,8 @@ struct Proposal {
 }  // namespace
 
 CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const MinPathResult& minpath,
-                                    std::optional<int> start, const EdgeMetric& metric, FeasibilityChecker* checker) {
+                                    std::optional<int> start, const EdgeMetric& metric, FeasibilityChecker* checker,
+                                    const MotionStops* stops) {
   const PlannerOptions& opt = cell.planner;
   const ConfigurationGraph& graph = fg.graph;
   const bool timed = opt.selection == Selection::kTimed;
@@ -105,7 +106,7 @@ CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const M
   auto time_all = [&](const std::vector<const Proposal*>& todo) {
     std::vector<TimingResult> out(todo.size());
     parallel_for(todo.size(), threads, [&](std::size_t begin, std::size_t end, int) {
-      for (std::size_t i = begin; i < end; ++i) out[i] = time_sequence(cell, graph, todo[i]->sequence, TimingDetail::kRanking);
+      for (std::size_t i = begin; i < end; ++i) out[i] = time_sequence(cell, graph, todo[i]->sequence, TimingDetail::kRanking, stops);
     });
     return out;
   };

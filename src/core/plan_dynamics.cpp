@@ -16,6 +16,15 @@ void trajectory_dynamics(const Cell& cell, const TimingResult& timing, Trajector
   const DynamicsOptions& opt = cell.planner.dynamics;
   const Eigen::VectorXd ratios = opt.gear_ratios.size() == n ? opt.gear_ratios : Eigen::VectorXd::Ones(n);
   RneaData data(model);
+  // While the part is carried, the TCP link carries its mass too.
+  const RobotModel loaded = cell.part ? with_payload(model, group.tool_link, *cell.part) : model;
+  RneaData loaded_data(loaded);
+  auto carried_at = [&](double t) {
+    for (const auto& [t0, t1] : timing.carrying) {
+      if (t >= t0 && t < t1) return true;  // from the closed gripper until it has opened
+    }
+    return false;
+  };
   Eigen::VectorXd q, qd, qdd;
   Eigen::VectorXd Q = group.q_home, Qd = Eigen::VectorXd::Zero(model.dof), Qdd = Eigen::VectorXd::Zero(model.dof);
   auto joint_torque = [&](double t) -> Eigen::VectorXd {
@@ -26,7 +35,9 @@ void trajectory_dynamics(const Cell& cell, const TimingResult& timing, Trajector
       Qd[qi] = qd[i];
       Qdd[qi] = qdd[i];
     }
-    const Eigen::VectorXd& full = inverse_dynamics_rnea(model, Q, Qd, Qdd, opt.gravity, data);
+    const bool carried = cell.part && carried_at(t);
+    const Eigen::VectorXd& full = carried ? inverse_dynamics_rnea(loaded, Q, Qd, Qdd, opt.gravity, loaded_data)
+                                          : inverse_dynamics_rnea(model, Q, Qd, Qdd, opt.gravity, data);
     Eigen::VectorXd tau(n);
     for (int i = 0; i < n; ++i) tau[i] = full[group.q_indices[static_cast<std::size_t>(i)]];
     return tau;

@@ -59,6 +59,24 @@ class StageClock {
 
 }  // namespace
 
+namespace {
+
+MotionStops motion_stops(const std::vector<SupportPointResult>& points, const Cell* carrying) {
+  MotionStops stops;
+  stops.carrying = carrying;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const SupportPoint& p = points[k].point;
+    if (p.action == GripperAction::kNone) continue;
+    stops.index.push_back(static_cast<int>(k));
+    stops.dwell.push_back(p.dwell);
+    stops.action.push_back(p.action);
+    stops.label.push_back(p.label);
+  }
+  return stops;
+}
+
+}  // namespace
+
 Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   Plan plan;
   StageClock clock;
@@ -88,6 +106,8 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   };
   FeasibleGraph fg;
   MotionCheckResult motion;
+  std::optional<Cell> carrying;  // the cell with task.part on the TCP
+  if (cell.part) carrying = cell_with_part(cell);
   for (;;) {
     // An inserted point can be unreachable: C itself leaves the workspace there.
     if (std::vector<std::string> u = unreachable_points(plan.points); !u.empty()) {
@@ -122,9 +142,11 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
         continue;
       }
     }
-    // The timed selection, then the chosen sequence timed in full.
+    // The timed selection, then the chosen sequence timed in full (stopping for the
+    // gripper at the pick and the place).
+    const MotionStops stops = motion_stops(plan.points, carrying ? &*carrying : nullptr);
     const CandidateSelection sel = clock.time("time_scaling", [&] {
-      return select_candidate(cell, fg, plan.minpath, plan.start_index, metric, checker);
+      return select_candidate(cell, fg, plan.minpath, plan.start_index, metric, checker, &stops);
     });
     plan.candidates = sel.candidates;
     plan.candidates_pruned = sel.pruned;
@@ -135,7 +157,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     }
     const CandidateTiming& chosen = sel.candidates[static_cast<std::size_t>(sel.chosen)];
     plan.path = MinPathResult{true, chosen.sequence, chosen.path_cost};
-    plan.timing = clock.time("time_scaling", [&] { return time_sequence(cell, fg.graph, chosen.sequence, TimingDetail::kFull); });
+    plan.timing = clock.time("time_scaling", [&] { return time_sequence(cell, fg.graph, chosen.sequence, TimingDetail::kFull, &stops); });
     if (!plan.timing->ok) {
       fail(PlanStatus::kNoSequence, {timing_failed({plan.timing->message})});
       break;

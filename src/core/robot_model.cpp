@@ -87,6 +87,24 @@ void place_base(RobotModel& model, const Pose& X_WB) {
   base.inertial.I_Com_L = X_WB.linear() * base.inertial.I_Com_L * X_WB.linear().transpose();
 }
 
+RobotModel with_payload(const RobotModel& model, int link, const Inertial& body) {
+  RobotModel out = model;
+  Inertial& a = out.links[static_cast<std::size_t>(link)].inertial;
+  const double m = a.mass + body.mass;
+  if (!(m > 0)) return out;
+  const Eigen::Vector3d c = (a.mass * a.p_LCom + body.mass * body.p_LCom) / m;
+  // Parallel axes: each body's inertia moved from its own centre of mass to the joint one.
+  auto moved = [&](const Inertial& b) {
+    const Eigen::Vector3d d = b.p_LCom - c;
+    return Eigen::Matrix3d(b.I_Com_L + b.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+  };
+  const Eigen::Matrix3d I = moved(a) + moved(body);
+  a.mass = m;
+  a.p_LCom = c;
+  a.I_Com_L = I;
+  return out;
+}
+
 int attach_tool(RobotModel& model, const ToolDescription& tool) {
   const std::string tcp_name = tool.name + "_tcp";
   for (const std::string& n : {tool.name, tcp_name}) {

@@ -7,6 +7,10 @@
 
 namespace cellplan {
 
+const char* to_string(GripperAction action) {
+  return action == GripperAction::kGrasp ? "close" : action == GripperAction::kRelease ? "open" : "none";
+}
+
 Eigen::Matrix3d hand_angle_rotation(double theta, double chi) {
   return (Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) *
           Eigen::AngleAxisd(M_PI - chi, Eigen::Vector3d::UnitY()))

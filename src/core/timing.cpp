@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
+#include "cellplan/dynamics.h"
 #include "cellplan/error.h"
 #include "cellplan/resource_limits.h"
 #include "cellplan/time_scaling.h"
@@ -51,7 +53,9 @@ TimingResult sotos(const Cell& cell, const std::vector<Eigen::VectorXd>& q) {
 
 }  // namespace
 
-TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::VectorXd>& q, TimingDetail detail) {
+namespace {
+
+TimingResult time_segment(const Cell& cell, const std::vector<Eigen::VectorXd>& q, TimingDetail detail) {
   if (cell.planner.timing.method == TimingMethod::kSotos) return sotos(cell, q);
   TimingResult r;
   r.method = TimingMethod::kTopp;
@@ -97,6 +101,193 @@ TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::Vect
   r.profile_s = std::move(t.profile_s);
   r.profile_t = std::move(t.profile_t);
   r.path = std::move(jp.path);
+  return r;
+}
+
+}  // namespace
+
+Cell cell_with_part(const Cell& cell) {
+  Cell c = cell;
+  if (cell.part) c.robot = with_payload(cell.robot, cell.group.tool_link, *cell.part);
+  return c;
+}
+
+namespace {
+
+/// A constant piece: the robot at rest at q for `duration`.
+void append_rest(Trajectory& out, const Eigen::VectorXd& q, double duration) {
+  const double t0 = out.t.empty() ? 0.0 : out.t.back();
+  if (out.t.empty()) out.t.push_back(0.0);
+  out.t.push_back(t0 + duration);
+  for (int a = 0; a < out.dof; ++a) {
+    out.coefficients.push_back(q[a]);
+    for (int i = 1; i < out.order; ++i) out.coefficients.push_back(0.0);
+  }
+}
+
+/// Appends the pieces of `seg` shifted to start at the end of `out` (coefficients padded
+/// to out.order).
+void append_pieces(Trajectory& out, const Trajectory& seg) {
+  const double t0 = out.t.empty() ? 0.0 : out.t.back();
+  if (out.t.empty()) out.t.push_back(0.0);
+  for (int k = 0; k < seg.num_pieces(); ++k) {
+    out.t.push_back(t0 + seg.t[static_cast<std::size_t>(k) + 1]);
+    for (int a = 0; a < seg.dof; ++a) {
+      const double* c = seg.coeffs(k, a);
+      for (int i = 0; i < out.order; ++i) out.coefficients.push_back(i < seg.order ? c[i] : 0.0);
+    }
+  }
+}
+
+Eigen::VectorXd max_of(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  if (a.size() == 0) return b;
+  if (b.size() == 0) return a;
+  return a.cwiseMax(b);
+}
+
+}  // namespace
+
+TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::VectorXd>& q, TimingDetail detail,
+                                 const MotionStops* stops) {
+  if (!stops || stops->empty() || q.size() < 2) return time_segment(cell, q, detail);
+  // Segments between the stops (and the ends), each timed at rest at both ends; one
+  // after a grasp and before the release on the cell with the part.
+  std::vector<std::size_t> bounds{0};
+  for (int k : stops->index) {
+    if (k > 0 && static_cast<std::size_t>(k) + 1 < q.size()) bounds.push_back(static_cast<std::size_t>(k));
+  }
+  bounds.push_back(q.size() - 1);
+  auto stop_at = [&](std::size_t k) -> int {
+    for (std::size_t i = 0; i < stops->index.size(); ++i) {
+      if (static_cast<std::size_t>(stops->index[i]) == k) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  TimingResult r;
+  r.method = cell.planner.timing.method;
+  r.segments = static_cast<int>(bounds.size()) - 1;
+  // Time the segments (the part is carried after a grasp, until a release).
+  std::vector<TimingResult> seg;
+  std::vector<bool> carried;
+  bool carrying = false;
+  auto pass = [&](std::size_t k) {
+    const int i = stop_at(k);
+    if (i < 0) return;
+    if (stops->action[static_cast<std::size_t>(i)] == GripperAction::kGrasp) carrying = true;
+    if (stops->action[static_cast<std::size_t>(i)] == GripperAction::kRelease) carrying = false;
+  };
+  pass(0);
+  for (std::size_t b = 0; b + 1 < bounds.size(); ++b) {
+    const std::size_t k0 = bounds[b], k1 = bounds[b + 1];
+    const std::vector<Eigen::VectorXd> part(q.begin() + static_cast<std::ptrdiff_t>(k0), q.begin() + static_cast<std::ptrdiff_t>(k1) + 1);
+    const Cell& on = carrying && stops->carrying ? *stops->carrying : cell;
+    carried.push_back(carrying);
+    seg.push_back(time_segment(on, part, detail));
+    TimingResult& sr = seg.back();
+    for (const std::string& note : sr.notes) {
+      if (std::find(r.notes.begin(), r.notes.end(), note) == r.notes.end()) r.notes.push_back(note);
+    }
+    if (!sr.ok) {
+      r.ok = false;
+      r.message = "the segment from support point " + std::to_string(k0 + 1) + " to " + std::to_string(k1 + 1) + ": " + sr.message;
+      return r;
+    }
+    pass(k1);
+  }
+  // At every stop the drives hold the arm (with the part while it is held) at rest for
+  // the dwell: a drive too weak for that is a diagnosis, not a slower motion.
+  if (cell.planner.dynamics.drive_moment_limits) {
+    const Eigen::VectorXd& limit = *cell.planner.dynamics.drive_moment_limits;
+    const DynamicsOptions& d = cell.planner.dynamics;
+    for (std::size_t i = 0; i < stops->index.size(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(stops->index[i]);
+      if (k >= q.size()) continue;
+      const bool holding = stops->carrying && stops->action[i] == GripperAction::kRelease;
+      const Cell& on = holding ? *stops->carrying : cell;
+      RneaData data(on.robot);
+      Eigen::VectorXd Q = on.group.to_full(q[k]);
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Q.size());
+      const Eigen::VectorXd g = inverse_dynamics_rnea(on.robot, Q, zero, zero, d.gravity, data);
+      for (int a = 0; a < on.group.dof(); ++a) {
+        const double ratio = d.gear_ratios.size() == on.group.dof() ? d.gear_ratios[a] : 1.0;
+        const double m = std::abs(g[on.group.q_indices[static_cast<std::size_t>(a)]]) / ratio;
+        if (m > limit[a] * (1 + 1e-9)) {
+          std::ostringstream msg;
+          msg << "at " << stops->label[i] << " the drive of " << on.group.joint_names[static_cast<std::size_t>(a)]
+              << " cannot hold the arm" << (holding ? " with the part" : "") << " at rest: it needs " << m
+              << " N·m, its limit is " << limit[a] << " N·m";
+          r.ok = false;
+          r.message = msg.str();
+          return r;
+        }
+      }
+    }
+  }
+  // Assemble: rest, segment, rest, ...
+  const int n = static_cast<int>(q.front().size());
+  r.trajectory.dof = n;
+  r.trajectory.order = 1;
+  for (const TimingResult& sr : seg) r.trajectory.order = std::max(r.trajectory.order, sr.trajectory.order);
+  double s_offset = 0;  // the phase planes side by side along s
+  double carry_from = 0;
+  auto rest = [&](std::size_t k, bool carried_before, bool carried_after) {
+    const int i = stop_at(k);
+    if (i < 0) return;
+    const double dwell = stops->dwell[static_cast<std::size_t>(i)];
+    const double t = r.duration;
+    r.events.push_back({t, dwell, stops->action[static_cast<std::size_t>(i)], stops->label[static_cast<std::size_t>(i)]});
+    if (!carried_before && carried_after) carry_from = t + dwell;        // once the gripper has closed
+    if (carried_before && !carried_after) r.carrying.emplace_back(carry_from, t + dwell);  // until it has opened
+    if (dwell > 0) {
+      if (detail == TimingDetail::kFull) append_rest(r.trajectory, q[k], dwell);
+      r.duration += dwell;
+      r.jerk_free_duration += dwell;
+    }
+  };
+  for (std::size_t b = 0; b < seg.size(); ++b) {
+    const TimingResult& sr = seg[b];
+    if (b == 0) rest(bounds[0], false, carried[0]);
+    const double t0 = r.duration;
+    if (detail == TimingDetail::kFull) append_pieces(r.trajectory, sr.trajectory);
+    const double tau0 = r.initial_time_scale.empty() ? 0.0 : r.initial_time_scale.back();
+    for (std::size_t i = b == 0 ? 0 : 1; i < sr.initial_time_scale.size(); ++i) r.initial_time_scale.push_back(tau0 + sr.initial_time_scale[i]);
+    // A support point's knot is when the robot arrives there (a dwell follows it).
+    if (b == 0) r.knot_of_support_point.push_back(0.0);
+    for (std::size_t i = 1; i < sr.knot_of_support_point.size(); ++i) r.knot_of_support_point.push_back(t0 + sr.knot_of_support_point[i]);
+    for (double t : sr.profile_t) r.profile_t.push_back(t0 + t);
+    for (double x : sr.profile_s) r.profile_s.push_back(s_offset + x);
+    for (ActiveLimit a : sr.active) {
+      a.s0 += s_offset;
+      a.s1 += s_offset;
+      a.t0 += t0;
+      a.t1 += t0;
+      r.active.push_back(a);
+    }
+    for (std::size_t i = 0; i < sr.phase.s.size(); ++i) {
+      r.phase.s.push_back(s_offset + sr.phase.s[i]);
+      r.phase.sd.push_back(sr.phase.sd[i]);
+      r.phase.sd_max.push_back(sr.phase.sd_max[i]);
+    }
+    if (sr.path) s_offset += sr.path->length();
+    r.max_velocity = max_of(r.max_velocity, sr.max_velocity);
+    r.max_acceleration = max_of(r.max_acceleration, sr.max_acceleration);
+    r.max_jerk = max_of(r.max_jerk, sr.max_jerk);
+    r.max_drive_moment = max_of(r.max_drive_moment, sr.max_drive_moment);
+    r.grid_intervals += sr.grid_intervals;
+    r.repairs += sr.repairs;
+    r.slowdown = std::max(r.slowdown, sr.slowdown);
+    r.rest_to_rest = r.rest_to_rest && sr.rest_to_rest;
+    r.jerk_window = std::max(r.jerk_window, sr.jerk_window);
+    r.jerk_free_duration += sr.jerk_free_duration > 0 ? sr.jerk_free_duration : sr.duration;
+    r.stretch_iterations += sr.stretch_iterations;
+    r.rescaled = r.rescaled || sr.rescaled;
+    r.duration += sr.duration;
+    rest(bounds[b + 1], carried[b], b + 1 < seg.size() ? carried[b + 1] : false);
+  }
+  if (carried.back() && stop_at(bounds.back()) < 0) r.carrying.emplace_back(carry_from, r.duration);  // held to the end
+  // Each segment ends at rest, so q̇ is continuous at the joins; q̈ generally is not.
+  r.acceleration_continuous = false;
+  if (detail == TimingDetail::kFull) r.max_jerk = derivative_maxima(r.trajectory).jerk;
   return r;
 }
 

@@ -241,6 +241,21 @@ class CellReader {
     return g;
   }
 
+  /// [ixx, iyy, izz, ixy, ixz, iyz] (kg·m²), checked to be the inertia of a body.
+  Eigen::Matrix3d inertia_tensor(const YAML::Node& node, const std::string& field) const {
+    const Eigen::VectorXd v = bounded_vector(node, field, 6, -kMaxInertia, kMaxInertia);
+    Eigen::Matrix3d I;
+    I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
+    const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+    const double tol = 1e-12 * std::max(1.0, e.cwiseAbs().maxCoeff());
+    if (e.minCoeff() < -tol || e[0] + e[1] < e[2] - tol) {
+      fail(node, field,
+           "is not the inertia of a body (principal moments " + format(e[0]) + ", " + format(e[1]) + ", " + format(e[2]) +
+               " must be non-negative and each at most the sum of the other two)");
+    }
+    return I;
+  }
+
   /// tool: {name, flange, tcp: {xyz, rpy}, mass, com, inertia, geometry: [...]}, all in
   /// the flange frame; inertia [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass.
   ToolDescription tool_description(const YAML::Node& node, const RobotModel& robot) const {
@@ -268,17 +283,7 @@ class CellReader {
     if (node["com"]) t.inertial.p_LCom = bounded_vector(node["com"], join(f, "com"), 3, -kMaxExtent, kMaxExtent);
     if (node["inertia"]) {
       if (!node["mass"]) fail(node["inertia"], join(f, "inertia"), "give the mass with the inertia");
-      const Eigen::VectorXd v = bounded_vector(node["inertia"], join(f, "inertia"), 6, -kMaxInertia, kMaxInertia);
-      Eigen::Matrix3d I;
-      I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
-      const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
-      const double tol = 1e-12 * std::max(1.0, e.cwiseAbs().maxCoeff());
-      if (e.minCoeff() < -tol || e[0] + e[1] < e[2] - tol) {
-        fail(node["inertia"], join(f, "inertia"),
-             "is not the inertia of a body (principal moments " + format(e[0]) + ", " + format(e[1]) + ", " + format(e[2]) +
-                 " must be non-negative and each at most the sum of the other two)");
-      }
-      t.inertial.I_Com_L = I;
+      t.inertial.I_Com_L = inertia_tensor(node["inertia"], join(f, "inertia"));
     }
     if (node["geometry"]) {
       const YAML::Node gs = node["geometry"];
@@ -426,7 +431,7 @@ class CellReader {
     // task
     const YAML::Node task = require(root, "", "task");
     check_keys(task, "task", {"coordinates", "orientation", "points", "start", "pick", "place", "via",
-                              "approach", "retreat", "free_axis"});
+                              "approach", "retreat", "free_axis", "gripper", "part"});
     const YAML::Node cn = require(task, "task", "coordinates");
     const std::string c = text(cn, "task.coordinates");
     if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
@@ -498,10 +503,39 @@ class CellReader {
         points.push_back(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates, cell.orientation));
       }
     }
-    for (const char* key : {"via", "approach", "retreat"}) {
+    for (const char* key : {"via", "approach", "retreat", "gripper", "part"}) {
       if (task[key] && !cell.pick_and_place) fail(task[key], join("task", key), "only with pick and place");
     }
     cell.support_points = make_support_points(cell.coordinates, cell.orientation, points);
+    if (task["gripper"] || task["part"]) {
+      // The robot stops at the pick and the place: the gripper closes, then opens.
+      double close_time = 0, open_time = 0;
+      if (task["gripper"]) {
+        const YAML::Node g = task["gripper"];
+        check_keys(g, "task.gripper", {"close_time", "open_time"});
+        if (g["close_time"]) close_time = bounded(g["close_time"], "task.gripper.close_time", 0.0, 60.0);
+        if (g["open_time"]) open_time = bounded(g["open_time"], "task.gripper.open_time", 0.0, 60.0);
+      }
+      for (SupportPoint& sp : cell.support_points) {
+        if (sp.label == "pick") {
+          sp.action = GripperAction::kGrasp;
+          sp.dwell = close_time;
+        } else if (sp.label == "place") {
+          sp.action = GripperAction::kRelease;
+          sp.dwell = open_time;
+        }
+      }
+    }
+    if (task["part"]) {
+      const YAML::Node pt = task["part"];
+      const std::string f = "task.part";
+      check_keys(pt, f, {"mass", "com", "inertia"});
+      Inertial part;
+      part.mass = bounded(require(pt, f, "mass"), join(f, "mass"), 0.0, kMaxMass);
+      if (pt["com"]) part.p_LCom = bounded_vector(pt["com"], join(f, "com"), 3, -kMaxExtent, kMaxExtent);
+      if (pt["inertia"]) part.I_Com_L = inertia_tensor(pt["inertia"], join(f, "inertia"));
+      cell.part = part;
+    }
     std::set<std::string> labels;
     for (std::size_t i = 0; i < cell.support_points.size() && !cell.pick_and_place; ++i) {
       if (!labels.insert(cell.support_points[i].label).second) {

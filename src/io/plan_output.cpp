@@ -208,6 +208,19 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       cands.push(o);
     }
     j.set("candidates", cands);
+    Json events = Json::array();
+    for (const TimedEvent& e : plan.timing->events) {
+      Json o = Json::object();
+      o.set("time", e.time);
+      o.set("event", to_string(e.action));
+      o.set("point", e.label);
+      o.set("duration", e.duration);
+      events.push(o);
+    }
+    j.set("events", events);
+    Json carried = Json::array();
+    for (const auto& [t0, t1] : plan.timing->carrying) carried.push(Json(Eigen::VectorXd(Eigen::Vector2d(t0, t1))));
+    j.set("part_carried", carried);
     j.set("candidates_pruned", plan.candidates_pruned);
     const DynamicsSummary& d = plan.dynamics;
     // Unknown masses (no inertials) or an unknown effort ("0"): null, never 0 N·m.
@@ -331,10 +344,23 @@ std::string trajectory_csv(const Cell& cell, const Plan& plan) {
   return out;
 }
 
+std::string events_csv(const Cell& cell, const Plan& plan) {
+  (void)cell;
+  std::string out = "t,event,point,duration\n";
+  if (!plan.timing) return out;
+  for (const TimedEvent& e : plan.timing->events) {
+    out += format_number(e.time) + "," + to_string(e.action) + "," + e.label + "," + format_number(e.duration) + "\n";
+  }
+  return out;
+}
+
 void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan) {
   out.add("plan.json", plan_to_json(cell, plan).dump());
   // The trajectory only when it is delivered: a failed plan (exit 1) leaves none.
   if (plan.status == PlanStatus::kSuccess && plan.timing) out.add("trajectory.csv", trajectory_csv(cell, plan));
+  if (plan.status == PlanStatus::kSuccess && plan.timing && !plan.timing->events.empty()) {
+    out.add("events.csv", events_csv(cell, plan));  // the gripper actions, beside the trajectory
+  }
   add_report(out, cell, plan);
 }
 

@@ -63,6 +63,7 @@ row(ft, ['cycle time [s]', fmt(f.cycle_time)]);
 row(ft, ['largest gain over the alternatives timed', f.gain_over_alternatives === null ? '—' : fmt(100 * f.gain_over_alternatives, 1) + ' %']);
 row(ft, ['minimum clearance [m]', fmt(f.min_clearance, 4) + (f.min_clearance_bodies ? ' (' + f.min_clearance_bodies + ')' : '')]);
 row(ft, ['support points inserted', String(f.insertions)]);
+(f.events || []).forEach(function (e) { row(ft, ['gripper ' + e.event + ' at ' + e.point + ' [s]', fmt(e.time, 3) + ' for ' + fmt(e.duration, 3)]); });
 if (f.peak_torque) R.joint_names.forEach(function (n, a) { row(ft, ['peak torque ' + n + ' [N·m] (limit)', fmt(f.peak_torque[a], 2) + ' (' + fmt(f.effort_limits[a], 1) + ')']); });
 Object.keys(f.timings_ms).forEach(function (k) { row(ft, ['planning time: ' + k + ' [ms]', fmt(f.timings_ms[k], 2)]); });
 var pt = document.getElementById('points');
