@@ -14,7 +14,14 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const std
   // Errors are located where the mesh is referenced (cell or URDF) when known.
   const std::string where = referenced_from.empty() ? path : referenced_from;
   check_input_file(path, kMaxMeshBytes, "mesh file", referenced_from, line, field);
-  Assimp::Importer importer;
+  // One importer per thread: building one registers every format's reader and every
+  // post-processing step, which costs more than reading a small mesh. Its scene is freed
+  // when this function returns, so nothing of one file survives into the next.
+  thread_local Assimp::Importer importer;
+  struct FreeScene {
+    Assimp::Importer& i;
+    ~FreeScene() { i.FreeScene(); }
+  } free_scene{importer};
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Keep a COLLADA file's own axes (robot meshes are Z-up; assimp would turn them Y-up),
   // as ROS's mesh loaders do; its <unit> still applies.
