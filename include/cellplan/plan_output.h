@@ -14,6 +14,9 @@ namespace cellplan {
 /// differs between two runs of the same cell and seed.
 Json plan_to_json(const Cell& cell, const Plan& plan);
 
+/// The gripper actions of a timed motion: [{time, event, point, duration}].
+Json events_to_json(const TimingResult& timing);
+
 /// trajectory.csv: t, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun (drive moments),
 /// power1..powern (joint torque · q̇), one row per output sample.
 std::string trajectory_csv(const Cell& cell, const Plan& plan);

@@ -12,6 +12,19 @@
 
 namespace cellplan {
 
+Json events_to_json(const TimingResult& timing) {
+  Json events = Json::array();
+  for (const TimedEvent& e : timing.events) {
+    Json o = Json::object();
+    o.set("time", e.time);
+    o.set("event", to_string(e.action));
+    o.set("point", e.label);
+    o.set("duration", e.duration);
+    events.push(o);
+  }
+  return events;
+}
+
 Json plan_to_json(const Cell& cell, const Plan& plan) {
   Json j = Json::object();
   j.set("cellplan", 1);
@@ -208,16 +221,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       cands.push(o);
     }
     j.set("candidates", cands);
-    Json events = Json::array();
-    for (const TimedEvent& e : plan.timing->events) {
-      Json o = Json::object();
-      o.set("time", e.time);
-      o.set("event", to_string(e.action));
-      o.set("point", e.label);
-      o.set("duration", e.duration);
-      events.push(o);
-    }
-    j.set("events", events);
+    j.set("events", events_to_json(*plan.timing));
     Json carried = Json::array();
     for (const auto& [t0, t1] : plan.timing->carrying) carried.push(Json(Eigen::VectorXd(Eigen::Vector2d(t0, t1))));
     j.set("part_carried", carried);

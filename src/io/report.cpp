@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cellplan/output_folder.h"
+#include "cellplan/plan_output.h"
 #include "cellplan/check_report.h"
 #include "cellplan/curve_deviation.h"
 #include "cellplan/forward_kinematics.h"
@@ -168,18 +169,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
   fig.set("gain_over_alternatives", plan.candidates.size() > 1 ? Json(best_gain) : Json());
   fig.set("peak_torque", plan.timing && cell.robot.dynamics_known ? Json(plan.dynamics.peak_torque) : Json());
   fig.set("effort_limits", Json(cell.group.limits.effort()));
-  Json events = Json::array();
-  if (plan.timing) {
-    for (const TimedEvent& e : plan.timing->events) {
-      Json o = Json::object();
-      o.set("time", e.time);
-      o.set("event", to_string(e.action));
-      o.set("point", e.label);
-      o.set("duration", e.duration);
-      events.push(o);
-    }
-  }
-  fig.set("events", events);
+  fig.set("events", plan.timing ? events_to_json(*plan.timing) : Json::array());
   fig.set("min_clearance", std::isfinite(plan.collision.min_clearance.distance) ? Json(plan.collision.min_clearance.distance) : Json());
   fig.set("min_clearance_bodies", plan.collision.min_clearance.body_a.empty() ? Json()
                                                                            : Json(plan.collision.min_clearance.body_a + " / " + plan.collision.min_clearance.body_b));
