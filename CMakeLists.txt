@@ -16,6 +16,7 @@ find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
@@ -68,6 +69,7 @@ add_library(cellplan_core
   src/core/planner.cpp
   src/core/workspace.cpp
   src/core/opw_kinematics.cpp
+  src/core/ur_kinematics.cpp
   src/generated/registry.cpp
   src/generated/paper_arm.cpp
 )
@@ -94,6 +96,7 @@ add_library(cellplan_io
   src/io/bench_report.cpp
   src/io/report.cpp
   src/io/report_html.cpp
+  src/io/controller_export.cpp
 )
 add_library(cellplan::io ALIAS cellplan_io)
 target_compile_features(cellplan_io PUBLIC cxx_std_17)
@@ -102,7 +105,7 @@ target_include_directories(cellplan_io PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_include_directories(cellplan_io PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(cellplan_io PUBLIC cellplan_core
-  PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp)
+  PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp nlohmann_json::nlohmann_json)
 cellplan_warnings(cellplan_io)
 
 # ---- collision: FCL ------------------------------------------------------

@@ -12,6 +12,9 @@ robot:
   # OPW parameters of the KR 6 R700 sixx (checked against the URDF when the cell loads).
   ik: {solver: opw, a1: 0.025, a2: -0.035, b: 0.0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080,
        offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}
+  # The URDF's joint values are the KR C4's axis values (ROS-Industrial's convention), in degrees
+  # on the controller: cellplan export --format krl|csv writes them as they are.
+  controller: {vendor: kuka}
 objects:
   - name: table            # the parts table, its top at z = 0.30
     box: [0.30, 0.30, 0.02]

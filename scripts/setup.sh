@@ -14,6 +14,7 @@ PACKAGES=(
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libginac-dev
   liborocos-kdl-dev
+  nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libjs-three chromium

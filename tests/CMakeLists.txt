@@ -32,6 +32,8 @@ set(CELLPLAN_TESTS
   workspace_test
   report_test
   opw_test
+  ur_kinematics_test
+  export_test
   dynamics_test
   cli_test
   hostile_input_test
@@ -44,6 +46,8 @@ foreach(t ${CELLPLAN_TESTS})
   gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 endforeach()
 add_dependencies(cli_test cellplan)
+add_dependencies(export_test cellplan)
+target_link_libraries(export_test PRIVATE cellplan_collision cellplan_curves)
 add_dependencies(timing_test cellplan)
 add_dependencies(hostile_input_test cellplan)
 target_link_libraries(hostile_input_test PRIVATE cellplan_collision)

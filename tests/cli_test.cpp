@@ -89,7 +89,7 @@ TEST_F(Cli, PlansThePaperCell) {
   // Exactly the run's files and its manifest; no temporary file or folder is left behind.
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(out)) files.insert(e.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{".cellplan-output", "plan.json", "trajectory.csv", "report.html", "report_data.js",
+  EXPECT_EQ(files, (std::set<std::string>{".cellplan-output", "plan.json", "trajectory.csv", "trajectory.json", "report.html", "report_data.js",
                                           "three.min.js", "OrbitControls.js"}));
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path())) {
     EXPECT_EQ(e.path().filename().string().find(".cellplan-tmp-"), std::string::npos) << e.path();

@@ -91,6 +91,21 @@ struct PlannerOptions {
 };
 
 /// Everything a plan needs, loaded and validated (see cell_loader.h).
+/// robot.controller: how the robot's own controller numbers and measures its axes, for
+/// the controller programs and streams (controller_export.h). The controller's axis i is
+/// sign_i · q_i + offset_i (rad) of the URDF's joint values, then, with j23_coupled (an
+/// ABB arm with a parallel linkage whose URDF models it as a serial chain, as
+/// ROS-Industrial's abb_driver does), axis 3 += axis 2; the controller shows degrees
+/// (ABB, KUKA) or radians (UR).
+struct ControllerConvention {
+  std::string vendor;  ///< "ur", "abb" or "kuka"
+  std::string model;   ///< ur: "e-series" (500 Hz) or "cb3" (125 Hz); abb: "irc5"; kuka: "krc4"
+  Eigen::VectorXd signs, offsets;
+  bool j23_coupled = false;
+  /// The gripper's output: UR digital_out number, ABB signal name, KUKA $OUT index.
+  std::string gripper_output;
+};
+
 struct Cell {
   std::string name;
   std::string file;  ///< the cell file, for messages
@@ -113,6 +128,7 @@ struct Cell {
   /// task.part: the part carried from the pick to the place, its mass properties in the
   /// guided (TCP) frame; it weighs in the dynamics and the torque limits in between.
   std::optional<Inertial> part;
+  std::optional<ControllerConvention> controller;  ///< robot.controller
   PlannerOptions planner;
 };
 

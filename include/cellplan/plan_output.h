@@ -17,6 +17,11 @@ Json plan_to_json(const Cell& cell, const Plan& plan);
 /// The gripper actions of a timed motion: [{time, event, point, duration}].
 Json events_to_json(const TimingResult& timing);
 
+/// trajectory.json: the delivered motion exactly, as its piecewise polynomials
+/// (trajectory.h): {dof, joint_names, order, knots t_0..t_M, coefficients (piece-major,
+/// then joint, `order` per joint, in powers of t − t_k)}; numbers round-trip exactly.
+Json trajectory_to_json(const Cell& cell, const Trajectory& trajectory);
+
 /// trajectory.csv: t, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun (drive moments),
 /// power1..powern (joint torque · q̇), one row per output sample.
 std::string trajectory_csv(const Cell& cell, const Plan& plan);

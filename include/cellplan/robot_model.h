@@ -14,6 +14,7 @@
 #include "cellplan/frames.h"
 #include "cellplan/joint_limits.h"
 #include "cellplan/opw_kinematics.h"
+#include "cellplan/ur_kinematics.h"
 
 namespace cellplan {
 
@@ -104,6 +105,9 @@ struct PlanningGroup {
   /// OPW parameters of a six-axis arm whose tool link is the OPW flange (verified
   /// against the URDF by the cell loader): ELMO then uses the analytic solver.
   std::optional<OpwParameters> opw;
+  /// Denavit–Hartenberg parameters of a Universal Robots arm whose tool link is its
+  /// flange (verified likewise): ELMO then uses the UR closed form.
+  std::optional<UrParameters> ur;
   std::vector<int> chain_joints;  ///< joint indices from root to tool (fixed included)
   std::vector<int> q_indices;     ///< model q index of each group coordinate
   std::vector<std::string> joint_names;

@@ -1,8 +1,10 @@
 // cellplan command line: a thin layer over the library.
 //   cellplan plan CELL --out DIR [--metric time|energy] [--seed N] [--quiet]
 //   cellplan check CELL [--json] [--metric ...] [--seed N]
+//   cellplan export PLAN_DIR --format urscript|rapid|krl|csv [--period S] [--program servoj|movej] --out FILE
 // Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input,
 // 3 internal error (out of memory, a bug): not the input's fault.
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <new>
@@ -18,6 +20,7 @@
 #include "cellplan/cell_loader.h"
 #include "cellplan/check_report.h"
 #include "cellplan/collision_scene.h"
+#include "cellplan/controller_export.h"
 #include "cellplan/error.h"
 #include "cellplan/plan_output.h"
 #include "cellplan/planner.h"
@@ -36,7 +39,12 @@ constexpr int kOk = 0, kNotPlanned = 1, kBadInput = 2, kInternalError = 3;
 const char* kUsage =
     "usage: cellplan <command> CELL [options]\n"
     "commands:\n"
-    "  plan CELL --out DIR   plan the cell; writes DIR/plan.json and DIR/trajectory.csv\n"
+    "  plan CELL --out DIR [--export FORMAT]\n"
+    "                        plan the cell; writes DIR/plan.json, DIR/trajectory.csv and .json, the report;\n"
+    "                        --export also writes the controller program into DIR (see export)\n"
+    "  export PLAN_DIR --format urscript|rapid|krl|csv --out FILE [--period S] [--program servoj|movej]\n"
+    "                        the planned motion as a controller program or a fixed-rate joint stream\n"
+    "                        (docs/export.md); krl writes FILE.src and FILE.dat\n"
     "  check CELL [--json]   deployment verdict: reachability, collisions, margins, cycle time\n"
     "  bench CELL [--repeat N] [--json] [--ompl-log FILE [--ompl-runs N] [--ompl-time S]]\n"
     "                        the whole plan N times (default 10): median/min/max per stage;\n"
@@ -66,6 +74,9 @@ struct Args {
   int samples = 50000;
   std::string link;
   std::string format = "text", name;
+  std::optional<std::string> export_format;
+  double period = 0;
+  std::string program = "servoj";
   std::string ompl_log;
   int ompl_runs = 10;
   double ompl_time = 1.0;
@@ -97,10 +108,19 @@ Args parse_args(int argc, char** argv) {
     } else if (s == "--quiet") a.quiet = true;
     else if (s == "--json") a.json = true;
     else if (s == "--symbols") a.symbols = true;
-    else if (s == "--format") {
-      a.format = value(s);
-      if (a.format != "text" && a.format != "latex" && a.format != "cpp") {
-        throw cellplan::InputError("", 0, "--format", "expected text, latex or cpp, got '" + a.format + "'");
+    else if (s == "--format") a.format = value(s);
+    else if (s == "--export") a.export_format = value(s);
+    else if (s == "--program") {
+      a.program = value(s);
+      if (a.program != "servoj" && a.program != "movej") {
+        throw cellplan::InputError("", 0, "--program", "expected servoj or movej, got '" + a.program + "'");
+      }
+    } else if (s == "--period") {
+      const std::string v = value(s);
+      char* end = nullptr;
+      a.period = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(a.period >= 1e-4 && a.period <= 1.0)) {
+        throw cellplan::InputError("", 0, s, "expected a period from 0.0001 to 1 s, got '" + v + "'");
       }
     } else if (s == "--name") a.name = value(s);
     else if (s == "--link") a.link = value(s);
@@ -130,17 +150,85 @@ Args parse_args(int argc, char** argv) {
     } else if (!s.empty() && s[0] == '-') throw cellplan::InputError("", 0, s, "unknown option");
     else positional.push_back(s);
   }
-  if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file");
+  if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file (export: a plan folder)");
   a.command = positional[0];
   a.cell = positional[1];
   if (a.command != "plan" && a.command != "check" && a.command != "bench" && a.command != "equations" &&
-      a.command != "workspace") {
+      a.command != "workspace" && a.command != "export") {
     throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
+  }
+  if (a.command == "equations" && a.format != "text" && a.format != "latex" && a.format != "cpp") {
+    throw cellplan::InputError("", 0, "--format", "expected text, latex or cpp, got '" + a.format + "'");
+  }
+  if (a.command == "export") {
+    if (a.format == "text") throw cellplan::InputError("", 0, "--format", "export needs --format urscript|rapid|krl|csv");
+    (void)cellplan::parse_export_format(a.format);
+    if (a.out.empty()) throw cellplan::InputError("", 0, "--out", "export needs --out FILE");
+  }
+  if (a.export_format) {
+    if (a.command != "plan") throw cellplan::InputError("", 0, "--export", "only with plan");
+    try {
+      (void)cellplan::parse_export_format(*a.export_format);
+    } catch (const cellplan::InputError& e) {
+      throw cellplan::InputError("", 0, "--export", e.message());
+    }
   }
   if ((a.command == "plan" || a.command == "workspace") && a.out.empty()) {
     throw cellplan::InputError("", 0, "--out", a.command + " needs --out DIR");
   }
   return a;
+}
+
+/// A program name the controllers accept: letters, digits and _, starting with a letter,
+/// at most 24 characters (KRL's limit; RAPID and URScript allow more).
+std::string program_name(const std::string& text) {
+  std::string s;
+  for (char c : text) s += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(static_cast<unsigned char>(c))) : '_';
+  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) s = "p_" + s;
+  if (s.size() > 24) s.resize(24);
+  return s;
+}
+
+cellplan::ExportOptions export_options(const Args& args, const std::string& format, const std::string& name) {
+  cellplan::ExportOptions eo;
+  eo.format = cellplan::parse_export_format(format);
+  eo.period = args.period;
+  eo.urscript_movej = args.program == "movej";
+  eo.name = name;
+  return eo;
+}
+
+/// cellplan export PLAN_DIR --format F --out FILE: nothing is written unless every file is
+/// complete and every check has passed.
+int run_export(const Args& args) {
+  namespace fs = std::filesystem;
+  const fs::path out(args.out);
+  std::error_code ec;
+  if (fs::is_directory(out, ec)) throw cellplan::InputError("", 0, "--out", "'" + args.out + "' is a folder; give a file name");
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) throw cellplan::InputError("", 0, "--out", "folder '" + parent.string() + "' does not exist");
+  const cellplan::ExportFormat format = cellplan::parse_export_format(args.format);
+  if (format == cellplan::ExportFormat::kKrl && out.extension() != ".src") {
+    throw cellplan::InputError("", 0, "--out", "a KRL program is NAME.src (NAME.dat is written beside it), got '" + args.out + "'");
+  }
+  const std::string stem = out.stem().string();
+  const std::string name = program_name(stem);
+  if (format == cellplan::ExportFormat::kKrl && name != stem) {
+    throw cellplan::InputError("", 0, "--out", "KRL names the program after its file: '" + stem +
+                                                   "' is not one (lower-case letters, digits and _, a letter first, at most 24)");
+  }
+  const cellplan::PlannedMotion motion = cellplan::read_plan_folder(args.cell);
+  const std::vector<cellplan::ExportedFile> files = cellplan::export_motion(motion, export_options(args, args.format, name));
+  for (auto it = files.rbegin(); it != files.rend(); ++it) {  // KRL: the .dat before the .src that uses it
+    fs::path path = out;
+    if (files.size() > 1) path.replace_extension(it->extension);
+    cellplan::write_file_atomically(path.string(), it->content);
+  }
+  if (!args.quiet) {
+    std::cout << "exported " << motion.cell << " (" << cellplan::to_string(format) << ", cycle " << motion.duration << " s) to "
+              << args.out << (files.size() > 1 ? " and its .dat" : "") << "\n";
+  }
+  return kOk;
 }
 
 }  // namespace
@@ -160,6 +248,7 @@ int main(int argc, char** argv) {
       if (std::string(fault) == "out_of_memory") throw std::bad_alloc();
       if (std::string(fault) == "internal") throw std::logic_error("fault injected by CELLPLAN_FAULT");
     }
+    if (args.command == "export") return run_export(args);
     // The output folder is checked before any work: a bad --out is bad input.
     std::optional<cellplan::OutputFolder> out;
     if (args.command == "plan" || args.command == "workspace") out.emplace(args.out);
@@ -174,6 +263,10 @@ int main(int argc, char** argv) {
       }
     }
     if (args.seed) cell.planner.seed = *args.seed;
+    if (args.export_format) {  // a robot with no known convention is refused before planning
+      cellplan::check_exportable(cell.controller, cell.group.dof(), cellplan::parse_export_format(*args.export_format), cell.name,
+                                  cell.file);
+    }
     if (args.command == "workspace") {
       cellplan::WorkspaceOptions options;
       options.samples = args.samples;
@@ -263,16 +356,35 @@ int main(int argc, char** argv) {
       return verdict.deployable ? kOk : kNotPlanned;
     }
     cellplan::add_plan_outputs(*out, cell, plan);
+    std::string refused;
+    if (args.export_format && plan.status == cellplan::PlanStatus::kSuccess) {
+      // The program from the documents just written, exactly as `cellplan export DIR` reads them.
+      try {
+        const cellplan::PlannedMotion motion = cellplan::read_plan_documents(
+            cellplan::plan_to_json(cell, plan).dump(), cellplan::trajectory_to_json(cell, plan.timing->trajectory).dump(), args.out);
+        cellplan::ExportOptions eo = export_options(args, *args.export_format, program_name(cell.name));
+        for (const cellplan::ExportedFile& f : cellplan::export_motion(motion, eo)) out->add(eo.name + f.extension, f.content);
+      } catch (const cellplan::ExportRefused& e) {
+        refused = e.what();
+      }
+    }
     out->commit();
     if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan);
     if (plan.status != cellplan::PlanStatus::kSuccess) {
       for (const std::string& d : plan.diagnosis) std::cerr << "cellplan: not planned: " << d << "\n";
       return kNotPlanned;
     }
+    if (!refused.empty()) {
+      std::cerr << "cellplan: not exported: " << refused << "\n";
+      return kNotPlanned;
+    }
     return kOk;
   } catch (const cellplan::InputError& e) {
     std::cerr << "cellplan: error: " << e.what() << "\n";
     return kBadInput;
+  } catch (const cellplan::ExportRefused& e) {
+    std::cerr << "cellplan: not exported: " << e.what() << "\n";
+    return kNotPlanned;
   } catch (const std::bad_alloc&) {
     std::cerr << "cellplan: internal error: out of memory (the job is too large for this machine; the input may be "
                  "fine)\n";

@@ -54,7 +54,7 @@ namespace {
 /// continuation, or when the analytic solver answers every point (it takes no seeds).
 bool points_independent(const Cell& cell) {
   if (!cell.planner.continuation) return true;
-  if (!cell.group.opw || !cell.planner.ik.respect_joint_limits) return false;
+  if ((!cell.group.opw && !cell.group.ur) || !cell.planner.ik.respect_joint_limits) return false;
   return std::all_of(cell.support_points.begin(), cell.support_points.end(),
                      [](const SupportPoint& p) { return p.target.R_WT.has_value(); });
 }

@@ -309,14 +309,21 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     found.push_back(c);
   };
 
-  if (group.opw && target.R_WT && options.respect_joint_limits) {
-    // The analytic path: all 8 OPW branches, each brought into the canonical window of
-    // the joint ranges (copies follow below) and kept if within the limits.
+  if ((group.opw || group.ur) && target.R_WT && options.respect_joint_limits) {
+    // The analytic path: all 8 branches (OPW or UR), each brought into the canonical
+    // window of the joint ranges (copies follow below) and kept if within the limits.
     Pose X = Pose::Identity();
     X.linear() = *target.R_WT;
     X.translation() = target.p_WT;
     if (group.mounted) X = group.X_WB.inverse(Eigen::Isometry) * X * group.X_FT.inverse(Eigen::Isometry);  // the flange in the base
-    for (const OpwSolution& sol : opw_inverse(*group.opw, X)) {
+    std::array<OpwSolution, 8> branches{};
+    if (group.opw) {
+      branches = opw_inverse(*group.opw, X);
+    } else {
+      const std::array<UrSolution, 8> ur = ur_inverse(*group.ur, X);
+      for (std::size_t b = 0; b < 8; ++b) branches[b] = OpwSolution{ur[b].q, ur[b].valid, ur[b].wrist_singular};
+    }
+    for (const OpwSolution& sol : branches) {
       ++result.local_searches;
       if (!sol.valid) continue;
       Eigen::VectorXd qa = Eigen::Map<const Eigen::VectorXd>(sol.q.data(), 6);

@@ -1,6 +1,7 @@
 #include "cellplan/cell_loader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -356,7 +357,7 @@ class CellReader {
 
     // robot
     const YAML::Node robot = require(root, "", "robot");
-    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages"});
+    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller"});
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
     PackagePaths packages;
     if (robot["packages"]) {
@@ -405,6 +406,7 @@ class CellReader {
       if (tool) guided = attach_tool(cell.robot, *tool);
       PlanningGroup placed = *make_planning_group(cell.robot, cell.robot.links[static_cast<std::size_t>(guided)].name);
       placed.opw = cell.group.opw;
+      placed.ur = cell.group.ur;
       placed.flange_link = cell.group.tool_link;
       placed.X_WB = X_WB;
       placed.X_FT = tool ? tool->X_FT : Pose::Identity();
@@ -414,6 +416,8 @@ class CellReader {
       cell.tool = tool;
     }
     const int n = cell.group.dof();
+    if (robot["joint_limits"]) read_joint_limits(robot["joint_limits"], cell);
+    if (robot["controller"]) cell.controller = read_controller(robot["controller"], cell);
 
     // objects
     if (root["objects"] && !root["objects"].IsNull()) {
@@ -775,16 +779,127 @@ class CellReader {
     }
   }
 
-  /// robot.ik: {solver: numeric}, {solver: opw} (parameters derived from the URDF) or
-  /// {solver: opw, a1, a2, b, c1, c2, c3, c4, offsets, signs}.
+  /// robot.joint_limits: {lower, upper} (rad), the controller's configured soft limits,
+  /// inside the URDF's: ELMO, the timing and the checks then keep to these.
+  void read_joint_limits(const YAML::Node& node, Cell& cell) const {
+    const std::string f = "robot.joint_limits";
+    check_keys(node, f, {"lower", "upper"});
+    const int n = cell.group.dof();
+    const JointLimits& urdf = cell.group.limits;
+    Eigen::VectorXd lo = urdf.lower(), hi = urdf.upper();
+    if (node["lower"]) lo = bounded_vector(node["lower"], join(f, "lower"), n, -100.0, 100.0);
+    if (node["upper"]) hi = bounded_vector(node["upper"], join(f, "upper"), n, -100.0, 100.0);
+    for (int a = 0; a < n; ++a) {
+      const std::string name = cell.group.joint_names[static_cast<std::size_t>(a)];
+      const std::string ia = "[" + std::to_string(a) + "]";
+      if (!(lo[a] < hi[a])) {
+        fail(node, f, "joint '" + name + "': lower " + format(lo[a]) + " is not below upper " + format(hi[a]));
+      }
+      if (lo[a] < urdf.lower()[a] - 1e-12) {
+        fail(node["lower"], join(f, "lower") + ia, "joint '" + name + "': " + format(lo[a]) + " is below the URDF's limit " + format(urdf.lower()[a]));
+      }
+      if (hi[a] > urdf.upper()[a] + 1e-12) {
+        fail(node["upper"], join(f, "upper") + ia, "joint '" + name + "': " + format(hi[a]) + " is above the URDF's limit " + format(urdf.upper()[a]));
+      }
+    }
+    cell.group.limits = JointLimits(urdf.names(), lo, hi, urdf.velocity(), urdf.effort());
+  }
+
+  /// robot.controller: {vendor: ur|abb|kuka, model, signs, offsets, j23_coupled, gripper_output}.
+  ControllerConvention read_controller(const YAML::Node& node, const Cell& cell) const {
+    const std::string f = "robot.controller";
+    check_keys(node, f, {"vendor", "model", "signs", "offsets", "j23_coupled", "gripper_output"});
+    ControllerConvention c;
+    const int n = cell.group.dof();
+    c.vendor = text(require(node, f, "vendor"), join(f, "vendor"));
+    if (c.vendor != "ur" && c.vendor != "abb" && c.vendor != "kuka") {
+      fail(node["vendor"], join(f, "vendor"), "expected ur, abb or kuka, got '" + c.vendor + "'");
+    }
+    const std::string default_model = c.vendor == "ur" ? "e-series" : c.vendor == "abb" ? "irc5" : "krc4";
+    c.model = node["model"] ? text(node["model"], join(f, "model")) : default_model;
+    if (c.vendor == "ur" && c.model != "e-series" && c.model != "cb3") {
+      fail(node["model"], join(f, "model"), "expected e-series or cb3 for a UR controller, got '" + c.model + "'");
+    }
+    if (c.vendor != "ur" && c.model != default_model) {
+      fail(node["model"], join(f, "model"), "expected " + default_model + " for a " + c.vendor + " controller, got '" + c.model + "'");
+    }
+    if (n != 6) fail(node, f, "controller programs are written for six-axis arms, this one has " + std::to_string(n));
+    c.signs = Eigen::VectorXd::Ones(n);
+    c.offsets = Eigen::VectorXd::Zero(n);
+    if (node["signs"]) {
+      c.signs = vector(node["signs"], join(f, "signs"), n);
+      for (int a = 0; a < n; ++a) {
+        if (c.signs[a] != 1.0 && c.signs[a] != -1.0) fail(node["signs"], join(f, "signs") + "[" + std::to_string(a) + "]", "must be 1 or -1");
+      }
+    }
+    if (node["offsets"]) c.offsets = bounded_vector(node["offsets"], join(f, "offsets"), n, -2 * M_PI, 2 * M_PI);
+    if (node["j23_coupled"]) {
+      c.j23_coupled = boolean(node["j23_coupled"], join(f, "j23_coupled"));
+      if (c.j23_coupled && c.vendor != "abb") fail(node["j23_coupled"], join(f, "j23_coupled"), "only ABB controllers couple axes 2 and 3");
+    }
+    c.gripper_output = c.vendor == "ur" ? "0" : c.vendor == "abb" ? "doGripper" : "1";
+    if (node["gripper_output"]) {
+      c.gripper_output = text(node["gripper_output"], join(f, "gripper_output"));
+      const bool numeric = !c.gripper_output.empty() && c.gripper_output.size() <= 4 &&
+                           std::all_of(c.gripper_output.begin(), c.gripper_output.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+      bool name = !c.gripper_output.empty() && c.gripper_output.size() <= 32 && std::isalpha(static_cast<unsigned char>(c.gripper_output[0]));
+      for (char ch : c.gripper_output) name &= std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+      if (c.vendor == "abb" ? !name : !numeric) {
+        fail(node["gripper_output"], join(f, "gripper_output"),
+             c.vendor == "abb" ? "expected a RAPID signal name (a letter, then letters, digits or _), got '" + c.gripper_output + "'"
+                               : "expected an output number, got '" + c.gripper_output + "'");
+      }
+      if (c.vendor == "ur" && std::stoi(c.gripper_output) > 7) fail(node["gripper_output"], join(f, "gripper_output"), "a UR controller has digital outputs 0..7");
+      if (c.vendor == "kuka" && (std::stoi(c.gripper_output) < 1 || std::stoi(c.gripper_output) > 4096)) {
+        fail(node["gripper_output"], join(f, "gripper_output"), "KUKA outputs are $OUT[1]..$OUT[4096]");
+      }
+    }
+    return c;
+  }
+
+  /// robot.ik: {solver: ur, d1, a2, a3, d4, d5, d6}: the Universal Robots closed form
+  /// with the published Denavit–Hartenberg parameters, checked against the URDF.
+  void read_ur_solver(const YAML::Node& node, Cell& cell) const {
+    const std::string f = "robot.ik";
+    check_keys(node, f, {"solver", "d1", "a2", "a3", "d4", "d5", "d6"});
+    if (cell.group.dof() != 6) fail(node, f, "the UR solver needs a six-axis chain, this one has " + std::to_string(cell.group.dof()));
+    UrParameters p;
+    p.d1 = bounded(require(node, f, "d1"), join(f, "d1"), -10.0, 10.0);
+    p.a2 = bounded(require(node, f, "a2"), join(f, "a2"), -10.0, 10.0);
+    p.a3 = bounded(require(node, f, "a3"), join(f, "a3"), -10.0, 10.0);
+    p.d4 = bounded(require(node, f, "d4"), join(f, "d4"), -10.0, 10.0);
+    p.d5 = bounded(require(node, f, "d5"), join(f, "d5"), -10.0, 10.0);
+    p.d6 = bounded(require(node, f, "d6"), join(f, "d6"), -10.0, 10.0);
+    if (p.a2 == 0 || p.a3 == 0 || p.d6 == 0) fail(node, f, "a2, a3 and d6 must not be zero");
+    Rng rng(4243);
+    double worst = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      Eigen::VectorXd q(6);
+      for (int a = 0; a < 6; ++a) {
+        q[a] = rng.uniform(std::max(-M_PI, cell.group.limits.lower()[a]), std::min(M_PI, cell.group.limits.upper()[a]));
+      }
+      const Pose a = tool_pose(cell.robot, cell.group, q), b = ur_forward(p, q.data());
+      worst = std::max(worst, (a.matrix() - b.matrix()).cwiseAbs().maxCoeff());
+    }
+    if (worst > 1e-9) {
+      fail(node, f, "the UR parameters do not match the URDF's forward kinematics of '" +
+                        cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name + "' (poses differ by up to " +
+                        format(worst) + " on random configurations)");
+    }
+    cell.group.ur = p;
+  }
+
+  /// robot.ik: {solver: numeric}, {solver: opw} (parameters derived from the URDF),
+  /// {solver: opw, a1, a2, b, c1, c2, c3, c4, offsets, signs} or {solver: ur, d1..d6}.
   /// OPW parameters are checked against the URDF's forward kinematics on seeded random
   /// configurations; a mismatch is bad input.
   void read_ik_solver(const YAML::Node& node, Cell& cell) const {
     const std::string f = "robot.ik";
+    const std::string solver = node.IsMap() ? text(require(node, f, "solver"), join(f, "solver")) : "";
+    if (solver == "ur") return read_ur_solver(node, cell);
     check_keys(node, f, {"solver", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"});
-    const std::string solver = text(require(node, f, "solver"), join(f, "solver"));
     if (solver == "numeric") return;
-    if (solver != "opw") fail(node["solver"], join(f, "solver"), "expected numeric or opw, got '" + solver + "'");
+    if (solver != "opw") fail(node["solver"], join(f, "solver"), "expected numeric, opw or ur, got '" + solver + "'");
     if (cell.group.dof() != 6) fail(node, f, "OPW needs a six-axis chain, this one has " + std::to_string(cell.group.dof()));
     const char* keys[] = {"a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"};
     if (std::none_of(std::begin(keys), std::end(keys), [&](const char* k) { return bool(node[k]); })) {

@@ -83,6 +83,10 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
     out << "] rad; signs [";
     for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << static_cast<int>(o.signs[i]);
     out << "]\n";
+  } else if (cell.group.ur) {
+    const UrParameters& u = *cell.group.ur;
+    out << "inverse kinematics: analytic UR, d1 " << u.d1 << ", a2 " << u.a2 << ", a3 " << u.a3 << ", d4 " << u.d4 << ", d5 "
+        << u.d5 << ", d6 " << u.d6 << " m\n";
   } else {
     out << "inverse kinematics: numeric (all solutions)\n";
   }

@@ -52,6 +52,35 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     tool.set("inertia", Json(Eigen::VectorXd((Eigen::VectorXd(6) << I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)).finished())));
     j.set("tool", tool);
   }
+  auto inertia6 = [](const Eigen::Matrix3d& I) {
+    return Json(Eigen::VectorXd((Eigen::VectorXd(6) << I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)).finished()));
+  };
+  if (cell.part) {  // in the guided (TCP) frame
+    Json part = Json::object();
+    part.set("mass", cell.part->mass);
+    part.set("com", Json(Eigen::VectorXd(cell.part->p_LCom)));
+    part.set("inertia", inertia6(cell.part->I_Com_L));
+    j.set("part", part);
+  } else {
+    j.set("part", Json());
+  }
+  Json joint_limits = Json::object();
+  joint_limits.set("lower", Json(cell.group.limits.lower()));
+  joint_limits.set("upper", Json(cell.group.limits.upper()));
+  j.set("joint_limits", joint_limits);
+  if (cell.controller) {
+    const ControllerConvention& c = *cell.controller;
+    Json ctrl = Json::object();
+    ctrl.set("vendor", c.vendor);
+    ctrl.set("model", c.model);
+    ctrl.set("signs", Json(c.signs));
+    ctrl.set("offsets", Json(c.offsets));
+    ctrl.set("j23_coupled", c.j23_coupled);
+    ctrl.set("gripper_output", c.gripper_output);
+    j.set("controller", ctrl);
+  } else {
+    j.set("controller", Json());
+  }
   j.set("seed", static_cast<long long>(cell.planner.seed));
 
   Json points = Json::array();
@@ -108,6 +137,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
 
   j.set("metric", to_string(cell.planner.metric));
   j.set("velocity_limits", Json(cell.planner.velocity_limits));
+  j.set("max_deviation", cell.planner.max_deviation);  // null: unbounded
   if (cell.planner.metric == Metric::kEnergy) {
     j.set("energy_coefficients", Json(cell.planner.energy_coefficients));
   }
@@ -358,10 +388,24 @@ std::string events_csv(const Cell& cell, const Plan& plan) {
   return out;
 }
 
+Json trajectory_to_json(const Cell& cell, const Trajectory& trajectory) {
+  Json j = Json::object();
+  j.set("cellplan", 1);
+  j.set("dof", trajectory.dof);
+  j.set("joint_names", Json::array_of(cell.group.joint_names));
+  j.set("order", trajectory.order);
+  j.set("knots", Json::array_of(trajectory.t));
+  j.set("coefficients", Json::array_of(trajectory.coefficients));
+  return j;
+}
+
 void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan) {
   out.add("plan.json", plan_to_json(cell, plan).dump());
   // The trajectory only when it is delivered: a failed plan (exit 1) leaves none.
-  if (plan.status == PlanStatus::kSuccess && plan.timing) out.add("trajectory.csv", trajectory_csv(cell, plan));
+  if (plan.status == PlanStatus::kSuccess && plan.timing) {
+    out.add("trajectory.csv", trajectory_csv(cell, plan));
+    out.add("trajectory.json", trajectory_to_json(cell, plan.timing->trajectory).dump(0));
+  }
   if (plan.status == PlanStatus::kSuccess && plan.timing && !plan.timing->events.empty()) {
     out.add("events.csv", events_csv(cell, plan));  // the gripper actions, beside the trajectory
   }
