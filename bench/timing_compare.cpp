@@ -342,7 +342,8 @@ int main(int argc, char** argv) {
   const Cell paper = load_cell(src + "/cells/paper_pick_place.yaml");
   const Plan pp = plan_cell(paper);
   // The KR 6 machine-tending plan (OMPL proposes the curve).
-  const Cell kr6 = load_cell(src + "/cells/kr6_machine_tending.yaml");
+  Cell kr6 = load_cell(src + "/cells/kr6_machine_tending.yaml");
+  kr6.planner.proposal.count = 1;  // the configurations docs/timing.md was measured on (one OMPL proposal)
   const CollisionScene scene(kr6.robot, kr6.group, kr6.objects, collision_options(kr6));
   CollisionChecker checker(scene);
   const Plan kp = plan_task(kr6, &checker);
@@ -368,7 +369,7 @@ int main(int argc, char** argv) {
     c.limits.jerk = Eigen::VectorXd::Constant(4, 20.0);
     cases.push_back(c);
   }
-  for (const RobotModel* m : {&kr6.robot, static_cast<const RobotModel*>(&heavy)}) {
+  for (const RobotModel* m : {static_cast<const RobotModel*>(&kr6.robot), static_cast<const RobotModel*>(&heavy)}) {
     Case c{m == &kr6.robot ? "kr6_vat" : "kr6_heavy_vat", sequence_configurations(kp.graph, kp.path.sequence), {}, m, &kr6.group};
     c.limits.velocity = kr6.planner.velocity_limits;
     c.limits.acceleration = kr6.planner.timing.acceleration_limits;

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "cellplan/cell_loader.h"
@@ -193,6 +195,56 @@ TEST(Proposal, SameSeedSamePlanWithinOneProcess) {
     first.timing->trajectory.evaluate(t, qa, qda, qdda);
     again.timing->trajectory.evaluate(t, qb, qdb, qddb);
     EXPECT_EQ(qa, qb) << t;
+  }
+}
+
+// Several proposals: each timed, the fastest kept; the first is the single proposal's, so
+// a count of 1 is today's plan; the same plan with 1 and 2 threads; the chosen plan's
+// motion collision-free on dense sampling.
+TEST(Proposal, SeveralProposalsKeepTheFastestDeterministically) {
+  Cell cell = pick_cell();
+  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  CollisionChecker checker(scene);
+  EXPECT_EQ(cell.planner.proposal.count, 4) << "the default";
+  cell.planner.proposal.count = 1;
+  const Plan one = plan_task(cell, &checker);
+  ASSERT_EQ(one.status, PlanStatus::kSuccess);
+  cell.planner.proposal.count = 4;
+  cell.planner.threads = 1;
+  const Plan four = plan_task(cell, &checker);
+  ASSERT_EQ(four.status, PlanStatus::kSuccess);
+  cell.planner.threads = 2;
+  const Plan four_again = plan_task(cell, &checker);
+  const StretchReport& r = four.stretches[1];
+  ASSERT_TRUE(r.proposed);
+  EXPECT_EQ(r.proposals, 4);
+  ASSERT_EQ(r.proposal_durations.size(), 4u);
+  double best = std::numeric_limits<double>::infinity();
+  int argmin = -1;
+  for (int i = 0; i < 4; ++i) {
+    const double d = r.proposal_durations[static_cast<std::size_t>(i)];
+    if (d < best) {
+      best = d;
+      argmin = i;
+    }
+  }
+  EXPECT_EQ(r.chosen_proposal, argmin) << "the fastest stretch is kept, the lower index on ties";
+  // Proposal 0 is the single proposal: the same curve.
+  if (r.chosen_proposal == 0) {
+    EXPECT_EQ(four.timing->duration, one.timing->duration);
+  }
+  EXPECT_EQ(one.stretches[1].proposals, 1);
+  EXPECT_EQ(one.stretches[1].chosen_proposal, 0);
+  // Deterministic whatever the thread count: bit for bit.
+  ASSERT_EQ(four_again.status, PlanStatus::kSuccess);
+  EXPECT_EQ(four.path.sequence, four_again.path.sequence);
+  EXPECT_EQ(four.timing->duration, four_again.timing->duration);
+  EXPECT_EQ(four.stretches[1].proposal_durations, four_again.stretches[1].proposal_durations);
+  const Trajectory& tr = four.timing->trajectory;
+  Eigen::VectorXd q, qd, qdd;
+  for (int i = 0; i <= 2000; ++i) {
+    tr.evaluate(tr.duration() * i / 2000, q, qd, qdd);
+    EXPECT_FALSE(checker.check_configuration(q).collision) << "t = " << tr.duration() * i / 2000;
   }
 }
 

@@ -58,6 +58,10 @@ struct ProposalOptions {
   double time_limit = 5.0;             ///< s, per stretch
   int max_iterations = 20000;          ///< planner iterations: the deterministic bound
   double support_spacing = 0.05;       ///< m along the guided point's trace
+  /// Proposals per blocked stretch, each from its own seed; the fastest timed one is kept.
+  /// 4 by measurement (docs/proposals.md): the cycle-time spread over seeds 2.48 → 1.37,
+  /// planning time 86 → 225 ms on pick_around_obstacle.
+  int count = 4;
 };
 
 struct PlannerOptions {

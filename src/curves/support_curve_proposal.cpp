@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <optional>
 #include <sstream>
@@ -27,6 +28,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/random.h"
 
 namespace cellplan {
 namespace detail {
@@ -318,24 +320,63 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
       starts = {starts[best]};
     }
     if (starts.empty() || goals.empty()) return direct;  // its diagnosis names the blocked point
-    const JointPathProposal proposal =
-        propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, cell.planner.seed);
-    proposal_ms += proposal.planning_ms;
+    // K proposals (planner.proposal.count), each from its own seed (the first from the
+    // cell's, so one proposal is the single-proposal plan); with more than one, each
+    // stretch curve is planned and timed, and the fastest collision-free one is kept
+    // (ties: the lower index). One proposal is a lottery: the cycle time swings with the
+    // seed; the fastest of several is what a programmer would keep.
+    const int count = cell.planner.proposal.count;
+    JointPathProposal proposal;
+    std::vector<SupportPoint> pts;
+    std::string message;
+    double best_duration = std::numeric_limits<double>::infinity();
+    report.proposals = count;
     report.proposed = true;
     report.planner = cell.planner.proposal.planner;
-    report.planning_ms = proposal.planning_ms;
+    for (int i = 0; i < count; ++i) {
+      const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
+      JointPathProposal candidate = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed);
+      proposal_ms += candidate.planning_ms;
+      report.planning_ms += candidate.planning_ms;
+      if (!candidate.solved) {
+        message = candidate.message;
+        report.proposal_durations.push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      std::vector<SupportPoint> candidate_pts =
+          support_points_along(cell, candidate.waypoints, cell.planner.proposal.support_spacing, given[k].lambda,
+                               given[k + 1].lambda, "C" + std::to_string(k + 1) + ".");
+      double duration = 0;
+      if (count > 1) {
+        Cell stretch = cell;
+        stretch.support_points = {given[k]};
+        stretch.support_points.back().trace_q = candidate.waypoints.front();
+        stretch.support_points.insert(stretch.support_points.end(), candidate_pts.begin(), candidate_pts.end());
+        stretch.support_points.push_back(given[k + 1]);
+        stretch.support_points.back().trace_q = candidate.waypoints.back();
+        stretch.start = candidate.waypoints.front();
+        stretch.planner.selection = Selection::kProxy;  // one timed sequence per proposal (ranks as the k-best do here, measured)
+        const Plan timed = plan_cell(stretch, checker);
+        duration = timed.status == PlanStatus::kSuccess && timed.timing ? timed.timing->duration
+                                                                       : std::numeric_limits<double>::quiet_NaN();
+      }
+      report.proposal_durations.push_back(duration);
+      if (duration < best_duration) {
+        best_duration = duration;
+        report.chosen_proposal = i;
+        proposal = std::move(candidate);
+        pts = std::move(candidate_pts);
+      }
+    }
     if (!proposal.solved) {
       Plan failed = direct;
       failed.status = PlanStatus::kNoSequence;
-      failed.diagnosis.push_back("the straight curve from " + report.from + " to " + report.to +
-                                 " is blocked and " + proposal.message);
+      failed.diagnosis.push_back("the straight curve from " + report.from + " to " + report.to + " is blocked and " +
+                                 (message.empty() ? std::string("no proposed curve could be planned and timed") : message));
       stretches.push_back(report);
       failed.stretches = stretches;
       return failed;
     }
-    const std::vector<SupportPoint> pts =
-        support_points_along(cell, proposal.waypoints, cell.planner.proposal.support_spacing, given[k].lambda,
-                             given[k + 1].lambda, "C" + std::to_string(k + 1) + ".");
     report.support_points = static_cast<int>(pts.size());
     report.joint_length = proposal.joint_length;
     Eigen::Vector3d prev = given[k].target.p_WT;

@@ -328,6 +328,9 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       o.set("length", r.length);
       o.set("proposed_points", r.support_points);
       o.set("joint_path_length", r.joint_length);
+      o.set("proposals", r.proposals);
+      o.set("chosen_proposal", r.proposed ? Json(r.chosen_proposal) : Json());
+      o.set("proposal_durations", Json::array_of(r.proposal_durations));  // s; null: not solved or not plannable
       st.push(o);
     }
     j.set("stretches", st);
