@@ -248,6 +248,51 @@ TEST(Proposal, SeveralProposalsKeepTheFastestDeterministically) {
   }
 }
 
+// The paper's point curve cut to P1, P2, P10, P11: the straight P2 -> P10 runs through the
+// obstacle, inserted points cannot pass it, so the stretch gets a proposed detour; the
+// given points are kept, the motion is collision-free.
+TEST(Proposal, ABlockedPointCurveGetsADetour) {
+  std::string text;
+  std::istringstream in(testing::paper_cell_text());
+  for (std::string line; std::getline(in, line);) {
+    bool drop = false;
+    for (const char* p : {"# P3", "# P4", "# P5", "# P6", "# P7", "# P8", "# P9"}) drop |= line.find(p) != std::string::npos;
+    if (!drop) text += line + "\n";
+  }
+  const std::string dir = testing::make_temp_dir();
+  std::ofstream(dir + "/blocked.yaml") << text;
+  const Cell cell = load_cell(dir + "/blocked.yaml");
+  ASSERT_FALSE(cell.pick_and_place);
+  ASSERT_EQ(cell.support_points.size(), 4u);
+  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  CollisionChecker checker(scene);
+  const Plan straight = plan_cell(cell, &checker);
+  ASSERT_EQ(straight.status, PlanStatus::kNoSequence) << "the given curve is blocked";
+  const Plan plan = plan_task(cell, &checker);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.back());
+  ASSERT_EQ(plan.stretches.size(), 3u);
+  EXPECT_FALSE(plan.stretches[0].proposed);
+  EXPECT_TRUE(plan.stretches[1].proposed);
+  EXPECT_FALSE(plan.stretches[2].proposed);
+  std::size_t given = 0;
+  for (const SupportPointResult& p : plan.points) {
+    if (p.point.proposed || p.point.inserted) continue;
+    ASSERT_LT(given, cell.support_points.size());
+    EXPECT_EQ(p.point.target.p_WT, cell.support_points[given].target.p_WT) << p.point.label;  // kept, bit for bit
+    ++given;
+  }
+  EXPECT_EQ(given, 4u);
+  bool warned = false;
+  for (const std::string& w : plan.warnings) warned |= w.find("blocked between P2 -> P3") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const Trajectory& tr = plan.timing->trajectory;
+  Eigen::VectorXd q, qd, qdd;
+  for (int i = 0; i <= 2000; ++i) {
+    tr.evaluate(tr.duration() * i / 2000, q, qd, qdd);
+    EXPECT_FALSE(checker.check_configuration(q).collision) << "t = " << tr.duration() * i / 2000;
+  }
+}
+
 TEST(Proposal, PlaceInsideTheObstacleFailsClearly) {
   const CliRun r = run_cell(cell_text("", "place: {r: 0.42, zeta: 0.25, theta: 1.5707963267948966, chi: 1.5707963267948966}",
                                       "    time_limit: 1.0\n    max_iterations: 2000\n"));

@@ -270,8 +270,12 @@ std::vector<SupportPoint> support_points_along(const Cell& cell, const std::vect
   return out;
 }
 
-Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
-  if (!cell.pick_and_place || !checker || cell.support_points.size() < 2) return plan_cell(cell, checker);
+namespace {
+
+/// Each stretch between consecutive given points planned along its own curve; where that
+/// is blocked, OMPL proposes one (K proposals, the fastest kept); then the assembled
+/// curve is planned.
+Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const std::vector<SupportPoint>& given = cell.support_points;
@@ -401,6 +405,31 @@ Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
   plan.timings.insert(plan.timings.begin() + 1, {"stretch_checks", before_ms - proposal_ms});
   plan.timings.back().ms += before_ms;  // total
   return plan;
+}
+
+}  // namespace
+
+Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
+  if (!checker || cell.support_points.size() < 2) return plan_cell(cell, checker);
+  if (cell.pick_and_place) return plan_by_stretches(cell, checker);
+  // A point curve is planned as given; only when no collision-free sequence follows it
+  // (an obstacle across a stretch, which inserted points cannot pass) are its blocked
+  // stretches handed to the proposals, between the given points, which are kept.
+  Plan whole = plan_cell(cell, checker);
+  if (whole.status != PlanStatus::kNoSequence) return whole;
+  Plan detour = plan_by_stretches(cell, checker);
+  if (detour.status == PlanStatus::kSuccess) {
+    std::string blocked;
+    for (const StretchReport& r : detour.stretches) {
+      if (r.proposed) blocked += (blocked.empty() ? "" : ", ") + r.from + " -> " + r.to;
+    }
+    detour.warnings.push_back("the given curve is blocked between " + blocked + ": OMPL proposed the detour");
+    return detour;
+  }
+  // Neither: the given curve's diagnosis, then what the detour found.
+  whole.diagnosis.insert(whole.diagnosis.end(), detour.diagnosis.begin(), detour.diagnosis.end());
+  whole.stretches = detour.stretches;
+  return whole;
 }
 
 }  // namespace cellplan
