@@ -12,6 +12,7 @@
 #include "cellplan/elmo.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/ik_all_solutions.h"
 #include "cellplan/ur_kinematics.h"
 #include "test_support.h"
 
@@ -30,7 +31,7 @@ TEST(UrKinematics, EveryBranchReachesThePoseAndOneIsTheConfigurationItCameFrom) 
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-M_PI, M_PI);
   int branches = 0;
-  for (int trial = 0; trial < 5000; ++trial) {
+  for (int trial = 0; trial < 10000; ++trial) {
     double q[6];
     for (double& x : q) x = u(rng);
     const Pose X = ur_forward(kUr5e, q);
@@ -44,7 +45,7 @@ TEST(UrKinematics, EveryBranchReachesThePoseAndOneIsTheConfigurationItCameFrom) 
     }
     EXPECT_TRUE(found) << "trial " << trial;
   }
-  EXPECT_GT(branches, 5000 * 6) << "most poses of a random configuration have (nearly) all eight branches";
+  EXPECT_GT(branches, 10000 * 6) << "most poses of a random configuration have (nearly) all eight branches";
 }
 
 TEST(UrKinematics, AnUnreachablePoseHasNoBranchAndTheWristSingularityIsFlagged) {
@@ -99,6 +100,46 @@ TEST(UrKinematics, TheUr5eUrdfIsTheDenavitHartenbergChainAndElmoFindsEveryConfig
   }
   // Shoulder lift kept in [−π, 0] by robot.joint_limits: 4 of the 8 branches at the pick.
   EXPECT_EQ(points[0].ik.configurations.size(), 4u);
+}
+
+// The closed form and the numeric ELMO (multi-start search, no UR knowledge) find the same
+// configuration sets on poses of random configurations, joint ranges one turn.
+TEST(UrKinematics, TheSameSolutionSetsAsTheNumericElmo) {
+  std::string text = ur5e_cell();
+  const auto lo = text.find("  joint_limits:");
+  const auto hi = text.find("  controller:");
+  text.erase(lo, hi - lo);
+  Cell analytic = load_cell(write("ur5e_full.yaml", text));
+  // One turn per joint, so that the sets are finite and comparable.
+  const Eigen::VectorXd turn = Eigen::VectorXd::Constant(6, M_PI);
+  analytic.group.limits = JointLimits(analytic.group.limits.names(), -turn, turn, analytic.group.limits.velocity(),
+                                      analytic.group.limits.effort());
+  Cell numeric = analytic;
+  numeric.group.ur.reset();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-2.8, 2.8);
+  IkOptions options = analytic.planner.ik;
+  options.regions_per_joint = 3;
+  options.max_regions = 729;
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Eigen::VectorXd q(6);
+    for (int a = 0; a < 6; ++a) q[a] = u(rng);
+    const Pose X = tool_pose(analytic.robot, analytic.group, q);
+    PoseTarget target;
+    target.p_WT = X.translation();
+    target.R_WT = X.linear();
+    Rng ra(1), rb(1);
+    const IkResult a = ik_all_solutions(analytic.robot, analytic.group, target, options, {}, ra);
+    const IkResult b = ik_all_solutions(numeric.robot, numeric.group, target, options, {}, rb);
+    ASSERT_FALSE(a.configurations.empty());
+    ASSERT_EQ(a.configurations.size(), b.configurations.size()) << "trial " << trial;
+    for (std::size_t j = 0; j < a.configurations.size(); ++j) {
+      EXPECT_LT((a.configurations[j].q - b.configurations[j].q).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << " j " << j;
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 12);
 }
 
 void expect_input_error(const std::string& text, const std::string& field, const std::string& words) {
