@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <optional>
 #include <sstream>
@@ -28,6 +29,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/parallel.h"
 #include "cellplan/random.h"
 
 namespace cellplan {
@@ -337,40 +339,70 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     report.proposals = count;
     report.proposed = true;
     report.planner = cell.planner.proposal.planner;
+    // OMPL one proposal at a time (its seed is process-wide), then the proposals' stretch
+    // plans concurrently, each on its own fork of the checker (results by index: the same
+    // choice on any number of threads).
+    std::vector<JointPathProposal> candidates(static_cast<std::size_t>(count));
+    std::vector<std::vector<SupportPoint>> candidate_pts(static_cast<std::size_t>(count));
     for (int i = 0; i < count; ++i) {
       const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
-      JointPathProposal candidate = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed);
-      proposal_ms += candidate.planning_ms;
-      report.planning_ms += candidate.planning_ms;
-      if (!candidate.solved) {
-        message = candidate.message;
-        report.proposal_durations.push_back(std::numeric_limits<double>::quiet_NaN());
+      JointPathProposal& c = candidates[static_cast<std::size_t>(i)];
+      c = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed);
+      proposal_ms += c.planning_ms;
+      report.planning_ms += c.planning_ms;
+      if (!c.solved) {
+        message = c.message;
         continue;
       }
-      std::vector<SupportPoint> candidate_pts =
-          support_points_along(cell, candidate.waypoints, cell.planner.proposal.support_spacing, given[k].lambda,
-                               given[k + 1].lambda, "C" + std::to_string(k + 1) + ".");
-      double duration = 0;
-      if (count > 1) {
-        Cell stretch = cell;
-        stretch.support_points = {given[k]};
-        stretch.support_points.back().trace_q = candidate.waypoints.front();
-        stretch.support_points.insert(stretch.support_points.end(), candidate_pts.begin(), candidate_pts.end());
-        stretch.support_points.push_back(given[k + 1]);
-        stretch.support_points.back().trace_q = candidate.waypoints.back();
-        stretch.start = candidate.waypoints.front();
-        stretch.planner.selection = Selection::kProxy;  // one timed sequence per proposal (ranks as the k-best do here, measured)
-        const Plan timed = plan_cell(stretch, checker);
-        duration = timed.status == PlanStatus::kSuccess && timed.timing ? timed.timing->duration
-                                                                       : std::numeric_limits<double>::quiet_NaN();
+      candidate_pts[static_cast<std::size_t>(i)] = support_points_along(cell, c.waypoints, cell.planner.proposal.support_spacing,
+                                                                        given[k].lambda, given[k + 1].lambda,
+                                                                        "C" + std::to_string(k + 1) + ".");
+    }
+    report.proposal_durations.assign(static_cast<std::size_t>(count), count > 1 ? std::numeric_limits<double>::quiet_NaN() : 0.0);
+    if (count > 1) {
+      std::vector<std::unique_ptr<FeasibilityChecker>> forks;
+      const int threads = std::min(worker_threads(cell.planner.threads), count);
+      for (int w = 1; w < threads; ++w) {
+        forks.push_back(checker->fork());
+        if (!forks.back()) {
+          forks.clear();
+          break;
+        }
       }
-      report.proposal_durations.push_back(duration);
-      if (duration < best_duration) {
+      parallel_for(static_cast<std::size_t>(count), static_cast<int>(forks.size()) + 1,
+                   [&](std::size_t begin, std::size_t end, int worker) {
+                     FeasibilityChecker* mine = worker == 0 ? checker : forks[static_cast<std::size_t>(worker - 1)].get();
+                     for (std::size_t i = begin; i < end; ++i) {
+                       if (!candidates[i].solved) continue;
+                       Cell stretch = cell;
+                       stretch.support_points = {given[k]};
+                       stretch.support_points.back().trace_q = candidates[i].waypoints.front();
+                       stretch.support_points.insert(stretch.support_points.end(), candidate_pts[i].begin(), candidate_pts[i].end());
+                       stretch.support_points.push_back(given[k + 1]);
+                       stretch.support_points.back().trace_q = candidates[i].waypoints.back();
+                       stretch.start = candidates[i].waypoints.front();
+                       // One timed sequence per proposal (ranks as the k-best do here, measured).
+                       stretch.planner.selection = Selection::kProxy;
+                       stretch.planner.threads = 1;  // the proposals are the parallel work
+                       const Plan timed = plan_cell(stretch, mine);
+                       if (timed.status == PlanStatus::kSuccess && timed.timing) report.proposal_durations[i] = timed.timing->duration;
+                     }
+                   });
+      for (const auto& f : forks) checker->absorb(*f);
+    }
+    for (int i = 0; i < count; ++i) {
+      const double duration = report.proposal_durations[static_cast<std::size_t>(i)];
+      if (candidates[static_cast<std::size_t>(i)].solved && duration < best_duration) {
         best_duration = duration;
         report.chosen_proposal = i;
-        proposal = std::move(candidate);
-        pts = std::move(candidate_pts);
       }
+    }
+    if (best_duration < std::numeric_limits<double>::infinity()) {
+      proposal = std::move(candidates[static_cast<std::size_t>(report.chosen_proposal)]);
+      pts = std::move(candidate_pts[static_cast<std::size_t>(report.chosen_proposal)]);
+    }
+    for (int i = 0; i < count; ++i) {
+      if (!candidates[static_cast<std::size_t>(i)].solved) report.proposal_durations[static_cast<std::size_t>(i)] = std::numeric_limits<double>::quiet_NaN();
     }
     if (!proposal.solved) {
       Plan failed = direct;
