@@ -22,6 +22,15 @@ const Cell& pick_cell() {
   return cell;
 }
 
+/// The timed motion collides nowhere on `samples` + 1 evenly spaced times.
+void expect_collision_free(CollisionChecker& checker, const Trajectory& tr, int samples) {
+  Eigen::VectorXd q, qd, qdd;
+  for (int i = 0; i <= samples; ++i) {
+    tr.evaluate(tr.duration() * i / samples, q, qd, qdd);
+    EXPECT_FALSE(checker.check_configuration(q).collision) << "t = " << tr.duration() * i / samples;
+  }
+}
+
 TEST(Proposal, PickAndPlaceTaskExpandsToItsGivenPoses) {
   const Cell& cell = pick_cell();
   ASSERT_TRUE(cell.pick_and_place);
@@ -62,12 +71,7 @@ TEST(Proposal, ProposedCurveIsCollisionFreeAndReachableAndTheTimedMotionToo) {
   EXPECT_EQ(proposed, plan.stretches[1].support_points);
   // The planned elementary motions are free (the lazy search checked them) and so is
   // the timed spline, on dense sampling.
-  const Trajectory& tr = plan.timing->trajectory;
-  Eigen::VectorXd q, qd, qdd;
-  for (int i = 0; i <= 4000; ++i) {
-    tr.evaluate(tr.duration() * i / 4000, q, qd, qdd);
-    EXPECT_FALSE(checker.check_configuration(q).collision) << "t = " << tr.duration() * i / 4000;
-  }
+  expect_collision_free(checker, plan.timing->trajectory, 4000);
   EXPECT_LE(plan.timing->max_velocity.cwiseQuotient(cell.planner.velocity_limits).maxCoeff(), 1 + 1e-9);
 }
 
@@ -240,12 +244,7 @@ TEST(Proposal, SeveralProposalsKeepTheFastestDeterministically) {
   EXPECT_EQ(four.path.sequence, four_again.path.sequence);
   EXPECT_EQ(four.timing->duration, four_again.timing->duration);
   EXPECT_EQ(four.stretches[1].proposal_durations, four_again.stretches[1].proposal_durations);
-  const Trajectory& tr = four.timing->trajectory;
-  Eigen::VectorXd q, qd, qdd;
-  for (int i = 0; i <= 2000; ++i) {
-    tr.evaluate(tr.duration() * i / 2000, q, qd, qdd);
-    EXPECT_FALSE(checker.check_configuration(q).collision) << "t = " << tr.duration() * i / 2000;
-  }
+  expect_collision_free(checker, four.timing->trajectory, 2000);
 }
 
 // The paper's point curve cut to P1, P2, P10, P11: the straight P2 -> P10 runs through the
@@ -285,12 +284,7 @@ TEST(Proposal, ABlockedPointCurveGetsADetour) {
   bool warned = false;
   for (const std::string& w : plan.warnings) warned |= w.find("blocked between P2 -> P3") != std::string::npos;
   EXPECT_TRUE(warned);
-  const Trajectory& tr = plan.timing->trajectory;
-  Eigen::VectorXd q, qd, qdd;
-  for (int i = 0; i <= 2000; ++i) {
-    tr.evaluate(tr.duration() * i / 2000, q, qd, qdd);
-    EXPECT_FALSE(checker.check_configuration(q).collision) << "t = " << tr.duration() * i / 2000;
-  }
+  expect_collision_free(checker, plan.timing->trajectory, 2000);
 }
 
 TEST(Proposal, PlaceInsideTheObstacleFailsClearly) {

@@ -79,6 +79,10 @@ enum class ExportFormat { kUrscript, kRapid, kKrl, kCsv };
 ExportFormat parse_export_format(const std::string& text);  ///< InputError (field --format)
 const char* to_string(ExportFormat format);
 
+/// A program name every controller accepts: lower-case letters, digits and _, a letter
+/// first, at most 24 characters (KRL's limit; RAPID and URScript allow more).
+std::string program_name(const std::string& text);
+
 /// InputError (exit 2) unless the robot has a controller convention that fits the format.
 void check_exportable(const std::optional<ControllerConvention>& controller, int dof, ExportFormat format, const std::string& cell,
                       const std::string& file);

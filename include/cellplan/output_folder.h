@@ -22,6 +22,8 @@ class OutputFolder {
 
   /// A file of this run (a name inside DIR, no path separators).
   void add(const std::string& name, std::string content);
+  /// The content of a file added to this run, or nullptr.
+  const std::string* content(const std::string& name) const;
   /// A file copied from `source` (read when committed).
   void copy(const std::string& name, const std::string& source);
 

@@ -4,7 +4,6 @@
 //   cellplan export PLAN_DIR --format urscript|rapid|krl|csv [--period S] [--program servoj|movej] --out FILE
 // Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input,
 // 3 internal error (out of memory, a bug): not the input's fault.
-#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <new>
@@ -179,16 +178,6 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
-/// A program name the controllers accept: letters, digits and _, starting with a letter,
-/// at most 24 characters (KRL's limit; RAPID and URScript allow more).
-std::string program_name(const std::string& text) {
-  std::string s;
-  for (char c : text) s += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(static_cast<unsigned char>(c))) : '_';
-  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) s = "p_" + s;
-  if (s.size() > 24) s.resize(24);
-  return s;
-}
-
 cellplan::ExportOptions export_options(const Args& args, const std::string& format, const std::string& name) {
   cellplan::ExportOptions eo;
   eo.format = cellplan::parse_export_format(format);
@@ -212,7 +201,7 @@ int run_export(const Args& args) {
     throw cellplan::InputError("", 0, "--out", "a KRL program is NAME.src (NAME.dat is written beside it), got '" + args.out + "'");
   }
   const std::string stem = out.stem().string();
-  const std::string name = program_name(stem);
+  const std::string name = cellplan::program_name(stem);
   if (format == cellplan::ExportFormat::kKrl && name != stem) {
     throw cellplan::InputError("", 0, "--out", "KRL names the program after its file: '" + stem +
                                                    "' is not one (lower-case letters, digits and _, a letter first, at most 24)");
@@ -360,9 +349,9 @@ int main(int argc, char** argv) {
     if (args.export_format && plan.status == cellplan::PlanStatus::kSuccess) {
       // The program from the documents just written, exactly as `cellplan export DIR` reads them.
       try {
-        const cellplan::PlannedMotion motion = cellplan::read_plan_documents(
-            cellplan::plan_to_json(cell, plan).dump(), cellplan::trajectory_to_json(cell, plan.timing->trajectory).dump(), args.out);
-        cellplan::ExportOptions eo = export_options(args, *args.export_format, program_name(cell.name));
+        const cellplan::PlannedMotion motion =
+            cellplan::read_plan_documents(*out->content("plan.json"), *out->content("trajectory.json"), args.out);
+        cellplan::ExportOptions eo = export_options(args, *args.export_format, cellplan::program_name(cell.name));
         for (const cellplan::ExportedFile& f : cellplan::export_motion(motion, eo)) out->add(eo.name + f.extension, f.content);
       } catch (const cellplan::ExportRefused& e) {
         refused = e.what();

@@ -358,7 +358,8 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
                                                                         given[k].lambda, given[k + 1].lambda,
                                                                         "C" + std::to_string(k + 1) + ".");
     }
-    report.proposal_durations.assign(static_cast<std::size_t>(count), count > 1 ? std::numeric_limits<double>::quiet_NaN() : 0.0);
+    report.proposal_durations.assign(static_cast<std::size_t>(count), std::numeric_limits<double>::quiet_NaN());
+    if (count == 1 && candidates[0].solved) report.proposal_durations[0] = 0;  // a single proposal is not timed on its own
     if (count > 1) {
       std::vector<std::unique_ptr<FeasibilityChecker>> forks;
       const int threads = std::min(worker_threads(cell.planner.threads), count);
@@ -392,7 +393,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     }
     for (int i = 0; i < count; ++i) {
       const double duration = report.proposal_durations[static_cast<std::size_t>(i)];
-      if (candidates[static_cast<std::size_t>(i)].solved && duration < best_duration) {
+      if (duration < best_duration) {  // NaN (not solved, not plannable) never wins
         best_duration = duration;
         report.chosen_proposal = i;
       }
@@ -400,9 +401,6 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     if (best_duration < std::numeric_limits<double>::infinity()) {
       proposal = std::move(candidates[static_cast<std::size_t>(report.chosen_proposal)]);
       pts = std::move(candidate_pts[static_cast<std::size_t>(report.chosen_proposal)]);
-    }
-    for (int i = 0; i < count; ++i) {
-      if (!candidates[static_cast<std::size_t>(i)].solved) report.proposal_durations[static_cast<std::size_t>(i)] = std::numeric_limits<double>::quiet_NaN();
     }
     if (!proposal.solved) {
       Plan failed = direct;

@@ -857,6 +857,29 @@ class CellReader {
     return c;
   }
 
+  /// An analytic solver's forward kinematics against the URDF's (tool link) on 100 seeded
+  /// random configurations within the limits (within ±π per joint if one_turn); a
+  /// difference above 1e-9 is bad input.
+  template <class Forward>
+  void check_against_urdf(const YAML::Node& node, const Cell& cell, const std::string& solver, std::uint64_t seed, bool one_turn,
+                          const Forward& forward) const {
+    Rng rng(seed);
+    double worst = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      Eigen::VectorXd q(6);
+      for (int a = 0; a < 6; ++a) {
+        const double lo = cell.group.limits.lower()[a], hi = cell.group.limits.upper()[a];
+        q[a] = one_turn ? rng.uniform(std::max(-M_PI, lo), std::min(M_PI, hi)) : rng.uniform(lo, hi);
+      }
+      worst = std::max(worst, (tool_pose(cell.robot, cell.group, q).matrix() - forward(q).matrix()).cwiseAbs().maxCoeff());
+    }
+    if (worst > 1e-9) {
+      fail(node, "robot.ik", "the " + solver + " parameters do not match the URDF's forward kinematics of '" +
+                                 cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name + "' (poses differ by up to " +
+                                 format(worst) + " on random configurations)");
+    }
+  }
+
   /// robot.ik: {solver: ur, d1, a2, a3, d4, d5, d6}: the Universal Robots closed form
   /// with the published Denavit–Hartenberg parameters, checked against the URDF.
   void read_ur_solver(const YAML::Node& node, Cell& cell) const {
@@ -871,21 +894,8 @@ class CellReader {
     p.d5 = bounded(require(node, f, "d5"), join(f, "d5"), -10.0, 10.0);
     p.d6 = bounded(require(node, f, "d6"), join(f, "d6"), -10.0, 10.0);
     if (p.a2 == 0 || p.a3 == 0 || p.d6 == 0) fail(node, f, "a2, a3 and d6 must not be zero");
-    Rng rng(4243);
-    double worst = 0;
-    for (int trial = 0; trial < 100; ++trial) {
-      Eigen::VectorXd q(6);
-      for (int a = 0; a < 6; ++a) {
-        q[a] = rng.uniform(std::max(-M_PI, cell.group.limits.lower()[a]), std::min(M_PI, cell.group.limits.upper()[a]));
-      }
-      const Pose a = tool_pose(cell.robot, cell.group, q), b = ur_forward(p, q.data());
-      worst = std::max(worst, (a.matrix() - b.matrix()).cwiseAbs().maxCoeff());
-    }
-    if (worst > 1e-9) {
-      fail(node, f, "the UR parameters do not match the URDF's forward kinematics of '" +
-                        cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name + "' (poses differ by up to " +
-                        format(worst) + " on random configurations)");
-    }
+    // Within one turn: the limits of a UR joint span two.
+    check_against_urdf(node, cell, "UR", 4243, true, [&](const Eigen::VectorXd& q) { return ur_forward(p, q.data()); });
     cell.group.ur = p;
   }
 
@@ -928,19 +938,7 @@ class CellReader {
         p.signs[static_cast<std::size_t>(i)] = sg[i];
       }
     }
-    Rng rng(4242);
-    double worst = 0;
-    for (int trial = 0; trial < 100; ++trial) {
-      Eigen::VectorXd q(6);
-      for (int a = 0; a < 6; ++a) q[a] = rng.uniform(cell.group.limits.lower()[a], cell.group.limits.upper()[a]);
-      const Pose a = tool_pose(cell.robot, cell.group, q), b = opw_forward(p, q.data());
-      worst = std::max(worst, (a.matrix() - b.matrix()).cwiseAbs().maxCoeff());
-    }
-    if (worst > 1e-9) {
-      fail(node, f, "the OPW parameters do not match the URDF's forward kinematics of '" +
-                        cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name + "' (poses differ by up to " +
-                        format(worst) + " on random configurations)");
-    }
+    check_against_urdf(node, cell, "OPW", 4242, false, [&](const Eigen::VectorXd& q) { return opw_forward(p, q.data()); });
     cell.group.opw = p;
   }
 

@@ -228,12 +228,32 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
 
 // ---------------------------------------------------------------- conventions and checks
 
+namespace {
+
+/// Letters and digits kept, every other character `_`, cut to max_length.
+std::string identifier(const std::string& text, std::size_t max_length) {
+  std::string s;
+  for (char c : text) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  if (s.size() > max_length) s.resize(max_length);
+  return s;
+}
+
+}  // namespace
+
 ExportFormat parse_export_format(const std::string& text) {
   if (text == "urscript") return ExportFormat::kUrscript;
   if (text == "rapid") return ExportFormat::kRapid;
   if (text == "krl") return ExportFormat::kKrl;
   if (text == "csv") return ExportFormat::kCsv;
   throw InputError("", 0, "--format", "expected urscript, rapid, krl or csv, got '" + text + "'");
+}
+
+std::string program_name(const std::string& text) {
+  std::string s = identifier(text, std::string::npos);
+  std::transform(s.begin(), s.end(), s.begin(), [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
+  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) s = "p_" + s;
+  if (s.size() > 24) s.resize(24);
+  return s;
 }
 
 const char* to_string(ExportFormat format) {
@@ -452,12 +472,6 @@ std::string header_lines(const PlannedMotion& m, const std::string& comment, con
   return o.str();
 }
 
-std::string identifier(const std::string& text, std::size_t max_length) {
-  std::string s;
-  for (char c : text) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  if (s.size() > max_length) s.resize(max_length);
-  return s;
-}
 
 void require_controller(const PlannedMotion& m, ExportFormat f) {
   check_exportable(m.controller, static_cast<int>(m.joint_names.size()), f, m.cell, m.source);

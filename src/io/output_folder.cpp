@@ -111,6 +111,13 @@ OutputFolder::OutputFolder(std::string dir) {
   }
 }
 
+const std::string* OutputFolder::content(const std::string& name) const {
+  for (const auto& [n, c] : files_) {
+    if (n == name) return &c;
+  }
+  return nullptr;
+}
+
 void OutputFolder::add(const std::string& name, std::string content) { files_.emplace_back(name, std::move(content)); }
 
 void OutputFolder::copy(const std::string& name, const std::string& source) { copies_.emplace_back(name, source); }
