@@ -145,9 +145,25 @@ target_include_directories(cellplan_symbolic PUBLIC
 target_link_libraries(cellplan_symbolic PUBLIC cellplan_core PkgConfig::GINAC)
 cellplan_warnings(cellplan_symbolic)
 
+# ---- layout sweep: many variants of a cell, locally or as a Slurm job array --
+add_library(cellplan_sweep
+  src/sweep/sweep_file.cpp
+  src/sweep/sweep_run.cpp
+  src/sweep/sweep_html.cpp
+  src/sweep/slurm.cpp
+)
+add_library(cellplan::sweep ALIAS cellplan_sweep)
+target_compile_features(cellplan_sweep PUBLIC cxx_std_17)
+target_include_directories(cellplan_sweep PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cellplan_sweep PUBLIC cellplan_io cellplan_collision cellplan_curves
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+cellplan_warnings(cellplan_sweep)
+
 # ---- CLI: a thin layer over the library -----------------------------------
 add_executable(cellplan src/cli/main.cpp)
-target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision cellplan_curves cellplan_symbolic)
+target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision cellplan_curves cellplan_symbolic cellplan_sweep)
 cellplan_warnings(cellplan)
 
 if(CELLPLAN_BUILD_TESTS)
@@ -165,7 +181,7 @@ if(CELLPLAN_FUZZ)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan_curves cellplan_symbolic cellplan EXPORT cellplanTargets
+install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan_curves cellplan_symbolic cellplan_sweep cellplan EXPORT cellplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

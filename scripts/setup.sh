@@ -19,6 +19,7 @@ PACKAGES=(
   libbenchmark-dev
   libjs-three chromium
   clang libclang-rt-14-dev
+  slurm-wlm munge python3
 )
 
 missing=()

@@ -38,6 +38,7 @@ set(CELLPLAN_TESTS
   cli_test
   hostile_input_test
   plan_soak_test
+  sweep_test
 )
 foreach(t ${CELLPLAN_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -46,6 +47,8 @@ foreach(t ${CELLPLAN_TESTS})
   gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 endforeach()
 add_dependencies(cli_test cellplan)
+add_dependencies(sweep_test cellplan)
+target_link_libraries(sweep_test PRIVATE cellplan_sweep yaml-cpp)
 add_dependencies(export_test cellplan)
 target_link_libraries(export_test PRIVATE cellplan_collision cellplan_curves)
 add_dependencies(timing_test cellplan)

@@ -1,6 +1,7 @@
 // Cell files (YAML, schema `cellplan: 1`; see the README for the schema).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "cellplan/planner.h"
@@ -13,6 +14,11 @@ namespace cellplan {
 /// value, wrong vector size, missing URDF or mesh file, tool_link not in the
 /// URDF, empty point list, inverted joint limits (from the URDF).
 Cell load_cell(const std::string& path);
+
+/// The same for a cell given as text (a variant of a layout sweep): `path` names it in
+/// messages and its folder is where relative paths are taken from; nothing is read from
+/// `path` itself. Without text, reads the file (load_cell).
+Cell load_cell_text(const std::string& path, std::optional<std::string> text);
 
 /// Parses `metric` as written in a cell file or on the command line.
 /// Throws InputError.

@@ -2,6 +2,8 @@
 //   cellplan plan CELL --out DIR [--metric time|energy] [--seed N] [--quiet]
 //   cellplan check CELL [--json] [--metric ...] [--seed N]
 //   cellplan export PLAN_DIR --format urscript|rapid|krl|csv [--period S] [--program servoj|movej] --out FILE
+//   cellplan sweep SWEEP --out DIR [--jobs N] [--engine local|slurm] [--no-wait] [--shard I/N]
+//   cellplan sweep --merge DIR
 // Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input,
 // 3 internal error (out of memory, a bug): not the input's fault.
 #include <cerrno>
@@ -25,6 +27,9 @@
 #include "cellplan/planner.h"
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/symbolic_model.h"
+#include "cellplan/sweep.h"
+#include "cellplan/parallel.h"
+#include <sstream>
 #include "cellplan/atomic_file.h"
 #include "cellplan/output_folder.h"
 #include "cellplan/json.h"
@@ -44,6 +49,11 @@ const char* kUsage =
     "  export PLAN_DIR --format urscript|rapid|krl|csv --out FILE [--period S] [--program servoj|movej]\n"
     "                        the planned motion as a controller program or a fixed-rate joint stream\n"
     "                        (docs/export.md); krl writes FILE.src and FILE.dat\n"
+    "  sweep SWEEP --out DIR [--jobs N] [--engine local|slurm] [--no-wait] [--shard I/N]\n"
+    "                        plan and check every variant of a layout sweep (docs/sweep.md): DIR/results.csv,\n"
+    "                        results.jsonl, best.yaml, best/ and sweep.html; resumes in DIR; --engine slurm\n"
+    "                        submits a job array (waits unless --no-wait); --shard runs one shard only\n"
+    "  sweep --merge DIR     assemble the table of a sweep whose shards ran elsewhere\n"
     "  check CELL [--json]   deployment verdict: reachability, collisions, margins, cycle time\n"
     "  bench CELL [--repeat N] [--json] [--ompl-log FILE [--ompl-runs N] [--ompl-time S]]\n"
     "                        the whole plan N times (default 10): median/min/max per stage;\n"
@@ -79,6 +89,10 @@ struct Args {
   std::string ompl_log;
   int ompl_runs = 10;
   double ompl_time = 1.0;
+  int jobs = 0;
+  std::string engine = "local";
+  bool no_wait = false;
+  std::string shard, merge;
 };
 
 Args parse_args(int argc, char** argv) {
@@ -136,7 +150,19 @@ Args parse_args(int argc, char** argv) {
       const long n = std::strtol(v.c_str(), &end, 10);
       if (v.empty() || *end || n < 1 || n > 100000) throw cellplan::InputError("", 0, s, "expected a count from 1 to 100000, got '" + v + "'");
       (s == "--repeat" ? a.repeat : a.ompl_runs) = static_cast<int>(n);
-    } else if (s == "--ompl-log") a.ompl_log = value(s);
+    } else if (s == "--jobs") {
+      const std::string v = value(s);
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || n < 1 || n > 1024) throw cellplan::InputError("", 0, s, "expected a thread count from 1 to 1024, got '" + v + "'");
+      a.jobs = static_cast<int>(n);
+    } else if (s == "--engine") {
+      a.engine = value(s);
+      if (a.engine != "local" && a.engine != "slurm") throw cellplan::InputError("", 0, s, "expected local or slurm, got '" + a.engine + "'");
+    } else if (s == "--no-wait") a.no_wait = true;
+    else if (s == "--shard") a.shard = value(s);
+    else if (s == "--merge") a.merge = value(s);
+    else if (s == "--ompl-log") a.ompl_log = value(s);
     else if (s == "--ompl-time") {
       const std::string v = value(s);
       char* end = nullptr;
@@ -148,6 +174,22 @@ Args parse_args(int argc, char** argv) {
       std::exit(kOk);
     } else if (!s.empty() && s[0] == '-') throw cellplan::InputError("", 0, s, "unknown option");
     else positional.push_back(s);
+  }
+  if (!positional.empty() && positional[0] == "sweep") {
+    a.command = "sweep";
+    if (!a.merge.empty()) {
+      if (positional.size() != 1) throw cellplan::InputError("", 0, "--merge", "takes the sweep folder only: cellplan sweep --merge DIR");
+      if (!a.shard.empty() || a.engine != "local" || a.no_wait) {
+        throw cellplan::InputError("", 0, "--merge", "assembles a finished sweep; --shard, --engine and --no-wait do not apply");
+      }
+      return a;
+    }
+    if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected cellplan sweep SWEEP --out DIR (or sweep --merge DIR)");
+    a.cell = positional[1];
+    if (a.out.empty()) throw cellplan::InputError("", 0, "--out", "sweep needs --out DIR");
+    if (a.no_wait && a.engine != "slurm") throw cellplan::InputError("", 0, "--no-wait", "only with --engine slurm");
+    if (!a.shard.empty() && a.engine != "local") throw cellplan::InputError("", 0, "--shard", "runs one shard here; not with --engine slurm");
+    return a;
   }
   if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file (export: a plan folder)");
   a.command = positional[0];
@@ -220,6 +262,100 @@ int run_export(const Args& args) {
   return kOk;
 }
 
+/// The path of this program, for the Slurm tasks to run.
+std::string this_program() {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the cellplan program (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+/// cellplan sweep: plans the missing shards (here or on Slurm), then merges the table.
+int run_sweep(const Args& args) {
+  const bool merging = !args.merge.empty();
+  const std::string dir = merging ? args.merge : args.out;
+  const cellplan::SweepSpec spec = cellplan::load_sweep(merging ? cellplan::recorded_sweep_file(dir) : args.cell);
+  const std::vector<std::vector<double>> variants = cellplan::sweep_variants(spec);
+  const std::vector<cellplan::Shard> shards = cellplan::sweep_shards(spec, variants.size());
+  cellplan::prepare_sweep_folder(spec, variants.size(), dir);
+  const int jobs = cellplan::worker_threads(args.jobs);
+  auto say = [&](const std::string& line) {
+    if (!args.quiet) std::cerr << "cellplan sweep: " << line << "\n";
+  };
+  if (!args.shard.empty()) {  // one shard of a job array
+    unsigned long i = 0, n = 0;
+    char slash = 0;
+    std::istringstream in(args.shard);
+    if (!(in >> i >> slash >> n) || slash != '/' || !in.eof() || i >= n) {
+      throw cellplan::InputError("", 0, "--shard", "expected I/N with 0 <= I < N, got '" + args.shard + "'");
+    }
+    if (n != shards.size()) {
+      throw cellplan::InputError("", 0, "--shard", "this sweep has " + std::to_string(shards.size()) + " shards, not " + std::to_string(n));
+    }
+    const std::vector<cellplan::Shard> todo = cellplan::missing_shards({shards[i]}, dir);
+    cellplan::run_shards(spec, variants, todo, dir, jobs);
+    say("shard " + std::to_string(i) + "/" + std::to_string(n) + (todo.empty() ? " was already done" : " done"));
+    return kOk;
+  }
+  if (!merging) {
+    const std::vector<cellplan::Shard> missing = cellplan::missing_shards(shards, dir);
+    std::size_t todo = 0;
+    for (const cellplan::Shard& s : missing) todo += s.last - s.first;
+    say(std::to_string(variants.size()) + " variants in " + std::to_string(shards.size()) + " shards; " +
+        std::to_string(shards.size() - missing.size()) + " shards already done, " + std::to_string(todo) + " variants to plan" +
+        (args.engine == "slurm" ? " on Slurm" : " on " + std::to_string(jobs) + " thread(s)"));
+    if (args.engine == "slurm" && !missing.empty()) {
+      const std::string id = cellplan::submit_slurm(spec, dir, missing, static_cast<int>(shards.size()), this_program(), !args.no_wait);
+      say("job array " + id + " (" + cellplan::slurm_array_list(missing) + ") " + (args.no_wait ? "submitted" : "finished"));
+      if (args.no_wait) {
+        if (!args.quiet) std::cout << id << "\n";
+        say("when it has run: cellplan sweep --merge " + dir);
+        return kOk;
+      }
+    } else if (!missing.empty()) {
+      auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+      cellplan::run_shards(spec, variants, missing, dir, jobs, [&](const cellplan::SweepProgress& p) {
+        const auto now = std::chrono::steady_clock::now();
+        if (args.quiet || (p.done < p.total && now - last < std::chrono::seconds(1))) return;
+        last = now;
+        const double rate = p.elapsed_s > 0 ? p.done / p.elapsed_s : 0.0;
+        std::ostringstream line;
+        line.setf(std::ios::fixed);
+        line.precision(1);
+        line << p.done << "/" << p.total << " variants (" << p.deployable << " deployable), " << rate << "/s, ETA "
+             << (rate > 0 ? (p.total - p.done) / rate : 0.0) << " s";
+        say(line.str());
+      });
+    }
+  }
+  const cellplan::SweepResult result = cellplan::merge_sweep(spec, variants, dir);
+  if (!result.missing.empty()) {
+    std::cerr << "cellplan: sweep not finished: " << result.missing.size() << " of " << shards.size() << " shards have no results:";
+    for (const cellplan::Shard& s : result.missing) {
+      std::cerr << " " << s.index << " (variants " << s.first << "-" << s.last - 1 << ")";
+    }
+    std::cerr << "\n  their logs: " << dir << "/slurm/shard-<i>.log (Slurm); run the same command again to plan them"
+              << " (finished shards are kept)\n";
+    return kNotPlanned;
+  }
+  std::size_t deployable = 0;
+  for (const cellplan::SweepRow& r : result.rows) deployable += r.deployable ? 1 : 0;
+  if (!args.quiet) {
+    std::cout << "sweep " << spec.file << ": " << result.rows.size() << " variants, " << deployable << " deployable";
+    if (result.best) {
+      const cellplan::SweepRow& b = result.rows[*result.best];
+      std::cout << "; fastest: variant " << b.variant << " (";
+      for (std::size_t d = 0; d < spec.parameters.size(); ++d) {
+        std::cout << (d ? ", " : "") << spec.parameters[d].name << " = " << cellplan::format_number(b.values[d]);
+      }
+      std::cout << "), cycle time " << b.cycle_time << " s";
+    }
+    std::cout << "\nwritten to " << dir << ": results.csv, results.jsonl, sweep.html" << (result.best ? ", best.yaml, best/" : "") << "\n";
+  }
+  if (!result.best) std::cerr << "cellplan: no variant of the sweep is deployable (reasons in " << dir << "/results.csv)\n";
+  return result.best ? kOk : kNotPlanned;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -238,6 +374,7 @@ int main(int argc, char** argv) {
       if (std::string(fault) == "internal") throw std::logic_error("fault injected by CELLPLAN_FAULT");
     }
     if (args.command == "export") return run_export(args);
+    if (args.command == "sweep") return run_sweep(args);
     // The output folder is checked before any work: a bad --out is bad input.
     std::optional<cellplan::OutputFolder> out;
     if (args.command == "plan" || args.command == "workspace") out.emplace(args.out);

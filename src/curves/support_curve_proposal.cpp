@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -98,6 +99,14 @@ class TraversalTimeObjective : public ob::OptimizationObjective {
   Eigen::VectorXd inv_v_;
 };
 
+/// Held from the seed to the end of each OMPL search: with the seed global, two searches
+/// at once (two plans of a layout sweep in one process) would draw from each other's
+/// generator and no longer be reproducible.
+std::mutex& ompl_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 /// OMPL's seed is global: it reseeds the generator that seeds every ompl::RNG made
 /// afterwards. Set before each proposal, whose planner, samplers and simplifier are all
 /// made after it, so the same cell and seed give the same proposal however many were
@@ -158,6 +167,7 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
   namespace ob = ompl::base;
   namespace og = ompl::geometric;
   using Clock = std::chrono::steady_clock;
+  const std::lock_guard<std::mutex> lock(detail::ompl_mutex());
   const auto t0 = Clock::now();
   JointPathProposal out;
   detail::seed_ompl(seed);
@@ -205,6 +215,7 @@ void write_ompl_benchmark_log(const Cell& cell, FeasibilityChecker& checker, con
                               const std::vector<Eigen::VectorXd>& goals, const std::string& path, int runs,
                               double time_limit, std::uint64_t seed) {
   namespace og = ompl::geometric;
+  const std::lock_guard<std::mutex> lock(detail::ompl_mutex());
   detail::seed_ompl(seed);
   const std::shared_ptr<og::SimpleSetup> setup = detail::make_setup(cell, checker, starts, goals);
   const auto si = setup->getSpaceInformation();

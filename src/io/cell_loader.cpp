@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -28,7 +29,8 @@ namespace fs = std::filesystem;
 /// Reads one cell file; every error names the file, the line and the field.
 class CellReader {
  public:
-  explicit CellReader(std::string path) : path_(std::move(path)) {}
+  explicit CellReader(std::string path, std::optional<std::string> text = std::nullopt)
+      : path_(std::move(path)), text_(std::move(text)) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field,
                          const std::string& message) const {
@@ -337,7 +339,7 @@ class CellReader {
 
   Cell read() {
     YAML::Node root;
-    const std::string text_of_file = read_input_file(path_, kMaxCellFileBytes, "cell file");
+    const std::string text_of_file = text_ ? *text_ : read_input_file(path_, kMaxCellFileBytes, "cell file");
     try {
       root = YAML::Load(text_of_file);
     } catch (const YAML::Exception& e) {
@@ -1027,6 +1029,7 @@ class CellReader {
 
  private:
   std::string path_;
+  std::optional<std::string> text_;  ///< the cell's text when it is not read from path_
   mutable MeshCache meshes_;
 };
 
@@ -1038,9 +1041,11 @@ Metric parse_metric(const std::string& text) {
   throw InputError("", 0, "", "expected time or energy, got '" + text + "'");
 }
 
-Cell load_cell(const std::string& path) {
+Cell load_cell(const std::string& path) { return load_cell_text(path, std::nullopt); }
+
+Cell load_cell_text(const std::string& path, std::optional<std::string> text) {
   try {
-    return CellReader(path).read();
+    return CellReader(path, std::move(text)).read();
   } catch (const fs::filesystem_error& e) {
     // A path the file system refuses (too long, a loop of links): bad input, located.
     throw InputError(path, 0, "", std::string("file system error: ") + e.code().message() +

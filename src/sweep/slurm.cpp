@@ -1,0 +1,133 @@
+// The Slurm engine of a sweep: one job array, a task per shard, each task running
+// `cellplan sweep SWEEP --out DIR --shard i/N` on its node and writing its shard file
+// into DIR (a folder every node sees). Slurm schedules, retries and accounts; cellplan
+// only submits, waits (sbatch --wait) and merges.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include "cellplan/atomic_file.h"
+#include "cellplan/error.h"
+#include "cellplan/sweep.h"
+
+namespace cellplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// 'text' for sh, with every ' written as '\''.
+std::string shell_quote(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Finished {
+  int status = -1;     ///< exit status, or -1 when it could not be started
+  std::string output;  ///< stdout and stderr
+};
+
+/// Runs a program (no shell) and collects what it prints.
+Finished run(const std::vector<std::string>& argv) {
+  Finished f;
+  int fds[2];
+  if (pipe(fds) != 0) return f;
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return f;
+  }
+  if (pid == 0) {
+    dup2(fds[1], 1);
+    dup2(fds[1], 2);
+    close(fds[0]);
+    close(fds[1]);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    std::fprintf(stderr, "%s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  close(fds[1]);
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof buf)) > 0 || (n < 0 && errno == EINTR)) {
+    if (n > 0) f.output.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  f.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return f;
+}
+
+}  // namespace
+
+std::string slurm_array_list(const std::vector<Shard>& shards) {
+  std::string out;
+  for (std::size_t i = 0; i < shards.size();) {
+    std::size_t k = i;
+    while (k + 1 < shards.size() && shards[k + 1].index == shards[k].index + 1) ++k;
+    out += (out.empty() ? "" : ",") + std::to_string(shards[i].index);
+    if (k > i) out += "-" + std::to_string(shards[k].index);
+    i = k + 1;
+  }
+  return out;
+}
+
+std::string slurm_batch_script(const SweepSpec& spec, const std::string& dir, const std::string& cellplan, int shard_count) {
+  const std::string abs_dir = fs::absolute(dir).lexically_normal().string();
+  std::ostringstream s;
+  s << "#!/bin/sh\n"
+    << "# A layout sweep's job array, written by cellplan sweep --engine slurm: task i plans\n"
+    << "# shard i of " << shard_count << " and writes " << abs_dir << "/shards/shard-<i>.jsonl.\n"
+    << "#SBATCH --job-name=cellplan-sweep\n"
+    << "#SBATCH --output=" << abs_dir << "/slurm/shard-%a.log\n"
+    << "#SBATCH --cpus-per-task=" << spec.slurm.cpus_per_task << "\n";
+  if (!spec.slurm.partition.empty()) s << "#SBATCH --partition=" << spec.slurm.partition << "\n";
+  if (!spec.slurm.time.empty()) s << "#SBATCH --time=" << spec.slurm.time << "\n";
+  for (const std::string& o : spec.slurm.options) s << "#SBATCH " << o << "\n";
+  s << "exec " << shell_quote(cellplan) << " sweep " << shell_quote(spec.file) << " --out " << shell_quote(abs_dir)
+    << " --shard \"$SLURM_ARRAY_TASK_ID/" << shard_count << "\" --jobs " << spec.slurm.cpus_per_task << " --quiet\n";
+  return s.str();
+}
+
+std::string submit_slurm(const SweepSpec& spec, const std::string& dir, const std::vector<Shard>& shards, int shard_count,
+                         const std::string& cellplan, bool wait) {
+  if (shard_count > spec.slurm.max_array_size - 1) {
+    throw InputError(spec.file, 0, "shard_size",
+                     std::to_string(shard_count) + " shards, more than the cluster's MaxArraySize of " +
+                         std::to_string(spec.slurm.max_array_size) + " allows (array indices 0.." +
+                         std::to_string(spec.slurm.max_array_size - 1) + "): raise shard_size, or slurm.max_array_size if the cluster's is larger");
+  }
+  const fs::path slurm_dir = fs::path(dir) / "slurm";
+  std::error_code ec;
+  fs::create_directories(slurm_dir, ec);
+  if (ec) throw InputError("", 0, "--out", "cannot create " + slurm_dir.string() + ": " + ec.message());
+  const std::string script = (slurm_dir / "sweep.sbatch").string();
+  write_file_atomically(script, slurm_batch_script(spec, dir, cellplan, shard_count));
+  std::vector<std::string> argv = {"sbatch", "--parsable", "--array=" + slurm_array_list(shards)};
+  if (wait) argv.push_back("--wait");
+  argv.push_back(script);
+  const Finished f = run(argv);
+  if (f.status == 127 || f.status < 0) {
+    throw InputError("", 0, "--engine", "slurm: cannot run sbatch (Debian package slurm-client): " + f.output);
+  }
+  // The job id is the first line ("123" or "123;cluster"); with --wait, sbatch's status
+  // is that of the array (non-zero when a task failed), which the merge reports shard by shard.
+  const std::string first = f.output.substr(0, f.output.find('\n'));
+  const std::string id = first.substr(0, first.find(';'));
+  if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
+    throw InputError("", 0, "--engine", "slurm: sbatch refused the job array: " + f.output);
+  }
+  return id;
+}
+
+}  // namespace cellplan
