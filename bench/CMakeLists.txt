@@ -46,3 +46,9 @@ if(CELLPLAN_PEERS_PREFIX)
   target_compile_definitions(timing_compare PRIVATE CELLPLAN_WITH_PEERS)
   set_target_properties(timing_compare PROPERTIES BUILD_RPATH "${CELLPLAN_PEERS_PREFIX}/lib")
 endif()
+
+# The cost of a layout sweep's variant per shipped cell (docs/sweep.md).
+add_executable(sweep_sizing sweep_sizing.cpp)
+target_link_libraries(sweep_sizing PRIVATE cellplan_sweep)
+target_compile_definitions(sweep_sizing PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(sweep_sizing)

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "cellplan/cell_loader.h"
 #include "cellplan/error.h"
 #include "cellplan/sweep.h"
 #include "test_support.h"
@@ -142,6 +143,25 @@ TEST(SweepFile, SetOffsetAndScaleChangeOnlyTheNamedNumbers) {
   // File names become absolute, so the variant loads from anywhere.
   EXPECT_TRUE(fs::path(cell["robot"]["urdf"].as<std::string>()).is_absolute());
   EXPECT_TRUE(fs::exists(cell["objects"][0]["mesh"].as<std::string>()));
+}
+
+TEST(SweepFile, EveryShippedSweepLoadsAndItsVariantsAreCells) {
+  int sweeps = 0;
+  for (const auto& e : fs::directory_iterator(source_path("cells/sweeps"))) {
+    if (e.path().extension() != ".yaml") continue;
+    ++sweeps;
+    const SweepSpec spec = load_sweep(e.path().string());
+    const auto variants = sweep_variants(spec);
+    ASSERT_EQ(static_cast<long long>(variants.size()), variant_count(spec)) << e.path();
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      for (std::size_t d = 0; d < spec.parameters.size(); ++d) {  // inside the stated range
+        EXPECT_GE(variants[v][d], spec.parameters[d].lo) << e.path();
+        EXPECT_LE(variants[v][d], spec.parameters[d].hi) << e.path();
+      }
+    }
+    EXPECT_NO_THROW(load_cell_text(spec.cell_file, variant_cell_text(spec, variants.front()))) << e.path();
+  }
+  EXPECT_GE(sweeps, 3);
 }
 
 /// load_sweep's error for a sweep body: the field and the line it names.
