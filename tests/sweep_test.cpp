@@ -330,6 +330,13 @@ TEST(Sweep, AnInterruptedSweepResumesWithoutRedoingFinishedShards) {
     EXPECT_EQ(st.st_ino, inodes[i]);
     EXPECT_EQ(testing::read_file(done[i]), texts[i]);
   }
+  // Assembling an unfinished sweep names the missing shards: exit 1, no table.
+  fs::remove(dir + "/out/results.csv");
+  fs::remove(done.back());
+  EXPECT_EQ(run_command(cellplan("sweep --merge '" + dir + "/out'"), &out), 1) << out;
+  EXPECT_NE(out.find("sweep not finished: 1 of 4 shards have no results:"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir + "/out/results.csv"));
+  ASSERT_EQ(run_command(cellplan("sweep '" + sweep + "' --out '" + dir + "/out' --quiet"), &out), 0) << out;
   // And the table is the one of an uninterrupted run.
   ASSERT_EQ(run_command(cellplan("sweep '" + sweep + "' --out '" + dir + "/fresh' --quiet"), &out), 0) << out;
   EXPECT_EQ(table_without_times(dir + "/out/results.csv"), table_without_times(dir + "/fresh/results.csv"));
@@ -402,6 +409,27 @@ TEST_F(LocalSlurm, TheSameSweepOnSlurmGivesTheSameTableAsTheLocalRun) {
   }
   ASSERT_EQ(status, 0) << out;
   EXPECT_EQ(table_without_times(dir_ + "/local/results.csv"), table_without_times(dir_ + "/later/results.csv"));
+}
+
+TEST_F(LocalSlurm, AFailedShardIsNamedAndARerunSubmitsItAlone) {
+  const std::string sweep = write(dir_, "sweep.yaml",
+      "cellplan_sweep: 1\ncell: " + source_path("cells/paper_pick_place.yaml") +
+      "\nshard_size: 2\nparameters:\n"
+      "  - {name: obstacle_x, path: 'objects[obstacle].pose.xyz[0]', range: [-0.1, 0.1], steps: 5}\n");
+  std::string out;
+  // Shard 1 of 3 fails on its node (the environment reaches the tasks: sbatch exports it).
+  EXPECT_EQ(run_command("CELLPLAN_SWEEP_FAIL_SHARD=1 " + slurm("sweep '" + sweep + "' --out '" + dir_ + "/s' --engine slurm"), &out), 1)
+      << out;
+  EXPECT_NE(out.find("1 of 3 shards have no results: 1 (variants 2-3)"), std::string::npos) << out;
+  EXPECT_NE(testing::read_file(dir_ + "/s/slurm/shard-1.log").find("shard 1 failed"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ + "/s/results.csv"));
+  // The same command again: only shard 1 is submitted.
+  ASSERT_EQ(run_command(slurm("sweep '" + sweep + "' --out '" + dir_ + "/s' --engine slurm"), &out), 0) << out;
+  EXPECT_NE(out.find("2 shards already done, 2 variants to plan on Slurm"), std::string::npos) << out;
+  EXPECT_NE(out.find("job array"), std::string::npos) << out;
+  EXPECT_NE(out.find("(1) finished"), std::string::npos) << out;
+  ASSERT_EQ(run_command(cellplan("sweep '" + sweep + "' --out '" + dir_ + "/local' --quiet"), &out), 0) << out;
+  EXPECT_EQ(table_without_times(dir_ + "/local/results.csv"), table_without_times(dir_ + "/s/results.csv"));
 }
 
 }  // namespace

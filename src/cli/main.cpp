@@ -292,6 +292,11 @@ int run_sweep(const Args& args) {
     if (n != shards.size()) {
       throw cellplan::InputError("", 0, "--shard", "this sweep has " + std::to_string(shards.size()) + " shards, not " + std::to_string(n));
     }
+    // Test seam: CELLPLAN_SWEEP_FAIL_SHARD=I makes shard I fail as a lost node would
+    // (tests/sweep_test.cpp: the merge names it, a rerun submits it alone).
+    if (const char* fail = std::getenv("CELLPLAN_SWEEP_FAIL_SHARD"); fail && std::to_string(i) == fail) {
+      throw std::runtime_error("shard " + std::to_string(i) + " failed (CELLPLAN_SWEEP_FAIL_SHARD)");
+    }
     const std::vector<cellplan::Shard> todo = cellplan::missing_shards({shards[i]}, dir);
     cellplan::run_shards(spec, variants, todo, dir, jobs);
     say("shard " + std::to_string(i) + "/" + std::to_string(n) + (todo.empty() ? " was already done" : " done"));
