@@ -6,6 +6,15 @@ option(CELLPLAN_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(CELLPLAN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(CELLPLAN_FUZZ "Build the libFuzzer harnesses (clang; instruments every target)" OFF)
 
+option(CELLPLAN_PYTHON "Build the Python module (pybind11)" ON)
+if(CELLPLAN_SANITIZE OR CELLPLAN_FUZZ)
+  # An instrumented extension cannot be loaded into an uninstrumented Python.
+  set(CELLPLAN_PYTHON OFF)
+endif()
+# The static libraries go into the Python module and into programs built against the
+# installed package: position-independent code throughout.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -145,6 +154,18 @@ target_include_directories(cellplan_symbolic PUBLIC
 target_link_libraries(cellplan_symbolic PUBLIC cellplan_core PkgConfig::GINAC)
 cellplan_warnings(cellplan_symbolic)
 
+# ---- pipeline: a cell planned as the CLI plans it (collision scene, proposals) --
+add_library(cellplan_pipeline
+  src/pipeline/pipeline.cpp
+)
+add_library(cellplan::pipeline ALIAS cellplan_pipeline)
+target_compile_features(cellplan_pipeline PUBLIC cxx_std_17)
+target_include_directories(cellplan_pipeline PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cellplan_pipeline PUBLIC cellplan_core cellplan_collision cellplan_curves)
+cellplan_warnings(cellplan_pipeline)
+
 # ---- layout sweep: many variants of a cell, locally or as a Slurm job array --
 add_library(cellplan_sweep
   src/sweep/sweep_file.cpp
@@ -157,14 +178,33 @@ target_compile_features(cellplan_sweep PUBLIC cxx_std_17)
 target_include_directories(cellplan_sweep PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(cellplan_sweep PUBLIC cellplan_io cellplan_collision cellplan_curves
+target_link_libraries(cellplan_sweep PUBLIC cellplan_io cellplan_pipeline
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 cellplan_warnings(cellplan_sweep)
 
 # ---- CLI: a thin layer over the library -----------------------------------
 add_executable(cellplan src/cli/main.cpp)
-target_link_libraries(cellplan PRIVATE cellplan_io cellplan_collision cellplan_curves cellplan_symbolic cellplan_sweep)
+target_link_libraries(cellplan PRIVATE cellplan_io cellplan_pipeline cellplan_symbolic cellplan_sweep)
 cellplan_warnings(cellplan)
+
+# ---- Python: the module `cellplan` (src/python, tests/python) ---------------
+if(CELLPLAN_PYTHON)
+  # Debian's python3, whose python3-numpy and python3-pytest the tests use, unless a
+  # Python is named with -DPython3_EXECUTABLE (a pyenv or venv earlier in PATH is not
+  # taken by accident).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 REQUIRED CONFIG)
+  pybind11_add_module(cellplan_python src/python/cellplan_module.cpp)
+  set_target_properties(cellplan_python PROPERTIES OUTPUT_NAME cellplan LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(cellplan_python PRIVATE cellplan_io cellplan_pipeline)
+  cellplan_warnings(cellplan_python)
+  set(CELLPLAN_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+      CACHE PATH "Where cmake --install puts the Python module (relative to the prefix)")
+  install(TARGETS cellplan_python LIBRARY DESTINATION ${CELLPLAN_PYTHON_INSTALL_DIR})
+endif()
 
 if(CELLPLAN_BUILD_TESTS)
   enable_testing()
@@ -181,9 +221,21 @@ if(CELLPLAN_FUZZ)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan_curves cellplan_symbolic cellplan_sweep cellplan EXPORT cellplanTargets
+install(TARGETS cellplan_core cellplan_io cellplan_collision cellplan_curves cellplan_symbolic cellplan_pipeline cellplan_sweep cellplan EXPORT cellplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/cellplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT cellplanTargets NAMESPACE cellplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cellplan)
+# find_package(cellplan): the targets cellplan::core, ::io, ::collision, ::curves,
+# ::symbolic, ::pipeline, ::sweep and the program cellplan::cellplan, their dependencies
+# found by the config (tests/consumer builds against it).
+foreach(lib core io collision curves symbolic pipeline sweep)
+  set_target_properties(cellplan_${lib} PROPERTIES EXPORT_NAME ${lib})
+endforeach()
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/cellplanConfig.cmake.in ${CMAKE_BINARY_DIR}/cellplanConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cellplan)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cellplanConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cellplanConfig.cmake ${CMAKE_BINARY_DIR}/cellplanConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cellplan)

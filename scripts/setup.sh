@@ -20,6 +20,7 @@ PACKAGES=(
   libjs-three chromium
   clang libclang-rt-14-dev
   slurm-wlm munge python3
+  python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest
 )
 
 missing=()

@@ -70,3 +70,18 @@ target_link_libraries(opw_test PRIVATE cellplan_collision cellplan_curves)
 target_link_libraries(parallel_test PRIVATE cellplan_collision cellplan_curves)
 target_include_directories(cell_model_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(cell_model_test PRIVATE cellplan_collision cellplan_curves ${orocos_kdl_LIBRARIES})
+
+# cellplan as a library: a program built against the installed package, and the Python
+# module under pytest. Neither in the sanitizer build (an instrumented module cannot be
+# loaded into Python; the package is the Release one).
+if(NOT CELLPLAN_SANITIZE AND NOT CELLPLAN_FUZZ)
+  add_test(NAME Package.AConsumerBuildsAgainstTheInstalledPackage
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Package.AConsumerBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
+endif()
+if(CELLPLAN_PYTHON)
+  add_test(NAME Python.ModuleMatchesTheCli
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(Python.ModuleMatchesTheCli PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CELLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};CELLPLAN_BINARY=$<TARGET_FILE:cellplan>")
+endif()

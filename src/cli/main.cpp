@@ -28,6 +28,7 @@
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/symbolic_model.h"
 #include "cellplan/sweep.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/parallel.h"
 #include <sstream>
 #include "cellplan/atomic_file.h"
@@ -442,18 +443,17 @@ int main(int argc, char** argv) {
       return kOk;
     }
 
-    // Collision checking whenever the robot or the cell has geometry.
-    bool geometry = !cell.objects.empty();
-    for (const cellplan::Link& l : cell.robot.links) geometry |= !l.collision.empty();
-    std::optional<cellplan::CollisionScene> scene;
-    std::optional<cellplan::CollisionChecker> checker;
-    const auto t_scene = std::chrono::steady_clock::now();
-    if (cell.planner.collision_checking && geometry) {
-      scene.emplace(cell.robot, cell.group, cell.objects, cellplan::collision_options(cell));
-      checker.emplace(*scene);
-    }
-    const double scene_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_scene).count();
     if (args.command == "bench") {
+      // Collision checking whenever the robot or the cell has geometry; the scene is built
+      // once and timed, each plan gets a fresh checker.
+      std::optional<cellplan::CollisionScene> scene;
+      std::optional<cellplan::CollisionChecker> checker;
+      const auto t_scene = std::chrono::steady_clock::now();
+      if (cell.planner.collision_checking && cellplan::has_collision_geometry(cell)) {
+        scene.emplace(cell.robot, cell.group, cell.objects, cellplan::collision_options(cell));
+        checker.emplace(*scene);
+      }
+      const double scene_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_scene).count();
       std::vector<cellplan::Plan> plans;
       for (int r = 0; r < args.repeat; ++r) {
         std::optional<cellplan::CollisionChecker> fresh;  // a fresh context: counters per plan
@@ -477,8 +477,7 @@ int main(int argc, char** argv) {
       }
       return plans.back().status == cellplan::PlanStatus::kSuccess ? kOk : kNotPlanned;
     }
-    cellplan::Plan plan = cellplan::plan_task(cell, checker ? &*checker : nullptr);
-    if (checker) plan.collision.distance_queries = checker->distance_queries();
+    const cellplan::Plan plan = cellplan::plan_with_checks(cell);
 
     if (args.command == "check") {
       const cellplan::CheckVerdict verdict = cellplan::check_verdict(cell, plan);

@@ -14,13 +14,12 @@
 #include "cellplan/atomic_file.h"
 #include "cellplan/cell_loader.h"
 #include "cellplan/check_report.h"
-#include "cellplan/collision_scene.h"
 #include "cellplan/error.h"
 #include "cellplan/json.h"
 #include "cellplan/output_folder.h"
 #include "cellplan/plan_output.h"
 #include "cellplan/resource_limits.h"
-#include "cellplan/support_curve_proposal.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/sweep.h"
 
 namespace cellplan {
@@ -58,19 +57,6 @@ std::string shard_file(const std::string& dir, int index) {
   return (fs::path(dir) / "shards" / name).string();
 }
 
-/// Plans as `cellplan check` does: collision-checked whenever the cell has geometry.
-Plan plan_checked(const Cell& cell) {
-  bool geometry = !cell.objects.empty();
-  for (const Link& l : cell.robot.links) geometry |= !l.collision.empty();
-  std::optional<CollisionScene> scene;
-  std::optional<CollisionChecker> checker;
-  if (cell.planner.collision_checking && geometry) {
-    scene.emplace(cell.robot, cell.group, cell.objects, collision_options(cell));
-    checker.emplace(*scene);
-  }
-  return plan_task(cell, checker ? &*checker : nullptr);
-}
-
 }  // namespace
 
 SweepRow evaluate_variant(const SweepSpec& spec, std::size_t variant, const std::vector<double>& values, int planner_threads) {
@@ -92,7 +78,7 @@ SweepRow evaluate_variant(const SweepSpec& spec, std::size_t variant, const std:
     return done();
   }
   cell.planner.threads = planner_threads;
-  const Plan plan = plan_checked(cell);
+  const Plan plan = plan_with_checks(cell);
   const CheckVerdict verdict = check_verdict(cell, plan);
   row.planned = plan.status == PlanStatus::kSuccess && plan.timing.has_value();
   row.deployable = verdict.deployable;
@@ -377,7 +363,7 @@ SweepResult merge_sweep(const SweepSpec& spec, const std::vector<std::vector<dou
     write_file_atomically(best_file, head.str() + variant_cell_text(spec, b.values, dir));
     // The full outputs and report of the best layout, planned from the file just written.
     const Cell cell = load_cell(best_file);
-    const Plan plan = plan_checked(cell);
+    const Plan plan = plan_with_checks(cell);
     if (!(plan.timing && plan.timing->trajectory.duration() == b.cycle_time)) {
       // The same cell and seed give the same plan, bit for bit: anything else is a bug.
       throw std::logic_error("best.yaml re-planned does not give the sweep's cycle time of variant " + std::to_string(b.variant));

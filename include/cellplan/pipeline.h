@@ -1,0 +1,18 @@
+// The whole job for a loaded cell, as `cellplan plan` and `cellplan check` run it:
+// collision-checked whenever the robot or the cell has geometry (unless the cell turns
+// checking off), pick-and-place stretches and blocked point curves given OMPL detours.
+// The one entry point for callers that hold only a Cell: the sweep, the Python module,
+// a program built against the installed package.
+#pragma once
+
+#include "cellplan/planner.h"
+
+namespace cellplan {
+
+/// Whether the robot's links or the cell's objects have collision geometry.
+bool has_collision_geometry(const Cell& cell);
+
+/// Plans the cell with its own collision scene (plan_task; plan.collision filled in).
+Plan plan_with_checks(const Cell& cell);
+
+}  // namespace cellplan

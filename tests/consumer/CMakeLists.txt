@@ -1,0 +1,8 @@
+# A program built against the installed cellplan package, as a user's project would be
+# (tests/consumer/run.sh installs the build, configures this with CMAKE_PREFIX_PATH and
+# runs it).
+cmake_minimum_required(VERSION 3.22)
+project(cellplan_consumer LANGUAGES CXX)
+find_package(cellplan 0.1 REQUIRED)
+add_executable(cellplan_consumer consumer.cpp)
+target_link_libraries(cellplan_consumer PRIVATE cellplan::io cellplan::pipeline)
