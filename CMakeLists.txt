@@ -89,6 +89,10 @@ target_include_directories(cellplan_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)
 target_link_libraries(cellplan_core PUBLIC Eigen3::Eigen Threads::Threads)
+# The closed-form IK never reads errno: without it the compiler keeps sqrt inline and
+# merges sin and cos of one angle into sincos (glibc's sincos gives the bits of sin and
+# cos: checked over 2·10⁷ angles; the shipped cells plan bit for bit as before).
+set_source_files_properties(src/core/opw_kinematics.cpp src/core/ur_kinematics.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 cellplan_warnings(cellplan_core)
 
 # ---- io: URDF (urdfdom), cell files (yaml-cpp), outputs --------------------

@@ -52,3 +52,14 @@ add_executable(sweep_sizing sweep_sizing.cpp)
 target_link_libraries(sweep_sizing PRIVATE cellplan_sweep)
 target_compile_definitions(sweep_sizing PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(sweep_sizing)
+
+# Stages side by side with their peers (docs/benchmarks.md). opw_kinematics is compared
+# when its include folder is given (fetched and kept outside this repository).
+set(CELLPLAN_OPW_KINEMATICS_INCLUDE "" CACHE PATH "Include folder of opw_kinematics for bench/peers/peer_compare")
+add_executable(peer_compare peers/peer_compare.cpp)
+target_link_libraries(peer_compare PRIVATE cellplan_io)
+cellplan_warnings(peer_compare)
+if(CELLPLAN_OPW_KINEMATICS_INCLUDE)
+  target_include_directories(peer_compare SYSTEM PRIVATE ${CELLPLAN_OPW_KINEMATICS_INCLUDE})
+  target_compile_definitions(peer_compare PRIVATE CELLPLAN_WITH_OPW_KINEMATICS)
+endif()

@@ -72,50 +72,70 @@ inline double scaled_edge(const double* a, const double* b, int n) {
   return acc;
 }
 
-/// Bellman (2.2) over all layers: P(k+1, m) = min_j { r_jm(k) + P(k, j) }.
-template <int N, bool kTime>
+/// Bellman (2.2) over all layers: P(k+1, m) = min_j { r_jm(k) + P(k, j) }. Without a
+/// mask the inner loop has no branch but the minimum (the first j of least cost wins,
+/// as with the mask): an unreachable predecessor has P = ∞ and never wins.
+template <int N, bool kTime, bool kMasked>
 void bellman_sweep(const ConfigurationGraph& graph, const double* x, MinPathData& data, const GraphMask* mask) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const int n = graph.dof;
+  double* P = data.P.data();
+  int* h = data.h.data();
   for (int k = 0; k + 1 < graph.num_layers(); ++k) {
     const int b0 = graph.layer_begin[k], b1 = graph.layer_begin[k + 1];
     const int s0 = graph.layer_size(k), s1 = graph.layer_size(k + 1);
-    const double* P0 = data.P.data() + b0;
+    const double* P0 = P + b0;
+    const double* x0 = x + static_cast<std::size_t>(b0) * static_cast<std::size_t>(n);
     for (int m = 0; m < s1; ++m) {
-      const double* xm = x + static_cast<std::size_t>(b1 + m) * n;
+      const double* xm = x + static_cast<std::size_t>(b1 + m) * static_cast<std::size_t>(n);
       double best = kInf;
       int arg = -1;
-      if (mask && mask->node_blocked[static_cast<std::size_t>(b1 + m)]) {
-        data.P[static_cast<std::size_t>(b1 + m)] = kInf;
-        data.h[static_cast<std::size_t>(b1 + m)] = -1;
-        continue;
-      }
-      for (int j = 0; j < s0; ++j) {
-        if (!(P0[j] < best)) continue;  // cannot improve; also skips unreachable nodes
-        if (mask && mask->edge_blocked[mask->edge_index(graph, k, j, m)]) continue;
-        const double c = P0[j] + scaled_edge<N, kTime>(x + static_cast<std::size_t>(b0 + j) * n, xm, n);
-        if (c < best) {
-          best = c;
-          arg = j;
+      if constexpr (kMasked) {
+        if (mask->node_blocked[static_cast<std::size_t>(b1 + m)]) {
+          P[b1 + m] = kInf;
+          h[b1 + m] = -1;
+          continue;
+        }
+        for (int j = 0; j < s0; ++j) {
+          if (!(P0[j] < best)) continue;  // cannot improve; also skips unreachable nodes
+          if (mask->edge_blocked[mask->edge_index(graph, k, j, m)]) continue;
+          const double c = P0[j] + scaled_edge<N, kTime>(x0 + static_cast<std::size_t>(j) * static_cast<std::size_t>(n), xm, n);
+          if (c < best) {
+            best = c;
+            arg = j;
+          }
+        }
+      } else {
+        for (int j = 0; j < s0; ++j) {
+          const double c = P0[j] + scaled_edge<N, kTime>(x0 + static_cast<std::size_t>(j) * static_cast<std::size_t>(n), xm, n);
+          const bool better = c < best;
+          best = better ? c : best;
+          arg = better ? j : arg;
         }
       }
-      data.P[static_cast<std::size_t>(b1 + m)] = best;
-      data.h[static_cast<std::size_t>(b1 + m)] = arg;
+      P[b1 + m] = best;
+      h[b1 + m] = arg;
     }
   }
+}
+
+template <int N, bool kTime>
+void bellman_masked(const ConfigurationGraph& graph, const double* x, MinPathData& data, const GraphMask* mask) {
+  if (mask) bellman_sweep<N, kTime, true>(graph, x, data, mask);
+  else bellman_sweep<N, kTime, false>(graph, x, data, mask);
 }
 
 template <bool kTime>
 void bellman_dispatch(const ConfigurationGraph& graph, const double* x, MinPathData& data, const GraphMask* mask) {
   switch (graph.dof) {
-    case 1: return bellman_sweep<1, kTime>(graph, x, data, mask);
-    case 2: return bellman_sweep<2, kTime>(graph, x, data, mask);
-    case 3: return bellman_sweep<3, kTime>(graph, x, data, mask);
-    case 4: return bellman_sweep<4, kTime>(graph, x, data, mask);
-    case 5: return bellman_sweep<5, kTime>(graph, x, data, mask);
-    case 6: return bellman_sweep<6, kTime>(graph, x, data, mask);
-    case 7: return bellman_sweep<7, kTime>(graph, x, data, mask);
-    default: return bellman_sweep<0, kTime>(graph, x, data, mask);
+    case 1: return bellman_masked<1, kTime>(graph, x, data, mask);
+    case 2: return bellman_masked<2, kTime>(graph, x, data, mask);
+    case 3: return bellman_masked<3, kTime>(graph, x, data, mask);
+    case 4: return bellman_masked<4, kTime>(graph, x, data, mask);
+    case 5: return bellman_masked<5, kTime>(graph, x, data, mask);
+    case 6: return bellman_masked<6, kTime>(graph, x, data, mask);
+    case 7: return bellman_masked<7, kTime>(graph, x, data, mask);
+    default: return bellman_masked<0, kTime>(graph, x, data, mask);
   }
 }
 
@@ -130,8 +150,11 @@ MinPathResult min_path(const ConfigurationGraph& graph, const EdgeMetric& metric
   if (layers == 0) return result;
   const auto nodes = static_cast<std::size_t>(graph.num_nodes());
   const int n = graph.dof;
-  data.P.assign(nodes, kInf);
-  data.h.assign(nodes, -1);
+  // Only the first layer is read before it is written; the sweep writes every other node.
+  data.P.resize(nodes);
+  data.h.resize(nodes);
+  std::fill(data.P.begin(), data.P.begin() + graph.layer_size(0), kInf);
+  std::fill(data.h.begin(), data.h.begin() + graph.layer_size(0), -1);
   // Scale once, x^a = q^a · w^a, so that an edge is a plain max (τ) or sum (ρ).
   data.scaled.resize(nodes * static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < nodes; ++i) {

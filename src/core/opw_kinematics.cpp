@@ -51,24 +51,29 @@ std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X) {
   const double e_front = (s1sq - c2sq - kappa2) / k2, e_back = (s2sq - c2sq - kappa2) / k2;
   const bool ok_front = std::abs(a_front) <= 1 + 1e-12 && std::abs(e_front) <= 1 + 1e-12;
   const bool ok_back = std::abs(a_back) <= 1 + 1e-12 && std::abs(e_back) <= 1 + 1e-12;
+  // Each transcendental once (the file is built with -fno-math-errno, so the compiler
+  // may also merge a sin and a cos of one angle into one sincos).
   auto acos_c = [](double x) { return std::acos(std::clamp(x, -1.0, 1.0)); };
-  const double th2[4] = {-acos_c(a_front) + std::atan2(nx1, dz), acos_c(a_front) + std::atan2(nx1, dz),
-                         -acos_c(a_back) - std::atan2(nb, dz), acos_c(a_back) - std::atan2(nb, dz)};
-  const double th3[4] = {acos_c(e_front) - psi, -acos_c(e_front) - psi, acos_c(e_back) - psi, -acos_c(e_back) - psi};
+  const double acos_af = acos_c(a_front), acos_ab = acos_c(a_back), acos_ef = acos_c(e_front), acos_eb = acos_c(e_back);
+  const double atan_f = std::atan2(nx1, dz), atan_b = std::atan2(nb, dz);
+  const double th2[4] = {-acos_af + atan_f, acos_af + atan_f, -acos_ab - atan_b, acos_ab - atan_b};
+  const double th3[4] = {acos_ef - psi, -acos_ef - psi, acos_eb - psi, -acos_eb - psi};
+  const double sin1[2] = {std::sin(th1[0]), std::sin(th1[1])}, cos1[2] = {std::cos(th1[0]), std::cos(th1[1])};
   for (int arm = 0; arm < 4; ++arm) {
     const double q1 = th1[arm / 2], q2 = th2[arm], q3 = th3[arm];
     const bool ok = arm < 2 ? ok_front : ok_back;
-    const double sa = std::sin(q1), ca = std::cos(q1), s23 = std::sin(q2 + q3), c23 = std::cos(q2 + q3);
+    const double sa = sin1[arm / 2], ca = cos1[arm / 2], s23 = std::sin(q2 + q3), c23 = std::cos(q2 + q3);
     // The wrist: Rce = R0cᵀ R; θ5 from its (2,2) entry, θ4 and θ6 from its third column and row.
     const double m = R(0, 2) * s23 * ca + R(1, 2) * s23 * sa + R(2, 2) * c23;  // cos θ5
+    const double sin5 = std::sqrt(std::max(0.0, 1 - m * m));
     double q4 = std::atan2(R(1, 2) * ca - R(0, 2) * sa, R(0, 2) * c23 * ca + R(1, 2) * c23 * sa - R(2, 2) * s23);
-    double q5 = std::atan2(std::sqrt(std::max(0.0, 1 - m * m)), m);
+    double q5 = std::atan2(sin5, m);
     double q6 = std::atan2(R(0, 1) * s23 * ca + R(1, 1) * s23 * sa + R(2, 1) * c23,
                            -R(0, 0) * s23 * ca - R(1, 0) * s23 * sa - R(2, 0) * c23);
     // Wrist singularity (sin θ5 ≈ 0): the axes of joints 4 and 6 line up and only θ4 + θ6
     // (θ5 = 0) or θ6 − θ4 (θ5 = π) is determined; take θ4 = 0 and θ6 from the wrist
     // rotation Rce = R0cᵀ R directly, so the pose stays exact.
-    const bool singular = std::sqrt(std::max(0.0, 1 - m * m)) < 1e-6;
+    const bool singular = sin5 < 1e-6;
     if (singular) {
       Eigen::Matrix3d R0c;
       R0c << ca * c23, -sa, ca * s23, sa * c23, ca, sa * s23, -s23, 0, c23;
