@@ -31,8 +31,9 @@ struct JointPathProposal {
 
 /// Plans a collision-free joint path from any of `starts` to any of `goals` with the
 /// planner of `options` (deterministic for a seed: bounded by iterations, with the
-/// time limit as a safety net). OMPL's global random seed is set from `seed` the first
-/// time this runs in a process.
+/// time limit as a safety net). OMPL's random seed is global: it is set from `seed` on
+/// every call, and the whole search holds a process-wide lock, so concurrent calls (the
+/// plans of a layout sweep) cannot draw from each other's generator.
 JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& checker,
                                      const std::vector<Eigen::VectorXd>& starts,
                                      const std::vector<Eigen::VectorXd>& goals,
