@@ -1,17 +1,29 @@
-// Side by side in one run on the pick-around-obstacle task (cells/pick_around_obstacle.yaml):
-//   cellplan   — pick/place poses only; OMPL proposes the curve, ELMO/MINPATH/SOTOS time it;
-//   paper      — the paper's hand-designed 11-point curve in the same cell (paper_pick_place.yaml);
-//   ompl_alone — RRTConnect from the pick to the place configuration, simplified, then
-//                time-scaled directly with the same limits (SOTOS on its waypoints).
-// Prints JSON: per variant the median, min and max of planning time and cycle time over
-// the repetitions (repetition r plans with seed + r, so the medians are over r different
-// OMPL proposals, each reproducible),
-// and whether the delivered motions were collision-free.
-//   build/bench/compare_pick_place [repetitions]
+// Side by side in one run on the pick-around-obstacle task (cells/pick_around_obstacle.yaml),
+// every variant with the same limits (the cell's v_max = 1 rad/s and a_max = 2 rad/s²):
+//   cellplan     — pick/place poses only; OMPL proposes the curve, ELMO/MINPATH/insertion
+//                  and the time-optimal timing make the motion (plan_task, as the CLI);
+//   paper_curve  — the paper's hand-designed 11-point curve in the same cell;
+//   ompl_alone   — what a user of OMPL alone does with the same task: the same four poses
+//                  (pick, retreat, approach, place), their IK inside the planning time,
+//                  RRTConnect (same settings) from the retreat configuration to every free
+//                  approach configuration, OMPL's simplifier, straight retreat and approach
+//                  segments; its path timed two ways:
+//       _straight — segment by segment, at rest at every waypoint, each segment straight
+//                   in joint space: exactly the path OMPL checked (v and a limits);
+//       _smooth   — one time-optimal motion through the waypoints (cellplan's timing,
+//                   v and a), whose spline may leave the checked path: checked densely and
+//                   counted.
+// Repetition r uses seed 1 + r for cellplan and for OMPL alone alike. Prints JSON: per
+// variant median/min/max of planning time and cycle time, failures, colliding motions,
+// and per seed the ratio of cellplan's cycle time to OMPL alone's.
+//   build/bench/compare_pick_place [repetitions (default 30)]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <optional>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -22,6 +34,7 @@
 #include "cellplan/planner.h"
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/time_scaling.h"
+#include "cellplan/timing.h"
 
 using namespace cellplan;
 
@@ -54,9 +67,12 @@ bool collision_free(CollisionChecker& checker, const Trajectory& tr) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10;
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 30;
   const Cell pick = load_cell(CELLPLAN_SOURCE_DIR "/cells/pick_around_obstacle.yaml");
-  const Cell paper = load_cell(CELLPLAN_SOURCE_DIR "/cells/paper_pick_place.yaml");
+  Cell paper = load_cell(CELLPLAN_SOURCE_DIR "/cells/paper_pick_place.yaml");
+  // The paper's curve with the same limits and timing as the others (its cell keeps
+  // SOTOS and no acceleration limit to reproduce the paper's figures).
+  paper.planner.timing = pick.planner.timing;
   const CollisionScene scene(pick.robot, pick.group, pick.objects, collision_options(pick));
   CollisionChecker checker(scene);
 
@@ -65,16 +81,18 @@ int main(int argc, char** argv) {
     std::vector<double> planning_ms, cycle_s;
     int failures = 0, colliding = 0;
   };
-  Variant cellplan{"cellplan", {}, {}, 0, 0}, hand{"paper_curve", {}, {}, 0, 0}, alone{"ompl_alone", {}, {}, 0, 0};
+  Variant cellplan{"cellplan", {}, {}, 0, 0}, hand{"paper_curve", {}, {}, 0, 0};
+  Variant straight{"ompl_alone_straight", {}, {}, 0, 0}, smooth{"ompl_alone_smooth", {}, {}, 0, 0};
+  std::vector<double> ratio_straight, ratio_smooth;
 
-  // The pick and place configurations for OMPL alone: configuration 1 at the pick (the
-  // robot's start), any free configuration at the place.
-  const auto ends = elmo(pick);
-  const Eigen::VectorXd q_pick = ends.front().ik.configurations.front().q;
-  std::vector<Eigen::VectorXd> q_place;
-  for (const Configuration& c : ends.back().ik.configurations) {
-    if (!checker.check_configuration(c.q).collision) q_place.push_back(c.q);
-  }
+  // The nearest configuration of a set to q (joint distance), or none.
+  auto nearest = [](const std::vector<Eigen::VectorXd>& set, const Eigen::VectorXd& q) {
+    std::optional<Eigen::VectorXd> best;
+    for (const Eigen::VectorXd& c : set) {
+      if (!best || (c - q).norm() < (*best - q).norm()) best = c;
+    }
+    return best;
+  };
 
   Cell pick_r = pick;  // the same task, its seed varied per repetition
   for (int r = 0; r < reps; ++r) {
@@ -82,8 +100,10 @@ int main(int argc, char** argv) {
     auto t0 = std::chrono::steady_clock::now();
     const Plan a = plan_task(pick_r, &checker);
     cellplan.planning_ms.push_back(ms_since(t0));
+    double ours = NAN;
     if (a.status == PlanStatus::kSuccess) {
-      cellplan.cycle_s.push_back(a.timing->trajectory.duration());
+      ours = a.timing->trajectory.duration();
+      cellplan.cycle_s.push_back(ours);
       cellplan.colliding += collision_free(checker, a.timing->trajectory) ? 0 : 1;
     } else {
       ++cellplan.failures;
@@ -99,33 +119,81 @@ int main(int argc, char** argv) {
       ++hand.failures;
     }
 
+    // OMPL alone: IK of the four poses (seeded like cellplan's), the configurations a user
+    // would take, RRTConnect between retreat and approach, straight ends.
     t0 = std::chrono::steady_clock::now();
-    const JointPathProposal p = propose_joint_path(pick_r, checker, {q_pick}, q_place, pick.planner.proposal, pick_r.planner.seed);
-    if (p.solved) {
-      const TimeScalingResult ts = time_scale(p.waypoints, pick.planner.velocity_limits, pick.planner.timing);
-      alone.planning_ms.push_back(ms_since(t0));
-      alone.cycle_s.push_back(ts.trajectory.duration());
-      alone.colliding += collision_free(checker, ts.trajectory) ? 0 : 1;
-    } else {
-      alone.planning_ms.push_back(ms_since(t0));
-      ++alone.failures;
+    const std::vector<SupportPointResult> ik = elmo(pick_r);  // pick, retreat, approach, place
+    auto free_configurations = [&](const SupportPointResult& p) {
+      std::vector<Eigen::VectorXd> out;
+      for (const Configuration& c : p.ik.configurations) {
+        if (!checker.check_configuration(c.q).collision) out.push_back(c.q);
+      }
+      return out;
+    };
+    const auto q_pick = nearest(free_configurations(ik.front()), *pick.start);
+    const auto q_retreat = q_pick ? nearest(free_configurations(ik[1]), *q_pick) : std::nullopt;
+    const std::vector<Eigen::VectorXd> approach = free_configurations(ik[2]);
+    std::optional<JointPathProposal> p;
+    if (q_retreat && !approach.empty()) p = propose_joint_path(pick_r, checker, {*q_retreat}, approach, pick.planner.proposal, pick_r.planner.seed);
+    std::vector<Eigen::VectorXd> path;
+    if (p && p->solved) {
+      const auto q_place = nearest(free_configurations(ik.back()), p->waypoints.back());
+      if (q_place) {
+        path.push_back(*q_pick);
+        for (const Eigen::VectorXd& w : p->waypoints) path.push_back(w);
+        path.push_back(*q_place);
+      }
+    }
+    const double planning = ms_since(t0);
+    if (path.empty()) {
+      for (Variant* v : {&straight, &smooth}) v->planning_ms.push_back(planning), ++v->failures;
+      continue;
+    }
+    MotionStops stops;  // at rest at every waypoint: straight segments
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      stops.index.push_back(static_cast<int>(i));
+      stops.dwell.push_back(0.0);
+      stops.action.push_back(GripperAction::kNone);
+      stops.label.push_back("w" + std::to_string(i));
+    }
+    t0 = std::chrono::steady_clock::now();
+    const TimingResult ts = time_configurations(pick_r, path, TimingDetail::kFull, &stops);
+    straight.planning_ms.push_back(planning + ms_since(t0));
+    t0 = std::chrono::steady_clock::now();
+    const TimingResult tm = time_configurations(pick_r, path, TimingDetail::kFull);
+    smooth.planning_ms.push_back(planning + ms_since(t0));
+    for (auto [v, t, ratio] : {std::tuple{&straight, &ts, &ratio_straight}, std::tuple{&smooth, &tm, &ratio_smooth}}) {
+      if (!t->ok) {
+        ++v->failures;
+        continue;
+      }
+      v->cycle_s.push_back(t->trajectory.duration());
+      v->colliding += collision_free(checker, t->trajectory) ? 0 : 1;
+      if (std::isfinite(ours)) ratio->push_back(ours / t->trajectory.duration());
     }
   }
 
   Json out = Json::object();
   out.set("task", "cells/pick_around_obstacle.yaml");
+  out.set("limits", "v_max 1 rad/s, a_max 2 rad/s^2 for every variant");
   out.set("repetitions", reps);
   Json variants = Json::array();
-  for (const Variant* v : {&cellplan, &hand, &alone}) {
+  for (const Variant* v : {&cellplan, &hand, &straight, &smooth}) {
     Json o = Json::object();
     o.set("variant", v->name);
     o.set("planning_ms", stats(v->planning_ms));
     o.set("cycle_time_s", stats(v->cycle_s));
+    if (!v->cycle_s.empty()) {
+      o.set("cycle_time_spread", *std::max_element(v->cycle_s.begin(), v->cycle_s.end()) /
+                                     *std::min_element(v->cycle_s.begin(), v->cycle_s.end()));
+    }
     o.set("failures", v->failures);
     o.set("colliding_trajectories", v->colliding);
     variants.push(o);
   }
   out.set("variants", variants);
+  out.set("cellplan_over_ompl_alone_straight_per_seed", stats(ratio_straight));
+  out.set("cellplan_over_ompl_alone_smooth_per_seed", stats(ratio_smooth));
   std::fputs(out.dump().c_str(), stdout);
   return 0;
 }
