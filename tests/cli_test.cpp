@@ -5,7 +5,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <thread>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "test_support.h"
 
@@ -260,8 +263,19 @@ TEST_F(Cli, BenchReportsStagesAndCounts) {
                           "\"total\"", "\"median\"", "\"configurations\": 22", "\"node_checks\": 22", "\"scene_ms\""}) {
     EXPECT_NE(out.find(key), std::string::npos) << key << "\n" << out;
   }
+  // CPU time beside the wall clock: positive, and at most what the machine's cores could
+  // have spent in the wall-clock time (the paper's cell plans on one thread).
+  {
+    const nlohmann::json j = nlohmann::json::parse(out);
+    const double cpu = j.at("stages_cpu_ms").at("total").at("median").get<double>();
+    const double wall = j.at("stages_ms").at("total").at("max").get<double>();
+    EXPECT_GT(cpu, 0.0) << out;
+    EXPECT_LE(cpu, wall * std::max(1u, std::thread::hardware_concurrency()) + 1.0) << out;
+    EXPECT_EQ(j.at("stages_cpu_ms").size(), j.at("stages_ms").size());
+  }
   ASSERT_EQ(testing::run_command(bin + " bench " + testing::source_path("cells/paper_pick_place.yaml") + " --repeat 2", &out), 0);
   EXPECT_NE(out.find("median ms"), std::string::npos) << out;
+  EXPECT_NE(out.find("median cpu ms"), std::string::npos) << out;
   // OMPL's benchmark log for Planner Arena.
   const std::string log = dir_ + "/ompl.log";
   ASSERT_EQ(testing::run_command(bin + " bench " + testing::source_path("cells/paper_pick_place.yaml") +

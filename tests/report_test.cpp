@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "test_support.h"
 
@@ -59,6 +60,22 @@ TEST(Report, PaperCellReportWorksInABrowser) {
   EXPECT_GT(number_after(r, "canvas_nonblank"), 0.02) << r;  // robot and cell drawn
   EXPECT_GT(number_after(r, "pose_change"), 1e-3) << r;     // the slider moves the robot
   EXPECT_NE(r.find("\"verdict\":\"DEPLOYABLE\""), std::string::npos) << r;
+  // The headline gain is over the fastest alternative timed, the second over the slowest:
+  // the least and the largest gain of the candidates not chosen in plan.json.
+  {
+    const nlohmann::json plan = nlohmann::json::parse(read_file(dir + "/plan.json"));
+    double least = 1e300, largest = -1e300;
+    for (const auto& c : plan.at("candidates")) {
+      if (c.at("chosen").get<bool>()) continue;
+      least = std::min(least, c.at("gain").get<double>());
+      largest = std::max(largest, c.at("gain").get<double>());
+    }
+    const std::string data = read_file(dir + "/report_data.js");
+    ASSERT_LT(least, 1e300) << "the paper's cell has an alternative timed";
+    EXPECT_NEAR(number_after(data, "gain_over_best_alternative"), least, 1e-12);
+    EXPECT_NEAR(number_after(data, "gain_over_slowest_alternative"), largest, 1e-12);
+    EXPECT_GT(least, 0.0);
+  }
   // A screenshot that is not blank.
   testing::run_command(chromium(dir, "--window-size=1280,4200 --screenshot=" + dir + "/shot.png 'file://" + dir + "/report.html'") +
                            " 2>/dev/null", &out);

@@ -163,8 +163,11 @@ TEST(UrdfLoader, FuzzerFindingsAreInputErrors) {
   int seen = 0;
   for (const auto& f : std::filesystem::directory_iterator(testing::source_path("tests/fuzz/regressions/urdf_loader"))) {
     ++seen;
-    EXPECT_THROW(parse_urdf(testing::read_file(f.path().string()), testing::source_path("cells/robots/finding.urdf")), InputError)
-        << f.path();
+    // A copy whose buffer ends right after the text, as the fuzzer's did (whether a read
+    // past it is seen depends on the heap beyond; the loader pads its copy, src/io/urdf_loader.cpp).
+    const std::string text = testing::read_file(f.path().string());
+    const std::string exact(text.begin(), text.end());
+    EXPECT_THROW(parse_urdf(exact, testing::source_path("cells/robots/finding.urdf")), InputError) << f.path();
   }
   EXPECT_GT(seen, 0);
 }

@@ -11,7 +11,8 @@ namespace cellplan {
 
 struct StageStats {
   std::string stage;
-  double median = 0, min = 0, max = 0;  ///< ms
+  double median = 0, min = 0, max = 0;              ///< wall-clock ms
+  double cpu_median = 0, cpu_min = 0, cpu_max = 0;  ///< CPU ms of the process (all threads)
 };
 
 struct BenchReport {

@@ -141,7 +141,8 @@ struct StretchReport {
 
 struct StageTiming {
   std::string stage;
-  double ms = 0.0;
+  double ms = 0.0;      ///< wall clock
+  double cpu_ms = 0.0;  ///< CPU time of the process meanwhile, all threads (detail/cpu_clock.h)
 };
 
 struct Plan {

@@ -1,5 +1,7 @@
 #include "cellplan/planner.h"
 
+#include "cellplan/detail/cpu_clock.h"
+
 #include <chrono>
 #include <map>
 
@@ -27,34 +29,42 @@ const char* to_string(PlanStatus status) {
 
 namespace {
 
-/// Wall-clock milliseconds per stage, summed over the rounds of insertion, reported in a
-/// fixed order.
+/// Wall-clock and CPU milliseconds per stage, summed over the rounds of insertion,
+/// reported in a fixed order.
 class StageClock {
  public:
   template <class F>
   auto time(const char* stage, F&& f) {
-    const auto t0 = std::chrono::steady_clock::now();
     struct Add {
       StageClock* clock;
       const char* stage;
       std::chrono::steady_clock::time_point t0;
-      ~Add() { clock->ms_[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(); }
-    } add{this, stage, t0};
+      double cpu0;
+      ~Add() {
+        StageTiming& t = clock->stages_[stage];
+        t.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        t.cpu_ms += detail::process_cpu_ms() - cpu0;
+      }
+    } add{this, stage, std::chrono::steady_clock::now(), detail::process_cpu_ms()};
     return f();
   }
-  double total() const {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+  StageTiming total() const {
+    return {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count(),
+            detail::process_cpu_ms() - start_cpu_};
   }
   void report(std::vector<StageTiming>& out, std::initializer_list<const char*> stages) const {
     for (const char* s : stages) {
-      const auto it = ms_.find(s);
-      out.push_back({s, it == ms_.end() ? 0.0 : it->second});
+      const auto it = stages_.find(s);
+      StageTiming t = it == stages_.end() ? StageTiming{} : it->second;
+      t.stage = s;
+      out.push_back(t);
     }
   }
 
  private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::map<std::string, double> ms_;
+  double start_cpu_ = detail::process_cpu_ms();
+  std::map<std::string, StageTiming> stages_;
 };
 
 }  // namespace
@@ -94,7 +104,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   if (!plan.diagnosis.empty()) {
     plan.status = PlanStatus::kUnreachable;
     clock.report(plan.timings, {"elmo"});
-    plan.timings.push_back({"total", clock.total()});
+    plan.timings.push_back(clock.total());
     return plan;
   }
 
@@ -187,7 +197,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   if (plan.status != PlanStatus::kSuccess) {
     plan.path = MinPathResult{};
     plan.timing.reset();
-    plan.timings.push_back({"total", clock.total()});
+    plan.timings.push_back(clock.total());
     return plan;
   }
 
@@ -203,7 +213,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     plan.status = PlanStatus::kLimitsExceeded;
     plan.diagnosis = std::move(v);
   }
-  plan.timings.push_back({"total", clock.total()});
+  plan.timings.push_back(clock.total());
   return plan;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <mutex>
+
+#include "cellplan/detail/cpu_clock.h"
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -291,10 +293,11 @@ namespace {
 Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
+  const double cpu0 = detail::process_cpu_ms();
   const std::vector<SupportPoint>& given = cell.support_points;
   std::vector<SupportPoint> assembled{given.front()};
   std::vector<StretchReport> stretches;
-  double proposal_ms = 0;
+  double proposal_ms = 0, proposal_cpu_ms = 0;
   // The configuration the chain of stretches has reached at given[k]: each stretch
   // starts where the previous one ended, so a proposed curve follows the arm's branch.
   std::optional<Eigen::VectorXd> current = cell.start;
@@ -358,7 +361,9 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     for (int i = 0; i < count; ++i) {
       const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
       JointPathProposal& c = candidates[static_cast<std::size_t>(i)];
+      const double cpu_before = detail::process_cpu_ms();  // OMPL runs alone here: the process's CPU is its
       c = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed);
+      proposal_cpu_ms += detail::process_cpu_ms() - cpu_before;
       proposal_ms += c.planning_ms;
       report.planning_ms += c.planning_ms;
       if (!c.solved) {
@@ -440,11 +445,13 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
   Cell final_cell = cell;
   final_cell.support_points = assembled;
   const double before_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double before_cpu_ms = detail::process_cpu_ms() - cpu0;
   Plan plan = plan_cell(final_cell, checker);
   plan.stretches = stretches;
-  plan.timings.insert(plan.timings.begin(), {"proposal", proposal_ms});
-  plan.timings.insert(plan.timings.begin() + 1, {"stretch_checks", before_ms - proposal_ms});
+  plan.timings.insert(plan.timings.begin(), {"proposal", proposal_ms, proposal_cpu_ms});
+  plan.timings.insert(plan.timings.begin() + 1, {"stretch_checks", before_ms - proposal_ms, before_cpu_ms - proposal_cpu_ms});
   plan.timings.back().ms += before_ms;  // total
+  plan.timings.back().cpu_ms += before_cpu_ms;
   return plan;
 }
 

@@ -22,16 +22,19 @@ BenchReport bench_report(const std::string& cell_name, const std::vector<Plan>& 
   r.scene_ms = scene_ms;
   if (plans.empty()) return r;
   std::vector<std::string> order;
-  std::map<std::string, std::vector<double>> samples;
+  std::map<std::string, std::vector<double>> samples, cpu;
   for (const Plan& p : plans) {
     for (const StageTiming& t : p.timings) {
       if (!samples.count(t.stage)) order.push_back(t.stage);
       samples[t.stage].push_back(t.ms);
+      cpu[t.stage].push_back(t.cpu_ms);
     }
   }
   for (const std::string& s : order) {
     const auto& v = samples[s];
-    r.stages.push_back({s, median(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())});
+    const auto& c = cpu[s];
+    r.stages.push_back({s, median(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end()), median(c),
+                        *std::min_element(c.begin(), c.end()), *std::max_element(c.begin(), c.end())});
   }
   const Plan& p = plans.back();
   r.status = to_string(p.status);
@@ -58,11 +61,13 @@ std::string bench_table(const BenchReport& r) {
   out << std::fixed << std::setprecision(3);
   out << "cell " << r.cell << ": " << r.repeat << " plans, status " << r.status << ", cycle time " << r.cycle_time << " s\n";
   out << "once: load " << r.load_ms << " ms, collision scene " << r.scene_ms << " ms\n\n";
+  // Wall clock, then the process's CPU time: on a shared machine the first reads long
+  // when the plan waits for a core, the second does not.
   out << std::left << std::setw(18) << "stage" << std::right << std::setw(12) << "median ms" << std::setw(12) << "min ms"
-      << std::setw(12) << "max ms" << "\n";
+      << std::setw(12) << "max ms" << std::setw(14) << "median cpu ms" << std::setw(12) << "min cpu ms" << "\n";
   for (const StageStats& s : r.stages) {
     out << std::left << std::setw(18) << s.stage << std::right << std::setw(12) << s.median << std::setw(12) << s.min
-        << std::setw(12) << s.max << "\n";
+        << std::setw(12) << s.max << std::setw(14) << s.cpu_median << std::setw(12) << s.cpu_min << "\n";
   }
   out << "\nsupport points " << r.support_points << " (" << r.inserted << " inserted, " << r.proposed << " proposed), configurations "
       << r.configurations << ", edges " << r.edges << "\ncollision: " << r.node_checks << " node checks, " << r.edge_checks
@@ -87,6 +92,15 @@ Json bench_to_json(const BenchReport& r) {
     stages.set(s.stage, o);
   }
   j.set("stages_ms", stages);
+  Json cpu = Json::object();
+  for (const StageStats& s : r.stages) {
+    Json o = Json::object();
+    o.set("median", s.cpu_median);
+    o.set("min", s.cpu_min);
+    o.set("max", s.cpu_max);
+    cpu.set(s.stage, o);
+  }
+  j.set("stages_cpu_ms", cpu);
   Json c = Json::object();
   c.set("support_points", r.support_points);
   c.set("inserted", r.inserted);

@@ -1,6 +1,7 @@
 #include "cellplan/report.h"
 
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -164,9 +165,18 @@ Json report_data(const Cell& cell, const Plan& plan) {
   // Key figures.
   Json fig = Json::object();
   fig.set("cycle_time", plan.timing ? Json(plan.timing->trajectory.duration()) : Json());
-  double best_gain = 0;
-  for (const CandidateTiming& c : plan.candidates) best_gain = std::max(best_gain, c.gain);
-  fig.set("gain_over_alternatives", plan.candidates.size() > 1 ? Json(best_gain) : Json());
+  // The headline gain is over the best alternative timed (the fastest other sequence):
+  // what the planned choice is worth. The gain over the slowest says little (a k-best
+  // tail can be arbitrarily slow) and is shown second.
+  std::optional<double> best_alternative, slowest_alternative;
+  for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
+    if (static_cast<int>(i) == plan.chosen_candidate) continue;  // the planned one
+    const CandidateTiming& c = plan.candidates[i];
+    best_alternative = best_alternative ? std::min(*best_alternative, c.gain) : c.gain;
+    slowest_alternative = slowest_alternative ? std::max(*slowest_alternative, c.gain) : c.gain;
+  }
+  fig.set("gain_over_best_alternative", best_alternative ? Json(*best_alternative) : Json());
+  fig.set("gain_over_slowest_alternative", slowest_alternative ? Json(*slowest_alternative) : Json());
   fig.set("peak_torque", plan.timing && cell.robot.dynamics_known ? Json(plan.dynamics.peak_torque) : Json());
   fig.set("effort_limits", Json(cell.group.limits.effort()));
   fig.set("events", plan.timing ? events_to_json(*plan.timing) : Json::array());

@@ -60,7 +60,8 @@ if (R.verdict.joints.length) {
 var f = R.figures, ft = document.getElementById('figures');
 row(ft, ['figure', 'value'], true);
 row(ft, ['cycle time [s]', fmt(f.cycle_time)]);
-row(ft, ['largest gain over the alternatives timed', f.gain_over_alternatives === null ? '—' : fmt(100 * f.gain_over_alternatives, 1) + ' %']);
+row(ft, ['gain over the best alternative timed', f.gain_over_best_alternative === null ? '—' : fmt(100 * f.gain_over_best_alternative, 1) + ' %']);
+row(ft, ['gain over the slowest alternative timed', f.gain_over_slowest_alternative === null ? '—' : fmt(100 * f.gain_over_slowest_alternative, 1) + ' %']);
 row(ft, ['minimum clearance [m]', fmt(f.min_clearance, 4) + (f.min_clearance_bodies ? ' (' + f.min_clearance_bodies + ')' : '')]);
 row(ft, ['support points inserted', String(f.insertions)]);
 (f.events || []).forEach(function (e) { row(ft, ['gripper ' + e.event + ' at ' + e.point + ' [s]', fmt(e.time, 3) + ' for ' + fmt(e.duration, 3)]); });

@@ -277,7 +277,14 @@ Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const st
 
 }  // namespace
 
-RobotModel parse_urdf(const std::string& xml, const std::string& path, const PackagePaths& packages) {
+RobotModel parse_urdf(const std::string& text, const std::string& path, const PackagePaths& packages) {
+  // TinyXML 2.6.2 (Debian's, under urdfdom too) steps over a UTF-8 sequence whole even
+  // where the end of the text cuts it short, and then reads on past the end — into
+  // whatever the heap holds there, so it shows only sometimes (the URDF fuzzer found it
+  // after 10⁵ runs: tests/fuzz/regressions/urdf_loader/utf8-cut-at-the-end.urdf). Both
+  // parse a copy followed by NUL bytes, so such a step lands inside the string; the first
+  // NUL still ends the text for TinyXML.
+  const std::string xml = text + std::string(8, '\0');
   const XmlLines lines = scan_xml(xml, path);
   CapturedLog log;
   urdf::ModelInterfaceSharedPtr urdf;
