@@ -83,24 +83,20 @@ Json bench_to_json(const BenchReport& r) {
   j.set("cycle_time", r.cycle_time);
   j.set("load_ms", r.load_ms);
   j.set("scene_ms", r.scene_ms);
-  Json stages = Json::object();
-  for (const StageStats& s : r.stages) {
-    Json o = Json::object();
-    o.set("median", s.median);
-    o.set("min", s.min);
-    o.set("max", s.max);
-    stages.set(s.stage, o);
-  }
-  j.set("stages_ms", stages);
-  Json cpu = Json::object();
-  for (const StageStats& s : r.stages) {
-    Json o = Json::object();
-    o.set("median", s.cpu_median);
-    o.set("min", s.cpu_min);
-    o.set("max", s.cpu_max);
-    cpu.set(s.stage, o);
-  }
-  j.set("stages_cpu_ms", cpu);
+  // Per stage {median, min, max} of one clock: the wall clock, then the CPU time.
+  auto per_stage = [&](double StageStats::*median, double StageStats::*min, double StageStats::*max) {
+    Json stages = Json::object();
+    for (const StageStats& s : r.stages) {
+      Json o = Json::object();
+      o.set("median", s.*median);
+      o.set("min", s.*min);
+      o.set("max", s.*max);
+      stages.set(s.stage, o);
+    }
+    return stages;
+  };
+  j.set("stages_ms", per_stage(&StageStats::median, &StageStats::min, &StageStats::max));
+  j.set("stages_cpu_ms", per_stage(&StageStats::cpu_median, &StageStats::cpu_min, &StageStats::cpu_max));
   Json c = Json::object();
   c.set("support_points", r.support_points);
   c.set("inserted", r.inserted);
