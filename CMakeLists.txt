@@ -65,6 +65,7 @@ add_library(cellplan_core
   src/core/time_optimal.cpp
   src/core/timing.cpp
   src/core/elmo.cpp
+  src/core/holding.cpp
   src/core/feasible_graph.cpp
   src/core/curve_deviation.cpp
   src/core/insertion.cpp

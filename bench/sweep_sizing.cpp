@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<std::string> cells = {"paper_pick_place", "pick_around_obstacle", "kr6_machine_tending",
+  std::vector<std::string> cells = {"paper_pick_place", "pick_around_obstacle", "kr6_pick_place",
                                     "ur5e_pick_place", "irb2400_pick_place", "kr6_seam_900"};
   if (!only.empty()) cells = only;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -1,9 +1,14 @@
-# Machine tending with a KUKA KR 6 R700 sixx: pick a part from a tray on a table, move
-# around the guard, place it into the machine's fixture. Cartesian coordinates (m, in the
-# robot's base frame) with rpy orientation: the flange's z axis points down (rpy = (pi, 0, 0)).
-# Only the pick and place poses are given, with 8 cm retreat and approach along the tool
-# axis; the guard blocks the straight transfer, so OMPL proposes the curve (docs/proposals.md)
-# and ELMO (analytic, OPW) / MINPATH / SOTOS time it.
+# Machine tending with a KUKA KR 6 R700 sixx, the whole cycle: from home, unload the
+# finished part from the machine's fixture into the finished-parts tray, load a raw part
+# from the raw-parts tray into the fixture, and go back home. Cartesian coordinates (m, in
+# the robot's base frame) with rpy orientation: the flange's z axis points down
+# (rpy = (pi, 0, 0)). The part (a 6 cm x 5 cm cylinder under the flange) is in the hand
+# from each pick to its place: it is collision-checked against the cell and the arm, and
+# it may touch only the tray or fixture it is lifted out of or set into, on the motions
+# leaving and reaching them. The guard between table and machine blocks the straight
+# transfers, so OMPL proposes curves over it (docs/proposals.md); the cycle time is the
+# whole loop, the gripper's closing and opening included (plan.json events[]).
+# kr6_pick_place.yaml is one pick and place of this cell.
 cellplan: 1
 name: kr6-machine-tending
 robot:
@@ -12,16 +17,18 @@ robot:
   # OPW parameters of the KR 6 R700 sixx (checked against the URDF when the cell loads).
   ik: {solver: opw, a1: 0.025, a2: -0.035, b: 0.0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080,
        offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}
-  # The URDF's joint values are the KR C4's axis values (ROS-Industrial's convention), in degrees
-  # on the controller: cellplan export --format krl|csv writes them as they are.
+  # The URDF's joint values are the KR C4's axis values (ROS-Industrial's convention).
   controller: {vendor: kuka}
 objects:
   - name: table            # the parts table, its top at z = 0.30
-    box: [0.30, 0.30, 0.02]
-    pose: {xyz: [0.42, -0.32, 0.29]}
-  - name: tray             # the parts tray on it (floor top at z = 0.31)
+    box: [0.50, 0.30, 0.02]
+    pose: {xyz: [0.32, -0.36, 0.29]}
+  - name: finished_tray    # finished parts (floor top at z = 0.31)
     mesh: ../meshes/tray.stl
     pose: {xyz: [0.42, -0.32, 0.30]}
+  - name: raw_tray         # raw parts
+    mesh: ../meshes/tray.stl
+    pose: {xyz: [0.20, -0.40, 0.30]}
   - name: guard            # a fence between table and machine, up to z = 0.55
     box: [0.34, 0.02, 0.55]
     pose: {xyz: [0.42, 0.0, 0.275]}
@@ -34,10 +41,27 @@ objects:
 task:
   coordinates: cartesian
   orientation: rpy
-  pick:  {x: 0.42, y: -0.32, z: 0.36, rpy: [3.141592653589793, 0, 0]}
-  place: {x: 0.42, y: 0.33, z: 0.37, rpy: [3.141592653589793, 0, 0]}
-  retreat: {pick: 0.08}
-  approach: {place: 0.08}
+  # Home: the KR C4's axis values (A2 -90 deg, A3 +90 deg, A5 +90 deg: the arm upright,
+  # the flange down above the base). The loop starts here and comes back to it.
+  home: [0, -1.5707963267948966, 1.5707963267948966, 0, 1.5707963267948966, 0]
+  gripper: {close_time: 0.3, open_time: 0.2}   # s, the robot at rest meanwhile
+  part:
+    mass: 0.4                                  # kg, in the TCP (flange) frame
+    com: [0, 0, 0.025]
+    geometry:
+      - cylinder: {radius: 0.03, length: 0.05}
+        pose: {xyz: [0, 0, 0.025]}             # its foot on the tray floor or the fixture
+  jobs:
+    - name: unload         # the finished part out of the machine
+      pick:  {x: 0.42, y: 0.33, z: 0.37, rpy: [3.141592653589793, 0, 0]}
+      place: {x: 0.42, y: -0.32, z: 0.36, rpy: [3.141592653589793, 0, 0]}
+      approach: 0.08
+      retreat: 0.08
+    - name: load           # a raw part into the machine
+      pick:  {x: 0.20, y: -0.40, z: 0.36, rpy: [3.141592653589793, 0, 0]}
+      place: {x: 0.42, y: 0.33, z: 0.37, rpy: [3.141592653589793, 0, 0]}
+      approach: 0.08
+      retreat: 0.08
 planner:
   metric: time
   seed: 1

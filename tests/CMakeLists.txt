@@ -26,6 +26,8 @@ set(CELLPLAN_TESTS
   planner_test
   collision_test
   collision_planner_test
+  carried_part_test
+  task_cycle_test
   mesh_loader_test
   proposal_test
   symbolic_test
@@ -63,6 +65,8 @@ target_link_libraries(time_optimal_test PRIVATE ${orocos_kdl_LIBRARIES})
 target_link_libraries(collision_test PRIVATE cellplan_collision)
 target_link_libraries(collision_planner_test PRIVATE cellplan_collision)
 target_link_libraries(proposal_test PRIVATE cellplan_collision cellplan_curves)
+target_link_libraries(carried_part_test PRIVATE cellplan_collision cellplan_curves)
+target_link_libraries(task_cycle_test PRIVATE cellplan_pipeline)
 add_dependencies(proposal_test cellplan)
 target_link_libraries(symbolic_test PRIVATE cellplan_symbolic)
 add_dependencies(report_test cellplan)

@@ -232,7 +232,7 @@ TEST(FreeAxis, SamplingTheToolRotationYieldsAPlanWhereAFixedOneHasNone) {
 }
 
 TEST(MachineTending, Kr6CellIsPlannedEndToEndAndCollisionFree) {
-  const Cell cell = load_cell(testing::source_path("cells/kr6_machine_tending.yaml"));
+  const Cell cell = load_cell(testing::source_path("cells/kr6_pick_place.yaml"));
   ASSERT_TRUE(cell.group.opw);
   ASSERT_TRUE(cell.pick_and_place);
   const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));

@@ -2,7 +2,7 @@
 # on it and the pick pose moved together in x and y: 16 Sobol samples. The place, guard
 # and machine stay.
 cellplan_sweep: 1
-cell: ../kr6_machine_tending.yaml
+cell: ../kr6_pick_place.yaml
 sampling: sobol
 samples: 16
 seed: 3

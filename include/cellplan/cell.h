@@ -132,6 +132,10 @@ struct Cell {
   /// task.part: the part carried from the pick to the place, its mass properties in the
   /// guided (TCP) frame; it weighs in the dynamics and the torque limits in between.
   std::optional<Inertial> part;
+  /// task.part.geometry: the part's shapes in the guided (TCP) frame; while it is carried
+  /// they are checked against the cell (holding.h). Empty: the part only weighs.
+  std::vector<Geometry> part_geometry;
+  std::string part_name = "part";  ///< task.part.name, for contacts and messages
   std::optional<ControllerConvention> controller;  ///< robot.controller
   PlannerOptions planner;
 };

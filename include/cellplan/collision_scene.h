@@ -44,6 +44,13 @@ struct CollisionOptions {
   /// Conservative-advancement steps of one continuous check; a check that needs more
   /// answers "not proven free" (never "free").
   long long max_advancement_steps = 10000000;
+  /// The carried part (task.part's geometry), attached to link `part_link` (the guided
+  /// frame), its shapes placed in that link's frame; checked only when a check says the
+  /// hand holds it (Holding), against the objects and the links not rigidly fixed to
+  /// `part_link`.
+  std::vector<Geometry> part_geometry;
+  int part_link = -1;
+  std::string part_name = "part";
 };
 
 namespace detail {
@@ -67,7 +74,8 @@ class CollisionScene {
   CollisionScene(CollisionScene&&) noexcept;
 
   const std::vector<AllowedPair>& allowed_pairs() const;
-  int num_checked_pairs() const;
+  int num_checked_pairs() const;  ///< without the carried part's pairs
+  int num_part_pairs() const;     ///< the carried part against objects and links
   double clearance() const;
 
  private:
@@ -81,10 +89,14 @@ class CollisionChecker : public FeasibilityChecker {
   explicit CollisionChecker(const CollisionScene& scene);
   ~CollisionChecker() override;
 
-  ContactReport check_configuration(const Eigen::VectorXd& q) override;
-  MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
-                          const Eigen::VectorXd& speed_bound) override;
-  ContactReport proximity(const Eigen::VectorXd& q) override;
+  using FeasibilityChecker::check_configuration;
+  using FeasibilityChecker::check_path;
+  using FeasibilityChecker::proximity;
+  ContactReport check_configuration(const Eigen::VectorXd& q, const Holding& holding) override;
+  MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s, const Eigen::VectorXd& speed_bound,
+                          const Holding& holding) override;
+  ContactReport proximity(const Eigen::VectorXd& q, const Holding& holding) override;
+  std::vector<std::string> part_contacts(const Eigen::VectorXd& q) override;
 
   std::unique_ptr<FeasibilityChecker> fork() const override;
   void absorb(const FeasibilityChecker& fork) override;

@@ -8,10 +8,22 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
 namespace cellplan {
+
+/// What the hand holds during a check. With `part`, the cell's carried part (task.part
+/// with geometry) is attached to the guided frame and checked against the objects and
+/// the arm's links (not the links rigidly fixed to the hand: the gripper holds it).
+/// `may_touch` names the objects it is allowed to touch on this check: its support at
+/// the pick or the place (the tray it lies in), found where the motion leaves or reaches
+/// that support.
+struct Holding {
+  bool part = false;
+  std::vector<std::string> may_touch;
+};
 
 /// Closest approach (or contact) between two bodies.
 struct ContactReport {
@@ -36,18 +48,28 @@ class FeasibilityChecker {
  public:
   virtual ~FeasibilityChecker() = default;
   /// Is the configuration (group coordinates) free, with the clearance margin?
-  virtual ContactReport check_configuration(const Eigen::VectorXd& q) = 0;
+  virtual ContactReport check_configuration(const Eigen::VectorXd& q, const Holding& holding) = 0;
+  ContactReport check_configuration(const Eigen::VectorXd& q) { return check_configuration(q, Holding{}); }
   /// Is the path q(s), s ∈ [0, 1], free? speed_bound[a] bounds |dq_a/ds| on it; the
   /// check is continuous (no tunnelling) under that bound.
   virtual MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
-                                  const Eigen::VectorXd& speed_bound) = 0;
+                                  const Eigen::VectorXd& speed_bound, const Holding& holding) = 0;
+  MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s, const Eigen::VectorXd& speed_bound) {
+    return check_path(q_of_s, speed_bound, Holding{});
+  }
   /// The elementary motion: the straight line in joint space from qa to qb.
-  MotionReport check_motion(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) {
+  MotionReport check_motion(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, const Holding& holding = {}) {
     const Eigen::VectorXd dq = qb - qa;
-    return check_path([&](double s) -> Eigen::VectorXd { return qa + s * dq; }, dq.cwiseAbs());
+    return check_path([&](double s) -> Eigen::VectorXd { return qa + s * dq; }, dq.cwiseAbs(), holding);
   }
   /// The smallest distance between any checked pair at q (for reports).
-  virtual ContactReport proximity(const Eigen::VectorXd& q) = 0;
+  virtual ContactReport proximity(const Eigen::VectorXd& q, const Holding& holding) = 0;
+  ContactReport proximity(const Eigen::VectorXd& q) { return proximity(q, Holding{}); }
+  /// The objects the carried part touches (closer than the clearance) at q: its support.
+  virtual std::vector<std::string> part_contacts(const Eigen::VectorXd& q) {
+    (void)q;
+    return {};
+  }
   /// A checker of the same scene with its own scratch, for another thread; null when
   /// this one cannot be shared out (its answers are then asked for on one thread).
   virtual std::unique_ptr<FeasibilityChecker> fork() const { return nullptr; }

@@ -21,6 +21,7 @@ struct FeasibleGraph {
   std::vector<BlockedEdge> blocked;   ///< edges found blocked, in the order checked
   long long edge_checks = 0;          ///< continuous checks made
   int infeasible_nodes = 0;
+  std::vector<SupportPoint> points;   ///< layer k's point: what the hand holds (holding.h)
 
   Eigen::VectorXd config(int k, int j) const;
   bool node_free(int k, int j) const;

@@ -33,11 +33,13 @@ struct JointPathProposal {
 /// planner of `options` (deterministic for a seed: bounded by iterations, with the
 /// time limit as a safety net). OMPL's random seed is global: it is set from `seed` on
 /// every call, and the whole search holds a process-wide lock, so concurrent calls (the
-/// plans of a layout sweep) cannot draw from each other's generator.
+/// plans of a layout sweep) cannot draw from each other's generator. Every state and
+/// motion is checked with what the hand holds on the stretch (holding.h).
 JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& checker,
                                      const std::vector<Eigen::VectorXd>& starts,
                                      const std::vector<Eigen::VectorXd>& goals,
-                                     const ProposalOptions& options, std::uint64_t seed);
+                                     const ProposalOptions& options, std::uint64_t seed,
+                                     const Holding& holding = {});
 
 /// Benchmarks OMPL's planners (RRTConnect, RRTstar, PRMstar; the optimizing
 /// ones with the traversal-time objective) on the joint-space query from `starts` to

@@ -54,6 +54,13 @@ struct SupportPoint {
   /// rest here for `dwell` seconds.
   GripperAction action = GripperAction::kNone;
   double dwell = 0.0;
+  /// The carried part (task.part) is in the hand on the motion leaving this point: set
+  /// from the pick up to the point before the place, and inherited by the points
+  /// inserted or proposed in between.
+  bool carrying = false;
+  /// The one configuration allowed here (the ends of a loop from task.home): ELMO returns
+  /// it instead of every solution of the pose, so the loop closes in joint space.
+  std::optional<Eigen::VectorXd> pinned_q;
 };
 
 /// The point d metres behind p along the hand's approach axis z_T (the pose from

@@ -48,6 +48,9 @@ struct SceneData {
   std::vector<bool> group_prismatic;
   std::vector<Body> bodies;
   std::vector<Pair> pairs;
+  /// The carried part (the last body) against objects and links, checked while held.
+  std::vector<Pair> part_pairs;
+  int part_body = -1;
   std::vector<AllowedPair> allowed;
   double clearance = 0.0;
   long long max_steps = 10000000;
@@ -58,6 +61,7 @@ struct CheckerData {
   KinematicsData kin;
   std::vector<std::vector<Pose>> X_WG;  ///< per body, per geometry
   std::vector<Eigen::Vector3d> axis_W, origin_W;  ///< per group coordinate
+  std::vector<const Pair*> active;  ///< the pairs of the current check
   long long configuration_checks = 0, distance_queries = 0;
 };
 
@@ -338,6 +342,15 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     b.geoms.push_back(make_geom(o.geometry, o.X_WO));
     data->bodies.push_back(std::move(b));
   }
+  const bool has_part = !options.part_geometry.empty() && options.part_link >= 0;
+  if (has_part) {
+    Body b;
+    b.name = options.part_name;
+    b.link = options.part_link;
+    for (const Geometry& g : options.part_geometry) b.geoms.push_back(make_geom(g, g.X_LG));
+    data->part_body = static_cast<int>(data->bodies.size());
+    data->bodies.push_back(std::move(b));
+  }
   for (Body& b : data->bodies) b.reach = body_reach(model, group, b);
 
   auto find_link_body = [&](const std::string& name) {
@@ -347,6 +360,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     for (const WorldObject& o : objects) {
       if (o.name == name) return -2;
     }
+    if (has_part && name == options.part_name) return -3;
     return -1;
   };
   std::set<std::pair<int, int>> skip;
@@ -366,6 +380,14 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     }
     return false;
   };
+  // The carried part against the environment (declared pairs skipped).
+  if (has_part) {
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      if (object_allowed(data->part_body, objects[o].name)) continue;
+      data->part_pairs.push_back({data->part_body, robot_bodies + static_cast<int>(o),
+                                  data->bodies[static_cast<std::size_t>(data->part_body)].reach});
+    }
+  }
   // Robot against the environment.
   for (int i = 0; i < robot_bodies; ++i) {
     for (std::size_t o = 0; o < objects.size(); ++o) {
@@ -387,6 +409,19 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
           continue;
         }
         self.emplace_back(i, j);
+      }
+    }
+    // The part against the arm: not the links fixed to the hand that holds it.
+    const std::size_t part_from = self.size();
+    if (has_part) {
+      for (int i = 0; i < robot_bodies; ++i) {
+        const Body& A = data->bodies[static_cast<std::size_t>(i)];
+        if (object_allowed(i, options.part_name)) continue;  // listed as declared above
+        if (movable_joints_between(model, A.link, options.part_link) == 0) {
+          data->allowed.push_back({A.name, options.part_name, "holds the part"});
+          continue;
+        }
+        self.emplace_back(i, data->part_body);
       }
     }
     std::vector<int> hits(self.size(), 0);
@@ -422,7 +457,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
       }
       std::vector<double> reach(A.reach.size());
       for (std::size_t a = 0; a < reach.size(); ++a) reach[a] = A.reach[a] + B.reach[a];
-      data->pairs.push_back({self[p].first, self[p].second, reach});
+      (p >= part_from ? data->part_pairs : data->pairs).push_back({self[p].first, self[p].second, reach});
     }
   }
   data_ = std::move(data);
@@ -432,6 +467,7 @@ CollisionScene::~CollisionScene() = default;
 CollisionScene::CollisionScene(CollisionScene&&) noexcept = default;
 const std::vector<AllowedPair>& CollisionScene::allowed_pairs() const { return data_->allowed; }
 int CollisionScene::num_checked_pairs() const { return static_cast<int>(data_->pairs.size()); }
+int CollisionScene::num_part_pairs() const { return static_cast<int>(data_->part_pairs.size()); }
 double CollisionScene::clearance() const { return data_->clearance; }
 
 CollisionChecker::CollisionChecker(const CollisionScene& scene) : CollisionChecker(scene.data_) {}
@@ -457,43 +493,79 @@ CollisionChecker::~CollisionChecker() = default;
 long long CollisionChecker::configuration_checks() const { return data_->configuration_checks; }
 long long CollisionChecker::distance_queries() const { return data_->distance_queries; }
 
-ContactReport CollisionChecker::check_configuration(const Eigen::VectorXd& q) {
+namespace detail {
+namespace {
+
+/// The pairs a check looks at: the scene's, and the carried part's while it is held
+/// (less those with an object it may touch).
+const std::vector<const Pair*>& active_pairs(const SceneData& s, CheckerData& d, const Holding& h) {
+  d.active.clear();
+  for (const Pair& p : s.pairs) d.active.push_back(&p);
+  if (h.part) {
+    for (const Pair& p : s.part_pairs) {
+      const std::string& other = s.bodies[static_cast<std::size_t>(p.b)].name;
+      if (std::find(h.may_touch.begin(), h.may_touch.end(), other) == h.may_touch.end()) d.active.push_back(&p);
+    }
+  }
+  return d.active;
+}
+
+}  // namespace
+}  // namespace detail
+
+ContactReport CollisionChecker::check_configuration(const Eigen::VectorXd& q, const Holding& holding) {
   using namespace detail;
   ++data_->configuration_checks;
   update_poses(*scene_, *data_, q);
   const double c = scene_->clearance;
-  for (const Pair& p : scene_->pairs) {
-    if (sphere_bound(*scene_, *data_, p) > c + kContactTolerance) continue;
-    const double d = pair_distance(*scene_, *data_, p, true);
-    if (d <= c + kContactTolerance) return contact(*scene_, p, d, true);
+  for (const Pair* p : active_pairs(*scene_, *data_, holding)) {
+    if (sphere_bound(*scene_, *data_, *p) > c + kContactTolerance) continue;
+    const double d = pair_distance(*scene_, *data_, *p, true);
+    if (d <= c + kContactTolerance) return contact(*scene_, *p, d, true);
   }
   return ContactReport{};
 }
 
-ContactReport CollisionChecker::proximity(const Eigen::VectorXd& q) {
+ContactReport CollisionChecker::proximity(const Eigen::VectorXd& q, const Holding& holding) {
   using namespace detail;
   update_poses(*scene_, *data_, q);
   ContactReport best;
+  const std::vector<const Pair*>& pairs = active_pairs(*scene_, *data_, holding);
   // Branch and bound: exact distances only where the sphere bound could beat the best.
   std::vector<std::pair<double, std::size_t>> order;
-  for (std::size_t i = 0; i < scene_->pairs.size(); ++i) order.emplace_back(sphere_bound(*scene_, *data_, scene_->pairs[i]), i);
+  for (std::size_t i = 0; i < pairs.size(); ++i) order.emplace_back(sphere_bound(*scene_, *data_, *pairs[i]), i);
   std::sort(order.begin(), order.end());
   for (const auto& [lb, i] : order) {
     if (lb >= best.distance) break;
-    const double d = pair_distance(*scene_, *data_, scene_->pairs[i], true);
-    if (d < best.distance) best = contact(*scene_, scene_->pairs[i], d, d <= scene_->clearance + kContactTolerance);
+    const double d = pair_distance(*scene_, *data_, *pairs[i], true);
+    if (d < best.distance) best = contact(*scene_, *pairs[i], d, d <= scene_->clearance + kContactTolerance);
   }
   return best;
 }
 
+std::vector<std::string> CollisionChecker::part_contacts(const Eigen::VectorXd& q) {
+  using namespace detail;
+  std::vector<std::string> out;
+  if (scene_->part_body < 0) return out;
+  update_poses(*scene_, *data_, q);
+  const double c = scene_->clearance;
+  for (const Pair& p : scene_->part_pairs) {
+    const Body& other = scene_->bodies[static_cast<std::size_t>(p.b)];
+    if (other.link >= 0) continue;  // an arm link is never the part's support
+    if (sphere_bound(*scene_, *data_, p) > c + kContactTolerance) continue;
+    if (pair_distance(*scene_, *data_, p, true) <= c + kContactTolerance) out.push_back(other.name);
+  }
+  return out;
+}
+
 MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
-                                          const Eigen::VectorXd& speed_bound) {
+                                          const Eigen::VectorXd& speed_bound, const Holding& holding) {
   using namespace detail;
   MotionReport report;
   const long long queries0 = data_->distance_queries;
   const double c = scene_->clearance;
   // The start is a configuration check (containment included).
-  const ContactReport start = check_configuration(q_of_s(0.0));
+  const ContactReport start = check_configuration(q_of_s(0.0), holding);
   if (start.collision) {
     report.feasible = false;
     report.s_blocked = 0.0;
@@ -504,10 +576,11 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
   // Conservative advancement per pair: pair p, measured at s_p with distance d_p, is
   // safe up to s_p + safe_step(d_p − c). Advance to the earliest horizon and re-measure
   // only the pair that set it, so far pairs are measured once.
-  const std::size_t P = scene_->pairs.size();
+  const std::vector<const Pair*> pairs = active_pairs(*scene_, *data_, holding);  // a copy: the end check reuses the scratch
+  const std::size_t P = pairs.size();
   std::vector<double> horizon(P, HUGE_VAL);
   auto measure = [&](std::size_t i, double s) -> bool {
-    const Pair& p = scene_->pairs[i];
+    const Pair& p = *pairs[i];
     const double lb = sphere_bound(*scene_, *data_, p);
     double d = lb;
     // The capsule bound alone is enough while it allows a step over the rest of the path.
@@ -565,7 +638,7 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
     return report;
   }
   // The end point itself (horizons reach 1 without measuring at 1).
-  const ContactReport end = check_configuration(q_of_s(1.0));
+  const ContactReport end = check_configuration(q_of_s(1.0), holding);
   if (end.collision) {
     report.feasible = false;
     report.s_blocked = 1.0;
@@ -582,6 +655,9 @@ CollisionOptions collision_options(const Cell& cell) {
   o.allowed = cell.planner.allowed_collisions;
   o.skip_never_touching = cell.planner.skip_never_touching;
   o.seed = cell.planner.seed;
+  o.part_geometry = cell.part_geometry;
+  o.part_link = cell.group.tool_link;
+  o.part_name = cell.part_name;
   return o;
 }
 

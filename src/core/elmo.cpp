@@ -1,5 +1,7 @@
 #include "cellplan/elmo.h"
 
+#include "cellplan/holding.h"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -40,6 +42,13 @@ SupportPointResult solve_support_point(const Cell& cell, const SupportPoint& poi
                                        const std::vector<Eigen::VectorXd>& seeds, std::uint64_t stream) {
   SupportPointResult r;
   r.point = point;
+  if (point.pinned_q) {  // its pose is the configuration's own (FK of it)
+    Configuration c;
+    c.q = *point.pinned_q;
+    r.ik.configurations.push_back(c);
+    r.ik.best_q = c.q;
+    return r;
+  }
   Rng rng(derive_seed(cell.planner.seed, stream));
   r.ik = free_axis_ik(cell, point.target, seeds, rng);
   if (r.ik.configurations.empty()) {
@@ -115,6 +124,7 @@ long long check_nodes(const Cell& cell, SupportPointResult& r, FeasibilityChecke
   const std::vector<bool> rotary = rotary_coordinates(cell);
   long long checks = 0;
   const auto& cs = r.ik.configurations;
+  const Holding holding = node_holding(r.point);
   for (std::size_t i = 0; i < cs.size(); ++i) {
     std::size_t same = 0;
     while (same < i && !same_placement(cs[same].q, cs[i].q, rotary)) ++same;
@@ -122,7 +132,7 @@ long long check_nodes(const Cell& cell, SupportPointResult& r, FeasibilityChecke
       r.contacts.push_back(r.contacts[same]);
       continue;
     }
-    r.contacts.push_back(checker->check_configuration(cs[i].q));
+    r.contacts.push_back(checker->check_configuration(cs[i].q, holding));
     ++checks;
   }
   return checks;

@@ -1,5 +1,7 @@
 #include "cellplan/feasible_graph.h"
 
+#include "cellplan/holding.h"
+
 namespace cellplan {
 
 Eigen::VectorXd FeasibleGraph::config(int k, int j) const {
@@ -13,7 +15,9 @@ bool FeasibleGraph::node_free(int k, int j) const {
 bool FeasibleGraph::edge_free(int k, int j, int m, FeasibilityChecker& checker) {
   const std::size_t e = mask.edge_index(graph, k, j, m);
   if (edge_state[e] == EdgeState::kUnchecked) {
-    const MotionReport r = checker.check_motion(config(k, j), config(k + 1, m));
+    const Eigen::VectorXd qa = config(k, j), qb = config(k + 1, m);
+    const MotionReport r = checker.check_motion(
+        qa, qb, motion_holding(checker, points[static_cast<std::size_t>(k)], qa, points[static_cast<std::size_t>(k + 1)], qb));
     ++edge_checks;
     edge_state[e] = r.feasible ? EdgeState::kFree : EdgeState::kBlocked;
     if (!r.feasible) {
@@ -37,12 +41,13 @@ bool FeasibleGraph::sequence_free(const std::vector<int>& seq, FeasibilityChecke
 
 FeasibleGraph make_feasible_graph(const std::vector<SupportPointResult>& points, int dof) {
   std::vector<std::vector<Eigen::VectorXd>> layers;
+  FeasibleGraph g;
   for (const SupportPointResult& p : points) {
+    g.points.push_back(p.point);
     std::vector<Eigen::VectorXd> layer;
     for (const Configuration& c : p.ik.configurations) layer.push_back(c.q);
     layers.push_back(std::move(layer));
   }
-  FeasibleGraph g;
   g.graph = make_configuration_graph(dof, layers);
   g.mask = GraphMask(g.graph);
   g.edge_state.assign(g.mask.num_edges(), EdgeState::kUnchecked);

@@ -28,6 +28,7 @@ void insert_support_point(const Cell& cell, Plan& plan, int k, FeasibilityChecke
     mid.point = interpolate(a.point, b.point, 0.5);
   }
   mid.inserted = true;
+  mid.carrying = a.carrying;  // the part stays in the hand between a and b
   mid.label = "I" + std::to_string(++plan.insertions);
   std::vector<Eigen::VectorXd> seeds;  // continuation from both neighbours
   for (int n : {k, k + 1}) {

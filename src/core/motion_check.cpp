@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cellplan/curve_deviation.h"
+#include "cellplan/holding.h"
 #include "cellplan/polynomial.h"
 
 namespace cellplan {
@@ -81,7 +82,8 @@ MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<Sup
       return out;
     }
     if (!checker) continue;
-    const MotionReport r = checker->check_path(st.q_of_s, st.speed);
+    const MotionReport r =
+        checker->check_path(st.q_of_s, st.speed, motion_holding(*checker, points[k].point, st.q_of_s(0.0), points[k + 1].point, st.q_of_s(1.0)));
     ++out.collision_checks;
     if (r.contact.distance < out.closest.distance) {
       out.closest = r.contact;

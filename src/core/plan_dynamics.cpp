@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cellplan/dynamics.h"
+#include "cellplan/holding.h"
 
 namespace cellplan {
 
@@ -96,7 +97,8 @@ void minimum_clearance(const Cell& cell, const Plan& plan, const MotionCheckResu
   collision.min_clearance_time = check.closest_time;
   for (std::size_t k = 0; k < plan.timing->knot_of_support_point.size(); ++k) {
     const ContactReport c = checker.proximity(
-        Eigen::Map<const Eigen::VectorXd>(plan.graph.config(static_cast<int>(k), plan.path.sequence[k]), plan.graph.dof));
+        Eigen::Map<const Eigen::VectorXd>(plan.graph.config(static_cast<int>(k), plan.path.sequence[k]), plan.graph.dof),
+        node_holding(plan.points[k].point));
     if (c.distance < collision.min_clearance.distance) {
       collision.min_clearance = c;
       collision.min_clearance_time = plan.timing->knot_of_support_point[k];

@@ -52,16 +52,16 @@ Eigen::VectorXd to_vector(const ob::State* s, int n) {
 /// OMPL's motion check is ours: the continuous conservative-advancement check.
 class ContinuousMotionValidator : public ob::MotionValidator {
  public:
-  ContinuousMotionValidator(const ob::SpaceInformationPtr& si, FeasibilityChecker* checker, int n)
-      : ob::MotionValidator(si), checker_(checker), n_(n) {}
+  ContinuousMotionValidator(const ob::SpaceInformationPtr& si, FeasibilityChecker* checker, int n, Holding holding)
+      : ob::MotionValidator(si), checker_(checker), n_(n), holding_(std::move(holding)) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = checker_->check_motion(to_vector(s1, n_), to_vector(s2, n_)).feasible;
+    const bool ok = checker_->check_motion(to_vector(s1, n_), to_vector(s2, n_), holding_).feasible;
     (ok ? valid_ : invalid_)++;
     return ok;
   }
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     const Eigen::VectorXd a = to_vector(s1, n_), b = to_vector(s2, n_);
-    const MotionReport r = checker_->check_motion(a, b);
+    const MotionReport r = checker_->check_motion(a, b, holding_);
     if (r.feasible) {
       valid_++;
       return true;
@@ -77,6 +77,7 @@ class ContinuousMotionValidator : public ob::MotionValidator {
  private:
   FeasibilityChecker* checker_;
   int n_;
+  Holding holding_;
 };
 
 /// Traversal time under the velocity limits: τ of an elementary motion, the
@@ -123,7 +124,7 @@ void seed_ompl(std::uint64_t seed) {
 /// checks, the start and goal configurations.
 std::shared_ptr<og::SimpleSetup> make_setup(const Cell& cell, FeasibilityChecker& checker,
                                             const std::vector<Eigen::VectorXd>& starts,
-                                            const std::vector<Eigen::VectorXd>& goals) {
+                                            const std::vector<Eigen::VectorXd>& goals, const Holding& holding) {
   const int n = cell.group.dof();
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
   ob::RealVectorBounds bounds(static_cast<unsigned>(n));
@@ -139,10 +140,10 @@ std::shared_ptr<og::SimpleSetup> make_setup(const Cell& cell, FeasibilityChecker
   // A raw pointer: the checker is stored in the SpaceInformation itself, and a shared_ptr
   // captured here would keep it alive forever (LeakSanitizer found the cycle).
   ob::SpaceInformation* raw = si.get();
-  ss.setStateValidityChecker([&checker, n, raw](const ob::State* s) {
-    return raw->satisfiesBounds(s) && !checker.check_configuration(detail::to_vector(s, n)).collision;
+  ss.setStateValidityChecker([&checker, n, raw, holding](const ob::State* s) {
+    return raw->satisfiesBounds(s) && !checker.check_configuration(detail::to_vector(s, n), holding).collision;
   });
-  si->setMotionValidator(std::make_shared<detail::ContinuousMotionValidator>(si, &checker, n));
+  si->setMotionValidator(std::make_shared<detail::ContinuousMotionValidator>(si, &checker, n, holding));
   const ob::ProblemDefinitionPtr pdef = ss.getProblemDefinition();
   for (const Eigen::VectorXd& q : starts) {
     ob::ScopedState<ob::RealVectorStateSpace> s(space);
@@ -165,7 +166,7 @@ std::shared_ptr<og::SimpleSetup> make_setup(const Cell& cell, FeasibilityChecker
 JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& checker,
                                      const std::vector<Eigen::VectorXd>& starts,
                                      const std::vector<Eigen::VectorXd>& goals, const ProposalOptions& options,
-                                     std::uint64_t seed) {
+                                     std::uint64_t seed, const Holding& holding) {
   namespace ob = ompl::base;
   namespace og = ompl::geometric;
   using Clock = std::chrono::steady_clock;
@@ -174,7 +175,7 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
   JointPathProposal out;
   detail::seed_ompl(seed);
   const int n = cell.group.dof();
-  const std::shared_ptr<og::SimpleSetup> setup = detail::make_setup(cell, checker, starts, goals);
+  const std::shared_ptr<og::SimpleSetup> setup = detail::make_setup(cell, checker, starts, goals, holding);
   og::SimpleSetup& ss = *setup;
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
   const ob::ProblemDefinitionPtr pdef = ss.getProblemDefinition();
@@ -219,7 +220,7 @@ void write_ompl_benchmark_log(const Cell& cell, FeasibilityChecker& checker, con
   namespace og = ompl::geometric;
   const std::lock_guard<std::mutex> lock(detail::ompl_mutex());
   detail::seed_ompl(seed);
-  const std::shared_ptr<og::SimpleSetup> setup = detail::make_setup(cell, checker, starts, goals);
+  const std::shared_ptr<og::SimpleSetup> setup = detail::make_setup(cell, checker, starts, goals, Holding{});
   const auto si = setup->getSpaceInformation();
   setup->getProblemDefinition()->setOptimizationObjective(
       std::make_shared<detail::TraversalTimeObjective>(si, cell.planner.velocity_limits.cwiseInverse()));
@@ -340,6 +341,21 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
       starts = {starts[best]};
     }
     if (starts.empty() || goals.empty()) return direct;  // its diagnosis names the blocked point
+    // The part in the hand on this stretch, allowed to touch its support where the
+    // stretch leaves the pick or reaches the place.
+    Holding holding;
+    holding.part = given[k].carrying;
+    if (holding.part) {
+      auto allow = [&](const std::vector<Eigen::VectorXd>& qs) {
+        for (const Eigen::VectorXd& q : qs) {
+          for (std::string& o : checker->part_contacts(q)) {
+            if (std::find(holding.may_touch.begin(), holding.may_touch.end(), o) == holding.may_touch.end()) holding.may_touch.push_back(std::move(o));
+          }
+        }
+      };
+      if (given[k].action == GripperAction::kGrasp) allow(starts);
+      if (given[k + 1].action == GripperAction::kRelease) allow(goals);
+    }
     // K proposals (planner.proposal.count), each from its own seed (the first from the
     // cell's, so one proposal is the single-proposal plan); with more than one, each
     // stretch curve is planned and timed, and the fastest collision-free one is kept
@@ -362,7 +378,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
       const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
       JointPathProposal& c = candidates[static_cast<std::size_t>(i)];
       const double cpu_before = detail::process_cpu_ms();  // OMPL runs alone here: the process's CPU is its
-      c = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed);
+      c = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed, holding);
       proposal_cpu_ms += detail::process_cpu_ms() - cpu_before;
       proposal_ms += c.planning_ms;
       report.planning_ms += c.planning_ms;
@@ -373,6 +389,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
       candidate_pts[static_cast<std::size_t>(i)] = support_points_along(cell, c.waypoints, cell.planner.proposal.support_spacing,
                                                                         given[k].lambda, given[k + 1].lambda,
                                                                         "C" + std::to_string(k + 1) + ".");
+      for (SupportPoint& p : candidate_pts[static_cast<std::size_t>(i)]) p.carrying = given[k].carrying;
     }
     report.proposal_durations.assign(static_cast<std::size_t>(count), std::numeric_limits<double>::quiet_NaN());
     if (count == 1 && candidates[0].solved) report.proposal_durations[0] = 0;  // a single proposal is not timed on its own

@@ -337,6 +337,54 @@ class CellReader {
     return p;
   }
 
+  /// Pick and place in `node` (the task or one of its jobs), as support points labelled
+  /// with `prefix`: [pre-pick] pick [post-pick] via... [pre-place] place [post-place].
+  template <class Add>
+  void pick_and_place_points(const YAML::Node& node, const std::string& field, const std::string& prefix, const Cell& cell,
+                             Add&& add) const {
+    const TaskPoint pick = point(require(node, field, "pick"), join(field, "pick"), cell.coordinates, cell.orientation);
+    const TaskPoint place = point(require(node, field, "place"), join(field, "place"), cell.coordinates, cell.orientation);
+    // approach/retreat: a distance for both poses, or {pick: d, place: d}.
+    double approach[2] = {0, 0}, retreat[2] = {0, 0};
+    for (const char* key : {"approach", "retreat"}) {
+      if (!node[key]) continue;
+      const YAML::Node dist = node[key];
+      double* out = std::string(key) == "approach" ? approach : retreat;
+      auto read = [&](const YAML::Node& v, const std::string& f) {
+        const double d = bounded(v, f, 0.0, 10.0);
+        if (cell.orientation == TaskOrientation::kNone && d > 0) {
+          fail(v, f, "needs a hand orientation (hand_angle or rpy) to know the hand axis");
+        }
+        return d;
+      };
+      const std::string fk = join(field, key);
+      if (dist.IsMap()) {
+        check_keys(dist, fk, {"pick", "place"});
+        if (dist["pick"]) out[0] = read(dist["pick"], join(fk, "pick"));
+        if (dist["place"]) out[1] = read(dist["place"], join(fk, "place"));
+      } else {
+        out[0] = out[1] = read(dist, fk);
+      }
+    }
+    const TaskCoordinates c = cell.coordinates;
+    const TaskOrientation o = cell.orientation;
+    if (approach[0] > 0) add(back_off(c, o, pick, approach[0]), prefix + "pre-pick", GripperAction::kNone);
+    add(pick, prefix + "pick", GripperAction::kGrasp);
+    if (retreat[0] > 0) add(back_off(c, o, pick, retreat[0]), prefix + "post-pick", GripperAction::kNone);
+    if (node["via"]) {
+      const YAML::Node via = node["via"];
+      const std::string fv = join(field, "via");
+      if (!via.IsSequence()) fail(via, fv, "expected a list, got " + describe(via));
+      for (std::size_t i = 0; i < via.size(); ++i) {
+        const TaskPoint v = point(via[i], fv + "[" + std::to_string(i) + "]", c, o);
+        add(v, prefix + (v.label.empty() ? "via" + std::to_string(i + 1) : v.label), GripperAction::kNone);
+      }
+    }
+    if (approach[1] > 0) add(back_off(c, o, place, approach[1]), prefix + "pre-place", GripperAction::kNone);
+    add(place, prefix + "place", GripperAction::kRelease);
+    if (retreat[1] > 0) add(back_off(c, o, place, retreat[1]), prefix + "post-place", GripperAction::kNone);
+  }
+
   Cell read() {
     YAML::Node root;
     const std::string text_of_file = text_ ? *text_ : read_input_file(path_, kMaxCellFileBytes, "cell file");
@@ -437,7 +485,7 @@ class CellReader {
     // task
     const YAML::Node task = require(root, "", "task");
     check_keys(task, "task", {"coordinates", "orientation", "points", "start", "pick", "place", "via",
-                              "approach", "retreat", "free_axis", "gripper", "part"});
+                              "approach", "retreat", "free_axis", "gripper", "part", "jobs", "home"});
     const YAML::Node cn = require(task, "task", "coordinates");
     const std::string c = text(cn, "task.coordinates");
     if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
@@ -450,71 +498,101 @@ class CellReader {
     else if (o == "none") cell.orientation = TaskOrientation::kNone;
     else fail(on, "task.orientation", "expected hand_angle, rpy or none, got '" + o + "'");
     std::vector<TaskPoint> points;
+    std::vector<GripperAction> actions;  // per point: the gripper closes at a pick, opens at a place
+    auto add = [&](TaskPoint p, const std::string& label, GripperAction action) {
+      if (!label.empty()) p.label = label;
+      points.push_back(p);
+      actions.push_back(action);
+    };
     YAML::Node pts = task["points"];
-    if (pts && (task["pick"] || task["place"])) {
-      fail(task, "task", "give either points or pick and place, not both");
+    const bool single = task["pick"] || task["place"];
+    const int forms = (pts ? 1 : 0) + (single ? 1 : 0) + (task["jobs"] ? 1 : 0);
+    if (forms > 1) fail(task, "task", "give one of points, pick and place, or jobs");
+    // task.home: the loop starts here and comes back (a joint vector, as on the pendant).
+    std::optional<Eigen::VectorXd> home;
+    TaskPoint home_point;
+    if (task["home"]) {
+      if (task["start"]) fail(task["start"], "task.start", "give home or start, not both (the loop starts at home)");
+      home = bounded_vector(task["home"], "task.home", n, -1e3, 1e3);
+      for (int a = 0; a < n; ++a) {
+        if ((*home)[a] < cell.group.limits.lower()[a] || (*home)[a] > cell.group.limits.upper()[a]) {
+          fail(task["home"], "task.home[" + std::to_string(a) + "]",
+               "joint " + cell.group.joint_names[static_cast<std::size_t>(a)] + " at " + format((*home)[a]) +
+                   " is outside its limits [" + format(cell.group.limits.lower()[a]) + ", " + format(cell.group.limits.upper()[a]) + "]");
+        }
+      }
+      home_point = task_point_of(cell.coordinates, cell.orientation, tool_pose(cell.robot, cell.group, *home));
+      home_point.source_line = task["home"].Mark().line + 1;
+      add(home_point, "home", GripperAction::kNone);
     }
-    if (task["pick"] || task["place"]) {
-      // Pick and place: [pre-pick] pick [post-pick] via... [pre-place] place [post-place].
+    if (single) {
       cell.pick_and_place = true;
-      const TaskPoint pick = point(require(task, "task", "pick"), "task.pick", cell.coordinates, cell.orientation);
-      const TaskPoint place = point(require(task, "task", "place"), "task.place", cell.coordinates, cell.orientation);
-      // approach/retreat: a distance for both poses, or {pick: d, place: d}.
-      double approach[2] = {0, 0}, retreat[2] = {0, 0};
-      for (const char* key : {"approach", "retreat"}) {
-        if (!task[key]) continue;
-        const YAML::Node dist = task[key];
-        double* out = std::string(key) == "approach" ? approach : retreat;
-        auto read = [&](const YAML::Node& v, const std::string& f) {
-          const double d = bounded(v, f, 0.0, 10.0);
-          if (cell.orientation == TaskOrientation::kNone && d > 0) {
-            fail(v, f, "needs a hand orientation (hand_angle or rpy) to know the hand axis");
+      pick_and_place_points(task, "task", "", cell, add);
+    } else if (task["jobs"]) {
+      // A cycle of jobs in order, each a pick and place or a point curve; stretches
+      // between given points are planned as in the pick-and-place form.
+      cell.pick_and_place = true;
+      const YAML::Node jobs = task["jobs"];
+      if (!jobs.IsSequence() || jobs.size() == 0) fail(jobs, "task.jobs", "expected a non-empty list of jobs, got " + describe(jobs));
+      for (const char* key : {"via", "approach", "retreat"}) {
+        if (task[key]) fail(task[key], join("task", key), "belongs to a job (task.jobs[i]) in a cycle of jobs");
+      }
+      std::set<std::string> names;
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        const YAML::Node job = jobs[i];
+        const std::string f = "task.jobs[" + std::to_string(i) + "]";
+        if (!job.IsMap()) fail(job, f, "expected a job {name, pick, place, ...} or {name, points}, got " + describe(job));
+        check_keys(job, f, {"name", "pick", "place", "via", "approach", "retreat", "points"});
+        const std::string name = job["name"] ? text(job["name"], join(f, "name")) : "job" + std::to_string(i + 1);
+        if (name.empty()) fail(job["name"], join(f, "name"), "must not be empty");
+        if (!names.insert(name).second) fail(job["name"] ? job["name"] : job, join(f, "name"), "duplicate job name '" + name + "'");
+        if (job["points"]) {
+          for (const char* key : {"pick", "place", "via", "approach", "retreat"}) {
+            if (job[key]) fail(job[key], join(f, key), "give either points or pick and place, not both");
           }
-          return d;
-        };
-        if (dist.IsMap()) {
-          check_keys(dist, join("task", key), {"pick", "place"});
-          if (dist["pick"]) out[0] = read(dist["pick"], join(join("task", key), "pick"));
-          if (dist["place"]) out[1] = read(dist["place"], join(join("task", key), "place"));
+          const YAML::Node jp = job["points"];
+          if (!jp.IsSequence() || jp.size() == 0) fail(jp, join(f, "points"), "expected a non-empty list of points, got " + describe(jp));
+          for (std::size_t j = 0; j < jp.size(); ++j) {
+            TaskPoint p = point(jp[j], join(f, "points") + "[" + std::to_string(j) + "]", cell.coordinates, cell.orientation);
+            add(p, name + "." + (p.label.empty() ? "P" + std::to_string(j + 1) : p.label), GripperAction::kNone);
+          }
         } else {
-          out[0] = out[1] = read(dist, join("task", key));
+          pick_and_place_points(job, f, name + ".", cell, add);
         }
       }
-      auto add = [&](TaskPoint p, const std::string& label) {
-        p.label = label;
-        points.push_back(p);
-      };
-      if (approach[0] > 0) add(back_off(cell.coordinates, cell.orientation, pick, approach[0]), "pre-pick");
-      add(pick, "pick");
-      if (retreat[0] > 0) add(back_off(cell.coordinates, cell.orientation, pick, retreat[0]), "post-pick");
-      if (task["via"]) {
-        const YAML::Node via = task["via"];
-        if (!via.IsSequence()) fail(via, "task.via", "expected a list, got " + describe(via));
-        for (std::size_t i = 0; i < via.size(); ++i) {
-          TaskPoint v = point(via[i], "task.via[" + std::to_string(i) + "]", cell.coordinates, cell.orientation);
-          add(v, v.label.empty() ? "via" + std::to_string(i + 1) : v.label);
-        }
-      }
-      if (approach[1] > 0) add(back_off(cell.coordinates, cell.orientation, place, approach[1]), "pre-place");
-      add(place, "place");
-      if (retreat[1] > 0) add(back_off(cell.coordinates, cell.orientation, place, retreat[1]), "post-place");
     } else {
-      if (!pts || pts.IsNull()) fail(task, "task.points", "missing required key (or give pick and place)");
+      if (!pts || pts.IsNull()) fail(task, "task.points", "missing required key (or give pick and place, or jobs)");
       if (!pts.IsSequence()) fail(pts, "task.points", "expected a list, got " + describe(pts));
       if (pts.size() == 0) fail(pts, "task.points", "the point list is empty; a task needs at least one support point");
       if (pts.size() > static_cast<std::size_t>(kMaxSupportPoints)) {
         fail(pts, "task.points", std::to_string(pts.size()) + " points, more than the cap of " + std::to_string(kMaxSupportPoints));
       }
       for (std::size_t i = 0; i < pts.size(); ++i) {
-        points.push_back(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates, cell.orientation));
+        add(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates, cell.orientation), "", GripperAction::kNone);
+      }
+      if (home) {  // "home" is taken by the loop's ends
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          if (points[i + 1].label == "home" || points[i + 1].label == "home-return") {
+            fail(pts[i]["label"], "task.points[" + std::to_string(i) + "].label", "'" + points[i + 1].label + "' names the loop's ends with task.home");
+          }
+        }
       }
     }
+    if (home) add(home_point, "home-return", GripperAction::kNone);
+    if (points.size() > static_cast<std::size_t>(kMaxSupportPoints)) {
+      fail(task, "task", std::to_string(points.size()) + " support points, more than the cap of " + std::to_string(kMaxSupportPoints));
+    }
     for (const char* key : {"via", "approach", "retreat", "gripper", "part"}) {
-      if (task[key] && !cell.pick_and_place) fail(task[key], join("task", key), "only with pick and place");
+      if (task[key] && !cell.pick_and_place) fail(task[key], join("task", key), "only with pick and place (or jobs)");
     }
     cell.support_points = make_support_points(cell.coordinates, cell.orientation, points);
+    if (home) {  // the loop's ends are the home configuration itself, not any pose solution
+      cell.support_points.front().pinned_q = *home;
+      cell.support_points.back().pinned_q = *home;
+      cell.start = *home;
+    }
     if (task["gripper"] || task["part"]) {
-      // The robot stops at the pick and the place: the gripper closes, then opens.
+      // The robot stops at each pick and place: the gripper closes, then opens.
       double close_time = 0, open_time = 0;
       if (task["gripper"]) {
         const YAML::Node g = task["gripper"];
@@ -522,33 +600,67 @@ class CellReader {
         if (g["close_time"]) close_time = bounded(g["close_time"], "task.gripper.close_time", 0.0, 60.0);
         if (g["open_time"]) open_time = bounded(g["open_time"], "task.gripper.open_time", 0.0, 60.0);
       }
-      for (SupportPoint& sp : cell.support_points) {
-        if (sp.label == "pick") {
-          sp.action = GripperAction::kGrasp;
-          sp.dwell = close_time;
-        } else if (sp.label == "place") {
-          sp.action = GripperAction::kRelease;
-          sp.dwell = open_time;
-        }
+      for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
+        SupportPoint& sp = cell.support_points[k];
+        sp.action = actions[k];
+        if (actions[k] == GripperAction::kGrasp) sp.dwell = close_time;
+        if (actions[k] == GripperAction::kRelease) sp.dwell = open_time;
       }
     }
     if (task["part"]) {
       const YAML::Node pt = task["part"];
       const std::string f = "task.part";
-      check_keys(pt, f, {"mass", "com", "inertia"});
+      check_keys(pt, f, {"name", "mass", "com", "inertia", "geometry"});
       Inertial part;
       part.mass = bounded(require(pt, f, "mass"), join(f, "mass"), 0.0, kMaxMass);
       if (pt["com"]) part.p_LCom = bounded_vector(pt["com"], join(f, "com"), 3, -kMaxExtent, kMaxExtent);
       if (pt["inertia"]) part.I_Com_L = inertia_tensor(pt["inertia"], join(f, "inertia"));
       cell.part = part;
-    }
-    std::set<std::string> labels;
-    for (std::size_t i = 0; i < cell.support_points.size() && !cell.pick_and_place; ++i) {
-      if (!labels.insert(cell.support_points[i].label).second) {
-        fail(pts[i], "task.points[" + std::to_string(i) + "].label", "duplicate label '" + cell.support_points[i].label + "'");
+      if (pt["name"]) {
+        cell.part_name = text(pt["name"], join(f, "name"));
+        if (cell.part_name.empty()) fail(pt["name"], join(f, "name"), "must not be empty");
+      }
+      for (const WorldObject& obj : cell.objects) {
+        if (obj.name == cell.part_name) {
+          fail(pt["name"] ? pt["name"] : pt, join(f, "name"), "an object is already named '" + cell.part_name + "'; name the part differently");
+        }
+      }
+      if (cell.robot.link_index(cell.part_name) >= 0) {
+        fail(pt["name"] ? pt["name"] : pt, join(f, "name"), "the robot has a link named '" + cell.part_name + "'; name the part differently");
+      }
+      if (pt["geometry"]) {
+        const YAML::Node gs = pt["geometry"];
+        const std::string fg = join(f, "geometry");
+        if (!gs.IsSequence() || gs.size() == 0) fail(gs, fg, "expected a non-empty list of shapes, got " + describe(gs));
+        if (cell.orientation == TaskOrientation::kNone) fail(gs, fg, "needs a hand orientation (hand_angle or rpy): the part's pose follows the hand");
+        for (std::size_t i = 0; i < gs.size(); ++i) {
+          const std::string fi = fg + "[" + std::to_string(i) + "]";
+          check_keys(gs[i], fi, {"mesh", "scale", "box", "cylinder", "sphere", "pose"});
+          Geometry g = shape(gs[i], fi);
+          if (gs[i]["pose"]) g.X_LG = pose(gs[i]["pose"], join(fi, "pose"));
+          cell.part_geometry.push_back(std::move(g));
+        }
       }
     }
-    if (task["start"]) cell.start = bounded_vector(task["start"], "task.start", n, -1e3, 1e3);
+    if (cell.part) {
+      // In the hand from each pick up to its place.
+      bool held = false;
+      for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
+        if (actions[k] == GripperAction::kGrasp) held = true;
+        if (actions[k] == GripperAction::kRelease) held = false;
+        cell.support_points[k].carrying = held;
+      }
+    }
+    std::set<std::string> labels;
+    for (std::size_t i = 0; i < cell.support_points.size(); ++i) {
+      if (labels.insert(cell.support_points[i].label).second) continue;
+      if (!cell.pick_and_place) {
+        const std::size_t j = home ? i - 1 : i;  // the index in task.points
+        fail(pts[j], "task.points[" + std::to_string(j) + "].label", "duplicate label '" + cell.support_points[i].label + "'");
+      }
+      fail(task, "task", "two support points are labelled '" + cell.support_points[i].label + "'; label the via points differently");
+    }
+    if (task["start"] && !home) cell.start = bounded_vector(task["start"], "task.start", n, -1e3, 1e3);
     if (task["free_axis"]) {
       const YAML::Node fa = task["free_axis"];
       const std::string f = "task.free_axis";

@@ -57,6 +57,8 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
   };
   if (cell.part) {  // in the guided (TCP) frame
     Json part = Json::object();
+    part.set("name", cell.part_name);
+    part.set("shapes", cell.part_geometry.size());  // collision-checked while carried when > 0
     part.set("mass", cell.part->mass);
     part.set("com", Json(Eigen::VectorXd(cell.part->p_LCom)));
     part.set("inertia", inertia6(cell.part->I_Com_L));
