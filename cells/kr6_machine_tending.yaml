@@ -2,7 +2,8 @@
 # finished part from the machine's fixture into the finished-parts tray, load a raw part
 # from the raw-parts tray into the fixture, and go back home. Cartesian coordinates (m, in
 # the robot's base frame) with rpy orientation: the flange's z axis points down
-# (rpy = (pi, 0, 0)). The part (a 6 cm x 5 cm cylinder under the flange) is in the hand
+# (rpy = (pi, 0, 0)); the poses are the gripper's TCP, at the held part's centre. The part
+# (a 6 cm x 5 cm cylinder under the gripper) is in the hand
 # from each pick to its place: it is collision-checked against the cell and the arm, and
 # it may touch only the tray or fixture it is lifted out of or set into, on the motions
 # leaving and reaching them. The guard between table and machine blocks the straight
@@ -13,12 +14,20 @@ cellplan: 1
 name: kr6-machine-tending
 robot:
   urdf: robots/kuka_kr6_r700_sixx.urdf
-  tool_link: tool0
   # OPW parameters of the KR 6 R700 sixx (checked against the URDF when the cell loads).
   ik: {solver: opw, a1: 0.025, a2: -0.035, b: 0.0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080,
        offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}
   # The URDF's joint values are the KR C4's axis values (ROS-Industrial's convention).
   controller: {vendor: kuka}
+tool:                      # a parallel gripper on the flange; its TCP at the held part's centre
+  name: gripper
+  flange: tool0
+  tcp: {xyz: [0, 0, 0.115]}
+  mass: 0.8
+  com: [0, 0, 0.045]
+  geometry:
+    - cylinder: {radius: 0.04, length: 0.09}
+      pose: {xyz: [0, 0, 0.045]}
 objects:
   - name: table            # the parts table, its top at z = 0.30
     box: [0.50, 0.30, 0.02]
@@ -46,20 +55,18 @@ task:
   home: [0, -1.5707963267948966, 1.5707963267948966, 0, 1.5707963267948966, 0]
   gripper: {close_time: 0.3, open_time: 0.2}   # s, the robot at rest meanwhile
   part:
-    mass: 0.4                                  # kg, in the TCP (flange) frame
-    com: [0, 0, 0.025]
-    geometry:
+    mass: 0.4                                  # kg, in the TCP frame
+    geometry:                                  # its foot 2.5 cm below the TCP
       - cylinder: {radius: 0.03, length: 0.05}
-        pose: {xyz: [0, 0, 0.025]}             # its foot on the tray floor or the fixture
   jobs:
     - name: unload         # the finished part out of the machine
-      pick:  {x: 0.42, y: 0.33, z: 0.37, rpy: [3.141592653589793, 0, 0]}
-      place: {x: 0.42, y: -0.32, z: 0.36, rpy: [3.141592653589793, 0, 0]}
+      pick:  {x: 0.42, y: 0.33, z: 0.345, rpy: [3.141592653589793, 0, 0]}
+      place: {x: 0.42, y: -0.32, z: 0.335, rpy: [3.141592653589793, 0, 0]}
       approach: 0.08
       retreat: 0.08
     - name: load           # a raw part into the machine
-      pick:  {x: 0.20, y: -0.40, z: 0.36, rpy: [3.141592653589793, 0, 0]}
-      place: {x: 0.42, y: 0.33, z: 0.37, rpy: [3.141592653589793, 0, 0]}
+      pick:  {x: 0.20, y: -0.40, z: 0.335, rpy: [3.141592653589793, 0, 0]}
+      place: {x: 0.42, y: 0.33, z: 0.345, rpy: [3.141592653589793, 0, 0]}
       approach: 0.08
       retreat: 0.08
 planner:

@@ -28,6 +28,7 @@ set(CELLPLAN_TESTS
   collision_planner_test
   carried_part_test
   task_cycle_test
+  robot_data_test
   mesh_loader_test
   proposal_test
   symbolic_test
@@ -67,6 +68,7 @@ target_link_libraries(collision_planner_test PRIVATE cellplan_collision)
 target_link_libraries(proposal_test PRIVATE cellplan_collision cellplan_curves)
 target_link_libraries(carried_part_test PRIVATE cellplan_collision cellplan_curves)
 target_link_libraries(task_cycle_test PRIVATE cellplan_pipeline)
+target_link_libraries(robot_data_test PRIVATE fcl)
 add_dependencies(proposal_test cellplan)
 target_link_libraries(symbolic_test PRIVATE cellplan_symbolic)
 add_dependencies(report_test cellplan)

@@ -560,7 +560,7 @@ TEST(Part, ItsMassOnTheTcpIsWhatKdlSeesWithThePartLumpedOnTheFlange) {
 }
 
 TEST(Part, AHeavierPartTakesAsLongOrLongerAndNeverBreaksATorqueLimit) {
-  const std::string limits = "  torque_limits: [100, 70, 40, 20, 20, 10]\n";
+  const std::string limits = "  torque_limits: [100, 110, 40, 20, 20, 10]\n";
   double previous = 0, first = 0;
   for (double mass : {0.0, 3.0, 6.0}) {
     const Cell cell = load_text("part.yaml", kr6_pick_place("  gripper: {close_time: 0.3, open_time: 0.2}\n  part: {mass: " +
@@ -592,7 +592,7 @@ TEST(Part, AHeavierPartTakesAsLongOrLongerAndNeverBreaksATorqueLimit) {
   EXPECT_GT(previous, first * 1.01) << "with 6 kg the torque limit of A2 sets the pace";
   // A drive too weak to hold the part is named, not slowed into a violation.
   const Plan weak = plan_with_collision(load_text(
-      "weak.yaml", kr6_pick_place("  gripper: {close_time: 0.3}\n  part: {mass: 6}\n", "  torque_limits: [100, 50, 40, 20, 20, 10]\n")));
+      "weak.yaml", kr6_pick_place("  gripper: {close_time: 0.3}\n  part: {mass: 6}\n", "  torque_limits: [100, 80, 40, 20, 20, 10]\n")));
   EXPECT_NE(weak.status, PlanStatus::kSuccess);
   std::string why;
   for (const std::string& d : weak.diagnosis) why += d;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include <Eigen/Eigenvalues>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/distance.h>
@@ -93,9 +94,23 @@ Geom make_geom(const Geometry& g, const Pose& X_BG) {
     hi = hi.cwiseMax(v);
   }
   const Eigen::Vector3d center = 0.5 * (lo + hi);
+  // The capsule's axis: the vertices' principal direction (a slanted link's own axis),
+  // or the box's longest side when that gives the thinner capsule.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& v : out.mesh.vertices) mean += v;
+  mean /= static_cast<double>(out.mesh.vertices.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& v : out.mesh.vertices) cov += (v - mean) * (v - mean).transpose();
+  const Eigen::Vector3d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
-  const Eigen::Vector3d u = Eigen::Vector3d::Unit(axis);
+  auto radius_about = [&](const Eigen::Vector3d& dir) {
+    double r = 0;
+    for (const auto& v : out.mesh.vertices) r = std::max(r, (v - center - (v - center).dot(dir) * dir).norm());
+    return r;
+  };
+  const Eigen::Vector3d u = radius_about(principal) < radius_about(Eigen::Vector3d::Unit(axis)) ? principal
+                                                                                               : Eigen::Vector3d(Eigen::Vector3d::Unit(axis));
   double t_lo = HUGE_VAL, t_hi = -HUGE_VAL;
   for (const auto& v : out.mesh.vertices) {
     const double t = (v - center).dot(u);
