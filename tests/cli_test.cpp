@@ -294,6 +294,22 @@ TEST_F(Cli, UsageErrors) {
   EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + testing::source_path("cells/paper_pick_place.yaml"), &out), 2);
   EXPECT_NE(out.find("--out"), std::string::npos);
   EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan x.yaml --out d --bogus", &out), 2);
+  EXPECT_NE(out.find("--bogus"), std::string::npos) << out;
+  // Each command has its own options and help (CLI11): another command's flag is refused
+  // naming it, a missing one is named.
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan x.yaml --out d --samples 3", &out), 2);
+  EXPECT_NE(out.find("--samples"), std::string::npos) << out;
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " export d --out f.script", &out), 2);
+  EXPECT_NE(out.find("--format"), std::string::npos) << out;
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " bench x.yaml --repeat", &out), 2);
+  EXPECT_NE(out.find("--repeat"), std::string::npos) << out;
+  ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan --help", &out), 0);
+  EXPECT_NE(out.find("--out"), std::string::npos) << out;
+  EXPECT_EQ(out.find("--samples"), std::string::npos) << out;
+  ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " workspace --help", &out), 0);
+  EXPECT_NE(out.find("--samples"), std::string::npos) << out;
+  ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " --help", &out), 0);
+  for (const char* c : {"plan", "check", "bench", "export", "sweep", "workspace", "equations"}) EXPECT_NE(out.find(c), std::string::npos) << c;
 }
 
 TEST_F(Cli, UnreachablePointIsAnOrdinaryOutcome) {

@@ -1,4 +1,5 @@
-// cellplan command line: a thin layer over the library.
+// cellplan command line (CLI11: one subcommand, its own options and --help): a thin layer
+// over the library.
 //   cellplan plan CELL --out DIR [--metric time|energy] [--seed N] [--quiet]
 //   cellplan check CELL [--json] [--metric ...] [--seed N]
 //   cellplan export PLAN_DIR --format urscript|rapid|krl|csv [--period S] [--program servoj|movej] --out FILE
@@ -6,6 +7,7 @@
 //   cellplan sweep --merge DIR
 // Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input,
 // 3 internal error (out of memory, a bug): not the input's fault.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <new>
@@ -16,6 +18,8 @@
 #include <vector>
 
 #include <chrono>
+
+#include <CLI/CLI.hpp>
 
 #include "cellplan/bench_report.h"
 #include "cellplan/cell_loader.h"
@@ -41,37 +45,10 @@ namespace {
 
 constexpr int kOk = 0, kNotPlanned = 1, kBadInput = 2, kInternalError = 3;
 
-const char* kUsage =
-    "usage: cellplan <command> CELL [options]\n"
-    "commands:\n"
-    "  plan CELL --out DIR [--export FORMAT]\n"
-    "                        plan the cell; writes DIR/plan.json, DIR/trajectory.csv and .json, the report;\n"
-    "                        --export also writes the controller program into DIR (see export)\n"
-    "  export PLAN_DIR --format urscript|rapid|krl|csv --out FILE [--period S] [--program servoj|movej]\n"
-    "                        the planned motion as a controller program or a fixed-rate joint stream\n"
-    "                        (docs/export.md); krl writes FILE.src and FILE.dat\n"
-    "  sweep SWEEP --out DIR [--jobs N] [--engine local|slurm] [--no-wait] [--shard I/N]\n"
-    "                        plan and check every variant of a layout sweep (docs/sweep.md): DIR/results.csv,\n"
-    "                        results.jsonl, best.yaml, best/ and sweep.html; resumes in DIR; --engine slurm\n"
-    "                        submits a job array (waits unless --no-wait); --shard runs one shard only\n"
-    "  sweep --merge DIR     assemble the table of a sweep whose shards ran elsewhere\n"
-    "  check CELL [--json]   deployment verdict: reachability, collisions, margins, cycle time\n"
-    "  bench CELL [--repeat N] [--json] [--ompl-log FILE [--ompl-runs N] [--ompl-time S]]\n"
-    "                        the whole plan N times (default 10): median/min/max per stage;\n"
-    "                        --ompl-log also benchmarks OMPL's planners on the cell's joint-space\n"
-    "                        query and writes OMPL's benchmark log (Planner Arena reads it)\n"
-    "  workspace CELL --out DIR [--samples N] [--link LINK]\n"
-    "                        the reachable positions within the joint limits: workspace.csv\n"
-    "                        (points) and workspace.json (the r-zeta section)\n"
-    "  equations CELL [--symbols] [--format text|latex|cpp] [--name NAME]\n"
-    "                        the robot's kinematics and equations of motion in closed form\n"
-    "options:\n"
-    "  --metric time|energy  MINPATH criterion (overrides planner.metric)\n"
-    "  --seed N              random seed for ELMO's Monte-Carlo starts\n"
-    "  --quiet               print nothing but errors\n"
-    "  --json                check: print the verdict as JSON\n"
+const char* kSummary =
+    "cellplan: plans a robot workcell (ELMO, MINPATH, time-optimal timing, collision checks, OMPL detours).\n"
     "exit status: 0 planned / deployable, 1 no feasible plan / not deployable, 2 bad input,\n"
-    "             3 internal error (out of memory, a bug)\n";
+    "             3 internal error (out of memory, a bug)";
 
 struct Args {
   std::string command, cell, out;
@@ -96,127 +73,153 @@ struct Args {
   std::string shard, merge;
 };
 
+long count_value(const std::string& flag, const std::string& v, long lo, long hi, const std::string& what) {
+  char* end = nullptr;
+  errno = 0;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end || errno == ERANGE || n < lo || n > hi) throw cellplan::InputError("", 0, flag, "expected " + what + ", got '" + v + "'");
+  return n;
+}
+
+double real_value(const std::string& flag, const std::string& v, double lo, double hi, const std::string& what) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !(x >= lo && x <= hi)) throw cellplan::InputError("", 0, flag, "expected " + what + ", got '" + v + "'");
+  return x;
+}
+
+/// The command line (CLI11): one subcommand with its own options and --help; a flag that
+/// is unknown, misplaced or without its value is bad input naming the flag; values are
+/// checked here with the messages the tests and the README show.
 Args parse_args(int argc, char** argv) {
-  Args a;
-  std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&](const std::string& flag) {
-      if (i + 1 >= argc) throw cellplan::InputError("", 0, flag, "expects a value");
-      return std::string(argv[++i]);
-    };
-    if (s == "--out") a.out = value(s);
-    else if (s == "--metric") a.metric = value(s);
-    else if (s == "--seed") {
-      const std::string v = value(s);
-      char* end = nullptr;
-      errno = 0;
-      const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end || v[0] == '-' || v[0] == '+' || v[0] == ' ') {
-        throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got '" + v + "'");
-      }
-      if (errno == ERANGE || x > 9223372036854775807ull) {
-        throw cellplan::InputError("", 0, "--seed", "must be at most 9223372036854775807, got '" + v + "'");
-      }
-      a.seed = x;
-    } else if (s == "--quiet") a.quiet = true;
-    else if (s == "--json") a.json = true;
-    else if (s == "--symbols") a.symbols = true;
-    else if (s == "--format") a.format = value(s);
-    else if (s == "--export") a.export_format = value(s);
-    else if (s == "--program") {
-      a.program = value(s);
-      if (a.program != "servoj" && a.program != "movej") {
-        throw cellplan::InputError("", 0, "--program", "expected servoj or movej, got '" + a.program + "'");
-      }
-    } else if (s == "--period") {
-      const std::string v = value(s);
-      char* end = nullptr;
-      a.period = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(a.period >= 1e-4 && a.period <= 1.0)) {
-        throw cellplan::InputError("", 0, s, "expected a period from 0.0001 to 1 s, got '" + v + "'");
-      }
-    } else if (s == "--name") a.name = value(s);
-    else if (s == "--link") a.link = value(s);
-    else if (s == "--samples") {
-      const std::string v = value(s);
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end || n < 1 || n > 100000000) throw cellplan::InputError("", 0, s, "expected a count, got '" + v + "'");
-      a.samples = static_cast<int>(n);
-    }
-    else if (s == "--repeat" || s == "--ompl-runs") {
-      const std::string v = value(s);
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end || n < 1 || n > 100000) throw cellplan::InputError("", 0, s, "expected a count from 1 to 100000, got '" + v + "'");
-      (s == "--repeat" ? a.repeat : a.ompl_runs) = static_cast<int>(n);
-    } else if (s == "--jobs") {
-      const std::string v = value(s);
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end || n < 1 || n > 1024) throw cellplan::InputError("", 0, s, "expected a thread count from 1 to 1024, got '" + v + "'");
-      a.jobs = static_cast<int>(n);
-    } else if (s == "--engine") {
-      a.engine = value(s);
-      if (a.engine != "local" && a.engine != "slurm") throw cellplan::InputError("", 0, s, "expected local or slurm, got '" + a.engine + "'");
-    } else if (s == "--no-wait") a.no_wait = true;
-    else if (s == "--shard") a.shard = value(s);
-    else if (s == "--merge") a.merge = value(s);
-    else if (s == "--ompl-log") a.ompl_log = value(s);
-    else if (s == "--ompl-time") {
-      const std::string v = value(s);
-      char* end = nullptr;
-      a.ompl_time = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(a.ompl_time > 0)) throw cellplan::InputError("", 0, s, "expected a positive time in s, got '" + v + "'");
-    }
-    else if (s == "-h" || s == "--help") {
-      std::cout << kUsage;
-      std::exit(kOk);
-    } else if (!s.empty() && s[0] == '-') throw cellplan::InputError("", 0, s, "unknown option");
-    else positional.push_back(s);
+  static const std::vector<std::string> kCommands = {"plan", "check", "bench", "export", "sweep", "workspace", "equations"};
+  if (argc >= 2 && argv[1][0] != '-' && std::find(kCommands.begin(), kCommands.end(), argv[1]) == kCommands.end()) {
+    throw cellplan::InputError("", 0, "", "unknown command '" + std::string(argv[1]) + "' (commands: plan, check, bench, export, sweep, workspace, equations)");
   }
-  if (!positional.empty() && positional[0] == "sweep") {
-    a.command = "sweep";
+  Args a;
+  std::string seed, repeat, ompl_runs, ompl_time, samples, period, jobs, export_format, metric;
+  CLI::App app(kSummary, "cellplan");
+  app.require_subcommand(1, 1);
+  app.fallthrough(false);
+  auto cell_arg = [&](CLI::App* c, const std::string& what) { c->add_option("CELL", a.cell, what)->required(); };
+  auto quiet = [&](CLI::App* c) { c->add_flag("--quiet", a.quiet, "print nothing but errors"); };
+  auto planning = [&](CLI::App* c) {
+    c->add_option("--metric", metric, "MINPATH criterion: time (tau) or energy (rho); overrides planner.metric");
+    c->add_option("--seed", seed, "random seed (ELMO's Monte-Carlo starts, OMPL); overrides planner.seed");
+  };
+  CLI::App* plan = app.add_subcommand("plan", "plan the cell; writes DIR/plan.json, trajectory.csv and .json, events.csv, the report");
+  cell_arg(plan, "the cell file");
+  plan->add_option("--out", a.out, "the output folder (replaced as a whole when the run completes)")->required();
+  plan->add_option("--export", export_format, "also write the controller program into DIR: urscript|rapid|krl|csv (docs/export.md)");
+  plan->add_option("--period", period, "--export csv/urscript servoj: the controller's cycle in s (default: the robot's)");
+  plan->add_option("--program", a.program, "--export urscript: servoj (a fixed-rate stream) or movej (waypoints)");
+  planning(plan);
+  quiet(plan);
+  CLI::App* check = app.add_subcommand("check", "deployment verdict: reachability, collisions, margins, cycle time");
+  cell_arg(check, "the cell file");
+  check->add_flag("--json", a.json, "print the verdict as JSON");
+  planning(check);
+  quiet(check);
+  CLI::App* bench = app.add_subcommand("bench", "the whole plan N times: median/min/max wall and CPU time per stage");
+  cell_arg(bench, "the cell file");
+  bench->add_option("--repeat", repeat, "plans (default 10)");
+  bench->add_flag("--json", a.json, "print the figures as JSON");
+  bench->add_option("--ompl-log", a.ompl_log, "also benchmark OMPL's planners on the cell's joint-space query; OMPL's log (Planner Arena)");
+  bench->add_option("--ompl-runs", ompl_runs, "--ompl-log: runs per planner (default 10)");
+  bench->add_option("--ompl-time", ompl_time, "--ompl-log: seconds per run (default 1)");
+  planning(bench);
+  quiet(bench);
+  CLI::App* exp = app.add_subcommand("export", "the planned motion as a controller program or a fixed-rate joint stream (docs/export.md)");
+  exp->add_option("PLAN_DIR", a.cell, "the --out folder of a successful cellplan plan")->required();
+  exp->add_option("--format", a.format, "urscript|rapid|krl|csv")->required();
+  exp->add_option("--out", a.out, "the program file (krl: NAME.src, with NAME.dat beside it)")->required();
+  exp->add_option("--period", period, "csv and urscript servoj: the stream's period in s");
+  exp->add_option("--program", a.program, "urscript: servoj (a fixed-rate stream) or movej (waypoints)");
+  quiet(exp);
+  CLI::App* sweep = app.add_subcommand("sweep", "plan and check every variant of a layout sweep (docs/sweep.md); sweep --merge DIR assembles one");
+  sweep->add_option("SWEEP", a.cell, "the sweep file");
+  sweep->add_option("--out", a.out, "the sweep folder: results.csv, results.jsonl, best.yaml, best/, sweep.html (a rerun resumes)");
+  sweep->add_option("--jobs", jobs, "threads here (default: the machine's cores)");
+  sweep->add_option("--engine", a.engine, "local (default) or slurm (a job array)");
+  sweep->add_flag("--no-wait", a.no_wait, "--engine slurm: submit and return (then sweep --merge DIR)");
+  sweep->add_option("--shard", a.shard, "I/N: plan shard I only (what a Slurm array task runs)");
+  sweep->add_option("--merge", a.merge, "assemble the table of the sweep in this folder, whose shards ran elsewhere");
+  quiet(sweep);
+  CLI::App* ws = app.add_subcommand("workspace", "the reachable positions within the joint limits: workspace.csv and workspace.json");
+  cell_arg(ws, "the cell file");
+  ws->add_option("--out", a.out, "the output folder")->required();
+  ws->add_option("--samples", samples, "random configurations (default 50000)");
+  ws->add_option("--link", a.link, "the link whose positions are sampled (default: the guided frame)");
+  ws->add_option("--seed", seed, "random seed of the samples; overrides planner.seed");
+  quiet(ws);
+  CLI::App* eq = app.add_subcommand("equations", "the robot's kinematics and equations of motion in closed form (docs/lagrange.md)");
+  cell_arg(eq, "the cell file");
+  eq->add_flag("--symbols", a.symbols, "keep lengths and masses as symbols");
+  eq->add_option("--format", a.format, "text (default), latex or cpp");
+  eq->add_option("--name", a.name, "cpp: the name of the generated function set");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << (app.get_subcommands().empty() ? app.help() : app.get_subcommands().front()->help());
+    std::exit(kOk);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    if (app.get_subcommands().size() == 1 && !app.get_subcommands().front()->get_name().empty()) {
+      what += " (cellplan " + app.get_subcommands().front()->get_name() + " --help lists its options)";
+    } else {
+      what += " (cellplan --help lists the commands)";
+    }
+    throw cellplan::InputError("", 0, "", what);
+  }
+  a.command = app.get_subcommands().front()->get_name();
+  if (!metric.empty()) a.metric = metric;
+  if (!seed.empty()) {
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long x = std::strtoull(seed.c_str(), &end, 10);
+    if (*end || seed[0] == '-' || seed[0] == '+' || seed[0] == ' ') {
+      throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got '" + seed + "'");
+    }
+    if (errno == ERANGE || x > 9223372036854775807ull) {
+      throw cellplan::InputError("", 0, "--seed", "must be at most 9223372036854775807, got '" + seed + "'");
+    }
+    a.seed = x;
+  }
+  if (!repeat.empty()) a.repeat = static_cast<int>(count_value("--repeat", repeat, 1, 100000, "a count from 1 to 100000"));
+  if (!ompl_runs.empty()) a.ompl_runs = static_cast<int>(count_value("--ompl-runs", ompl_runs, 1, 100000, "a count from 1 to 100000"));
+  if (!ompl_time.empty()) a.ompl_time = real_value("--ompl-time", ompl_time, 1e-6, 1e6, "a positive time in s");
+  if (!samples.empty()) a.samples = static_cast<int>(count_value("--samples", samples, 1, 100000000, "a count"));
+  if (!jobs.empty()) a.jobs = static_cast<int>(count_value("--jobs", jobs, 1, 1024, "a thread count from 1 to 1024"));
+  if (!period.empty()) a.period = real_value("--period", period, 1e-4, 1.0, "a period from 0.0001 to 1 s");
+  if (a.program != "servoj" && a.program != "movej") {
+    throw cellplan::InputError("", 0, "--program", "expected servoj or movej, got '" + a.program + "'");
+  }
+  if (a.command == "sweep") {
+    if (a.engine != "local" && a.engine != "slurm") throw cellplan::InputError("", 0, "--engine", "expected local or slurm, got '" + a.engine + "'");
     if (!a.merge.empty()) {
-      if (positional.size() != 1) throw cellplan::InputError("", 0, "--merge", "takes the sweep folder only: cellplan sweep --merge DIR");
+      if (!a.cell.empty() || !a.out.empty()) throw cellplan::InputError("", 0, "--merge", "takes the sweep folder only: cellplan sweep --merge DIR");
       if (!a.shard.empty() || a.engine != "local" || a.no_wait) {
         throw cellplan::InputError("", 0, "--merge", "assembles a finished sweep; --shard, --engine and --no-wait do not apply");
       }
       return a;
     }
-    if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected cellplan sweep SWEEP --out DIR (or sweep --merge DIR)");
-    a.cell = positional[1];
+    if (a.cell.empty()) throw cellplan::InputError("", 0, "", "expected cellplan sweep SWEEP --out DIR (or sweep --merge DIR)");
     if (a.out.empty()) throw cellplan::InputError("", 0, "--out", "sweep needs --out DIR");
     if (a.no_wait && a.engine != "slurm") throw cellplan::InputError("", 0, "--no-wait", "only with --engine slurm");
     if (!a.shard.empty() && a.engine != "local") throw cellplan::InputError("", 0, "--shard", "runs one shard here; not with --engine slurm");
     return a;
   }
-  if (positional.size() != 2) throw cellplan::InputError("", 0, "", "expected a command and a cell file (export: a plan folder)");
-  a.command = positional[0];
-  a.cell = positional[1];
-  if (a.command != "plan" && a.command != "check" && a.command != "bench" && a.command != "equations" &&
-      a.command != "workspace" && a.command != "export") {
-    throw cellplan::InputError("", 0, "", "unknown command '" + a.command + "'");
-  }
   if (a.command == "equations" && a.format != "text" && a.format != "latex" && a.format != "cpp") {
     throw cellplan::InputError("", 0, "--format", "expected text, latex or cpp, got '" + a.format + "'");
   }
-  if (a.command == "export") {
-    if (a.format == "text") throw cellplan::InputError("", 0, "--format", "export needs --format urscript|rapid|krl|csv");
-    (void)cellplan::parse_export_format(a.format);
-    if (a.out.empty()) throw cellplan::InputError("", 0, "--out", "export needs --out FILE");
-  }
-  if (a.export_format) {
-    if (a.command != "plan") throw cellplan::InputError("", 0, "--export", "only with plan");
+  if (a.command == "export") (void)cellplan::parse_export_format(a.format);
+  if (!export_format.empty()) {
     try {
-      (void)cellplan::parse_export_format(*a.export_format);
+      (void)cellplan::parse_export_format(export_format);
     } catch (const cellplan::InputError& e) {
       throw cellplan::InputError("", 0, "--export", e.message());
     }
-  }
-  if ((a.command == "plan" || a.command == "workspace") && a.out.empty()) {
-    throw cellplan::InputError("", 0, "--out", a.command + " needs --out DIR");
+    a.export_format = export_format;
   }
   return a;
 }
@@ -369,7 +372,7 @@ int main(int argc, char** argv) {
   try {
     args = parse_args(argc, argv);
   } catch (const cellplan::InputError& e) {
-    std::cerr << "cellplan: error: " << e.what() << "\n" << kUsage;
+    std::cerr << "cellplan: error: " << e.what() << "\n";
     return kBadInput;
   }
   try {
