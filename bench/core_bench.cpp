@@ -288,6 +288,79 @@ void BM_OpwInverse(benchmark::State& state) {
 }
 BENCHMARK(BM_OpwInverse);
 
+// Sub-microsecond calls timed in batches over many different inputs (one pose, timed
+// alone, lets the branch predictor learn it and reads mostly the clock): each iteration
+// is a batch of 1024 calls on 1024 seeded random inputs; the figure to read is the
+// counter "per_call" (CPU time per call), beside the per-batch time.
+constexpr int kBatch = 1024;
+
+void per_call(benchmark::State& state) {
+  state.counters["per_call"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kBatch, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_OpwInverseBatch(benchmark::State& state) {
+  OpwParameters p;
+  p.a1 = 0.025; p.a2 = -0.035; p.c1 = 0.400; p.c2 = 0.315; p.c3 = 0.365; p.c4 = 0.080;
+  p.offsets = {0, -M_PI / 2, 0, 0, 0, 0};
+  p.signs = {-1, 1, 1, -1, 1, -1};
+  Rng rng(11);
+  std::vector<Pose> poses;
+  for (int i = 0; i < kBatch; ++i) {
+    double q[6];
+    for (double& x : q) x = rng.uniform(-2.5, 2.5);
+    poses.push_back(opw_forward(p, q));
+  }
+  for (auto _ : state) {
+    for (const Pose& X : poses) {
+      const auto sols = opw_inverse(p, X);
+      benchmark::DoNotOptimize(sols[7].q[5]);
+    }
+  }
+  per_call(state);
+}
+BENCHMARK(BM_OpwInverseBatch)->Unit(benchmark::kMicrosecond);
+
+void BM_ForwardKinematicsBatch(benchmark::State& state) {
+  const Cell& cell = paper_cell();
+  KinematicsData data(cell.robot);
+  Rng rng(12);
+  std::vector<Eigen::VectorXd> qs(kBatch, Eigen::VectorXd(4));
+  for (Eigen::VectorXd& q : qs) {
+    for (int a = 0; a < 4; ++a) q[a] = rng.uniform(-2.0, 2.0);
+  }
+  for (auto _ : state) {
+    for (const Eigen::VectorXd& q : qs) {
+      forward_kinematics(cell.robot, q, data);
+      benchmark::DoNotOptimize(data.X_WL.back());
+    }
+  }
+  per_call(state);
+}
+BENCHMARK(BM_ForwardKinematicsBatch)->Unit(benchmark::kMicrosecond);
+
+void BM_RneaKr6Batch(benchmark::State& state) {
+  const RobotModel model = load_urdf(CELLPLAN_SOURCE_DIR "/cells/robots/kuka_kr6_r700_sixx.urdf");
+  RneaData data(model);
+  Rng rng(13);
+  std::vector<Eigen::VectorXd> q(kBatch, Eigen::VectorXd(6)), qd = q, qdd = q;
+  for (int i = 0; i < kBatch; ++i) {
+    for (int a = 0; a < 6; ++a) {
+      q[static_cast<std::size_t>(i)][a] = rng.uniform(-2.0, 2.0);
+      qd[static_cast<std::size_t>(i)][a] = rng.uniform(-3.0, 3.0);
+      qdd[static_cast<std::size_t>(i)][a] = rng.uniform(-10.0, 10.0);
+    }
+  }
+  for (auto _ : state) {
+    for (int i = 0; i < kBatch; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      benchmark::DoNotOptimize(inverse_dynamics_rnea(model, q[k], qd[k], qdd[k], standard_gravity(), data).data());
+    }
+  }
+  per_call(state);
+}
+BENCHMARK(BM_RneaKr6Batch)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
