@@ -126,9 +126,21 @@ TEST(TaskCycle, AJobMayBeAPointCurve) {
       EXPECT_FALSE(p.carrying) << "between the unload's place and the load's pick the hand is empty";
     }
   }
-  const Plan plan = plan_with_checks(cell);
+  // Planned on its own (home, the pass, home): a job without a gripper action.
+  const std::string base = shipped_text();
+  std::string pass_only = base;
+  pass_only.replace(base.find("  jobs:\n"), base.find("planner:\n") - base.find("  jobs:\n"),
+                    "  jobs:\n    - name: inspect\n      points:\n"
+                    "        - {x: 0.30, y: -0.10, z: 0.65, rpy: [3.141592653589793, 0, 0]}\n"
+                    "        - {label: over, x: 0.30, y: 0.10, z: 0.65, rpy: [3.141592653589793, 0, 0]}\n");
+  const Plan plan = plan_with_checks(cycle_cell(pass_only));
   ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.front());
-  EXPECT_EQ(plan.timing->events.size(), 4u);
+  EXPECT_TRUE(plan.timing->events.empty());
+  EXPECT_EQ(plan.points.back().point.label, "home-return");
+  EXPECT_LT(point_index(plan, "inspect.P1"), point_index(plan, "inspect.over"));
+  Eigen::VectorXd q, qd, qdd;
+  plan.timing->trajectory.evaluate(plan.timing->duration, q, qd, qdd);
+  EXPECT_LT((q - *cycle_cell(pass_only).start).cwiseAbs().maxCoeff(), 1e-12) << "back home";
 }
 
 void expect_input_error(const std::string& text, const std::string& field, const std::string& words) {
