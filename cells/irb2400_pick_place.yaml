@@ -11,6 +11,7 @@ robot:
   # The URDF's joint values are the IRC5's axis values (a serial model; a URDF that keeps
   # the parallel linkage's angle would set j23_coupled: true), in degrees on the controller.
   controller: {vendor: abb, gripper_output: doGripper}
+  rated_payload: 12         # kg, the IRB 2400/10 data sheet (handling capacity)
 tool:
   name: gripper
   flange: tool0

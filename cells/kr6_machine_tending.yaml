@@ -19,6 +19,7 @@ robot:
        offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}
   # The URDF's joint values are the KR C4's axis values (ROS-Industrial's convention).
   controller: {vendor: kuka}
+  rated_payload: 6          # kg, the KR 6 R700 sixx data sheet: check refuses a heavier tool and part
 tool:                      # a parallel gripper on the flange; its TCP at the held part's centre
   name: gripper
   flange: tool0

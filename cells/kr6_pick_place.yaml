@@ -16,6 +16,7 @@ robot:
   # The URDF's joint values are the KR C4's axis values (ROS-Industrial's convention), in degrees
   # on the controller: cellplan export --format krl|csv writes them as they are.
   controller: {vendor: kuka}
+  rated_payload: 6          # kg, the KR 6 R700 sixx data sheet: check refuses a heavier tool and part
 objects:
   - name: table            # the parts table, its top at z = 0.30
     box: [0.30, 0.30, 0.02]

@@ -13,6 +13,7 @@ robot:
     lower: [-3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793, -3.141592653589793]
     upper: [3.141592653589793, 0, 3.141592653589793, 3.141592653589793, 3.141592653589793, 3.141592653589793]
   controller: {vendor: ur, model: e-series, gripper_output: 0}
+  rated_payload: 5          # kg, the UR5e data sheet
 tool:
   name: gripper
   flange: tool0

@@ -599,6 +599,28 @@ TEST(Part, AHeavierPartTakesAsLongOrLongerAndNeverBreaksATorqueLimit) {
   EXPECT_NE(why.find("joint 2"), std::string::npos) << why;
 }
 
+TEST(Part, AToolAndPartHeavierThanTheRatedPayloadAreNotDeployable) {
+  auto cell_with = [](const std::string& rated, double part) {
+    std::string text = kr6_pick_place("  gripper: {close_time: 0.3}\n  part: {mass: " + fmt(part) + "}\n");
+    return text.insert(text.find("  ik: "), "  rated_payload: " + rated + "\n");
+  };
+  const Cell light = load_text("light.yaml", cell_with("6", 5.5));
+  ASSERT_TRUE(light.rated_payload.has_value());
+  EXPECT_EQ(*light.rated_payload, 6.0);
+  const Plan plan = plan_with_collision(light);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  EXPECT_TRUE(check_verdict(light, plan).deployable);
+  const Cell heavy = load_text("heavy.yaml", cell_with("6", 6.5));
+  const Plan heavy_plan = plan_with_collision(heavy);
+  const CheckVerdict v = check_verdict(heavy, heavy_plan);
+  EXPECT_FALSE(v.deployable);
+  bool named = false;
+  for (const std::string& r : v.reasons) named |= r.find("rated payload of 6.00 kg") != std::string::npos && r.find("6.50 kg") != std::string::npos;
+  EXPECT_TRUE(named) << (v.reasons.empty() ? "" : v.reasons.front());
+  expect_input_error(cell_with("-1", 1), "robot.rated_payload", "");
+  expect_input_error(cell_with("heavy", 1), "robot.rated_payload", "");
+}
+
 TEST(Gripper, BadValuesNameTheField) {
   expect_input_error(kr6_pick_place("  gripper: {close_time: -1}\n"), "task.gripper.close_time", "");
   expect_input_error(kr6_pick_place("  gripper: {close: 1}\n"), "task.gripper.close", "unknown");

@@ -137,6 +137,9 @@ struct Cell {
   std::vector<Geometry> part_geometry;
   std::string part_name = "part";  ///< task.part.name, for contacts and messages
   std::optional<ControllerConvention> controller;  ///< robot.controller
+  /// robot.rated_payload: the data sheet's rated payload (kg); `check` refuses a tool and
+  /// part heavier than it.
+  std::optional<double> rated_payload;
   PlannerOptions planner;
 };
 

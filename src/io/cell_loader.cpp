@@ -407,7 +407,8 @@ class CellReader {
 
     // robot
     const YAML::Node robot = require(root, "", "robot");
-    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller"});
+    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller", "rated_payload"});
+    if (robot["rated_payload"]) cell.rated_payload = bounded(robot["rated_payload"], "robot.rated_payload", 0.0, kMaxMass);
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
     PackagePaths packages;
     if (robot["packages"]) {

@@ -58,6 +58,14 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
                              fixed(opt.joint_margin * 180 / M_PI, 1) + " deg)");
       }
     }
+    if (cell.rated_payload) {
+      const double tool = cell.tool ? cell.tool->inertial.mass : 0.0, part = cell.part ? cell.part->mass : 0.0;
+      if (tool + part > *cell.rated_payload * (1 + 1e-12)) {
+        v.reasons.push_back("the tool (" + fixed(tool, 2) + " kg) and the part (" + fixed(part, 2) + " kg) weigh " +
+                            fixed(tool + part, 2) + " kg, more than the robot's rated payload of " +
+                            fixed(*cell.rated_payload, 2) + " kg (robot.rated_payload)");
+      }
+    }
     if (plan.collision.checked && plan.collision.min_clearance.collision) {
       const ContactReport& c = plan.collision.min_clearance;
       v.reasons.push_back("the planned motion brings " + c.body_a + " and " + c.body_b + " within " +
