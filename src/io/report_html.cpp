@@ -194,12 +194,25 @@ function setup3d() {
   var canvas = document.getElementById('canvas');
   var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true, preserveDrawingBuffer: true});
   var scene = new THREE.Scene(); scene.background = new THREE.Color(0xf4f4f4);
-  var camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, 0.01, 50);
-  camera.up.set(0, 0, 1); camera.position.set(1.3, -1.1, 1.0);
-  var controls = new THREE.OrbitControls(camera, renderer.domElement); controls.target.set(0, 0.15, 0.3); controls.update();
+  // The camera fitted to the cell: the box around the objects, the curve and the arm's
+  // link origins over the motion, seen from the front right and above.
+  var lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  function grow(x, y, z) { var p = [x, y, z]; for (var a = 0; a < 3; ++a) { lo[a] = Math.min(lo[a], p[a]); hi[a] = Math.max(hi[a], p[a]); } }
+  R.objects.forEach(function (o) { for (var i = 0; i + 2 < o.mesh.vertices.length; i += 3) grow(o.mesh.vertices[i], o.mesh.vertices[i + 1], o.mesh.vertices[i + 2]); });
+  R.curve.forEach(function (p) { grow(p[0], p[1], p[2]); });
+  R.frames.forEach(function (f) { f.forEach(function (m) { grow(m[12], m[13], m[14]); }); });
+  grow(0, 0, 0);
+  var centre = [0, 1, 2].map(function (a) { return 0.5 * (lo[a] + hi[a]); });
+  var size = Math.max(0.2, Math.sqrt([0, 1, 2].reduce(function (s, a) { return s + (hi[a] - lo[a]) * (hi[a] - lo[a]); }, 0)));
+  var camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, size / 500, size * 20);
+  var dir = new THREE.Vector3(1.3, -1.1, 1.0).normalize().multiplyScalar(1.5 * size);
+  camera.up.set(0, 0, 1); camera.position.set(centre[0] + dir.x, centre[1] + dir.y, centre[2] + dir.z);
+  var controls = new THREE.OrbitControls(camera, renderer.domElement); controls.target.set(centre[0], centre[1], centre[2]); controls.update();
   scene.add(new THREE.AmbientLight(0xffffff, 0.55));
   var sun = new THREE.DirectionalLight(0xffffff, 0.75); sun.position.set(2, -1.5, 3); scene.add(sun);
-  var grid = new THREE.GridHelper(1.6, 16, 0xbbbbbb, 0xdddddd); grid.rotation.x = Math.PI / 2; scene.add(grid);
+  var span = Math.ceil(2 * Math.max(hi[0] - lo[0], hi[1] - lo[1], 0.4) * 5) / 5;  // a floor grid of 0.1 m cells under the cell
+  var grid = new THREE.GridHelper(span, Math.round(span / 0.1), 0xbbbbbb, 0xdddddd); grid.rotation.x = Math.PI / 2;
+  grid.position.set(centre[0], centre[1], Math.min(0, lo[2])); scene.add(grid);
   function geometry(m) {
     var g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.Float32BufferAttribute(m.vertices, 3));
