@@ -73,33 +73,57 @@ R.support_points.forEach(function (p) {
   row(pt, [p.label, fmt(p.lambda), p.kind, p.reachable ? 'yes' : 'no: ' + p.reason, String(p.configurations), String(p.feasible.filter(function (x) { return x; }).length)]);
 });
 
-// A line plot as SVG: series over t, limits dashed, support-point times marked.
+// Round tick values covering [lo, hi]: steps of 1, 2 or 5 times a power of ten, about n.
+function niceTicks(lo, hi, n) {
+  var raw = (hi - lo) / n, mag = Math.pow(10, Math.floor(Math.log10(raw))), step = mag;
+  [1, 2, 5, 10].some(function (m) { step = m * mag; return step >= raw; });
+  var out = [];
+  for (var v = Math.ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) out.push(Math.abs(v) < 1e-12 * step ? 0 : v);
+  return out;
+}
+function tickLabel(v) { var a = Math.abs(v); return a !== 0 && (a >= 1e4 || a < 1e-3) ? v.toExponential(1) : String(+v.toPrecision(4)); }
+
+// A line plot as SVG: series over t, limits dashed, support-point times marked, ticks on
+// both axes. The scale follows the data: a limit within one data span of it is drawn (and
+// widens the scale), one farther away is named in the title as off scale.
 function plot(parent, title, t, ys, limits, marks, labels, xlabel) {
-  var W = 560, H = 240, L = 50, B = 30, T = 20, Rt = 10;
+  var W = 560, H = 250, L = 56, B = 40, T = 20, Rt = 10;
   var s = sv('svg', {width: W, height: H, 'class': 'plot'});
   var lo = Infinity, hi = -Infinity;
-  ys.forEach(function (y) { y.forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); }); });
+  ys.forEach(function (y) { y.forEach(function (v) { if (isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); } }); });
+  if (!(hi >= lo)) { lo = 0; hi = 1; }
+  var span = Math.max(hi - lo, 1e-9 + 1e-3 * Math.max(Math.abs(lo), Math.abs(hi)));
   // A limit is ±l, or a pair [lower, upper].
   function bounds(l) { if (l === null || l === undefined) return []; return (Array.isArray(l) ? l : [-Math.abs(l), Math.abs(l)]).filter(function (v) { return v !== null && isFinite(v); }); }
-  (limits || []).forEach(function (l) { bounds(l).forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); }); });
-  if (!(hi > lo)) { hi = lo + 1; }
+  var dlo = lo, dhi = hi, offscale = 0;
+  function shown(v) { return v >= dlo - span && v <= dhi + span; }
+  (limits || []).forEach(function (l) { bounds(l).forEach(function (v) { if (shown(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); } else ++offscale; }); });
+  var pad = 0.06 * (hi - lo || 1); lo -= pad; hi += pad;
   var t0 = t[0], t1 = t[t.length - 1] > t0 ? t[t.length - 1] : t0 + 1;
   function X(v) { return L + (v - t0) / (t1 - t0) * (W - L - Rt); }
   function Y(v) { return T + (hi - v) / (hi - lo) * (H - T - B); }
   s.appendChild(sv('rect', {x: L, y: T, width: W - L - Rt, height: H - T - B, fill: '#fff', stroke: '#999'}));
+  niceTicks(lo, hi, 5).forEach(function (v) {
+    s.appendChild(sv('line', {x1: L - 4, x2: W - Rt, y1: Y(v), y2: Y(v), stroke: '#eee'}));
+    var e = sv('text', {x: L - 6, y: Y(v) + 4, 'text-anchor': 'end', 'class': 'tick ytick'}); e.textContent = tickLabel(v); s.appendChild(e);
+  });
+  niceTicks(t0, t1, 6).forEach(function (v) {
+    s.appendChild(sv('line', {x1: X(v), x2: X(v), y1: H - B, y2: H - B + 4, stroke: '#999'}));
+    var e = sv('text', {x: X(v), y: H - B + 15, 'text-anchor': 'middle', 'class': 'tick xtick'}); e.textContent = tickLabel(v); s.appendChild(e);
+  });
   (marks || []).forEach(function (m) { s.appendChild(sv('line', {x1: X(m), x2: X(m), y1: T, y2: H - B, stroke: '#ddd'})); });
   if (lo < 0 && hi > 0) s.appendChild(sv('line', {x1: L, x2: W - Rt, y1: Y(0), y2: Y(0), stroke: '#bbb'}));
   ys.forEach(function (y, a) {
     var d = y.map(function (v, i) { return (i ? 'L' : 'M') + X(t[i]).toFixed(1) + ' ' + Y(v).toFixed(1); }).join(' ');
     s.appendChild(sv('path', {d: d, fill: 'none', stroke: COLORS[a % COLORS.length], 'stroke-width': 1.5, 'class': 'series'}));
     bounds(limits ? limits[a] : null).forEach(function (v) {
+      if (!shown(v)) return;
       s.appendChild(sv('line', {x1: L, x2: W - Rt, y1: Y(v), y2: Y(v), stroke: COLORS[a % COLORS.length], 'stroke-dasharray': '4 3', 'class': 'limit'}));
     });
   });
-  var tx = sv('text', {x: L, y: 14}); tx.textContent = title; s.appendChild(tx);
-  [lo, hi].forEach(function (v) { var e = sv('text', {x: 4, y: Y(v) + 4}); e.textContent = v.toPrecision(3); s.appendChild(e); });
-  var e1 = sv('text', {x: W - 60, y: H - 8}); e1.textContent = (xlabel || 't [s]') + ' ' + t1.toFixed(2); s.appendChild(e1);
-  (labels || R.joint_names).forEach(function (n, a) { var e = sv('text', {x: L + 8 + 60 * a, y: H - B - 6, fill: COLORS[a % COLORS.length]}); e.textContent = n; s.appendChild(e); });
+  var tx = sv('text', {x: L, y: 14}); tx.textContent = title + (offscale ? ' (' + offscale + ' limit line(s) off scale)' : ''); s.appendChild(tx);
+  var e1 = sv('text', {x: W - Rt, y: H - 4, 'text-anchor': 'end', 'class': 'axis-label'}); e1.textContent = xlabel || 't [s]'; s.appendChild(e1);
+  (labels || R.joint_names).forEach(function (n, a) { var e = sv('text', {x: L + 8 + 60 * a, y: H - B - 6, fill: COLORS[a % COLORS.length], 'class': 'legend'}); e.textContent = n; s.appendChild(e); });
   parent.appendChild(s);
 }
 var plots = document.getElementById('plots');
@@ -261,7 +285,18 @@ setup3d();
 
 // Self-test for the browser test: #selftest.
 if (location.hash === '#selftest') {
+  // Every time plot: ticks on both axes, and each legend entry in its series' colour.
+  var axes_ok = true, legend_ok = true;
+  document.querySelectorAll('#plots svg.plot').forEach(function (svg) {
+    if (svg.querySelectorAll('text.ytick').length < 3 || svg.querySelectorAll('text.xtick').length < 3) axes_ok = false;
+    var series = svg.querySelectorAll('path.series'), legend = svg.querySelectorAll('text.legend');
+    legend.forEach(function (e, a) {
+      var stroke = series[a] ? series[a].getAttribute('stroke') : null;
+      if (!stroke || getComputedStyle(e).fill !== getComputedStyle(series[a]).stroke) legend_ok = false;
+    });
+  });
   var result = {errors: window.__errors.slice(), plots: document.querySelectorAll('#plots svg path.series').length,
+                axes: axes_ok, legend_colours: legend_ok,
                 svgs: document.querySelectorAll('svg').length, verdict: document.getElementById('verdict-text').textContent,
                 view: view.ok};
   if (view.ok) {
