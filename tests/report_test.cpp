@@ -58,6 +58,8 @@ TEST(Report, PaperCellReportWorksInABrowser) {
   EXPECT_GE(number_after(r, "plots"), 16);  // 4 plots × 4 joints
   EXPECT_NE(r.find("\"axes\":true"), std::string::npos) << r;            // ticks on both axes of every plot
   EXPECT_NE(r.find("\"legend_colours\":true"), std::string::npos) << r;  // each name in its curve's colour
+  EXPECT_EQ(number_after(r, "graph_labels"), 11) << r;                    // every point named under Γ_L
+  EXPECT_EQ(number_after(r, "graph_label_overlaps"), 0) << r;
   EXPECT_NE(r.find("\"view\":true"), std::string::npos) << r;
   EXPECT_GT(number_after(r, "canvas_nonblank"), 0.02) << r;  // robot and cell drawn
   EXPECT_GT(number_after(r, "pose_change"), 1e-3) << r;     // the slider moves the robot
@@ -136,6 +138,8 @@ TEST(Report, ALargeJobsReportIsBoundedAndStillWorks) {
   ASSERT_FALSE(r.empty()) << "the page did not run its self-test";
   EXPECT_NE(r.find("\"errors\":[]"), std::string::npos) << r;
   EXPECT_NE(r.find("\"view\":true"), std::string::npos) << r;
+  EXPECT_GT(number_after(r, "graph_labels"), 30) << r;  // 151 points: every n-th named, turned
+  EXPECT_EQ(number_after(r, "graph_label_overlaps"), 0) << r;
   fs::remove_all(dir);
 }
 

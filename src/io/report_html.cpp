@@ -171,7 +171,13 @@ if (R.arm_sections.length) {
 // Γ_L: nodes per support point, edges free (grey), blocked (red), unchecked (dotted), the MINPATH (blue), the plan (green).
 if (R.graph) {
   var g = R.graph, K = g.layer_sizes.length, S = Math.max.apply(null, g.layer_sizes);
-  var GW = Math.min(1100, 60 + 40 * K), GH = 60 + 50 * S;
+  // Point labels under the layers: turned by 45° when they would not fit side by side,
+  // and only every n-th where even that would overlap (long seams).
+  var spacing = (Math.min(1100, 60 + 40 * K) - 60) / Math.max(1, K - 1), longest = 1;
+  R.support_points.forEach(function (p) { longest = Math.max(longest, p.label.length); });
+  var turned = spacing < 6.5 * longest + 6, every = Math.max(1, Math.ceil(16 / spacing));
+  var labelSpace = turned ? Math.min(160, 4.8 * longest + 16) : 22;
+  var GW = Math.min(1100, 60 + 40 * K), GH = 40 + 50 * S + labelSpace;
   var gs = sv('svg', {width: GW, height: GH}); gs.appendChild(sv('rect', {x: 0, y: 0, width: GW, height: GH, fill: '#fff', stroke: '#999'}));
   function gx(k) { return 30 + k * (GW - 60) / Math.max(1, K - 1); } function gy(j) { return 30 + j * 50; }
   g.edges.forEach(function (e) {
@@ -188,7 +194,11 @@ if (R.graph) {
       var free = R.support_points[k].feasible[j];
       gs.appendChild(sv('circle', {cx: gx(k), cy: gy(j), r: 5, fill: free ? '#fff' : '#d62728', stroke: '#333', 'class': 'node'}));
     }
-    var t = sv('text', {x: gx(k) - 8, y: GH - 8}); t.textContent = R.support_points[k].label; gs.appendChild(t);
+    if (k !== K - 1 && (k % every !== 0 || K - 1 - k < every)) return;  // the last point always, its neighbours not
+    var ly = 30 + 50 * (S - 1) + 22;
+    var t = turned ? sv('text', {x: gx(k) + 3, y: ly, 'text-anchor': 'end', transform: 'rotate(-45 ' + (gx(k) + 3) + ' ' + ly + ')', 'class': 'point-label'})
+                   : sv('text', {x: gx(k), y: ly + 4, 'text-anchor': 'middle', 'class': 'point-label'});
+    t.textContent = R.support_points[k].label; gs.appendChild(t);
   });
   document.getElementById('graph').appendChild(gs);
   document.getElementById('graph').appendChild(el('div', {'class': 'note'}, 'Nodes: configuration j at each support point (red: in collision). Edges: free grey, blocked red, unchecked dotted (lazy checking). Blue: MINPATH; green: the planned (fastest) sequence.' +
@@ -295,8 +305,21 @@ if (location.hash === '#selftest') {
       if (!stroke || getComputedStyle(e).fill !== getComputedStyle(series[a]).stroke) legend_ok = false;
     });
   });
+  // The graph's point labels: none overlaps another. Side by side, their boxes do not
+  // meet; turned by 45°, parallel lines of 11 px text need their anchors 16 px apart.
+  var labels = Array.prototype.slice.call(document.querySelectorAll('#graph text.point-label'));
+  var overlaps = 0;
+  for (var i = 0; i + 1 < labels.length; ++i) {
+    var a = labels[i], b = labels[i + 1];
+    if (a.getAttribute('transform')) {
+      if (parseFloat(b.getAttribute('x')) - parseFloat(a.getAttribute('x')) < 15.5) ++overlaps;
+    } else if (a.getBoundingClientRect().right > b.getBoundingClientRect().left + 0.5) {
+      ++overlaps;
+    }
+  }
+  var boxes = labels;
   var result = {errors: window.__errors.slice(), plots: document.querySelectorAll('#plots svg path.series').length,
-                axes: axes_ok, legend_colours: legend_ok,
+                axes: axes_ok, legend_colours: legend_ok, graph_labels: boxes.length, graph_label_overlaps: overlaps,
                 svgs: document.querySelectorAll('svg').length, verdict: document.getElementById('verdict-text').textContent,
                 view: view.ok};
   if (view.ok) {
