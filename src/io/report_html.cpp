@@ -145,12 +145,27 @@ if (R.trajectory) {
 }
 
 // r–ζ projections of the configurations (Bild 10), the planned one bold.
+// A section in the r–ζ plane at equal scale, with ticks in metres on both axes.
 function frame2d(parent, W, H, xr, yr, draw) {
-  var s = sv('svg', {width: W, height: H});
+  var L = 50, B = 38, T = 10, Rt = 10;
+  var s = sv('svg', {width: W, height: H, 'class': 'section'});
   s.appendChild(sv('rect', {x: 0, y: 0, width: W, height: H, fill: '#fff', stroke: '#999'}));
-  var sx = (W - 40) / (xr[1] - xr[0]), sy = (H - 40) / (yr[1] - yr[0]), sc = Math.min(sx, sy);
-  function X(v) { return 30 + (v - xr[0]) * sc; } function Y(v) { return H - 20 - (v - yr[0]) * sc; }
-  draw(s, X, Y, sc); parent.appendChild(s); return s;
+  var sx = (W - L - Rt) / (xr[1] - xr[0]), sy = (H - T - B) / (yr[1] - yr[0]), sc = Math.min(sx, sy);
+  function X(v) { return L + (v - xr[0]) * sc; } function Y(v) { return H - B - (v - yr[0]) * sc; }
+  draw(s, X, Y, sc);
+  niceTicks(xr[0], xr[0] + (W - L - Rt) / sc, 6).forEach(function (v) {
+    s.appendChild(sv('line', {x1: X(v), x2: X(v), y1: H - B, y2: H - B + 4, stroke: '#999'}));
+    var e = sv('text', {x: X(v), y: H - B + 15, 'text-anchor': 'middle', 'class': 'tick xtick'}); e.textContent = tickLabel(v); s.appendChild(e);
+  });
+  niceTicks(yr[0], yr[0] + (H - T - B) / sc, 6).forEach(function (v) {
+    s.appendChild(sv('line', {x1: L - 4, x2: L, y1: Y(v), y2: Y(v), stroke: '#999'}));
+    var e = sv('text', {x: L - 6, y: Y(v) + 4, 'text-anchor': 'end', 'class': 'tick ytick'}); e.textContent = tickLabel(v); s.appendChild(e);
+  });
+  s.appendChild(sv('line', {x1: L, x2: W - Rt, y1: H - B, y2: H - B, stroke: '#999'}));
+  s.appendChild(sv('line', {x1: L, x2: L, y1: T, y2: H - B, stroke: '#999'}));
+  var ex = sv('text', {x: W - Rt, y: H - 4, 'text-anchor': 'end', 'class': 'axis-label'}); ex.textContent = 'r [m]'; s.appendChild(ex);
+  var ey = sv('text', {x: 4, y: T + 10, 'class': 'axis-label'}); ey.textContent = 'ζ [m]'; s.appendChild(ey);
+  parent.appendChild(s); return s;
 }
 if (R.arm_sections.length) {
   var rmax = 0.1, zmin = 0, zmax = 0.1;
@@ -297,6 +312,10 @@ setup3d();
 if (location.hash === '#selftest') {
   // Every time plot: ticks on both axes, and each legend entry in its series' colour.
   var axes_ok = true, legend_ok = true;
+  document.querySelectorAll('svg.section').forEach(function (svg) {
+    if (svg.querySelectorAll('text.ytick').length < 2 || svg.querySelectorAll('text.xtick').length < 2 ||
+        svg.querySelectorAll('text.axis-label').length < 2) axes_ok = false;
+  });
   document.querySelectorAll('#plots svg.plot').forEach(function (svg) {
     if (svg.querySelectorAll('text.ytick').length < 3 || svg.querySelectorAll('text.xtick').length < 3) axes_ok = false;
     var series = svg.querySelectorAll('path.series'), legend = svg.querySelectorAll('text.legend');
