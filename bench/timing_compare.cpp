@@ -341,7 +341,7 @@ int main(int argc, char** argv) {
   // The paper's planned path.
   const Cell paper = load_cell(src + "/cells/paper_pick_place.yaml");
   const Plan pp = plan_cell(paper);
-  // The KR 6 machine-tending plan (OMPL proposes the curve).
+  // The KR 6 pick and place (one job of the machine-tending cell; OMPL proposes the curve).
   Cell kr6 = load_cell(src + "/cells/kr6_pick_place.yaml");
   kr6.planner.proposal.count = 1;  // the configurations docs/timing.md was measured on (one OMPL proposal)
   const CollisionScene scene(kr6.robot, kr6.group, kr6.objects, collision_options(kr6));
