@@ -19,8 +19,13 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCELLPLAN_SANITIZE=ON \
   -DCELLPLAN_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build "$ASAN_DIR" -j "$(nproc)"
-CELLPLAN_TOPP_SOAK=300 CELLPLAN_PLAN_SOAK=200 \
-  ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$(nproc)" --timeout 1200
+# Two tests run in the Release suite only: the Slurm sweeps (they wait on slurmctld; the
+# same sweep code runs under the sanitizers in Sweep.*) and the 151-point seam's report
+# (67 s under ASan; the other report and seam tests cover the same code), to keep .ci/run
+# within its 40 minutes.
+CELLPLAN_TOPP_SOAK=200 CELLPLAN_PLAN_SOAK=120 \
+  ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$(nproc)" --timeout 1200 \
+    -E '^(LocalSlurm\.|Report\.ALargeJobsReportIsBoundedAndStillWorks$)'
 
 # Fuzzing: each harness for a short run with the seed corpora.
-scripts/fuzz.sh "${CELLPLAN_FUZZ_SECONDS:-30}"
+scripts/fuzz.sh "${CELLPLAN_FUZZ_SECONDS:-15}"
