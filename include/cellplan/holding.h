@@ -16,6 +16,9 @@ namespace cellplan {
 /// For the configurations of one support point.
 Holding node_holding(const SupportPoint& p);
 
+/// Adds the objects the part touches at q (its support there) to what it may touch.
+void allow_support(FeasibilityChecker& checker, const Eigen::VectorXd& q, Holding& holding);
+
 /// For the motion from a (at qa) to the next point b (at qb).
 Holding motion_holding(FeasibilityChecker& checker, const SupportPoint& a, const Eigen::VectorXd& qa,
                        const SupportPoint& b, const Eigen::VectorXd& qb);

@@ -10,17 +10,19 @@ Holding node_holding(const SupportPoint& p) {
   return h;
 }
 
+void allow_support(FeasibilityChecker& checker, const Eigen::VectorXd& q, Holding& holding) {
+  for (std::string& o : checker.part_contacts(q)) {
+    if (std::find(holding.may_touch.begin(), holding.may_touch.end(), o) == holding.may_touch.end()) holding.may_touch.push_back(std::move(o));
+  }
+}
+
 Holding motion_holding(FeasibilityChecker& checker, const SupportPoint& a, const Eigen::VectorXd& qa,
                        const SupportPoint& b, const Eigen::VectorXd& qb) {
   Holding h;
   h.part = a.carrying;
   if (!h.part) return h;
-  if (a.action == GripperAction::kGrasp) h.may_touch = checker.part_contacts(qa);
-  if (b.action == GripperAction::kRelease) {
-    for (std::string& o : checker.part_contacts(qb)) {
-      if (std::find(h.may_touch.begin(), h.may_touch.end(), o) == h.may_touch.end()) h.may_touch.push_back(std::move(o));
-    }
-  }
+  if (a.action == GripperAction::kGrasp) allow_support(checker, qa, h);
+  if (b.action == GripperAction::kRelease) allow_support(checker, qb, h);
   return h;
 }
 

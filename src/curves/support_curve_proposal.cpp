@@ -32,6 +32,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/holding.h"
 #include "cellplan/parallel.h"
 #include "cellplan/random.h"
 
@@ -346,15 +347,12 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     Holding holding;
     holding.part = given[k].carrying;
     if (holding.part) {
-      auto allow = [&](const std::vector<Eigen::VectorXd>& qs) {
-        for (const Eigen::VectorXd& q : qs) {
-          for (std::string& o : checker->part_contacts(q)) {
-            if (std::find(holding.may_touch.begin(), holding.may_touch.end(), o) == holding.may_touch.end()) holding.may_touch.push_back(std::move(o));
-          }
-        }
-      };
-      if (given[k].action == GripperAction::kGrasp) allow(starts);
-      if (given[k + 1].action == GripperAction::kRelease) allow(goals);
+      if (given[k].action == GripperAction::kGrasp) {
+        for (const Eigen::VectorXd& q : starts) allow_support(*checker, q, holding);
+      }
+      if (given[k + 1].action == GripperAction::kRelease) {
+        for (const Eigen::VectorXd& q : goals) allow_support(*checker, q, holding);
+      }
     }
     // K proposals (planner.proposal.count), each from its own seed (the first from the
     // cell's, so one proposal is the single-proposal plan); with more than one, each

@@ -336,9 +336,8 @@ if (location.hash === '#selftest') {
       ++overlaps;
     }
   }
-  var boxes = labels;
   var result = {errors: window.__errors.slice(), plots: document.querySelectorAll('#plots svg path.series').length,
-                axes: axes_ok, legend_colours: legend_ok, graph_labels: boxes.length, graph_label_overlaps: overlaps,
+                axes: axes_ok, legend_colours: legend_ok, graph_labels: labels.length, graph_label_overlaps: overlaps,
                 svgs: document.querySelectorAll('svg').length, verdict: document.getElementById('verdict-text').textContent,
                 view: view.ok};
   if (view.ok) {
