@@ -97,6 +97,19 @@ set_source_files_properties(src/core/opw_kinematics.cpp src/core/ur_kinematics.c
 cellplan_warnings(cellplan_core)
 
 # ---- io: URDF (urdfdom), cell files (yaml-cpp), outputs --------------------
+# The report page is web code under src/report/ (linted by the ReportWebLint test),
+# embedded in the library at build time with its stylesheet and scripts inline.
+set(CELLPLAN_REPORT_FILES src/report/report.html src/report/report.css
+  src/report/error_capture.js src/report/report.js)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/report_page.cpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+  COMMAND ${CMAKE_COMMAND} -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/src/report/report.html
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/report_page.cpp -DSYMBOL=kReportHtml
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_page.cmake
+  DEPENDS ${CELLPLAN_REPORT_FILES} cmake/embed_page.cmake
+  COMMENT "Embedding the report page (src/report/)")
+
 add_library(cellplan_io
   src/io/urdf_loader.cpp
   src/io/cell_loader.cpp
@@ -109,7 +122,7 @@ add_library(cellplan_io
   src/io/check_report.cpp
   src/io/bench_report.cpp
   src/io/report.cpp
-  src/io/report_html.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/report_page.cpp
   src/io/controller_export.cpp
 )
 add_library(cellplan::io ALIAS cellplan_io)

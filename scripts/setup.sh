@@ -17,7 +17,7 @@ PACKAGES=(
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
-  libjs-three chromium
+  libjs-three chromium eslint tidy
   clang libclang-rt-14-dev
   slurm-wlm munge python3
   python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest

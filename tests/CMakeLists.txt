@@ -77,6 +77,9 @@ target_link_libraries(parallel_test PRIVATE cellplan_collision cellplan_curves)
 target_include_directories(cell_model_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(cell_model_test PRIVATE cellplan_collision cellplan_curves ${orocos_kdl_LIBRARIES})
 
+# The report page's HTML and JavaScript (src/report/), linted as web code.
+add_test(NAME ReportWebLint COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report_lint.sh ${PROJECT_SOURCE_DIR}/src/report)
+
 # cellplan as a library: a program built against the installed package, and the Python
 # module under pytest. Neither in the sanitizer build (an instrumented module cannot be
 # loaded into Python; the package is the Release one).

@@ -20,7 +20,7 @@
 
 namespace cellplan {
 namespace detail {
-extern const char* const kReportHtml;  // report_html.cpp
+extern const char* const kReportHtml;  // src/report/report.html, embedded at build time
 }  // namespace detail
 namespace {
 

@@ -1,41 +1,5 @@
-// The report page: static HTML and JavaScript; the plan's data comes from
-// report_data.js beside it (file:// pages cannot fetch JSON), three.js from its own files.
-namespace cellplan::detail {
-extern const char* const kReportHtml;
-const char* const kReportHtml = R"HTML(<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>cellplan report</title>
-<style>
-body { font-family: sans-serif; margin: 24px; color: #222; max-width: 1200px; }
-h1 { margin-bottom: 4px; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 4px; margin-top: 32px; }
-table { border-collapse: collapse; font-size: 14px; } td, th { border: 1px solid #ddd; padding: 3px 8px; text-align: right; }
-th { background: #f0f0f0; } td.l, th.l { text-align: left; }
-.ok { color: #176317; font-weight: bold; } .bad { color: #a00; font-weight: bold; }
-.plot { display: inline-block; margin: 6px; } svg text { font-size: 11px; } svg text:not([fill]) { fill: #333; }
-#view canvas { border: 1px solid #ccc; } #controls { margin: 8px 0; } #slider { width: 600px; vertical-align: middle; }
-.note { color: #666; font-size: 13px; }
-</style></head><body>
-<h1 id="title">cellplan report</h1><div id="file" class="note"></div>
-<h2>Verdict</h2><div id="verdict"></div>
-<h2>Key figures</h2><table id="figures"></table>
-<h2>Support points</h2><table id="points"></table>
-<h2>Motion and drive torques</h2><div id="plots"></div>
-<h2>Configurations in the r&ndash;&zeta; plane (Bild 10)</h2><div id="arms"></div>
-<h2>The graph &Gamma;<sub>L</sub> and the MINPATH</h2><div id="graph"></div>
-<h2>Workspace section with C</h2><div id="workspace"></div>
-<h2>3-D view of the cell</h2>
-<div id="view"><canvas id="canvas" width="960" height="560"></canvas></div>
-<div id="controls"><button id="play">Play</button> <input type="range" id="slider" min="0" max="0" value="0" step="1"> <span id="time"></span></div>
-<div class="note">Drag to orbit, scroll to zoom. Curve C: grey; support points: given (blue), inserted (orange), proposed (green).</div>
-<pre id="selftest"></pre>
-<script>
-window.__errors = [];
-window.addEventListener('error', function (e) { window.__errors.push(String(e.message || e)); });
-(function () { var ce = console.error; console.error = function () { window.__errors.push(Array.prototype.join.call(arguments, ' ')); ce.apply(console, arguments); }; })();
-</script>
-<script src="report_data.js"></script>
-<script src="three.min.js"></script>
-<script src="OrbitControls.js"></script>
-<script>
+// The report page's script: draws the plan in window.CELLPLAN_REPORT (report_data.js)
+// as tables, SVG plots and a three.js view; #selftest makes it check itself.
 (function () {
 'use strict';
 var R = window.CELLPLAN_REPORT;
@@ -194,7 +158,7 @@ if (R.graph) {
   var labelSpace = turned ? Math.min(160, 4.8 * longest + 16) : 22;
   var GW = Math.min(1100, 60 + 40 * K), GH = 40 + 50 * S + labelSpace;
   var gs = sv('svg', {width: GW, height: GH}); gs.appendChild(sv('rect', {x: 0, y: 0, width: GW, height: GH, fill: '#fff', stroke: '#999'}));
-  function gx(k) { return 30 + k * (GW - 60) / Math.max(1, K - 1); } function gy(j) { return 30 + j * 50; }
+  var gx = function (k) { return 30 + k * (GW - 60) / Math.max(1, K - 1); }, gy = function (j) { return 30 + j * 50; };
   g.edges.forEach(function (e) {
     var st = e[3];
     gs.appendChild(sv('line', {x1: gx(e[0]), y1: gy(e[1]), x2: gx(e[0] + 1), y2: gy(e[2]), stroke: st === 2 ? '#d62728' : st === 1 ? '#999' : '#ccc',
@@ -249,7 +213,7 @@ function setup3d() {
   function grow(x, y, z) { var p = [x, y, z]; for (var a = 0; a < 3; ++a) { lo[a] = Math.min(lo[a], p[a]); hi[a] = Math.max(hi[a], p[a]); } }
   R.objects.forEach(function (o) { for (var i = 0; i + 2 < o.mesh.vertices.length; i += 3) grow(o.mesh.vertices[i], o.mesh.vertices[i + 1], o.mesh.vertices[i + 2]); });
   R.curve.forEach(function (p) { grow(p[0], p[1], p[2]); });
-  R.frames.forEach(function (f) { f.forEach(function (m) { grow(m[12], m[13], m[14]); }); });
+  R.frames.forEach(function (fr) { fr.forEach(function (m) { grow(m[12], m[13], m[14]); }); });
   grow(0, 0, 0);
   var centre = [0, 1, 2].map(function (a) { return 0.5 * (lo[a] + hi[a]); });
   var size = Math.max(0.2, Math.sqrt([0, 1, 2].reduce(function (s, a) { return s + (hi[a] - lo[a]) * (hi[a] - lo[a]); }, 0)));
@@ -263,9 +227,9 @@ function setup3d() {
   var grid = new THREE.GridHelper(span, Math.round(span / 0.1), 0xbbbbbb, 0xdddddd); grid.rotation.x = Math.PI / 2;
   grid.position.set(centre[0], centre[1], Math.min(0, lo[2])); scene.add(grid);
   function geometry(m) {
-    var g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.Float32BufferAttribute(m.vertices, 3));
-    g.setIndex(m.triangles); g.computeVertexNormals(); return g;
+    var geo = new THREE.BufferGeometry();
+    geo.setAttribute('position', new THREE.Float32BufferAttribute(m.vertices, 3));
+    geo.setIndex(m.triangles); geo.computeVertexNormals(); return geo;
   }
   var links = R.links.map(function (l, i) {
     var group = new THREE.Group(); group.matrixAutoUpdate = false;
@@ -285,7 +249,7 @@ function setup3d() {
   var frame = 0, playing = false, last = null;
   function setFrame(i) {
     frame = Math.max(0, Math.min(R.frames.length - 1, i));
-    links.forEach(function (g, k) { g.matrix.fromArray(R.frames[frame][k]); g.matrixWorldNeedsUpdate = true; });
+    links.forEach(function (link, k) { link.matrix.fromArray(R.frames[frame][k]); link.matrixWorldNeedsUpdate = true; });
     slider.value = String(frame); label.textContent = 't = ' + Number(R.frame_times[frame] || 0).toFixed(3) + ' s';
     renderer.render(scene, camera);
   }
@@ -343,20 +307,16 @@ if (location.hash === '#selftest') {
   if (view.ok) {
     var gl = view.renderer.getContext(), w = gl.drawingBufferWidth, h = gl.drawingBufferHeight, px = new Uint8Array(w * h * 4);
     gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
-    var drawn = 0; for (var i = 0; i < px.length; i += 4) { if (Math.abs(px[i] - 244) + Math.abs(px[i + 1] - 244) + Math.abs(px[i + 2] - 244) > 24) ++drawn; }
+    var drawn = 0; for (var p = 0; p < px.length; p += 4) { if (Math.abs(px[p] - 244) + Math.abs(px[p + 1] - 244) + Math.abs(px[p + 2] - 244) > 24) ++drawn; }
     result.canvas_nonblank = drawn / (w * h);
     var hand = view.links.length - 1;
     view.slider.value = '0'; view.slider.dispatchEvent(new Event('input'));
-    var a = view.links[hand].matrix.elements.slice();
+    var firstPose = view.links[hand].matrix.elements.slice();
     view.slider.value = String(R.frames.length - 1); view.slider.dispatchEvent(new Event('input'));
-    var b = view.links[hand].matrix.elements.slice(), diff = 0;
-    for (var k = 0; k < 16; ++k) diff = Math.max(diff, Math.abs(a[k] - b[k]));
+    var lastPose = view.links[hand].matrix.elements.slice(), diff = 0;
+    for (var k = 0; k < 16; ++k) diff = Math.max(diff, Math.abs(firstPose[k] - lastPose[k]));
     result.pose_change = diff; result.frames = R.frames.length;
   }
   document.getElementById('selftest').textContent = 'SELFTEST ' + JSON.stringify(result);
 }
 })();
-</script>
-</body></html>
-)HTML";
-}  // namespace cellplan::detail
