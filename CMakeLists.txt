@@ -131,8 +131,8 @@ target_include_directories(cellplan_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_include_directories(cellplan_io PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(cellplan_io PUBLIC cellplan_core
-  PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp nlohmann_json::nlohmann_json)
+target_link_libraries(cellplan_io PUBLIC cellplan_core nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp)
 cellplan_warnings(cellplan_io)
 
 # ---- collision: FCL ------------------------------------------------------

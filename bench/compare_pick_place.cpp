@@ -48,9 +48,9 @@ Json stats(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   Json o = Json::object();
   if (v.empty()) return o;
-  o.set("median", v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-  o.set("min", v.front());
-  o.set("max", v.back());
+  o["median"] = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  o["min"] = v.front();
+  o["max"] = v.back();
   return o;
 }
 
@@ -174,26 +174,26 @@ int main(int argc, char** argv) {
   }
 
   Json out = Json::object();
-  out.set("task", "cells/pick_around_obstacle.yaml");
-  out.set("limits", "v_max 1 rad/s, a_max 2 rad/s^2 for every variant");
-  out.set("repetitions", reps);
+  out["task"] = "cells/pick_around_obstacle.yaml";
+  out["limits"] = "v_max 1 rad/s, a_max 2 rad/s^2 for every variant";
+  out["repetitions"] = reps;
   Json variants = Json::array();
   for (const Variant* v : {&cellplan, &hand, &straight, &smooth}) {
     Json o = Json::object();
-    o.set("variant", v->name);
-    o.set("planning_ms", stats(v->planning_ms));
-    o.set("cycle_time_s", stats(v->cycle_s));
+    o["variant"] = v->name;
+    o["planning_ms"] = stats(v->planning_ms);
+    o["cycle_time_s"] = stats(v->cycle_s);
     if (!v->cycle_s.empty()) {
-      o.set("cycle_time_spread", *std::max_element(v->cycle_s.begin(), v->cycle_s.end()) /
-                                     *std::min_element(v->cycle_s.begin(), v->cycle_s.end()));
+      o["cycle_time_spread"] = *std::max_element(v->cycle_s.begin(), v->cycle_s.end()) /
+                                     *std::min_element(v->cycle_s.begin(), v->cycle_s.end());
     }
-    o.set("failures", v->failures);
-    o.set("colliding_trajectories", v->colliding);
-    variants.push(o);
+    o["failures"] = v->failures;
+    o["colliding_trajectories"] = v->colliding;
+    variants.push_back(o);
   }
-  out.set("variants", variants);
-  out.set("cellplan_over_ompl_alone_straight_per_seed", stats(ratio_straight));
-  out.set("cellplan_over_ompl_alone_smooth_per_seed", stats(ratio_smooth));
-  std::fputs(out.dump().c_str(), stdout);
+  out["variants"] = variants;
+  out["cellplan_over_ompl_alone_straight_per_seed"] = stats(ratio_straight);
+  out["cellplan_over_ompl_alone_smooth_per_seed"] = stats(ratio_smooth);
+  std::fputs(cellplan::dump_json(out).c_str(), stdout);
   return 0;
 }

@@ -87,7 +87,7 @@ std::vector<WorldObject> random_boxes(int count, std::uint64_t seed) {
 int main(int argc, char** argv) {
   if (argc > 1) reps = std::max(1, std::atoi(argv[1]));
   Json out = Json::object();
-  out.set("repetitions", reps);
+  out["repetitions"] = reps;
 
   // 1. MINPATH: M points × S configurations × n joints (random configurations).
   Json minpath = Json::array();
@@ -104,16 +104,16 @@ int main(int argc, char** argv) {
         MinPathData data;
         const double t = median_ms([&] { min_path(g, m, std::nullopt, data); });
         Json row = Json::object();
-        row.set("M", M);
-        row.set("S", S);
-        row.set("n", n);
-        row.set("ms", t);
-        row.set("ns_per_edge", 1e6 * t / (static_cast<double>(M - 1) * S * S));
-        minpath.push(row);
+        row["M"] = M;
+        row["S"] = S;
+        row["n"] = n;
+        row["ms"] = t;
+        row["ns_per_edge"] = 1e6 * t / (static_cast<double>(M - 1) * S * S);
+        minpath.push_back(row);
       }
     }
   }
-  out.set("minpath", minpath);
+  out["minpath"] = minpath;
 
   // 2. SOTOS: M points × n joints of a smooth joint path, fixed α = 1.1.
   Json sotos = Json::array();
@@ -123,15 +123,15 @@ int main(int argc, char** argv) {
       int iterations = 0;
       const double t = median_ms([&] { iterations = time_scale(q, Eigen::VectorXd::Ones(n), TimingOptions{}).stretch_iterations; });
       Json row = Json::object();
-      row.set("M", M);
-      row.set("n", n);
-      row.set("ms", t);
-      row.set("stretch_iterations", iterations);
-      row.set("us_per_point_and_iteration", 1e3 * t / (static_cast<double>(M) * std::max(1, iterations + 1)));
-      sotos.push(row);
+      row["M"] = M;
+      row["n"] = n;
+      row["ms"] = t;
+      row["stretch_iterations"] = iterations;
+      row["us_per_point_and_iteration"] = 1e3 * t / (static_cast<double>(M) * std::max(1, iterations + 1));
+      sotos.push_back(row);
     }
   }
-  out.set("sotos", sotos);
+  out["sotos"] = sotos;
 
   // 3. ELMO and the whole plan on the paper's curve resampled at M points, without and
   //    with collision checking (the paper's tray and obstacle).
@@ -156,22 +156,22 @@ int main(int argc, char** argv) {
         }
       }
       Json row = Json::object();
-      row.set("M", M);
-      row.set("collision", collision);
-      row.set("status", to_string(last.status));
-      row.set("support_points", static_cast<int>(last.points.size()));
-      row.set("edge_checks", static_cast<long long>(last.collision.edge_checks));
+      row["M"] = M;
+      row["collision"] = collision;
+      row["status"] = to_string(last.status);
+      row["support_points"] = static_cast<int>(last.points.size());
+      row["edge_checks"] = static_cast<long long>(last.collision.edge_checks);
       Json st = Json::object();
       for (std::size_t i = 0; i < names.size(); ++i) {
         auto v = stage[i];
         std::sort(v.begin(), v.end());
-        st.set(names[i], v[v.size() / 2]);
+        st[names[i]] = v[v.size() / 2];
       }
-      row.set("stages_ms", st);
-      plans.push(row);
+      row["stages_ms"] = st;
+      plans.push_back(row);
     }
   }
-  out.set("paper_curve_plans", plans);
+  out["paper_curve_plans"] = plans;
 
   // 4. Collision checks against 0 … 50 random boxes (plus the arm's self pairs).
   Json boxes = Json::array();
@@ -194,13 +194,13 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i + 1 < 40; ++i) checker.check_motion(qs[i], qs[i] + 0.1 * (qs[i + 1] - qs[i]));
     }) / 39.0;
     Json row = Json::object();
-    row.set("obstacles", count);
-    row.set("checked_pairs", scene.num_checked_pairs());
-    row.set("node_check_us", 1e3 * node);
-    row.set("edge_check_us", 1e3 * edge);
-    boxes.push(row);
+    row["obstacles"] = count;
+    row["checked_pairs"] = scene.num_checked_pairs();
+    row["node_check_us"] = 1e3 * node;
+    row["edge_check_us"] = 1e3 * edge;
+    boxes.push_back(row);
   }
-  out.set("collision_vs_obstacles", boxes);
-  std::fputs(out.dump().c_str(), stdout);
+  out["collision_vs_obstacles"] = boxes;
+  std::fputs(cellplan::dump_json(out).c_str(), stdout);
   return 0;
 }

@@ -73,17 +73,17 @@ int main(int argc, char** argv) {
       }
     }
     Json o = Json::object();
-    o.set("robot", cell.robot.name);
-    o.set("poses", poses);
-    o.set("analytic_solutions", static_cast<long long>(analytic));
-    o.set("found_by_numeric", static_cast<long long>(matched));
-    o.set("recall", static_cast<double>(matched) / static_cast<double>(analytic));
-    o.set("misses_within_0.05_rad_of_a_limit", static_cast<long long>(near_limit_misses));
-    o.set("opw_inverse_us", t_opw / poses);
-    o.set("analytic_elmo_us", t_analytic / poses);
-    o.set("numeric_elmo_us", t_numeric / poses);
-    out.push(o);
+    o["robot"] = cell.robot.name;
+    o["poses"] = poses;
+    o["analytic_solutions"] = static_cast<long long>(analytic);
+    o["found_by_numeric"] = static_cast<long long>(matched);
+    o["recall"] = static_cast<double>(matched) / static_cast<double>(analytic);
+    o["misses_within_0.05_rad_of_a_limit"] = static_cast<long long>(near_limit_misses);
+    o["opw_inverse_us"] = t_opw / poses;
+    o["analytic_elmo_us"] = t_analytic / poses;
+    o["numeric_elmo_us"] = t_numeric / poses;
+    out.push_back(o);
   }
-  std::fputs(out.dump().c_str(), stdout);
+  std::fputs(cellplan::dump_json(out).c_str(), stdout);
   return 0;
 }

@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
   const fs::path tmp = fs::temp_directory_path() / ("cellplan_sweep_sizing_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   cellplan::Json out = cellplan::Json::object();
-  out.set("cores", cores);
-  out.set("variants_per_cell", variants);
+  out["cores"] = cores;
+  out["variants_per_cell"] = variants;
   cellplan::Json rows = cellplan::Json::array();
   for (const std::string& name : cells) {
     const std::string cell = std::string(CELLPLAN_SOURCE_DIR) + "/cells/" + name + ".yaml";
@@ -84,27 +84,27 @@ int main(int argc, char** argv) {
     }
     const double med = median(ms);
     cellplan::Json row = cellplan::Json::object();
-    row.set("cell", name);
-    row.set("deployable", static_cast<int>(deployable));
-    row.set("variant_ms_median", med);
-    row.set("variant_ms_min", *std::min_element(ms.begin(), ms.end()));
-    row.set("variant_ms_max", *std::max_element(ms.begin(), ms.end()));
+    row["cell"] = name;
+    row["deployable"] = static_cast<int>(deployable);
+    row["variant_ms_median"] = med;
+    row["variant_ms_min"] = *std::min_element(ms.begin(), ms.end());
+    row["variant_ms_max"] = *std::max_element(ms.begin(), ms.end());
     // Throughput with every core planning variants (each plan's proposals then run on
     // one thread): what a node of a cluster delivers, per core.
     const double per_core_hour = static_cast<double>(v.size()) / wall[1] * 3600.0 / cores;
-    row.set("variants_per_hour_per_core", per_core_hour);
-    row.set("sweep_s_1_thread", wall[0]);
-    row.set("sweep_s_all_cores", wall[1]);
-    row.set("speedup_all_cores", wall[0] / wall[1]);
+    row["variants_per_hour_per_core"] = per_core_hour;
+    row["sweep_s_1_thread"] = wall[0];
+    row["sweep_s_all_cores"] = wall[1];
+    row["speedup_all_cores"] = wall[0] / wall[1];
     // 10⁵ variants on N nodes of 32 cores at this machine's per-core throughput.
     cellplan::Json cost = cellplan::Json::object();
-    for (int nodes : {1, 10, 100}) cost.set(std::to_string(nodes) + "_nodes_x32_cores_h", 1e5 / (nodes * 32 * per_core_hour));
-    row.set("hours_for_1e5_variants", cost);
-    rows.push(row);
+    for (int nodes : {1, 10, 100}) cost[std::to_string(nodes) + "_nodes_x32_cores_h"] = 1e5 / (nodes * 32 * per_core_hour);
+    row["hours_for_1e5_variants"] = cost;
+    rows.push_back(row);
     std::cerr << name << ": median " << med << " ms per variant\n";
   }
-  out.set("cells", rows);
-  std::cout << out.dump() << "\n";
+  out["cells"] = rows;
+  std::cout << cellplan::dump_json(out) << "\n";
   std::error_code ec;
   fs::remove_all(tmp, ec);
   return 0;

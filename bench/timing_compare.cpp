@@ -112,10 +112,10 @@ Json violations(const Case& c, const Outcome& o) {
     }
   }
   Json j = Json::object();
-  j.set("velocity_ratio", rv);
-  j.set("jerk_ratio_finite_difference", c.limits.jerk ? Json(rj) : Json());
-  j.set("acceleration_ratio", c.limits.acceleration ? Json(ra) : Json());
-  j.set("torque_ratio", c.limits.drive_moment ? Json(rt) : Json());
+  j["velocity_ratio"] = rv;
+  j["jerk_ratio_finite_difference"] = c.limits.jerk ? Json(rj) : Json();
+  j["acceleration_ratio"] = c.limits.acceleration ? Json(ra) : Json();
+  j["torque_ratio"] = c.limits.drive_moment ? Json(rt) : Json();
   return j;
 }
 
@@ -390,8 +390,8 @@ int main(int argc, char** argv) {
 #endif
 
   Json out = Json::object();
-  out.set("rounds", rounds);
-  out.set("peers", methods.size() > 3);
+  out["rounds"] = rounds;
+  out["peers"] = methods.size() > 3;
   Json jc = Json::array();
   for (const Case& c : cases) {
     std::map<std::string, std::vector<double>> cpu;
@@ -406,25 +406,25 @@ int main(int argc, char** argv) {
       }
     }
     Json cj = Json::object();
-    cj.set("case", c.name);
-    cj.set("support_points", static_cast<int>(c.q.size()));
-    cj.set("kinematic_lower_bound", kinematic_lower_bound(c.q, c.limits));
+    cj["case"] = c.name;
+    cj["support_points"] = static_cast<int>(c.q.size());
+    cj["kinematic_lower_bound"] = kinematic_lower_bound(c.q, c.limits);
     Json ms = Json::array();
     for (const auto& [name, run] : methods) {
       const Outcome& o = last[name];
       Json mj = Json::object();
-      mj.set("method", name);
-      mj.set("ok", o.ok);
-      mj.set("duration", o.ok ? Json(o.duration) : Json());
-      mj.set("cpu_ms_median", median(cpu[name]));
-      if (o.ok && o.sample) mj.set("dense_check", violations(c, o));
-      if (!o.note.empty()) mj.set("note", o.note);
-      ms.push(mj);
+      mj["method"] = name;
+      mj["ok"] = o.ok;
+      mj["duration"] = o.ok ? Json(o.duration) : Json();
+      mj["cpu_ms_median"] = median(cpu[name]);
+      if (o.ok && o.sample) mj["dense_check"] = violations(c, o);
+      if (!o.note.empty()) mj["note"] = o.note;
+      ms.push_back(mj);
     }
-    cj.set("methods", ms);
-    jc.push(cj);
+    cj["methods"] = ms;
+    jc.push_back(cj);
   }
-  out.set("cases", jc);
+  out["cases"] = jc;
 
   // The path's shape is part of the optimum: knot spacing and end conditions of the
   // spline through the paper's configurations, each timed by topp (v; v + a).
@@ -439,18 +439,18 @@ int main(int argc, char** argv) {
       const Case& c = cases[1];  // paper_va
       const JointPathResult jp = make_joint_path(c.q, c.limits.velocity, c.group->limits.lower(), c.group->limits.upper(), po);
       Json row = Json::object();
-      row.set("knots", knot_names[k]);
-      row.set("ends", end_names[e]);
+      row["knots"] = knot_names[k];
+      row["ends"] = end_names[e];
       for (bool acc : {false, true}) {
         PathLimits lim = c.limits;
         if (!acc) lim.acceleration.reset();
         const ToppResult r = time_optimal_parameterization(jp.path, lim);
-        row.set(acc ? "duration_va" : "duration_v", r.ok ? Json(r.duration) : Json());
+        row[acc ? "duration_va" : "duration_v"] = r.ok ? Json(r.duration) : Json();
       }
-      choices.push(row);
+      choices.push_back(row);
     }
   }
-  out.set("path_choices", choices);
+  out["path_choices"] = choices;
 
   // topp against the number of support points: a smooth random 6-joint path.
   Json scaling = Json::array();
@@ -480,14 +480,14 @@ int main(int argc, char** argv) {
       cpu.push_back(thread_cpu_ms() - t0);
     }
     Json row = Json::object();
-    row.set("support_points", M);
-    row.set("grid_intervals", r.grid_intervals);
-    row.set("duration", r.duration);
-    row.set("cpu_ms_median", median(cpu));
-    row.set("us_per_support_point", 1e3 * median(cpu) / M);
-    scaling.push(row);
+    row["support_points"] = M;
+    row["grid_intervals"] = r.grid_intervals;
+    row["duration"] = r.duration;
+    row["cpu_ms_median"] = median(cpu);
+    row["us_per_support_point"] = 1e3 * median(cpu) / M;
+    scaling.push_back(row);
   }
-  out.set("topp_scaling", scaling);
-  std::printf("%s\n", out.dump().c_str());
+  out["topp_scaling"] = scaling;
+  std::printf("%s\n", cellplan::dump_json(out).c_str());
   return 0;
 }

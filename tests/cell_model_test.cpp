@@ -411,11 +411,13 @@ TEST(RosPackages, APublishedPackageLoadsAndClaimsNoTorqueItDoesNotKnow) {
   EXPECT_TRUE(meshes) << "the package's meshes are the links' geometry";
   const Plan plan = plan_with_collision(cell);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
-  const std::string json = plan_to_json(cell, plan).dump();
-  EXPECT_NE(json.find("\"torques_known\": false"), std::string::npos);
-  EXPECT_NE(json.find("\"peak_torque\": null"), std::string::npos);
-  EXPECT_NE(json.find("\"torque_ratio\": null"), std::string::npos);
-  EXPECT_NE(json.find("no <inertial>"), std::string::npos) << "the warning is in plan.json";
+  Json json = testing::parse_json(dump_json(plan_to_json(cell, plan)), "plan.json");
+  EXPECT_EQ(json["torques_known"], false);
+  EXPECT_TRUE(json["peak_torque"].is_null());
+  EXPECT_TRUE(json["torque_ratio"].is_null());
+  bool warned = false;
+  for (const Json& w : json["warnings"]) warned |= w.get<std::string>().find("no <inertial>") != std::string::npos;
+  EXPECT_TRUE(warned) << "the warning is in plan.json";
   const std::string csv = trajectory_csv(cell, plan);
   const std::string row = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
   EXPECT_NE(row.find(",,,,,,,,,,,"), std::string::npos) << "tau and power fields stay empty: " << row;
@@ -434,8 +436,9 @@ TEST(RosPackages, AnUnknownEffortTurnsOffThatLimitOnly) {
   for (int a = 0; a < 6; ++a) EXPECT_FALSE(std::isfinite((*cell.planner.dynamics.drive_moment_limits)[a]));
   const Plan plan = plan_with_collision(cell);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
-  const std::string json = plan_to_json(cell, plan).dump();
-  EXPECT_NE(json.find("\"effort_limits\": [null"), std::string::npos) << "an unknown limit is null, not a number";
+  Json json = testing::parse_json(dump_json(plan_to_json(cell, plan)), "plan.json");
+  ASSERT_EQ(json["effort_limits"].size(), 6u);
+  EXPECT_TRUE(json["effort_limits"][0].is_null()) << "an unknown limit is null, not a number";
 }
 
 TEST(RosPackages, PackagesAreFoundByTheCellsMapOrRosPackagePath) {

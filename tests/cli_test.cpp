@@ -73,17 +73,26 @@ TEST_F(Cli, PlansThePaperCell) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("planned sequence (configuration per point): 1 1 1 1 1 1 1 1 1 1 1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("cycle time"), std::string::npos) << r.output;
-  const std::string json = read_file(out + "/plan.json");
-  for (const char* key : {"\"dof\": 4", "\"joint_names\": [\"q1\", \"q2\", \"q3\", \"q4\"]", "\"support_points\"",
-                          "\"lambda\"", "\"position\"", "\"inserted\": false", "\"configurations\"",
-                          "\"sequence\": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]", "\"metric\": \"time\"",
-                          "\"path_cost\"", "\"timings_ms\"", "\"status\": \"success\""}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
+  Json json = testing::read_json(out + "/plan.json");
+  EXPECT_EQ(json["dof"], 4);
+  EXPECT_EQ(json["joint_names"], Json({"q1", "q2", "q3", "q4"}));
+  EXPECT_EQ(json["status"], "success");
+  EXPECT_EQ(json["metric"], "time");
+  EXPECT_EQ(json["sequence"], Json(std::vector<int>(11, 0)));
+  ASSERT_EQ(json["support_points"].size(), 11u);
+  for (Json& p : json["support_points"]) {
+    EXPECT_TRUE(p["lambda"].is_number() && p["position"].size() == 3) << p["label"];
+    EXPECT_EQ(p["inserted"], false);
+    EXPECT_FALSE(p["configurations"].empty());
   }
-  for (const char* key : {"\"time_scale\"", "\"duration\"", "\"stretch_iterations\"", "\"peak_torque\"",
-                          "\"velocity_ratio\"", "\"candidates\"", "\"torque_exceedances\": []"}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
+  EXPECT_GT(json["path_cost"].get<double>(), 0.0);
+  EXPECT_GT(json["duration"].get<double>(), 0.0);
+  EXPECT_EQ(json["time_scale"].size(), 11u);
+  for (const char* key : {"stretch_iterations", "peak_torque", "candidates", "timings_ms"}) {
+    EXPECT_FALSE(json[key].is_null()) << key;
   }
+  EXPECT_EQ(json["limits"]["velocity_ratio"].size(), 4u);
+  EXPECT_EQ(json["torque_exceedances"], Json::array());
   // trajectory.csv: the SPEC header plus power, N = 10 samples per interval and T.
   const std::string csv = read_file(out + "/trajectory.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
@@ -103,23 +112,23 @@ TEST_F(Cli, SameCellAndSeedGiveTheSamePlanBitForBit) {
   const std::string cell = testing::source_path("cells/paper_pick_place.yaml");
   ASSERT_EQ(plan(cell, dir_ + "/a", "--seed 5").status, 0);
   ASSERT_EQ(plan(cell, dir_ + "/b", "--seed 5").status, 0);
+  // Everything but the wall-clock stage times, bit for bit (numbers as written).
   auto strip = [](std::string s) { return s.substr(0, s.find("\"timings_ms\"")); };
   const std::string a = read_file(dir_ + "/a/plan.json"), b = read_file(dir_ + "/b/plan.json");
-  ASSERT_NE(a.find("\"timings_ms\""), std::string::npos);
+  ASSERT_TRUE(testing::parse_json(a).contains("timings_ms"));
   EXPECT_EQ(strip(a), strip(b));
   // Another seed finds the same configurations (to rounding) and the same sequence.
   ASSERT_EQ(plan(cell, dir_ + "/c", "--seed 6 --quiet").status, 0);
-  const std::string c = read_file(dir_ + "/c/plan.json");
-  const std::string seq = "\"sequence\": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]";
-  EXPECT_NE(a.find(seq), std::string::npos);
-  EXPECT_NE(c.find(seq), std::string::npos);
+  const Json seq(std::vector<int>(11, 0));
+  EXPECT_EQ(testing::parse_json(a)["sequence"], seq);
+  EXPECT_EQ(testing::read_json(dir_ + "/c/plan.json")["sequence"], seq);
 }
 
 TEST_F(Cli, MetricOption) {
   const CliRun r = plan(testing::source_path("cells/paper_pick_place.yaml"), dir_ + "/e", "--metric energy --quiet");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(r.output.empty()) << r.output;
-  EXPECT_NE(read_file(dir_ + "/e/plan.json").find("\"metric\": \"energy\""), std::string::npos);
+  EXPECT_EQ(testing::read_json(dir_ + "/e/plan.json")["metric"], "energy");
   const CliRun bad = plan(testing::source_path("cells/paper_pick_place.yaml"), dir_ + "/f", "--metric speed");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("--metric"), std::string::npos) << bad.output;
@@ -218,11 +227,14 @@ TEST_F(Cli, PlanReportsCollisionChecks) {
   const CliRun r = plan(testing::source_path("cells/paper_pick_place.yaml"), dir_ + "/col");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("collision: 22 node checks"), std::string::npos) << r.output;
-  const std::string json = read_file(dir_ + "/col/plan.json");
-  for (const char* key : {"\"collision\": {", "\"checked\": true", "\"node_checks\": 22", "\"edge_checks\"",
-                          "\"min_clearance\"", "\"feasible\": [true, true]", "\"insertions\": 0"}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
-  }
+  Json json = testing::read_json(dir_ + "/col/plan.json");
+  Json& col = json["collision"];
+  EXPECT_EQ(col["checked"], true);
+  EXPECT_EQ(col["node_checks"], 22);
+  EXPECT_GT(col["edge_checks"].get<int>(), 0);
+  EXPECT_GT(col["min_clearance"]["distance"].get<double>(), 0.0);
+  for (Json& p : json["support_points"]) EXPECT_EQ(p["feasible"], Json({true, true})) << p["label"];
+  EXPECT_EQ(json["insertions"], 0);
 }
 
 TEST_F(Cli, CheckGivesTheVerdict) {
@@ -233,15 +245,16 @@ TEST_F(Cli, CheckGivesTheVerdict) {
   EXPECT_NE(out.find("minimum clearance"), std::string::npos) << out;
   EXPECT_NE(out.find("margin to lower"), std::string::npos) << out;
   EXPECT_EQ(testing::run_command(bin + " check --json " + testing::source_path("cells/paper_pick_place.yaml"), &out), 0);
-  EXPECT_NE(out.find("\"deployable\": true"), std::string::npos) << out;
-  EXPECT_NE(out.find("\"cycle_time\""), std::string::npos) << out;
+  Json verdict = testing::parse_json(out, "check --json");
+  EXPECT_EQ(verdict["deployable"], true) << out;
+  EXPECT_GT(verdict["cycle_time"].get<double>(), 0.0) << out;
   // Not deployable: an unreachable point (exit 1, the point named), a blocked task.
   const std::string far = write("far.yaml", replace(paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: 0.90,  zeta: 0.40"));
   EXPECT_EQ(testing::run_command(bin + " check " + far, &out), 1) << out;
   EXPECT_NE(out.find("NOT DEPLOYABLE"), std::string::npos) << out;
   EXPECT_NE(out.find("no: outside workspace"), std::string::npos) << out;
   EXPECT_EQ(testing::run_command(bin + " check --json " + far, &out), 1) << out;
-  EXPECT_NE(out.find("\"deployable\": false"), std::string::npos) << out;
+  EXPECT_EQ(testing::parse_json(out, "check --json")["deployable"], false) << out;
   // A drive too weak for the motion: not deployable, the drive named.
   std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
   for (auto pos = urdf.find("../../meshes/"); pos != std::string::npos; pos = urdf.find("../../meshes/")) {
@@ -320,9 +333,10 @@ TEST_F(Cli, UnreachablePointIsAnOrdinaryOutcome) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("support point P6"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("outside the workspace"), std::string::npos) << r.output;
-  const std::string json = read_file(out + "/plan.json");
-  EXPECT_NE(json.find("\"status\": \"unreachable\""), std::string::npos);
-  EXPECT_NE(json.find("\"reason\": \"outside_workspace\""), std::string::npos);
+  Json json = testing::read_json(out + "/plan.json");
+  EXPECT_EQ(json["status"], "unreachable");
+  EXPECT_EQ(json["support_points"][5]["label"], "P6");
+  EXPECT_EQ(json["support_points"][5]["unreachable"]["reason"], "outside_workspace");
 }
 
 TEST_F(Cli, PointOutsideJointLimitsIsDiagnosedAsSuch) {

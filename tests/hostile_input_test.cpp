@@ -112,7 +112,7 @@ TEST_F(Hostile, ASampledCheckThatMissesAPeakIsNotDelivered) {
   EXPECT_NE(out.find("sampled"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(dir_ + "/out/plan.json"));
   EXPECT_FALSE(fs::exists(dir_ + "/out/trajectory.csv"));
-  EXPECT_NE(testing::read_file(dir_ + "/out/plan.json").find("\"status\": \"limits_exceeded\""), std::string::npos);
+  EXPECT_EQ(testing::read_json(dir_ + "/out/plan.json")["status"], "limits_exceeded");
 }
 
 TEST_F(Hostile, ADeeplyNestedUrdfIsRefusedNotACrash) {
@@ -199,7 +199,7 @@ TEST_F(Hostile, AnOutputFolderNeverMixesTwoRuns) {
   const std::string far = write("far.yaml", replace(testing::paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: 0.95,  zeta: 0.40"));
   EXPECT_EQ(run("plan '" + far + "' --out " + out_dir + " --quiet", &out), 1) << out;
   EXPECT_FALSE(fs::exists(out_dir + "/trajectory.csv"));
-  EXPECT_NE(testing::read_file(out_dir + "/plan.json").find("\"status\": \"unreachable\""), std::string::npos);
+  EXPECT_EQ(testing::read_json(out_dir + "/plan.json")["status"], "unreachable");
   // The manifest names exactly the files there.
   std::set<std::string> listed, present;
   std::istringstream manifest(testing::read_file(out_dir + "/.cellplan-output"));

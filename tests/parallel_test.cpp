@@ -57,7 +57,7 @@ std::string plan_text(Cell cell, int threads) {
   CollisionChecker checker(scene);
   Plan plan = plan_task(cell, &checker);
   plan.collision.distance_queries = checker.distance_queries();
-  std::string text = plan_to_json(cell, plan).dump();
+  std::string text = dump_json(plan_to_json(cell, plan));
   return text.substr(0, text.find("\"timings_ms\""));  // wall-clock times differ, nothing else may
 }
 
@@ -70,7 +70,7 @@ TEST(Threads, TheNumberOfThreadsDoesNotChangeThePlan) {
   const Cell& paper = testing::paper_cell();
   for (const Cell* cell : {static_cast<const Cell*>(&seam), &paper}) {
     const std::string one = plan_text(*cell, 1);
-    ASSERT_NE(one.find("\"status\": \"success\""), std::string::npos) << cell->name;
+    ASSERT_EQ(testing::parse_json(one + "\"end\": 0}")["status"], "success") << cell->name;
     for (int threads : {2, 3, 5}) EXPECT_EQ(one, plan_text(*cell, threads)) << cell->name << " on " << threads << " threads";
   }
 }

@@ -167,9 +167,11 @@ TEST(Proposal, SameSeedSamePlanDifferentSeedsValidPlans) {
   EXPECT_EQ(strip_times(strip(read_file(dir + "/a/plan.json"))), strip_times(strip(read_file(dir + "/b/plan.json"))));
   for (const char* seed : {"2", "3"}) {
     EXPECT_EQ(run(std::string("s") + seed, seed), 0) << "seed " << seed;
-    const std::string json = read_file(dir + "/s" + seed + "/plan.json");
-    EXPECT_NE(json.find("\"curve\": \"proposed\""), std::string::npos);
-    EXPECT_NE(json.find("\"status\": \"success\""), std::string::npos);
+    Json json = testing::read_json(dir + "/s" + seed + "/plan.json");
+    EXPECT_EQ(json["status"], "success");
+    int proposed = 0;
+    for (const Json& st : json["stretches"]) proposed += st["curve"] == "proposed";
+    EXPECT_GT(proposed, 0) << "seed " << seed;
   }
 }
 

@@ -25,19 +25,14 @@ std::string chromium(const std::string& dir, const std::string& args) {
          "--disable-quic --user-data-dir=" + dir + "/chromium-profile --virtual-time-budget=8000 " + args;
 }
 
-/// The page's self-test result (#selftest), as the JSON text it prints.
-std::string selftest(const std::string& report_dir) {
+/// The page's self-test result (#selftest), parsed from the JSON text it prints; null
+/// when the page did not run it.
+Json selftest(const std::string& report_dir) {
   std::string dom;
   testing::run_command(chromium(report_dir, "--dump-dom 'file://" + report_dir + "/report.html#selftest'") + " 2>/dev/null", &dom);
   const auto at = dom.find("SELFTEST {");
-  if (at == std::string::npos) return "";
-  return dom.substr(at + 9, dom.find('<', at) - at - 9);
-}
-
-double number_after(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) return -1;
-  return std::stod(json.substr(at + key.size() + 3));
+  if (at == std::string::npos) return Json();
+  return testing::parse_json(dom.substr(at + 9, dom.find('<', at) - at - 9), "the self-test's result");
 }
 
 TEST(Report, PaperCellReportWorksInABrowser) {
@@ -52,32 +47,32 @@ TEST(Report, PaperCellReportWorksInABrowser) {
   const std::string html = read_file(dir + "/report.html");
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));
   EXPECT_EQ(html.find("https://"), std::string::npos);
-  const std::string r = selftest(dir);
-  ASSERT_FALSE(r.empty()) << "the page did not run its self-test";
-  EXPECT_NE(r.find("\"errors\":[]"), std::string::npos) << r;
-  EXPECT_GE(number_after(r, "plots"), 16);  // 4 plots × 4 joints
-  EXPECT_NE(r.find("\"axes\":true"), std::string::npos) << r;            // ticks on both axes of every plot
-  EXPECT_NE(r.find("\"legend_colours\":true"), std::string::npos) << r;  // each name in its curve's colour
-  EXPECT_EQ(number_after(r, "graph_labels"), 11) << r;                    // every point named under Γ_L
-  EXPECT_EQ(number_after(r, "graph_label_overlaps"), 0) << r;
-  EXPECT_NE(r.find("\"view\":true"), std::string::npos) << r;
-  EXPECT_GT(number_after(r, "canvas_nonblank"), 0.02) << r;  // robot and cell drawn
-  EXPECT_GT(number_after(r, "pose_change"), 1e-3) << r;     // the slider moves the robot
-  EXPECT_NE(r.find("\"verdict\":\"DEPLOYABLE\""), std::string::npos) << r;
+  Json r = selftest(dir);
+  ASSERT_TRUE(r.is_object()) << "the page did not run its self-test";
+  EXPECT_EQ(r["errors"], Json::array()) << r;
+  EXPECT_GE(r["plots"].get<double>(), 16);  // 4 plots × 4 joints
+  EXPECT_EQ(r["axes"], true) << r;            // ticks on both axes of every plot
+  EXPECT_EQ(r["legend_colours"], true) << r;  // each name in its curve's colour
+  EXPECT_EQ(r["graph_labels"].get<double>(), 11) << r;                    // every point named under Γ_L
+  EXPECT_EQ(r["graph_label_overlaps"].get<double>(), 0) << r;
+  EXPECT_EQ(r["view"], true) << r;
+  EXPECT_GT(r["canvas_nonblank"].get<double>(), 0.02) << r;  // robot and cell drawn
+  EXPECT_GT(r["pose_change"].get<double>(), 1e-3) << r;     // the slider moves the robot
+  EXPECT_EQ(r["verdict"], "DEPLOYABLE") << r;
   // The headline gain is over the fastest alternative timed, the second over the slowest:
   // the least and the largest gain of the candidates not chosen in plan.json.
   {
-    const nlohmann::json plan = nlohmann::json::parse(read_file(dir + "/plan.json"));
+    const Json plan = testing::read_json(dir + "/plan.json");
     double least = 1e300, largest = -1e300;
     for (const auto& c : plan.at("candidates")) {
       if (c.at("chosen").get<bool>()) continue;
       least = std::min(least, c.at("gain").get<double>());
       largest = std::max(largest, c.at("gain").get<double>());
     }
-    const std::string data = read_file(dir + "/report_data.js");
+    Json data = testing::read_json(dir + "/report_data.js");
     ASSERT_LT(least, 1e300) << "the paper's cell has an alternative timed";
-    EXPECT_NEAR(number_after(data, "gain_over_best_alternative"), least, 1e-12);
-    EXPECT_NEAR(number_after(data, "gain_over_slowest_alternative"), largest, 1e-12);
+    EXPECT_NEAR(data["figures"]["gain_over_best_alternative"].get<double>(), least, 1e-12);
+    EXPECT_NEAR(data["figures"]["gain_over_slowest_alternative"].get<double>(), largest, 1e-12);
     EXPECT_GT(least, 0.0);
   }
   // A screenshot that is not blank.
@@ -99,10 +94,10 @@ TEST(Report, AFailedPlanStillShowsWhatBlocked) {
   std::ofstream(dir + "/far.yaml") << text;
   std::string out;
   EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + dir + "/far.yaml --out " + dir + "/out --quiet", &out), 1);
-  const std::string r = selftest(dir + "/out");
-  ASSERT_FALSE(r.empty());
-  EXPECT_NE(r.find("\"errors\":[]"), std::string::npos) << r;
-  EXPECT_NE(r.find("\"verdict\":\"NOT DEPLOYABLE\""), std::string::npos) << r;
+  Json r = selftest(dir + "/out");
+  ASSERT_TRUE(r.is_object());
+  EXPECT_EQ(r["errors"], Json::array()) << r;
+  EXPECT_EQ(r["verdict"], "NOT DEPLOYABLE") << r;
   std::string dom;
   testing::run_command(chromium(dir + "/out", "--dump-dom 'file://" + dir + "/out/report.html'") + " 2>/dev/null", &dom);
   EXPECT_NE(dom.find("support point P6"), std::string::npos);
@@ -127,19 +122,20 @@ TEST(Report, ALargeJobsReportIsBoundedAndStillWorks) {
   ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + dir + "/seam.yaml --out " + dir + "/out", &out), 0)
       << out.substr(0, 2000);
   const std::string data = read_file(dir + "/out/report_data.js");
-  const double total = number_after(data, "edges_total"), listed = number_after(data, "edges_listed");
+  Json report = testing::read_json(dir + "/out/report_data.js");
+  const double total = report["graph"]["edges_total"].get<double>(), listed = report["graph"]["edges_listed"].get<double>();
   EXPECT_GT(total, 1e6);
   EXPECT_GT(listed, 0);
   EXPECT_LE(listed, 4000);
   EXPECT_LT(data.size(), 4u << 20) << "report_data.js is " << data.size() << " bytes";
   EXPECT_LT(std::count(out.begin(), out.end(), '\n'), 150 * 20) << "the console lists every configuration";
   EXPECT_NE(out.find("more (plan.json lists every configuration)"), std::string::npos);
-  const std::string r = selftest(dir + "/out");
-  ASSERT_FALSE(r.empty()) << "the page did not run its self-test";
-  EXPECT_NE(r.find("\"errors\":[]"), std::string::npos) << r;
-  EXPECT_NE(r.find("\"view\":true"), std::string::npos) << r;
-  EXPECT_GT(number_after(r, "graph_labels"), 30) << r;  // 151 points: every n-th named, turned
-  EXPECT_EQ(number_after(r, "graph_label_overlaps"), 0) << r;
+  Json r = selftest(dir + "/out");
+  ASSERT_TRUE(r.is_object()) << "the page did not run its self-test";
+  EXPECT_EQ(r["errors"], Json::array()) << r;
+  EXPECT_EQ(r["view"], true) << r;
+  EXPECT_GT(r["graph_labels"].get<double>(), 30) << r;  // 151 points: every n-th named, turned
+  EXPECT_EQ(r["graph_label_overlaps"].get<double>(), 0) << r;
   fs::remove_all(dir);
 }
 

@@ -7,12 +7,15 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <set>
 #include <stdexcept>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "cellplan/cell_loader.h"
+
+#include <gtest/gtest.h>
 
 namespace cellplan::testing {
 
@@ -108,6 +111,58 @@ CsvTable read_csv(const std::string& path) {
     if (!line.empty()) t.rows.push_back(split_csv_line(line));
   }
   return t;
+}
+
+namespace {
+// A SAX pass that keeps the keys of every open object: a key seen twice is an error
+// nlohmann's DOM parser would hide (the last one wins).
+struct DuplicateKeyCheck : nlohmann::json_sax<Json> {
+  std::vector<std::set<std::string>> open;
+  std::string duplicate, error;
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { open.emplace_back(); return true; }
+  bool key(string_t& k) override {
+    if (!open.back().insert(k).second && duplicate.empty()) duplicate = k;
+    return true;
+  }
+  bool end_object() override { open.pop_back(); return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    error = e.what();
+    return false;
+  }
+};
+}  // namespace
+
+Json parse_json(const std::string& text, const std::string& what) {
+  DuplicateKeyCheck check;
+  Json::sax_parse(text, &check);
+  if (!check.error.empty()) {
+    ADD_FAILURE() << what << ": not JSON: " << check.error;
+    return Json();
+  }
+  if (!check.duplicate.empty()) {
+    ADD_FAILURE() << what << ": key \"" << check.duplicate << "\" twice in one object";
+    return Json();
+  }
+  return Json::parse(text);
+}
+
+Json read_json(const std::string& path) {
+  std::string text = read_file(path);
+  const std::string prefix = "window.CELLPLAN_REPORT = ";
+  if (text.compare(0, prefix.size(), prefix) == 0) {
+    text = text.substr(prefix.size());
+    while (!text.empty() && (text.back() == '\n' || text.back() == ';')) text.pop_back();
+  }
+  return parse_json(text, path);
 }
 
 std::string read_file(const std::string& path) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "cellplan/json.h"
 #include "cellplan/planner.h"
 
 namespace cellplan::testing {
@@ -41,6 +42,12 @@ int run_command(const std::string& command, std::string* output);
 /// The text of cells/paper_pick_place.yaml with absolute paths, so copies can live in a
 /// temporary folder.
 std::string paper_cell_text();
+
+/// A JSON text parsed strictly: a syntax error or a key twice in one object fails the
+/// calling test (what names the text in the message) and returns null.
+Json parse_json(const std::string& text, const std::string& what = "JSON");
+/// The same for a file (report_data.js: the object after "window.CELLPLAN_REPORT = ").
+Json read_json(const std::string& path);
 
 /// A fresh empty temporary folder.
 std::string make_temp_dir();

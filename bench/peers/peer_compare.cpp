@@ -72,17 +72,17 @@ Json report(const std::vector<Contender>& cs, const std::string& unit, double sc
     std::vector<double> per_call;
     for (double s : c.seconds) per_call.push_back(s / c.calls_per_batch * scale);
     Json e = Json::object();
-    e.set("median_" + unit, median(per_call));
-    e.set("min_" + unit, *std::min_element(per_call.begin(), per_call.end()));
-    e.set("max_" + unit, *std::max_element(per_call.begin(), per_call.end()));
+    e["median_" + unit] = median(per_call);
+    e["min_" + unit] = *std::min_element(per_call.begin(), per_call.end());
+    e["max_" + unit] = *std::max_element(per_call.begin(), per_call.end());
     if (&c != &cs.front()) {  // ratio: cellplan (first) time / this contender's time, per round
       std::vector<double> ratio;
       for (std::size_t r = 0; r < c.seconds.size(); ++r) ratio.push_back(cs.front().seconds[r] / c.seconds[r]);
-      e.set("cellplan_over_this_median", median(ratio));
-      e.set("cellplan_over_this_min", *std::min_element(ratio.begin(), ratio.end()));
-      e.set("cellplan_over_this_max", *std::max_element(ratio.begin(), ratio.end()));
+      e["cellplan_over_this_median"] = median(ratio);
+      e["cellplan_over_this_min"] = *std::min_element(ratio.begin(), ratio.end());
+      e["cellplan_over_this_max"] = *std::max_element(ratio.begin(), ratio.end());
     }
-    j.set(c.name, e);
+    j[c.name] = e;
   }
   return j;
 }
@@ -155,7 +155,7 @@ Json compare_dp(int rounds) {
   };
   race(cs, rounds);
   Json j = report(cs, "ms", 1e3);
-  j.set("graph", "M = 1000 x S = 8 x n = 6, tau metric");
+  j["graph"] = "M = 1000 x S = 8 x n = 6, tau metric";
   return j;
 }
 
@@ -218,21 +218,21 @@ Json compare_opw(int rounds) {
     for (const double* x : va) unmatched += std::none_of(vb.begin(), vb.end(), [&](const double* y) { return same(x, y); });
     for (const double* y : vb) unmatched += std::none_of(va.begin(), va.end(), [&](const double* x) { return same(x, y); });
   }
-  j.set("solutions_cellplan", ours);
-  j.set("solutions_opw_kinematics", theirs);
-  j.set("solutions_unmatched", unmatched);
+  j["solutions_cellplan"] = ours;
+  j["solutions_opw_kinematics"] = theirs;
+  j["solutions_unmatched"] = unmatched;
   cs.push_back({"opw_kinematics_inverse", [&] {
                   double s = 0;
                   for (const auto& T : tposes) s += opw_kinematics::inverse(o, T)[7][5];
                   return s;
                 }, static_cast<double>(tposes.size()), {}});
 #else
-  j.set("opw_kinematics", "not built (configure with -DCELLPLAN_OPW_KINEMATICS_INCLUDE=<its include folder>)");
+  j["opw_kinematics"] = "not built (configure with -DCELLPLAN_OPW_KINEMATICS_INCLUDE=<its include folder>)";
 #endif
   race(cs, rounds);
   const Json r = report(cs, "us", 1e6);
-  j.set("timing", r);
-  j.set("poses", static_cast<int>(poses.size()));
+  j["timing"] = r;
+  j["poses"] = static_cast<int>(poses.size());
   return j;
 }
 
@@ -241,10 +241,10 @@ Json compare_opw(int rounds) {
 int main(int argc, char** argv) {
   const int rounds = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
   Json out = Json::object();
-  out.set("rounds", rounds);
-  out.set("clock", "thread CPU time");
-  out.set("minpath", compare_dp(rounds));
-  out.set("opw", compare_opw(rounds));
-  std::cout << out.dump() << "\n";
+  out["rounds"] = rounds;
+  out["clock"] = "thread CPU time";
+  out["minpath"] = compare_dp(rounds);
+  out["opw"] = compare_opw(rounds);
+  std::cout << cellplan::dump_json(out) << "\n";
   return 0;
 }

@@ -416,20 +416,20 @@ int main(int argc, char** argv) {
         csv += cellplan::format_number(p.x()) + "," + cellplan::format_number(p.y()) + "," + cellplan::format_number(p.z()) + "\n";
       }
       cellplan::Json j = cellplan::Json::object();
-      j.set("cell", cell.name);
-      j.set("link", cell.robot.links[static_cast<std::size_t>(options.link >= 0 ? options.link : cell.group.tool_link)].name);
-      j.set("samples", args.samples);
-      j.set("r_min", w.r_min);
-      j.set("zeta_min", w.zeta_min);
-      j.set("resolution", w.resolution);
+      j["cell"] = cell.name;
+      j["link"] = cell.robot.links[static_cast<std::size_t>(options.link >= 0 ? options.link : cell.group.tool_link)].name;
+      j["samples"] = args.samples;
+      j["r_min"] = w.r_min;
+      j["zeta_min"] = w.zeta_min;
+      j["resolution"] = w.resolution;
       cellplan::Json cells = cellplan::Json::array();
       for (const auto& col : w.occupied) {
         std::vector<int> v(col.begin(), col.end());
-        cells.push(cellplan::Json::array_of(v));
+        cells.push_back(cellplan::Json(v));
       }
-      j.set("section", cells);
+      j["section"] = cells;
       out->add("workspace.csv", csv);
-      out->add("workspace.json", j.dump());
+      out->add("workspace.json", cellplan::dump_json(j));
       out->commit();
       if (!args.quiet) std::cout << "workspace of " << cell.name << ": " << w.points.size() << " samples, section "
                                  << w.occupied.size() << " x " << (w.occupied.empty() ? 0 : w.occupied[0].size())
@@ -465,7 +465,7 @@ int main(int argc, char** argv) {
         if (fresh) plans.back().collision.distance_queries = fresh->distance_queries();
       }
       const cellplan::BenchReport report = cellplan::bench_report(cell.name, plans, load_ms, scene_ms);
-      if (args.json) std::cout << cellplan::bench_to_json(report).dump();
+      if (args.json) std::cout << cellplan::dump_json(cellplan::bench_to_json(report));
       else if (!args.quiet) std::cout << cellplan::bench_table(report);
       if (!args.ompl_log.empty()) {
         if (!checker) throw cellplan::InputError(args.cell, 0, "", "--ompl-log needs a cell with collision geometry");
@@ -484,7 +484,7 @@ int main(int argc, char** argv) {
 
     if (args.command == "check") {
       const cellplan::CheckVerdict verdict = cellplan::check_verdict(cell, plan);
-      if (args.json) std::cout << cellplan::check_to_json(cell, plan, verdict).dump();
+      if (args.json) std::cout << cellplan::dump_json(cellplan::check_to_json(cell, plan, verdict));
       else if (!args.quiet) std::cout << cellplan::check_table(cell, plan, verdict);
       return verdict.deployable ? kOk : kNotPlanned;
     }

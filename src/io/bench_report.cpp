@@ -77,37 +77,37 @@ std::string bench_table(const BenchReport& r) {
 
 Json bench_to_json(const BenchReport& r) {
   Json j = Json::object();
-  j.set("cell", r.cell);
-  j.set("repeat", r.repeat);
-  j.set("status", r.status);
-  j.set("cycle_time", r.cycle_time);
-  j.set("load_ms", r.load_ms);
-  j.set("scene_ms", r.scene_ms);
+  j["cell"] = r.cell;
+  j["repeat"] = r.repeat;
+  j["status"] = r.status;
+  j["cycle_time"] = r.cycle_time;
+  j["load_ms"] = r.load_ms;
+  j["scene_ms"] = r.scene_ms;
   // Per stage {median, min, max} of one clock: the wall clock, then the CPU time.
   auto per_stage = [&](double StageStats::*median, double StageStats::*min, double StageStats::*max) {
     Json stages = Json::object();
     for (const StageStats& s : r.stages) {
       Json o = Json::object();
-      o.set("median", s.*median);
-      o.set("min", s.*min);
-      o.set("max", s.*max);
-      stages.set(s.stage, o);
+      o["median"] = s.*median;
+      o["min"] = s.*min;
+      o["max"] = s.*max;
+      stages[s.stage] = o;
     }
     return stages;
   };
-  j.set("stages_ms", per_stage(&StageStats::median, &StageStats::min, &StageStats::max));
-  j.set("stages_cpu_ms", per_stage(&StageStats::cpu_median, &StageStats::cpu_min, &StageStats::cpu_max));
+  j["stages_ms"] = per_stage(&StageStats::median, &StageStats::min, &StageStats::max);
+  j["stages_cpu_ms"] = per_stage(&StageStats::cpu_median, &StageStats::cpu_min, &StageStats::cpu_max);
   Json c = Json::object();
-  c.set("support_points", r.support_points);
-  c.set("inserted", r.inserted);
-  c.set("proposed", r.proposed);
-  c.set("configurations", r.configurations);
-  c.set("edges", r.edges);
-  c.set("node_checks", r.node_checks);
-  c.set("edge_checks", r.edge_checks);
-  c.set("trajectory_checks", r.trajectory_checks);
-  c.set("distance_queries", r.distance_queries);
-  j.set("counts", c);
+  c["support_points"] = r.support_points;
+  c["inserted"] = r.inserted;
+  c["proposed"] = r.proposed;
+  c["configurations"] = r.configurations;
+  c["edges"] = r.edges;
+  c["node_checks"] = r.node_checks;
+  c["edge_checks"] = r.edge_checks;
+  c["trajectory_checks"] = r.trajectory_checks;
+  c["distance_queries"] = r.distance_queries;
+  j["counts"] = c;
   return j;
 }
 

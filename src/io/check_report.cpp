@@ -155,47 +155,47 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
 
 Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
   Json j = Json::object();
-  j.set("cell", cell.name);
-  j.set("deployable", verdict.deployable);
-  j.set("reasons", Json::array_of(verdict.reasons));
-  j.set("warnings", Json::array_of(verdict.warnings));
+  j["cell"] = cell.name;
+  j["deployable"] = verdict.deployable;
+  j["reasons"] = Json(verdict.reasons);
+  j["warnings"] = Json(verdict.warnings);
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
     Json o = Json::object();
-    o.set("label", p.point.label);
-    o.set("lambda", p.point.lambda);
-    o.set("inserted", p.point.inserted);
-    o.set("reachable", !p.diagnosis.has_value());
-    if (p.diagnosis) o.set("reason", p.diagnosis->message);
-    o.set("configurations", static_cast<int>(p.ik.configurations.size()));
+    o["label"] = p.point.label;
+    o["lambda"] = p.point.lambda;
+    o["inserted"] = p.point.inserted;
+    o["reachable"] = !p.diagnosis.has_value();
+    if (p.diagnosis) o["reason"] = p.diagnosis->message;
+    o["configurations"] = static_cast<int>(p.ik.configurations.size());
     const int free = collision_free_count(p);
-    o.set("collision_free", plan.collision.checked ? Json(free) : Json());
-    pts.push(o);
+    o["collision_free"] = plan.collision.checked ? Json(free) : Json();
+    pts.push_back(o);
   }
-  j.set("support_points", pts);
+  j["support_points"] = pts;
   Json joints = Json::array();
   for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
     const JointMargin& m = verdict.joints[a];
     Json o = Json::object();
-    o.set("joint", cell.group.joint_names[a]);
-    o.set("margin_to_lower", m.to_lower);
-    o.set("margin_to_upper", m.to_upper);
-    o.set("velocity_ratio", m.velocity_ratio);
-    o.set("torque_ratio", m.torque_ratio);
-    joints.push(o);
+    o["joint"] = cell.group.joint_names[a];
+    o["margin_to_lower"] = m.to_lower;
+    o["margin_to_upper"] = m.to_upper;
+    o["velocity_ratio"] = m.velocity_ratio;
+    o["torque_ratio"] = m.torque_ratio;
+    joints.push_back(o);
   }
-  j.set("joints", joints);
-  j.set("cycle_time", plan.timing ? Json(plan.timing->trajectory.duration()) : Json());
-  j.set("collision_checked", plan.collision.checked);
+  j["joints"] = joints;
+  j["cycle_time"] = plan.timing ? Json(plan.timing->trajectory.duration()) : Json();
+  j["collision_checked"] = plan.collision.checked;
   if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
     Json mc = Json::object();
-    mc.set("distance", plan.collision.min_clearance.distance);
-    mc.set("body_a", plan.collision.min_clearance.body_a);
-    mc.set("body_b", plan.collision.min_clearance.body_b);
-    j.set("min_clearance", mc);
+    mc["distance"] = plan.collision.min_clearance.distance;
+    mc["body_a"] = plan.collision.min_clearance.body_a;
+    mc["body_b"] = plan.collision.min_clearance.body_b;
+    j["min_clearance"] = mc;
   }
-  j.set("clearance_margin", cell.planner.clearance);
-  j.set("insertions", plan.insertions);
+  j["clearance_margin"] = cell.planner.clearance;
+  j["insertions"] = plan.insertions;
   return j;
 }
 

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace cellplan {
 
@@ -13,40 +14,9 @@ std::string format_number(double x) {
   return std::string(buf, res.ptr);
 }
 
-Json::Json(const Eigen::VectorXd& v) : kind_(Kind::kArray) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) items_.emplace_back(v[i]);
-}
-
-Json Json::array() {
-  Json j;
-  j.kind_ = Kind::kArray;
-  return j;
-}
-
-Json Json::object() {
-  Json j;
-  j.kind_ = Kind::kObject;
-  return j;
-}
-
-Json& Json::push(Json value) {
-  items_.push_back(std::move(value));
-  return *this;
-}
-
-Json& Json::set(const std::string& key, Json value) {
-  members_.emplace_back(key, std::move(value));
-  return *this;
-}
-
-bool Json::is_flat() const {
-  for (const Json& j : items_) {
-    if (j.kind_ == Kind::kArray || j.kind_ == Kind::kObject) return false;
-  }
-  return true;
-}
-
 namespace {
+
+// Bytes above 0x7f pass through: the strings come from UTF-8 files (labels, names).
 void escape(std::string& out, const std::string& s) {
   out += '"';
   for (const char c : s) {
@@ -68,58 +38,73 @@ void escape(std::string& out, const std::string& s) {
   }
   out += '"';
 }
-}  // namespace
 
-void Json::dump_to(std::string& out, int indent, int depth) const {
+bool is_flat(const Json& array) {
+  for (const Json& item : array) {
+    if (item.is_structured()) return false;
+  }
+  return true;
+}
+
+void dump_to(std::string& out, const Json& j, int indent, int depth) {
   const std::string pad(static_cast<std::size_t>(indent * (depth + 1)), ' ');
   const std::string pad_end(static_cast<std::size_t>(indent * depth), ' ');
-  switch (kind_) {
-    case Kind::kNull: out += "null"; break;
-    case Kind::kBool: out += bool_ ? "true" : "false"; break;
-    case Kind::kNumber: out += format_number(number_); break;
-    case Kind::kInteger: out += std::to_string(integer_); break;
-    case Kind::kString: escape(out, string_); break;
-    case Kind::kArray:
-      if (items_.empty()) {
+  switch (j.type()) {
+    case Json::value_t::null:
+    case Json::value_t::discarded: out += "null"; break;
+    case Json::value_t::boolean: out += j.get<bool>() ? "true" : "false"; break;
+    case Json::value_t::number_float: out += format_number(j.get<double>()); break;
+    case Json::value_t::number_integer: out += std::to_string(j.get<std::int64_t>()); break;
+    case Json::value_t::number_unsigned: out += std::to_string(j.get<std::uint64_t>()); break;
+    case Json::value_t::string: escape(out, j.get_ref<const std::string&>()); break;
+    case Json::value_t::binary: out += j.dump(); break;
+    case Json::value_t::array:
+      if (j.empty()) {
         out += "[]";
-      } else if (is_flat()) {  // short rows of numbers stay on one line
+      } else if (is_flat(j)) {  // short rows of numbers stay on one line
         out += '[';
-        for (std::size_t i = 0; i < items_.size(); ++i) {
-          if (i) out += ", ";
-          items_[i].dump_to(out, indent, depth + 1);
+        bool first = true;
+        for (const Json& item : j) {
+          if (!first) out += ", ";
+          first = false;
+          dump_to(out, item, indent, depth + 1);
         }
         out += ']';
       } else {
         out += "[\n";
-        for (std::size_t i = 0; i < items_.size(); ++i) {
+        std::size_t i = 0;
+        for (const Json& item : j) {
           out += pad;
-          items_[i].dump_to(out, indent, depth + 1);
-          out += i + 1 < items_.size() ? ",\n" : "\n";
+          dump_to(out, item, indent, depth + 1);
+          out += ++i < j.size() ? ",\n" : "\n";
         }
         out += pad_end + "]";
       }
       break;
-    case Kind::kObject:
-      if (members_.empty()) {
+    case Json::value_t::object:
+      if (j.empty()) {
         out += "{}";
         break;
       }
       out += "{\n";
-      for (std::size_t i = 0; i < members_.size(); ++i) {
+      std::size_t i = 0;
+      for (auto it = j.begin(); it != j.end(); ++it) {
         out += pad;
-        escape(out, members_[i].first);
+        escape(out, it.key());
         out += ": ";
-        members_[i].second.dump_to(out, indent, depth + 1);
-        out += i + 1 < members_.size() ? ",\n" : "\n";
+        dump_to(out, it.value(), indent, depth + 1);
+        out += ++i < j.size() ? ",\n" : "\n";
       }
       out += pad_end + "}";
       break;
   }
 }
 
-std::string Json::dump(int indent) const {
+}  // namespace
+
+std::string dump_json(const Json& j, int indent) {
   std::string out;
-  dump_to(out, indent, 0);
+  dump_to(out, j, indent, 0);
   out += '\n';
   return out;
 }

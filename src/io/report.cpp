@@ -30,7 +30,7 @@ Json matrix_json(const Pose& X) {  // column-major, as THREE.Matrix4.fromArray r
   Json a = Json::array();
   const Eigen::Matrix4d M = X.matrix();
   for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) a.push(M(r, c));
+    for (int r = 0; r < 4; ++r) a.push_back(M(r, c));
   }
   return a;
 }
@@ -59,31 +59,31 @@ Json mesh_json(const TriangleMesh& full, const Pose& X) {
   Json v = Json::array(), t = Json::array();
   for (const Eigen::Vector3d& p : m.vertices) {
     const Eigen::Vector3d q = X * p;
-    v.push(q.x());
-    v.push(q.y());
-    v.push(q.z());
+    v.push_back(q.x());
+    v.push_back(q.y());
+    v.push_back(q.z());
   }
   for (const Eigen::Vector3i& f : m.triangles) {
-    t.push(f[0]);
-    t.push(f[1]);
-    t.push(f[2]);
+    t.push_back(f[0]);
+    t.push_back(f[1]);
+    t.push_back(f[2]);
   }
   Json o = Json::object();
-  o.set("vertices", v);
-  o.set("triangles", t);
-  if (&m == &boxed) o.set("simplified", true);
+  o["vertices"] = v;
+  o["triangles"] = t;
+  if (&m == &boxed) o["simplified"] = true;
   return o;
 }
 
 Json series(const std::vector<Eigen::VectorXd>& v, int a, const std::vector<std::size_t>& at) {
   Json s = Json::array();
-  for (std::size_t i : at) s.push(v[i][a]);
+  for (std::size_t i : at) s.push_back(v[i][a]);
   return s;
 }
 
 Json series(const std::vector<double>& v, const std::vector<std::size_t>& at) {
   Json s = Json::array();
-  for (std::size_t i : at) s.push(v[i]);
+  for (std::size_t i : at) s.push_back(v[i]);
   return s;
 }
 
@@ -121,50 +121,50 @@ std::vector<std::size_t> report_samples(const TrajectorySamples& s) {
 Json report_data(const Cell& cell, const Plan& plan) {
   const int n = cell.group.dof();
   Json j = Json::object();
-  j.set("cell", cell.name);
-  j.set("file", cell.file);
-  j.set("status", to_string(plan.status));
-  j.set("joint_names", Json::array_of(cell.group.joint_names));
+  j["cell"] = cell.name;
+  j["file"] = cell.file;
+  j["status"] = to_string(plan.status);
+  j["joint_names"] = Json(cell.group.joint_names);
   const CheckVerdict verdict = check_verdict(cell, plan);
   Json v = Json::object();
-  v.set("deployable", verdict.deployable);
-  v.set("reasons", Json::array_of(verdict.reasons));
+  v["deployable"] = verdict.deployable;
+  v["reasons"] = Json(verdict.reasons);
   Json joints = Json::array();
   for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
     Json o = Json::object();
-    o.set("joint", cell.group.joint_names[a]);
-    o.set("margin_to_lower", verdict.joints[a].to_lower);
-    o.set("margin_to_upper", verdict.joints[a].to_upper);
-    o.set("velocity_ratio", verdict.joints[a].velocity_ratio);
-    o.set("torque_ratio", verdict.joints[a].torque_ratio);
-    joints.push(o);
+    o["joint"] = cell.group.joint_names[a];
+    o["margin_to_lower"] = verdict.joints[a].to_lower;
+    o["margin_to_upper"] = verdict.joints[a].to_upper;
+    o["velocity_ratio"] = verdict.joints[a].velocity_ratio;
+    o["torque_ratio"] = verdict.joints[a].torque_ratio;
+    joints.push_back(o);
   }
-  v.set("joints", joints);
-  j.set("verdict", v);
-  j.set("diagnosis", Json::array_of(plan.diagnosis));
-  j.set("warnings", Json::array_of(plan.warnings));
+  v["joints"] = joints;
+  j["verdict"] = v;
+  j["diagnosis"] = Json(plan.diagnosis);
+  j["warnings"] = Json(plan.warnings);
 
   // Support points and their configurations.
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
     Json o = Json::object();
-    o.set("label", p.point.label);
-    o.set("lambda", p.point.lambda);
-    o.set("kind", p.point.inserted ? "inserted" : p.point.proposed ? "proposed" : "given");
-    o.set("position", Json(Eigen::VectorXd(p.point.target.p_WT)));
-    o.set("reachable", !p.diagnosis.has_value());
-    o.set("reason", p.diagnosis ? Json(p.diagnosis->message) : Json());
-    o.set("configurations", static_cast<int>(p.ik.configurations.size()));
+    o["label"] = p.point.label;
+    o["lambda"] = p.point.lambda;
+    o["kind"] = p.point.inserted ? "inserted" : p.point.proposed ? "proposed" : "given";
+    o["position"] = Json(Eigen::VectorXd(p.point.target.p_WT));
+    o["reachable"] = !p.diagnosis.has_value();
+    o["reason"] = p.diagnosis ? Json(p.diagnosis->message) : Json();
+    o["configurations"] = static_cast<int>(p.ik.configurations.size());
     Json feasible = Json::array();
-    for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) feasible.push(collision_free(p, k));
-    o.set("feasible", feasible);
-    pts.push(o);
+    for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) feasible.push_back(collision_free(p, k));
+    o["feasible"] = feasible;
+    pts.push_back(o);
   }
-  j.set("support_points", pts);
+  j["support_points"] = pts;
 
   // Key figures.
   Json fig = Json::object();
-  fig.set("cycle_time", plan.timing ? Json(plan.timing->trajectory.duration()) : Json());
+  fig["cycle_time"] = plan.timing ? Json(plan.timing->trajectory.duration()) : Json();
   // The headline gain is over the best alternative timed (the fastest other sequence):
   // what the planned choice is worth. The gain over the slowest says little (a k-best
   // tail can be arbitrarily slow) and is shown second.
@@ -175,70 +175,70 @@ Json report_data(const Cell& cell, const Plan& plan) {
     best_alternative = best_alternative ? std::min(*best_alternative, c.gain) : c.gain;
     slowest_alternative = slowest_alternative ? std::max(*slowest_alternative, c.gain) : c.gain;
   }
-  fig.set("gain_over_best_alternative", best_alternative ? Json(*best_alternative) : Json());
-  fig.set("gain_over_slowest_alternative", slowest_alternative ? Json(*slowest_alternative) : Json());
-  fig.set("peak_torque", plan.timing && cell.robot.dynamics_known ? Json(plan.dynamics.peak_torque) : Json());
-  fig.set("effort_limits", Json(cell.group.limits.effort()));
-  fig.set("events", plan.timing ? events_to_json(*plan.timing) : Json::array());
-  fig.set("min_clearance", std::isfinite(plan.collision.min_clearance.distance) ? Json(plan.collision.min_clearance.distance) : Json());
-  fig.set("min_clearance_bodies", plan.collision.min_clearance.body_a.empty() ? Json()
-                                                                           : Json(plan.collision.min_clearance.body_a + " / " + plan.collision.min_clearance.body_b));
+  fig["gain_over_best_alternative"] = best_alternative ? Json(*best_alternative) : Json();
+  fig["gain_over_slowest_alternative"] = slowest_alternative ? Json(*slowest_alternative) : Json();
+  fig["peak_torque"] = plan.timing && cell.robot.dynamics_known ? Json(plan.dynamics.peak_torque) : Json();
+  fig["effort_limits"] = Json(cell.group.limits.effort());
+  fig["events"] = plan.timing ? events_to_json(*plan.timing) : Json::array();
+  fig["min_clearance"] = std::isfinite(plan.collision.min_clearance.distance) ? Json(plan.collision.min_clearance.distance) : Json();
+  fig["min_clearance_bodies"] = plan.collision.min_clearance.body_a.empty() ? Json()
+                                                                           : Json(plan.collision.min_clearance.body_a + " / " + plan.collision.min_clearance.body_b);
   Json timings = Json::object();
-  for (const StageTiming& t : plan.timings) timings.set(t.stage, t.ms);
-  fig.set("timings_ms", timings);
-  fig.set("insertions", plan.insertions);
-  j.set("figures", fig);
+  for (const StageTiming& t : plan.timings) timings[t.stage] = t.ms;
+  fig["timings_ms"] = timings;
+  fig["insertions"] = plan.insertions;
+  j["figures"] = fig;
   Json cands = Json::array();
   for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
     Json o = Json::object();
-    o.set("kind", describe(plan.candidates[i], plan.collision.checked));
-    o.set("duration", plan.candidates[i].duration);
-    o.set("gain", plan.candidates[i].gain);
-    o.set("chosen", static_cast<int>(i) == plan.chosen_candidate);
-    cands.push(o);
+    o["kind"] = describe(plan.candidates[i], plan.collision.checked);
+    o["duration"] = plan.candidates[i].duration;
+    o["gain"] = plan.candidates[i].gain;
+    o["chosen"] = static_cast<int>(i) == plan.chosen_candidate;
+    cands.push_back(o);
   }
-  j.set("candidates", cands);
+  j["candidates"] = cands;
 
   // Time series and limits.
   if (plan.timing) {
     Json ts = Json::object();
     const std::vector<std::size_t> at = report_samples(plan.samples);
-    ts.set("t", series(plan.samples.t, at));
+    ts["t"] = series(plan.samples.t, at);
     Json q = Json::array(), qd = Json::array(), qdd = Json::array(), tau = Json::array();
     for (int a = 0; a < n; ++a) {
-      q.push(series(plan.samples.q, a, at));
-      qd.push(series(plan.samples.qd, a, at));
-      qdd.push(series(plan.samples.qdd, a, at));
-      tau.push(series(plan.samples.torque, a, at));
+      q.push_back(series(plan.samples.q, a, at));
+      qd.push_back(series(plan.samples.qd, a, at));
+      qdd.push_back(series(plan.samples.qdd, a, at));
+      tau.push_back(series(plan.samples.torque, a, at));
     }
-    ts.set("samples_total", static_cast<long long>(plan.samples.t.size()));
-    ts.set("q", q);
-    ts.set("qd", qd);
-    ts.set("qdd", qdd);
-    ts.set("tau", cell.robot.dynamics_known ? tau : Json());  // unknown masses: no torque plot
-    ts.set("knots", Json::array_of(plan.timing->knot_of_support_point));
-    ts.set("lower", Json(cell.group.limits.lower()));
-    ts.set("upper", Json(cell.group.limits.upper()));
-    ts.set("v_max", Json(cell.planner.velocity_limits));
-    ts.set("a_max", cell.planner.timing.acceleration_limits ? Json(*cell.planner.timing.acceleration_limits) : Json());
-    ts.set("effort", Json(cell.group.limits.effort()));
-    j.set("trajectory", ts);
+    ts["samples_total"] = static_cast<long long>(plan.samples.t.size());
+    ts["q"] = q;
+    ts["qd"] = qd;
+    ts["qdd"] = qdd;
+    ts["tau"] = cell.robot.dynamics_known ? tau : Json();  // unknown masses: no torque plot
+    ts["knots"] = Json(plan.timing->knot_of_support_point);
+    ts["lower"] = Json(cell.group.limits.lower());
+    ts["upper"] = Json(cell.group.limits.upper());
+    ts["v_max"] = Json(cell.planner.velocity_limits);
+    ts["a_max"] = cell.planner.timing.acceleration_limits ? Json(*cell.planner.timing.acceleration_limits) : Json();
+    ts["effort"] = Json(cell.group.limits.effort());
+    j["trajectory"] = ts;
     // The time-optimal timing's phase plane: ṡ(s) against the maximum velocity curve,
     // with the support points' path parameters.
     const TimingResult& tm = *plan.timing;
     if (tm.method == TimingMethod::kTopp && tm.path && !tm.phase.s.empty()) {
       Json ph = Json::object();
-      ph.set("s", Json::array_of(tm.phase.s));
-      ph.set("sd", Json::array_of(tm.phase.sd));
-      ph.set("sd_max", Json::array_of(tm.phase.sd_max));
+      ph["s"] = Json(tm.phase.s);
+      ph["sd"] = Json(tm.phase.sd);
+      ph["sd_max"] = Json(tm.phase.sd_max);
       if (!tm.phase.smoothed_s.empty()) {
-        ph.set("smoothed_s", Json::array_of(tm.phase.smoothed_s));
-        ph.set("smoothed_sd", Json::array_of(tm.phase.smoothed_sd));
+        ph["smoothed_s"] = Json(tm.phase.smoothed_s);
+        ph["smoothed_sd"] = Json(tm.phase.smoothed_sd);
       }
       std::vector<double> knots;
       for (int k : tm.path_knot_of_support_point) knots.push_back(tm.path->s[static_cast<std::size_t>(k)]);
-      ph.set("knots", Json::array_of(knots));
-      j.set("phase", ph);
+      ph["knots"] = Json(knots);
+      j["phase"] = ph;
     }
   }
 
@@ -246,8 +246,8 @@ Json report_data(const Cell& cell, const Plan& plan) {
   if (plan.graph.num_layers() > 0) {
     Json g = Json::object();
     Json sizes = Json::array();
-    for (int k = 0; k < plan.graph.num_layers(); ++k) sizes.push(plan.graph.layer_size(k));
-    g.set("layer_sizes", sizes);
+    for (int k = 0; k < plan.graph.num_layers(); ++k) sizes.push_back(plan.graph.layer_size(k));
+    g["layer_sizes"] = sizes;
     // Bounded: every edge while Γ_L is small; beyond that the checked ones (blocked
     // first) up to a cap, and per stretch the counts — the report's size must not grow
     // with the number of edges (a 50-point free-axis job has millions).
@@ -264,13 +264,13 @@ Json report_data(const Cell& cell, const Plan& plan) {
       }
     };
     if (total <= kAllEdges) {
-      each_edge([&](int k, int a, int b, int st) { edges.push(Json::array_of(std::vector<int>{k, a, b, st})); });
+      each_edge([&](int k, int a, int b, int st) { edges.push_back(Json(std::vector<int>{k, a, b, st})); });
       listed = total;
     } else {
       for (int wanted : {static_cast<int>(EdgeState::kBlocked), static_cast<int>(EdgeState::kFree)}) {
         each_edge([&](int k, int a, int b, int st) {
           if (st == wanted && listed < kListedEdges) {
-            edges.push(Json::array_of(std::vector<int>{k, a, b, st}));
+            edges.push_back(Json(std::vector<int>{k, a, b, st}));
             ++listed;
           }
         });
@@ -283,14 +283,14 @@ Json report_data(const Cell& cell, const Plan& plan) {
       if (st == static_cast<int>(EdgeState::kFree)) ++c[1];
       if (st == static_cast<int>(EdgeState::kBlocked)) ++c[2];
     });
-    for (const auto& c : per) summary.push(Json::array_of(std::vector<long long>{c[0], c[1], c[2]}));
-    g.set("edges", edges);
-    g.set("edges_total", static_cast<long long>(total));
-    g.set("edges_listed", static_cast<long long>(listed));
-    g.set("edge_summary", summary);  // per stretch: [edges, checked free, blocked]
-    g.set("minpath", plan.minpath.found ? Json::array_of(plan.minpath.sequence) : Json());
-    g.set("planned", plan.path.found ? Json::array_of(plan.path.sequence) : Json());
-    j.set("graph", g);
+    for (const auto& c : per) summary.push_back(Json(std::vector<long long>{c[0], c[1], c[2]}));
+    g["edges"] = edges;
+    g["edges_total"] = static_cast<long long>(total);
+    g["edges_listed"] = static_cast<long long>(listed);
+    g["edge_summary"] = summary;  // per stretch: [edges, checked free, blocked]
+    g["minpath"] = plan.minpath.found ? Json(plan.minpath.sequence) : Json();
+    g["planned"] = plan.path.found ? Json(plan.path.sequence) : Json();
+    j["graph"] = g;
   }
 
   // The configurations in the r–ζ plane (Bild 10): link origins of the chain.
@@ -305,31 +305,31 @@ Json report_data(const Cell& cell, const Plan& plan) {
     for (int c = 0; c < plan.graph.layer_size(k); ++c) {
       const bool planned = plan.path.found && plan.path.sequence[static_cast<std::size_t>(k)] == c;
       if (c >= kSectionsPerLayer && !planned) {
-        layer.push(Json());  // keeps the index of configuration c
+        layer.push_back(Json());  // keeps the index of configuration c
         continue;
       }
       forward_kinematics(cell.robot, cell.group.to_full(Eigen::Map<const Eigen::VectorXd>(plan.graph.config(k, c), plan.graph.dof)), kin);
       Json poly = Json::array();
       for (int l : chain_links) {
         const Eigen::Vector3d p = kin.X_WL[static_cast<std::size_t>(l)].translation();
-        poly.push(Json::array_of(std::vector<double>{std::hypot(p.x(), p.y()), p.z()}));
+        poly.push_back(Json(std::vector<double>{std::hypot(p.x(), p.y()), p.z()}));
       }
-      layer.push(poly);
+      layer.push_back(poly);
     }
-    arms.push(layer);
+    arms.push_back(layer);
   }
-  j.set("arm_sections", arms);
+  j["arm_sections"] = arms;
 
   // The curve C (given, inserted and proposed points, and its stretches).
   Json curve = Json::array();
   for (std::size_t k = 0; k + 1 < plan.points.size(); ++k) {
     for (int i = 0; i < 8; ++i) {
       const PoseTarget t = curve_target(cell, plan.points[k].point, plan.points[k + 1].point, i / 8.0);
-      curve.push(Json(Eigen::VectorXd(t.p_WT)));
+      curve.push_back(Json(Eigen::VectorXd(t.p_WT)));
     }
   }
-  if (!plan.points.empty()) curve.push(Json(Eigen::VectorXd(plan.points.back().point.target.p_WT)));
-  j.set("curve", curve);
+  if (!plan.points.empty()) curve.push_back(Json(Eigen::VectorXd(plan.points.back().point.target.p_WT)));
+  j["curve"] = curve;
 
   // The workspace section of the guided point.
   WorkspaceOptions wo;
@@ -338,13 +338,13 @@ Json report_data(const Cell& cell, const Plan& plan) {
   wo.seed = cell.planner.seed;
   const Workspace w = sample_workspace(cell.robot, cell.group, wo);
   Json ws = Json::object();
-  ws.set("r_min", w.r_min);
-  ws.set("zeta_min", w.zeta_min);
-  ws.set("resolution", w.resolution);
+  ws["r_min"] = w.r_min;
+  ws["zeta_min"] = w.zeta_min;
+  ws["resolution"] = w.resolution;
   Json cells = Json::array();
-  for (const auto& col : w.occupied) cells.push(Json::array_of(std::vector<int>(col.begin(), col.end())));
-  ws.set("cells", cells);
-  j.set("workspace", ws);
+  for (const auto& col : w.occupied) cells.push_back(Json(std::vector<int>(col.begin(), col.end())));
+  ws["cells"] = cells;
+  j["workspace"] = ws;
 
   // 3-D: meshes of the links (in their link frames) and objects (in the world), and the
   // link poses along the motion (or at a first configuration when not planned).
@@ -354,22 +354,22 @@ Json report_data(const Cell& cell, const Plan& plan) {
     const Link& link = cell.robot.links[l];
     if (link.collision.empty()) continue;
     Json o = Json::object();
-    o.set("name", link.name);
+    o["name"] = link.name;
     Json meshes = Json::array();
-    for (const Geometry& g : link.collision) meshes.push(mesh_json(geometry_mesh(g), g.X_LG));
-    o.set("meshes", meshes);
-    links.push(o);
+    for (const Geometry& g : link.collision) meshes.push_back(mesh_json(geometry_mesh(g), g.X_LG));
+    o["meshes"] = meshes;
+    links.push_back(o);
     shown.push_back(static_cast<int>(l));
   }
-  j.set("links", links);
+  j["links"] = links;
   Json objects = Json::array();
   for (const WorldObject& ob : cell.objects) {
     Json o = Json::object();
-    o.set("name", ob.name);
-    o.set("mesh", mesh_json(geometry_mesh(ob.geometry), ob.X_WO));
-    objects.push(o);
+    o["name"] = ob.name;
+    o["mesh"] = mesh_json(geometry_mesh(ob.geometry), ob.X_WO);
+    objects.push_back(o);
   }
-  j.set("objects", objects);
+  j["objects"] = objects;
   std::vector<Eigen::VectorXd> frames;
   std::vector<double> frame_t;
   if (plan.timing) {
@@ -400,11 +400,11 @@ Json report_data(const Cell& cell, const Plan& plan) {
   for (const Eigen::VectorXd& q : frames) {
     forward_kinematics(cell.robot, cell.group.to_full(q), kin);
     Json frame = Json::array();
-    for (int l : shown) frame.push(matrix_json(kin.X_WL[static_cast<std::size_t>(l)]));
-    poses.push(frame);
+    for (int l : shown) frame.push_back(matrix_json(kin.X_WL[static_cast<std::size_t>(l)]));
+    poses.push_back(frame);
   }
-  j.set("frame_times", Json::array_of(frame_t));
-  j.set("frames", poses);
+  j["frame_times"] = Json(frame_t);
+  j["frames"] = poses;
   return j;
 }
 
@@ -425,7 +425,7 @@ bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan) {
     out.copy("three.min.js", (fs::path(three) / "three.min.js").string());
     out.copy("OrbitControls.js", (fs::path(three) / "examples/js/controls/OrbitControls.js").string());
   }
-  out.add("report_data.js", "window.CELLPLAN_REPORT = " + report_data(cell, plan).dump(0) + ";\n");
+  out.add("report_data.js", "window.CELLPLAN_REPORT = " + dump_json(report_data(cell, plan), 0) + ";\n");
   out.add("report.html", detail::kReportHtml);
   return !three.empty();
 }

@@ -108,7 +108,7 @@ PYBIND11_MODULE(cellplan, m) {
       .def_property_readonly("trajectory_columns", [](const PlanResult& r) { return trajectory_columns(*r.cell); })
       .def_property_readonly("diagnosis", [](const PlanResult& r) { return r.plan.diagnosis; })
       .def_property_readonly("warnings", [](const PlanResult& r) { return r.plan.warnings; })
-      .def("json", [](const PlanResult& r) { return json_loads(cellplan::plan_to_json(*r.cell, r.plan).dump()); },
+      .def("json", [](const PlanResult& r) { return json_loads(cellplan::dump_json(cellplan::plan_to_json(*r.cell, r.plan))); },
            "plan.json as a dict")
       .def("__repr__", [](const PlanResult& r) {
         std::string s = "<cellplan.Plan " + std::string(cellplan::to_string(r.plan.status));
@@ -124,7 +124,7 @@ PYBIND11_MODULE(cellplan, m) {
       [](const std::shared_ptr<const cellplan::Cell>& cell) {
         const PlanResult r = plan(cell, std::nullopt);
         const cellplan::CheckVerdict v = cellplan::check_verdict(*r.cell, r.plan);
-        return json_loads(cellplan::check_to_json(*r.cell, r.plan, v).dump());
+        return json_loads(cellplan::dump_json(cellplan::check_to_json(*r.cell, r.plan, v)));
       },
       py::arg("cell"), "The deployment verdict as `cellplan check --json` prints it");
 }
