@@ -115,6 +115,7 @@ add_library(cellplan_io
   src/io/cell_loader.cpp
   src/io/json.cpp
   src/io/plan_output.cpp
+  src/io/output_records.cpp
   src/io/atomic_file.cpp
   src/io/output_folder.cpp
   src/io/resource_limits.cpp

@@ -248,6 +248,11 @@ TEST_F(Cli, CheckGivesTheVerdict) {
   Json verdict = testing::parse_json(out, "check --json");
   EXPECT_EQ(verdict["deployable"], true) << out;
   EXPECT_GT(verdict["cycle_time"].get<double>(), 0.0) << out;
+  // The closest approach is one record in both outputs: the same keys and values as plan.json's.
+  ASSERT_EQ(plan(testing::source_path("cells/paper_pick_place.yaml"), dir_ + "/check", "--quiet").status, 0);
+  EXPECT_EQ(verdict["min_clearance"], testing::read_json(dir_ + "/check/plan.json")["collision"]["min_clearance"]);
+  for (const char* key : {"body_a", "body_b", "distance", "time"}) EXPECT_TRUE(verdict["min_clearance"].contains(key)) << key;
+
   // Not deployable: an unreachable point (exit 1, the point named), a blocked task.
   const std::string far = write("far.yaml", replace(paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: 0.90,  zeta: 0.40"));
   EXPECT_EQ(testing::run_command(bin + " check " + far, &out), 1) << out;
@@ -337,6 +342,12 @@ TEST_F(Cli, UnreachablePointIsAnOrdinaryOutcome) {
   EXPECT_EQ(json["status"], "unreachable");
   EXPECT_EQ(json["support_points"][5]["label"], "P6");
   EXPECT_EQ(json["support_points"][5]["unreachable"]["reason"], "outside_workspace");
+  // check --json writes the same record, with the same keys.
+  std::string text;
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " check --json " + cell, &text), 1) << text;
+  Json verdict = testing::parse_json(text, "check --json");
+  EXPECT_EQ(verdict["support_points"][5]["unreachable"], json["support_points"][5]["unreachable"]);
+
 }
 
 TEST_F(Cli, PointOutsideJointLimitsIsDiagnosedAsSuch) {

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "cellplan/output_records.h"
+
 namespace cellplan {
 
 namespace {
@@ -166,7 +168,7 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
     o["lambda"] = p.point.lambda;
     o["inserted"] = p.point.inserted;
     o["reachable"] = !p.diagnosis.has_value();
-    if (p.diagnosis) o["reason"] = p.diagnosis->message;
+    if (p.diagnosis) o["unreachable"] = *p.diagnosis;
     o["configurations"] = static_cast<int>(p.ik.configurations.size());
     const int free = collision_free_count(p);
     o["collision_free"] = plan.collision.checked ? Json(free) : Json();
@@ -187,13 +189,8 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
   j["joints"] = joints;
   j["cycle_time"] = plan.timing ? Json(plan.timing->trajectory.duration()) : Json();
   j["collision_checked"] = plan.collision.checked;
-  if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
-    Json mc = Json::object();
-    mc["distance"] = plan.collision.min_clearance.distance;
-    mc["body_a"] = plan.collision.min_clearance.body_a;
-    mc["body_b"] = plan.collision.min_clearance.body_b;
-    j["min_clearance"] = mc;
-  }
+  j["min_clearance"] = plan.collision.checked ? closest_approach_to_json(plan.collision.min_clearance, plan.collision.min_clearance_time)
+                                              : Json();
   j["clearance_margin"] = cell.planner.clearance;
   j["insertions"] = plan.insertions;
   return j;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cellplan/output_folder.h"
+#include "cellplan/output_records.h"
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/report.h"
 
@@ -14,14 +15,7 @@ namespace cellplan {
 
 Json events_to_json(const TimingResult& timing) {
   Json events = Json::array();
-  for (const TimedEvent& e : timing.events) {
-    Json o = Json::object();
-    o["time"] = e.time;
-    o["event"] = to_string(e.action);
-    o["point"] = e.label;
-    o["duration"] = e.duration;
-    events.push_back(o);
-  }
+  for (const TimedEvent& e : timing.events) events.push_back(e);
   return events;
 }
 
@@ -112,11 +106,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       for (const ContactReport& c : r.contacts) {
         feasible.push_back(!c.collision);
         if (c.collision) {
-          Json o = Json::object();
-          o["body_a"] = c.body_a;
-          o["body_b"] = c.body_b;
-          o["distance"] = c.distance;
-          contacts.push_back(o);
+          contacts.push_back(c);
         } else {
           contacts.push_back(Json());
         }
@@ -125,14 +115,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       p["collisions"] = contacts;
     }
     p["local_searches"] = r.ik.local_searches;
-    if (r.diagnosis) {
-      Json d = Json::object();
-      d["reason"] = r.diagnosis->reason == Unreachability::kOutsideWorkspace         ? "outside_workspace"
-                      : r.diagnosis->reason == Unreachability::kOutsideJointLimits     ? "outside_joint_limits"
-                                                                                        : "orientation_outside_joint_limits";
-      d["message"] = r.diagnosis->message;
-      p["unreachable"] = d;
-    }
+    if (r.diagnosis) p["unreachable"] = *r.diagnosis;
     points.push_back(p);
   }
   j["support_points"] = points;
@@ -306,16 +289,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       edges.push_back(o);
     }
     col["infeasible_edges"] = edges;
-    if (std::isfinite(cs.min_clearance.distance)) {
-      Json mc = Json::object();
-      mc["distance"] = cs.min_clearance.distance;
-      mc["body_a"] = cs.min_clearance.body_a;
-      mc["body_b"] = cs.min_clearance.body_b;
-      mc["time"] = cs.min_clearance_time;
-      col["min_clearance"] = mc;
-    } else {
-      col["min_clearance"] = Json();
-    }
+    col["min_clearance"] = closest_approach_to_json(cs.min_clearance, cs.min_clearance_time);
   }
   j["collision"] = col;
   if (!plan.stretches.empty()) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cellplan/output_folder.h"
+#include "cellplan/output_records.h"
 #include "cellplan/plan_output.h"
 #include "cellplan/check_report.h"
 #include "cellplan/curve_deviation.h"
@@ -153,7 +154,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
     o["kind"] = p.point.inserted ? "inserted" : p.point.proposed ? "proposed" : "given";
     o["position"] = Json(Eigen::VectorXd(p.point.target.p_WT));
     o["reachable"] = !p.diagnosis.has_value();
-    o["reason"] = p.diagnosis ? Json(p.diagnosis->message) : Json();
+    o["unreachable"] = p.diagnosis ? Json(*p.diagnosis) : Json();
     o["configurations"] = static_cast<int>(p.ik.configurations.size());
     Json feasible = Json::array();
     for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) feasible.push_back(collision_free(p, k));

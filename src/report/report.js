@@ -34,7 +34,7 @@ Object.keys(f.timings_ms).forEach(function (k) { row(ft, ['planning time: ' + k 
 var pt = document.getElementById('points');
 row(pt, ['point', 'λ', 'kind', 'reachable', 'configurations', 'collision-free'], true);
 R.support_points.forEach(function (p) {
-  row(pt, [p.label, fmt(p.lambda), p.kind, p.reachable ? 'yes' : 'no: ' + p.reason, String(p.configurations), String(p.feasible.filter(function (x) { return x; }).length)]);
+  row(pt, [p.label, fmt(p.lambda), p.kind, p.reachable ? 'yes' : 'no: ' + p.unreachable.message, String(p.configurations), String(p.feasible.filter(function (x) { return x; }).length)]);
 });
 
 // Round tick values covering [lo, hi]: steps of 1, 2 or 5 times a power of ten, about n.

@@ -1,0 +1,37 @@
+#include "cellplan/output_records.h"
+
+#include <cmath>
+
+namespace cellplan {
+
+void to_json(Json& j, const ContactReport& contact) {
+  j = Json::object();
+  j["body_a"] = contact.body_a;
+  j["body_b"] = contact.body_b;
+  j["distance"] = contact.distance;
+}
+
+void to_json(Json& j, const TimedEvent& event) {
+  j = Json::object();
+  j["time"] = event.time;
+  j["event"] = to_string(event.action);
+  j["point"] = event.label;
+  j["duration"] = event.duration;
+}
+
+void to_json(Json& j, const ReachabilityDiagnosis& diagnosis) {
+  j = Json::object();
+  j["reason"] = diagnosis.reason == Unreachability::kOutsideWorkspace     ? "outside_workspace"
+                : diagnosis.reason == Unreachability::kOutsideJointLimits ? "outside_joint_limits"
+                                                                          : "orientation_outside_joint_limits";
+  j["message"] = diagnosis.message;
+}
+
+Json closest_approach_to_json(const ContactReport& contact, double time) {
+  if (!std::isfinite(contact.distance)) return Json();
+  Json j = contact;
+  j["time"] = time;
+  return j;
+}
+
+}  // namespace cellplan
