@@ -29,7 +29,7 @@ std::vector<Eigen::VectorXd> planned_configurations() {
 // meshes plus three self pairs, at the planned configurations (the planner's case).
 void BM_NodeCheckMesh(benchmark::State& state) {
   const Cell& cell = paper_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const auto q = planned_configurations();
   std::size_t i = 0;
@@ -48,7 +48,7 @@ void BM_NodeCheckPrimitive(benchmark::State& state) {
   cell.objects[1].geometry.shape = Geometry::Shape::kBox;
   cell.objects[1].geometry.box_size = Eigen::Vector3d(0.14, 0.12, 0.45);
   cell.objects[1].X_WO.translation().z() += 0.225;
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const auto q = planned_configurations();
   std::size_t i = 0;
@@ -59,7 +59,7 @@ BENCHMARK(BM_NodeCheckPrimitive)->Unit(benchmark::kMicrosecond);
 // An edge check: each elementary motion of the planned sequence, continuous.
 void BM_EdgeCheck(benchmark::State& state) {
   const Cell& cell = paper_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const auto q = planned_configurations();
   std::size_t i = 0;
@@ -74,7 +74,7 @@ BENCHMARK(BM_EdgeCheck)->Unit(benchmark::kMicrosecond);
 void BM_SceneConstruction(benchmark::State& state) {
   const Cell& cell = paper_cell();
   for (auto _ : state) {
-    const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+    const CollisionScene scene(cell);
     benchmark::DoNotOptimize(scene.num_checked_pairs());
   }
 }
@@ -84,7 +84,7 @@ BENCHMARK(BM_SceneConstruction)->Unit(benchmark::kMillisecond);
 void BM_FullPlanWithCollision(benchmark::State& state) {
   Cell cell = paper_cell();
   cell.planner.lazy_edges = state.range(0) != 0;
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   long long edges = 0;
   for (auto _ : state) {
     CollisionChecker checker(scene);

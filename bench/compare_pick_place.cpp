@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   // The paper's curve with the same limits and timing as the others (its cell keeps
   // SOTOS and no acceleration limit to reproduce the paper's figures).
   paper.planner.timing = pick.planner.timing;
-  const CollisionScene scene(pick.robot, pick.group, pick.objects, collision_options(pick));
+  const CollisionScene scene(pick);
   CollisionChecker checker(scene);
 
   struct Variant {

@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     const Cell cell = paper_resampled(paper, M);
     for (bool collision : {false, true}) {
       std::optional<CollisionScene> scene;
-      if (collision) scene.emplace(cell.robot, cell.group, cell.objects, collision_options(cell));
+      if (collision) scene.emplace(cell);
       Plan last;
       std::vector<std::vector<double>> stage(16);
       std::vector<std::string> names;
@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
   }
   for (int count : {0, 5, 10, 25, 50}) {
     const std::vector<WorldObject> objects = random_boxes(count, static_cast<std::uint64_t>(count) + 7);
-    const CollisionScene scene(cell.robot, cell.group, objects, collision_options(cell));
+    const CollisionScene scene(cell.robot, cell.group, objects, cell.planner.collision, {}, cell.planner.seed);
     CollisionChecker checker(scene);
     const double node = median_ms([&] {
       for (const auto& q : qs) checker.check_configuration(q);

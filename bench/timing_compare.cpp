@@ -344,7 +344,7 @@ int main(int argc, char** argv) {
   // The KR 6 pick and place (one job of the machine-tending cell; OMPL proposes the curve).
   Cell kr6 = load_cell(src + "/cells/kr6_pick_place.yaml");
   kr6.planner.proposal.count = 1;  // the configurations docs/timing.md was measured on (one OMPL proposal)
-  const CollisionScene scene(kr6.robot, kr6.group, kr6.objects, collision_options(kr6));
+  const CollisionScene scene(kr6);
   CollisionChecker checker(scene);
   const Plan kp = plan_task(kr6, &checker);
   if (pp.status != PlanStatus::kSuccess || kp.status != PlanStatus::kSuccess) {

@@ -89,7 +89,7 @@ TEST(CarriedPart, OnlyThePartHitsTheObstacleTheGivenCurveIsBlockedAndAProposalGo
   const Cell arm_only = load_text("arm_only.yaml", paper_cell(""));
   const Cell with_bar = load_text("bar.yaml", paper_cell(kBar));
   ASSERT_EQ(with_bar.part_geometry.size(), 1u);
-  const CollisionScene scene(with_bar.robot, with_bar.group, with_bar.objects, collision_options(with_bar));
+  const CollisionScene scene(with_bar);
   ASSERT_GT(scene.num_part_pairs(), 2);  // tray, obstacle and the arm's links
   const auto& allowed = scene.allowed_pairs();
   EXPECT_TRUE(std::any_of(allowed.begin(), allowed.end(), [](const AllowedPair& p) {
@@ -129,7 +129,7 @@ TEST(CarriedPart, OnlyThePartHitsTheObstacleTheGivenCurveIsBlockedAndAProposalGo
 
 TEST(CarriedPart, ItMayTouchItsSupportOnlyOnTheMotionLeavingThePick) {
   const Cell cell = load_text("block.yaml", paper_cell(kBlock));
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const Plan plan = plan_task(cell, &checker);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.front());

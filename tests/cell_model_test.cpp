@@ -89,7 +89,7 @@ Pose flange_down(double x, double y, double z, double yaw = 0) {
 }
 
 Plan plan_with_collision(const Cell& cell) {
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   return plan_task(cell, &checker);
 }

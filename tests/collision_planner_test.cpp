@@ -14,7 +14,7 @@ namespace cellplan {
 namespace {
 
 Plan plan_with_collision(const Cell& cell) {
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   return plan_cell(cell, &checker);
 }
@@ -38,7 +38,7 @@ Cell paper_subset(const std::vector<std::string>& labels) {
 
 TEST(CollisionPlanning, PaperCellIsFeasibleAndCollisionFreeAtFineResolution) {
   const Cell& cell = testing::paper_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const Plan plan = plan_cell(cell, &checker);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
@@ -116,7 +116,7 @@ TEST(CollisionPlanning, LazyEqualsEagerOnSeededRandomCells) {
       o.X_WO.translation() = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), rng.uniform(0.0, 0.7));
       cell.objects.push_back(o);
     }
-    const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+    const CollisionScene scene(cell);
     CollisionChecker lazy_checker(scene), eager_checker(scene);
     Cell eager_cell = cell;
     eager_cell.planner.lazy_edges = false;
@@ -202,7 +202,7 @@ TEST(CollisionPlanning, ASplineThatCollidesIsRepairedByInsertion) {
   ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.back());
   EXPECT_GT(plan.insertions, 0);
   EXPECT_GT(plan.collision.path_checks, free_plan.collision.path_checks);
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const Trajectory& t2 = plan.timing->trajectory;
   for (int i = 0; i <= 3000; ++i) {

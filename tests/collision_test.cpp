@@ -164,7 +164,7 @@ Cell moved_paper_cell(const Pose& X) {
 
 TEST(CollisionScene, SameAnswersWhenTheWholeCellMoves) {
   const Cell& cell = testing::paper_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   Rng rng(21);
   for (int t = 0; t < 3; ++t) {
@@ -176,7 +176,7 @@ TEST(CollisionScene, SameAnswersWhenTheWholeCellMoves) {
     // The guided frame moves with the cell.
     const Eigen::Vector4d q0(1.0, -0.5, 4.0, 1.0);
     EXPECT_LT((tool_pose(moved.robot, moved.group, q0).matrix() - (X * tool_pose(cell.robot, cell.group, q0)).matrix()).cwiseAbs().maxCoeff(), 1e-12);
-    const CollisionScene ms(moved.robot, moved.group, moved.objects, collision_options(moved));
+    const CollisionScene ms(moved);
     CollisionChecker mc(ms);
     int collisions = 0;
     for (int i = 0; i < 200; ++i) {
@@ -195,7 +195,7 @@ TEST(CollisionScene, SameAnswersWhenTheWholeCellMoves) {
 
 TEST(CollisionScene, AdjacentLinksAreAllowedAndOthersChecked) {
   const Cell& cell = testing::paper_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   bool column_upper = false, column_forearm = false;
   for (const AllowedPair& p : scene.allowed_pairs()) {
     column_upper |= (p.a == "column" && p.b == "upper_arm") && p.reason == "adjacent";
@@ -206,10 +206,10 @@ TEST(CollisionScene, AdjacentLinksAreAllowedAndOthersChecked) {
   // 4 links × 2 objects, plus column–forearm, column–hand, upper_arm–hand.
   EXPECT_EQ(scene.num_checked_pairs(), 8 + 3);
   // Optionally, self pairs never in contact in the samples are skipped too.
-  CollisionOptions skip = collision_options(cell);
+  CollisionOptions skip = cell.planner.collision;
   skip.skip_never_touching = true;
   skip.sampling = 2000;
-  const CollisionScene fewer(cell.robot, cell.group, cell.objects, skip);
+  const CollisionScene fewer(cell, skip);
   int never = 0;
   for (const AllowedPair& p : fewer.allowed_pairs()) never += p.reason == "never in contact (sampled)" ? 1 : 0;
   EXPECT_EQ(fewer.num_checked_pairs(), 8 + 3 - never);

@@ -56,7 +56,7 @@ Planned plan_into_folder(const std::string& text) {
   const std::string path = dir + "/cell.yaml";
   std::ofstream(path) << text;
   p.cell = load_cell(path);
-  const CollisionScene scene(p.cell.robot, p.cell.group, p.cell.objects, collision_options(p.cell));
+  const CollisionScene scene(p.cell);
   CollisionChecker checker(scene);
   p.plan = plan_task(p.cell, &checker);
   p.dir = dir + "/out";

@@ -288,9 +288,9 @@ TEST(MotionCheck, ACheckThatReachesItsCapIsNotFree) {
   // With a cap of one advancement step, a motion that passes close to the obstacle
   // cannot be proven free: it must be reported infeasible, not free.
   const Cell& cell = testing::paper_cell();
-  CollisionOptions options = collision_options(cell);
+  CollisionOptions options = cell.planner.collision;
   options.max_advancement_steps = 1;
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, options);
+  const CollisionScene scene(cell, options);
   CollisionChecker checker(scene);
   const Plan plan = plan_cell(cell);
   ASSERT_TRUE(plan.path.found);

@@ -235,7 +235,7 @@ TEST(MachineTending, Kr6CellIsPlannedEndToEndAndCollisionFree) {
   const Cell cell = load_cell(testing::source_path("cells/kr6_pick_place.yaml"));
   ASSERT_TRUE(cell.group.opw);
   ASSERT_TRUE(cell.pick_and_place);
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const Plan plan = plan_task(cell, &checker);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.back());

@@ -53,7 +53,7 @@ TEST(ParallelFor, PassesOnTheErrorOfTheLowestBlock) {
 
 std::string plan_text(Cell cell, int threads) {
   cell.planner.threads = threads;
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   Plan plan = plan_task(cell, &checker);
   plan.collision.distance_queries = checker.distance_queries();

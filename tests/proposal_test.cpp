@@ -48,7 +48,7 @@ TEST(Proposal, PickAndPlaceTaskExpandsToItsGivenPoses) {
 
 TEST(Proposal, ProposedCurveIsCollisionFreeAndReachableAndTheTimedMotionToo) {
   const Cell& cell = pick_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const Plan plan = plan_task(cell, &checker);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.back());
@@ -77,7 +77,7 @@ TEST(Proposal, ProposedCurveIsCollisionFreeAndReachableAndTheTimedMotionToo) {
 
 TEST(Proposal, JointPathIsCollisionFreeBetweenItsWaypoints) {
   const Cell& cell = pick_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const auto ends = elmo(cell);
   for (const std::string name : {"RRTConnect", "RRTstar"}) {
@@ -179,7 +179,7 @@ TEST(Proposal, SameSeedSamePlanDifferentSeedsValidPlans) {
 // in the same process (the bench repeats plans; a library user plans many cells).
 TEST(Proposal, SameSeedSamePlanWithinOneProcess) {
   Cell cell = pick_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const Plan first = plan_task(cell, &checker);
   cell.planner.seed = 3;
@@ -209,7 +209,7 @@ TEST(Proposal, SameSeedSamePlanWithinOneProcess) {
 // motion collision-free on dense sampling.
 TEST(Proposal, SeveralProposalsKeepTheFastestDeterministically) {
   Cell cell = pick_cell();
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   EXPECT_EQ(cell.planner.proposal.count, 4) << "the default";
   cell.planner.proposal.count = 1;
@@ -265,7 +265,7 @@ TEST(Proposal, ABlockedPointCurveGetsADetour) {
   const Cell cell = load_cell(dir + "/blocked.yaml");
   ASSERT_FALSE(cell.pick_and_place);
   ASSERT_EQ(cell.support_points.size(), 4u);
-  const CollisionScene scene(cell.robot, cell.group, cell.objects, collision_options(cell));
+  const CollisionScene scene(cell);
   CollisionChecker checker(scene);
   const Plan straight = plan_cell(cell, &checker);
   ASSERT_EQ(straight.status, PlanStatus::kNoSequence) << "the given curve is blocked";

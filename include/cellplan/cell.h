@@ -64,6 +64,24 @@ struct ProposalOptions {
   int count = 4;
 };
 
+/// What the collision checks count as a collision and which pairs of bodies they leave
+/// out: the cell file's planner.clearance, self_collision, skip_never_touching and
+/// allowed_collisions (collision_scene.h builds the scene from them).
+struct CollisionOptions {
+  double clearance = 0.0;   ///< m: closer than this counts as a collision
+  bool self_collision = true;
+  /// Pairs never checked (link, object or part names), besides those the scene finds itself.
+  std::vector<std::pair<std::string, std::string>> allowed;
+  int sampling = 300;       ///< random configurations to find always- and never-touching pairs
+  /// Also skip self pairs never in contact in the samples (MoveIt's setup assistant
+  /// does this by default). Off by default: a rare contact the samples missed would
+  /// then go unchecked.
+  bool skip_never_touching = false;
+  /// Conservative-advancement steps of one continuous check; a check that needs more
+  /// answers "not proven free" (never "free").
+  long long max_advancement_steps = 10000000;
+};
+
 struct PlannerOptions {
   Metric metric = Metric::kTime;
   Selection selection = Selection::kTimed;
@@ -80,10 +98,7 @@ struct PlannerOptions {
   DynamicsOptions dynamics;
   // Collision-aware planning (used when a FeasibilityChecker is given).
   bool collision_checking = true;  ///< check robot and objects when there is geometry
-  double clearance = 0.0;     ///< m: closer than this counts as a collision
-  bool self_collision = true;
-  bool skip_never_touching = false;  ///< skip self pairs never in contact when sampled
-  std::vector<std::pair<std::string, std::string>> allowed_collisions;  ///< pairs never checked
+  CollisionOptions collision;      ///< clearance, self collision, pairs left out
   bool lazy_edges = true;     ///< check only the edges of candidate paths (same optimum)
   /// Support-point insertion: the guided point's largest distance from C (m) and
   /// the hand's largest orientation error (rad) along an elementary motion.

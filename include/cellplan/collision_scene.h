@@ -30,27 +30,14 @@
 
 namespace cellplan {
 
-struct CollisionOptions {
-  double clearance = 0.0;   ///< m: closer than this counts as a collision
-  bool self_collision = true;
-  /// Link pairs never checked, besides those the scene finds itself.
-  std::vector<std::pair<std::string, std::string>> allowed;
-  int sampling = 300;       ///< random configurations to find always- and never-touching pairs
-  /// Also skip self pairs never in contact in the samples (MoveIt's setup assistant
-  /// does this by default). Off by default: a rare contact the samples missed would
-  /// then go unchecked.
-  bool skip_never_touching = false;
-  std::uint64_t seed = 1;
-  /// Conservative-advancement steps of one continuous check; a check that needs more
-  /// answers "not proven free" (never "free").
-  long long max_advancement_steps = 10000000;
-  /// The carried part (task.part's geometry), attached to link `part_link` (the guided
-  /// frame), its shapes placed in that link's frame; checked only when a check says the
-  /// hand holds it (Holding), against the objects and the links not rigidly fixed to
-  /// `part_link`.
-  std::vector<Geometry> part_geometry;
-  int part_link = -1;
-  std::string part_name = "part";
+/// The carried part (task.part's geometry) as a body of the scene: attached to `link`
+/// (the guided frame), its shapes placed in that link's frame; checked only when a check
+/// says the hand holds it (Holding), against the objects and the links not rigidly fixed
+/// to `link`.
+struct CarriedPartGeometry {
+  std::vector<Geometry> shapes;
+  int link = -1;
+  std::string name = "part";
 };
 
 namespace detail {
@@ -67,9 +54,13 @@ struct AllowedPair {
 class CollisionScene {
  public:
   /// Throws InputError for an allowed pair naming an unknown link, or a mesh with
-  /// no triangles.
-  CollisionScene(const RobotModel& model, const PlanningGroup& group,
-                 const std::vector<WorldObject>& objects, const CollisionOptions& options);
+  /// no triangles. `seed` drives the sampling of always- and never-touching pairs.
+  CollisionScene(const RobotModel& model, const PlanningGroup& group, const std::vector<WorldObject>& objects,
+                 const CollisionOptions& options, const CarriedPartGeometry& part = {}, std::uint64_t seed = 1);
+  /// The cell's scene: its robot, objects, planner.collision, carried part and seed.
+  explicit CollisionScene(const Cell& cell);
+  /// The cell's scene with other collision options.
+  CollisionScene(const Cell& cell, const CollisionOptions& options);
   ~CollisionScene();
   CollisionScene(CollisionScene&&) noexcept;
 
@@ -109,8 +100,5 @@ class CollisionChecker : public FeasibilityChecker {
   std::shared_ptr<const detail::SceneData> scene_;
   std::unique_ptr<detail::CheckerData> data_;
 };
-
-/// Collision options from a cell's planner settings.
-CollisionOptions collision_options(const Cell& cell);
 
 }  // namespace cellplan

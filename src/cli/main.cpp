@@ -453,7 +453,7 @@ int main(int argc, char** argv) {
       std::optional<cellplan::CollisionChecker> checker;
       const auto t_scene = std::chrono::steady_clock::now();
       if (cell.planner.collision_checking && cellplan::has_collision_geometry(cell)) {
-        scene.emplace(cell.robot, cell.group, cell.objects, cellplan::collision_options(cell));
+        scene.emplace(cell);
         checker.emplace(*scene);
       }
       const double scene_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_scene).count();

@@ -328,8 +328,14 @@ constexpr double kContactTolerance = 1e-5;  // m: within 10 µm of the clearance
 }  // namespace
 }  // namespace detail
 
-CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& group,
-                               const std::vector<WorldObject>& objects, const CollisionOptions& options) {
+CollisionScene::CollisionScene(const Cell& cell) : CollisionScene(cell, cell.planner.collision) {}
+
+CollisionScene::CollisionScene(const Cell& cell, const CollisionOptions& options)
+    : CollisionScene(cell.robot, cell.group, cell.objects, options,
+                     CarriedPartGeometry{cell.part_geometry, cell.group.tool_link, cell.part_name}, cell.planner.seed) {}
+
+CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& group, const std::vector<WorldObject>& objects,
+                               const CollisionOptions& options, const CarriedPartGeometry& part, std::uint64_t seed) {
   using namespace detail;
   auto data = std::make_shared<SceneData>();
   data->model = &model;
@@ -357,12 +363,12 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     b.geoms.push_back(make_geom(o.geometry, o.X_WO));
     data->bodies.push_back(std::move(b));
   }
-  const bool has_part = !options.part_geometry.empty() && options.part_link >= 0;
+  const bool has_part = !part.shapes.empty() && part.link >= 0;
   if (has_part) {
     Body b;
-    b.name = options.part_name;
-    b.link = options.part_link;
-    for (const Geometry& g : options.part_geometry) b.geoms.push_back(make_geom(g, g.X_LG));
+    b.name = part.name;
+    b.link = part.link;
+    for (const Geometry& g : part.shapes) b.geoms.push_back(make_geom(g, g.X_LG));
     data->part_body = static_cast<int>(data->bodies.size());
     data->bodies.push_back(std::move(b));
   }
@@ -375,7 +381,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     for (const WorldObject& o : objects) {
       if (o.name == name) return -2;
     }
-    if (has_part && name == options.part_name) return -3;
+    if (has_part && name == part.name) return -3;
     return -1;
   };
   std::set<std::pair<int, int>> skip;
@@ -431,9 +437,9 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     if (has_part) {
       for (int i = 0; i < robot_bodies; ++i) {
         const Body& A = data->bodies[static_cast<std::size_t>(i)];
-        if (object_allowed(i, options.part_name)) continue;  // listed as declared above
-        if (movable_joints_between(model, A.link, options.part_link) == 0) {
-          data->allowed.push_back({A.name, options.part_name, "holds the part"});
+        if (object_allowed(i, part.name)) continue;  // listed as declared above
+        if (movable_joints_between(model, A.link, part.link) == 0) {
+          data->allowed.push_back({A.name, part.name, "holds the part"});
           continue;
         }
         self.emplace_back(i, data->part_body);
@@ -444,7 +450,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
       CheckerData scratch(model);
       scratch.X_WG.resize(data->bodies.size());
       for (std::size_t b = 0; b < data->bodies.size(); ++b) scratch.X_WG[b].resize(data->bodies[b].geoms.size());
-      Rng rng(derive_seed(options.seed, 0xC0111DE));
+      Rng rng(derive_seed(seed, 0xC0111DE));
       Eigen::VectorXd q(group.dof());
       for (int s = 0; s < options.sampling; ++s) {
         for (int a = 0; a < group.dof(); ++a) {
@@ -661,19 +667,6 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
   }
   report.queries = static_cast<int>(data_->distance_queries - queries0);
   return report;
-}
-
-CollisionOptions collision_options(const Cell& cell) {
-  CollisionOptions o;
-  o.clearance = cell.planner.clearance;
-  o.self_collision = cell.planner.self_collision;
-  o.allowed = cell.planner.allowed_collisions;
-  o.skip_never_touching = cell.planner.skip_never_touching;
-  o.seed = cell.planner.seed;
-  o.part_geometry = cell.part_geometry;
-  o.part_link = cell.group.tool_link;
-  o.part_name = cell.part_name;
-  return o;
 }
 
 }  // namespace cellplan

@@ -104,7 +104,7 @@ void minimum_clearance(const Cell& cell, const Plan& plan, const MotionCheckResu
       collision.min_clearance_time = plan.timing->knot_of_support_point[k];
     }
   }
-  collision.min_clearance.collision = collision.min_clearance.distance <= cell.planner.clearance + 1e-5;
+  collision.min_clearance.collision = collision.min_clearance.distance <= cell.planner.collision.clearance + 1e-5;
 }
 
 std::vector<std::string> plan_warnings(const Cell& cell, const Plan& plan) {

@@ -93,7 +93,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   const PlannerOptions& opt = cell.planner;
   const bool deviation_insertion = deviation_insertion_enabled(cell);
   plan.collision.checked = checker != nullptr;
-  plan.collision.clearance = opt.clearance;
+  plan.collision.clearance = opt.collision.clearance;
 
   // ELMO and node feasibility.
   clock.time("elmo", [&] {

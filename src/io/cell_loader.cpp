@@ -731,7 +731,7 @@ class CellReader {
       }
       if (pl["dynamics"]) read_dynamics(pl["dynamics"], p.dynamics, n);
       if (pl["clearance"]) {
-        p.clearance = bounded(pl["clearance"], "planner.clearance", 0.0, 1.0);
+        p.collision.clearance = bounded(pl["clearance"], "planner.clearance", 0.0, 1.0);
       }
       if (pl["max_deviation"]) p.max_deviation = bounded(pl["max_deviation"], "planner.max_deviation", 1e-6, kMaxExtent);
       if (pl["max_orientation_deviation"]) {
@@ -864,10 +864,10 @@ class CellReader {
     check_keys(node, f, {"enabled", "self_collision", "allowed", "lazy_edges", "skip_never_touching"});
     PlannerOptions& p = cell.planner;
     if (node["enabled"]) p.collision_checking = boolean(node["enabled"], join(f, "enabled"));
-    if (node["self_collision"]) p.self_collision = boolean(node["self_collision"], join(f, "self_collision"));
+    if (node["self_collision"]) p.collision.self_collision = boolean(node["self_collision"], join(f, "self_collision"));
     if (node["lazy_edges"]) p.lazy_edges = boolean(node["lazy_edges"], join(f, "lazy_edges"));
     if (node["skip_never_touching"]) {
-      p.skip_never_touching = boolean(node["skip_never_touching"], join(f, "skip_never_touching"));
+      p.collision.skip_never_touching = boolean(node["skip_never_touching"], join(f, "skip_never_touching"));
     }
     if (node["allowed"]) {
       const YAML::Node a = node["allowed"];
@@ -889,7 +889,7 @@ class CellReader {
                  "unknown body '" + name + "' (bodies: " + list + ")");
           }
         }
-        p.allowed_collisions.emplace_back(x, y);
+        p.collision.allowed.emplace_back(x, y);
       }
     }
   }

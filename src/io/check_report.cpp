@@ -72,7 +72,7 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
       const ContactReport& c = plan.collision.min_clearance;
       v.reasons.push_back("the planned motion brings " + c.body_a + " and " + c.body_b + " within " +
                           fixed(c.distance * 1e3, 1) + " mm of each other, closer than the cell's clearance of " +
-                          fixed(cell.planner.clearance * 1e3, 1) + " mm");
+                          fixed(cell.planner.collision.clearance * 1e3, 1) + " mm");
     }
   } else if (v.reasons.empty()) {
     v.reasons.push_back("not planned");
@@ -143,7 +143,7 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
     if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
       out << ", minimum clearance " << fixed(plan.collision.min_clearance.distance * 1e3, 1) << " mm between "
           << plan.collision.min_clearance.body_a << " and " << plan.collision.min_clearance.body_b << " (the cell's clearance "
-          << fixed(cell.planner.clearance * 1e3, 1) << " mm)";
+          << fixed(cell.planner.collision.clearance * 1e3, 1) << " mm)";
     } else if (!plan.collision.checked) {
       out << ", collisions not checked";
     }
@@ -191,7 +191,7 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
   j["collision_checked"] = plan.collision.checked;
   j["min_clearance"] = plan.collision.checked ? closest_approach_to_json(plan.collision.min_clearance, plan.collision.min_clearance_time)
                                               : Json();
-  j["clearance_margin"] = cell.planner.clearance;
+  j["clearance_margin"] = cell.planner.collision.clearance;
   j["insertions"] = plan.insertions;
   return j;
 }

@@ -17,7 +17,7 @@ Plan plan_with_checks(const Cell& cell) {
   std::optional<CollisionScene> scene;
   std::optional<CollisionChecker> checker;
   if (cell.planner.collision_checking && has_collision_geometry(cell)) {
-    scene.emplace(cell.robot, cell.group, cell.objects, collision_options(cell));
+    scene.emplace(cell);
     checker.emplace(*scene);
   }
   Plan plan = plan_task(cell, checker ? &*checker : nullptr);
