@@ -56,6 +56,7 @@ add_library(cellplan_core
   src/core/support_points.cpp
   src/core/triangle_mesh.cpp
   src/core/ik_all_solutions.cpp
+  src/core/ik_solver.cpp
   src/core/configuration_graph.cpp
   src/core/polynomial.cpp
   src/core/trajectory.cpp

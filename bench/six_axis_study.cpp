@@ -35,8 +35,7 @@ int main(int argc, char** argv) {
                         << "\n  tool_link: tool0\n  ik: " << r.ik
                         << "\ntask:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n    - {x: 0.5, y: 0, z: 0.5, rpy: [3.14159, 0, 0]}\n";
     const Cell cell = load_cell(path);
-    PlanningGroup numeric = cell.group;
-    numeric.opw.reset();
+    const auto& opw = dynamic_cast<const OpwIkSolver&>(*cell.ik_solver);
     Rng rng(2026);
     long analytic = 0, matched = 0, near_limit_misses = 0;
     double t_analytic = 0, t_numeric = 0, t_opw = 0;
@@ -49,11 +48,11 @@ int main(int argc, char** argv) {
       target.R_WT = X.linear();
       Rng r1(static_cast<std::uint64_t>(t)), r2(static_cast<std::uint64_t>(t));
       auto t0 = std::chrono::steady_clock::now();
-      const auto raw = opw_inverse(*cell.group.opw, X);
+      const auto raw = opw_inverse(opw.parameters(), X);
       auto t1 = std::chrono::steady_clock::now();
-      const IkResult a = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
+      const IkResult a = opw.solve(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
       auto t2 = std::chrono::steady_clock::now();
-      const IkResult b = ik_all_solutions(cell.robot, numeric, target, cell.planner.ik, {}, r2);
+      const IkResult b = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r2);
       auto t3 = std::chrono::steady_clock::now();
       (void)raw;
       t_opw += std::chrono::duration<double, std::micro>(t1 - t0).count();

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -47,15 +48,22 @@ Eigen::VectorXd random_q(const Cell& cell, Rng& rng) {
   return q;
 }
 
+/// The OPW parameters the cell's solver uses (the loader verified them on the URDF).
+const OpwParameters& opw_of(const Cell& cell) {
+  const auto* solver = dynamic_cast<const OpwIkSolver*>(cell.ik_solver.get());
+  if (!solver) throw std::logic_error(cell.robot.name + ": ELMO's solver is " + cell.ik_solver->name() + ", not opw");
+  return solver->parameters();
+}
+
 TEST(Opw, ForwardOfEveryInverseSolutionIsThePoseOnTenThousandPoses) {
   for (const Cell& cell : robots()) {
-    ASSERT_TRUE(cell.group.opw);
+    ASSERT_EQ(cell.ik_solver->name(), "opw");
     Rng rng(17);
     int solutions = 0, original_found = 0;
     for (int t = 0; t < 10000; ++t) {
       const Eigen::VectorXd q = random_q(cell, rng);
       const Pose X = tool_pose(cell.robot, cell.group, q);
-      for (const OpwSolution& s : opw_inverse(*cell.group.opw, X)) {
+      for (const OpwSolution& s : opw_inverse(opw_of(cell), X)) {
         if (!s.valid) continue;
         ++solutions;
         const Eigen::VectorXd qs = Eigen::Map<const Eigen::VectorXd>(s.q.data(), 6);
@@ -76,8 +84,6 @@ TEST(Opw, ForwardOfEveryInverseSolutionIsThePoseOnTenThousandPoses) {
 // singularity): there the numeric search's recall is below 100 % (docs/six_axis.md).
 TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
   for (const Cell& cell : robots()) {
-    PlanningGroup numeric = cell.group;
-    numeric.opw.reset();
     Rng rng(23);
     int compared = 0, skipped = 0, solutions = 0;
     for (int t = 0; t < 40; ++t) {
@@ -87,7 +93,7 @@ TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
       target.p_WT = X.translation();
       target.R_WT = X.linear();
       Rng r1(static_cast<std::uint64_t>(t)), r2(static_cast<std::uint64_t>(t));
-      const IkResult analytic = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
+      const IkResult analytic = cell.ik_solver->solve(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
       bool skip = false;
       for (std::size_t i = 0; i < analytic.configurations.size(); ++i) {
         const Eigen::VectorXd& c = analytic.configurations[i].q;
@@ -101,7 +107,7 @@ TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
         continue;
       }
       ++compared;
-      const IkResult num = ik_all_solutions(cell.robot, numeric, target, cell.planner.ik, {}, r2);
+      const IkResult num = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r2);  // the numeric search
       for (const Configuration& c : analytic.configurations) {
         ++solutions;
         bool found = false;
@@ -122,7 +128,7 @@ TEST(Opw, WristSingularPosesAreFlaggedAndStillExact) {
       q[4] = 0.0;  // θ5 = 0: the axes of joints 4 and 6 line up
       const Pose X = tool_pose(cell.robot, cell.group, q);
       bool flagged = false;
-      for (const OpwSolution& s : opw_inverse(*cell.group.opw, X)) {
+      for (const OpwSolution& s : opw_inverse(opw_of(cell), X)) {
         if (!s.valid) continue;
         flagged |= s.wrist_singular;
         EXPECT_LT((tool_pose(cell.robot, cell.group, Eigen::Map<const Eigen::VectorXd>(s.q.data(), 6)).matrix() - X.matrix())
@@ -159,8 +165,8 @@ TEST(Opw, ParametersAreDerivedFromTheUrdf) {
   const char* urdfs[] = {"kuka_kr6_r700_sixx.urdf", "abb_irb2400.urdf"};
   for (int r = 0; r < 2; ++r) {
     const Cell cell = load_text("derived" + std::to_string(r) + ".yaml", robot_cell(urdfs[r], "{solver: opw}"));
-    ASSERT_TRUE(cell.group.opw) << urdfs[r];
-    const OpwParameters& d = *cell.group.opw;
+    ASSERT_EQ(cell.ik_solver->name(), "opw") << urdfs[r];
+    const OpwParameters& d = opw_of(cell);
     Rng rng(5);
     for (int t = 0; t < 500; ++t) {
       const Eigen::VectorXd q = random_q(cell, rng);
@@ -168,7 +174,7 @@ TEST(Opw, ParametersAreDerivedFromTheUrdf) {
     }
     // The search prefers positive signs and zero offsets, and so lands on the published
     // parameterisation of both arms.
-    const OpwParameters& h = *given[static_cast<std::size_t>(r)].group.opw;
+    const OpwParameters& h = opw_of(given[static_cast<std::size_t>(r)]);
     const double dl[] = {d.a1, d.a2, d.b, d.c1, d.c2, d.c3, d.c4}, hl[] = {h.a1, h.a2, h.b, h.c1, h.c2, h.c3, h.c4};
     for (int i = 0; i < 7; ++i) EXPECT_NEAR(dl[i], hl[i], 1e-9) << urdfs[r] << " length " << i;
     for (std::size_t i = 0; i < 6; ++i) {
@@ -233,7 +239,7 @@ TEST(FreeAxis, SamplingTheToolRotationYieldsAPlanWhereAFixedOneHasNone) {
 
 TEST(MachineTending, Kr6CellIsPlannedEndToEndAndCollisionFree) {
   const Cell cell = load_cell(testing::source_path("cells/kr6_pick_place.yaml"));
-  ASSERT_TRUE(cell.group.opw);
+  ASSERT_EQ(cell.ik_solver->name(), "opw");
   ASSERT_TRUE(cell.pick_and_place);
   const CollisionScene scene(cell);
   CollisionChecker checker(scene);

@@ -77,7 +77,7 @@ std::string write(const std::string& name, const std::string& text) {
 
 TEST(UrKinematics, TheUr5eUrdfIsTheDenavitHartenbergChainAndElmoFindsEveryConfiguration) {
   const Cell cell = load_cell(write("ur5e.yaml", ur5e_cell()));
-  ASSERT_TRUE(cell.group.ur.has_value());
+  ASSERT_EQ(cell.ik_solver->name(), "ur");
   ASSERT_TRUE(cell.group.mounted) << "the tool's TCP is the guided frame";
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-M_PI, M_PI);
@@ -115,7 +115,7 @@ TEST(UrKinematics, TheSameSolutionSetsAsTheNumericElmo) {
   analytic.group.limits = JointLimits(analytic.group.limits.names(), -turn, turn, analytic.group.limits.velocity(),
                                       analytic.group.limits.effort());
   Cell numeric = analytic;
-  numeric.group.ur.reset();
+  numeric.ik_solver = numeric_ik_solver();
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-2.8, 2.8);
   IkOptions options = analytic.planner.ik;
@@ -130,8 +130,8 @@ TEST(UrKinematics, TheSameSolutionSetsAsTheNumericElmo) {
     target.p_WT = X.translation();
     target.R_WT = X.linear();
     Rng ra(1), rb(1);
-    const IkResult a = ik_all_solutions(analytic.robot, analytic.group, target, options, {}, ra);
-    const IkResult b = ik_all_solutions(numeric.robot, numeric.group, target, options, {}, rb);
+    const IkResult a = analytic.ik_solver->solve(analytic.robot, analytic.group, target, options, {}, ra);
+    const IkResult b = numeric.ik_solver->solve(numeric.robot, numeric.group, target, options, {}, rb);
     ASSERT_FALSE(a.configurations.empty());
     ASSERT_EQ(a.configurations.size(), b.configurations.size()) << "trial " << trial;
     for (std::size_t j = 0; j < a.configurations.size(); ++j) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,6 +18,7 @@
 #include "cellplan/configuration_graph.h"
 #include "cellplan/dynamics.h"
 #include "cellplan/ik_all_solutions.h"
+#include "cellplan/ik_solver.h"
 #include "cellplan/robot_model.h"
 #include "cellplan/support_points.h"
 #include "cellplan/time_scaling.h"
@@ -130,6 +132,9 @@ struct Cell {
   std::string file;  ///< the cell file, for messages
   RobotModel robot;
   PlanningGroup group;
+  /// ELMO's solver for this robot (robot.ik): numeric, or a closed form whose parameters
+  /// the loader verified against the URDF. Immutable; copies of the cell share it.
+  std::shared_ptr<const IkSolver> ik_solver = numeric_ik_solver();
   std::string urdf_path;
   Pose base_pose = Pose::Identity();   ///< robot.pose: the URDF root link in the world
   std::optional<ToolDescription> tool;  ///< the cell's tool (its TCP is the guided frame)

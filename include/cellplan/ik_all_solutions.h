@@ -15,6 +15,7 @@
 // back as a sample: the distinct points the starts converged to.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -59,11 +60,18 @@ struct IkResult {
   int iterations = 0;
 };
 
-/// ELMO for one target. `seeds` (may be empty) are tried first. Deterministic
-/// for a given rng state.
+/// ELMO's numeric search for one target, on any chain. `seeds` (may be empty) are tried
+/// first. Deterministic for a given rng state. (ik_solver.h chooses between it and the
+/// closed forms.)
 IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
                           const PoseTarget& target, const IkOptions& options,
                           const std::vector<Eigen::VectorXd>& seeds, Rng& rng);
+
+/// ELMO from a closed form's eight branches (OPW or UR) at an oriented target: each
+/// valid branch brought into the joint ranges' canonical window and kept if within the
+/// limits and on the target, then its 2π copies, sorted as ik_all_solutions sorts.
+IkResult closed_form_solutions(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
+                               const IkOptions& options, const std::array<OpwSolution, 8>& branches);
 
 /// F(q) of (1.9) for a target.
 double goal_function(const RobotModel& model, const PlanningGroup& group,

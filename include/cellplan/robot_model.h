@@ -102,12 +102,6 @@ struct PlanningGroup {
   /// Compiled closed-form kinematics of this group, when selected (verified against
   /// the generic code by the cell loader); tool_pose_and_jacobian then uses it.
   const GeneratedKinematics* generated = nullptr;
-  /// OPW parameters of a six-axis arm whose tool link is the OPW flange (verified
-  /// against the URDF by the cell loader): ELMO then uses the analytic solver.
-  std::optional<OpwParameters> opw;
-  /// Denavit–Hartenberg parameters of a Universal Robots arm whose tool link is its
-  /// flange (verified likewise): ELMO then uses the UR closed form.
-  std::optional<UrParameters> ur;
   std::vector<int> chain_joints;  ///< joint indices from root to tool (fixed included)
   std::vector<int> q_indices;     ///< model q index of each group coordinate
   std::vector<std::string> joint_names;

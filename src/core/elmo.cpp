@@ -14,7 +14,7 @@ namespace cellplan {
 
 IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
   if (cell.free_axis_angles.empty() || !target.R_WT) {
-    return ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, seeds, rng);
+    return cell.ik_solver->solve(cell.robot, cell.group, target, cell.planner.ik, seeds, rng);
   }
   // The configuration manifold along the free rotation about the tool's z axis, sampled.
   IkResult all;
@@ -22,7 +22,7 @@ IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vec
   for (double angle : cell.free_axis_angles) {
     PoseTarget t = target;
     t.R_WT = *target.R_WT * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    IkResult r = ik_all_solutions(cell.robot, cell.group, t, cell.planner.ik, seeds, rng);
+    IkResult r = cell.ik_solver->solve(cell.robot, cell.group, t, cell.planner.ik, seeds, rng);
     all.local_searches += r.local_searches;
     all.iterations += r.iterations;
     if (r.best_residual < all.best_residual) {
@@ -63,9 +63,9 @@ namespace {
 /// continuation, or when the analytic solver answers every point (it takes no seeds).
 bool points_independent(const Cell& cell) {
   if (!cell.planner.continuation) return true;
-  if ((!cell.group.opw && !cell.group.ur) || !cell.planner.ik.respect_joint_limits) return false;
-  return std::all_of(cell.support_points.begin(), cell.support_points.end(),
-                     [](const SupportPoint& p) { return p.target.R_WT.has_value(); });
+  return std::all_of(cell.support_points.begin(), cell.support_points.end(), [&](const SupportPoint& p) {
+    return cell.ik_solver->closed_form_for(p.target, cell.planner.ik);
+  });
 }
 
 }  // namespace

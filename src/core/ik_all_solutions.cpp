@@ -277,6 +277,51 @@ double goal_function(const RobotModel& model, const PlanningGroup& group,
   return detail::residual(model, group, target, q, r, nullptr, J);
 }
 
+IkResult closed_form_solutions(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
+                               const IkOptions& options, const std::array<OpwSolution, 8>& branches) {
+  using namespace detail;
+  const auto coords = make_coordinates(model, group, options.respect_joint_limits);
+  const int n = group.dof();
+  IkResult result;
+  result.best_residual = HUGE_VAL;
+  std::vector<Configuration> found;  // canonical representatives (one 2π window)
+  // Each branch brought into the canonical window of the joint ranges (copies follow
+  // below) and kept if within the limits.
+  for (const OpwSolution& sol : branches) {
+    ++result.local_searches;
+    if (!sol.valid) continue;
+    Eigen::VectorXd qa = Eigen::Map<const Eigen::VectorXd>(sol.q.data(), 6);
+    project(coords, qa);
+    bool inside = true;
+    for (int a = 0; a < n; ++a) {
+      inside &= qa[a] >= group.limits.lower()[a] - 1e-12 && qa[a] <= group.limits.upper()[a] + 1e-12;
+    }
+    const double F = goal_function(model, group, target, qa);
+    if (F < result.best_residual) {
+      result.best_residual = F;
+      result.best_q = qa;
+    }
+    if (!inside || !(F < 1e-16)) continue;
+    bool dup = false;
+    for (const Configuration& c : found) dup |= distance(coords, qa, c.q, true) < options.duplicate_tolerance;
+    if (dup) continue;
+    Configuration c;
+    c.q = qa;
+    c.residual = F;
+    c.singular = sol.wrist_singular;
+    found.push_back(c);
+  }
+  for (Configuration& c : found) {
+    const bool wrist = c.singular;
+    flag_singularity(model, group, false, options.singular_tolerance, c);
+    c.singular = c.singular || wrist;
+    add_copies(coords, c, result.configurations);
+  }
+  std::sort(result.configurations.begin(), result.configurations.end(),
+            [](const Configuration& a, const Configuration& b) { return lexicographic_less(a.q, b.q); });
+  return result;
+}
+
 IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
                           const PoseTarget& target, const IkOptions& options,
                           const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
@@ -308,55 +353,6 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     c.residual = F;
     found.push_back(c);
   };
-
-  if ((group.opw || group.ur) && target.R_WT && options.respect_joint_limits) {
-    // The analytic path: all 8 branches (OPW or UR), each brought into the canonical
-    // window of the joint ranges (copies follow below) and kept if within the limits.
-    Pose X = Pose::Identity();
-    X.linear() = *target.R_WT;
-    X.translation() = target.p_WT;
-    if (group.mounted) X = group.X_WB.inverse(Eigen::Isometry) * X * group.X_FT.inverse(Eigen::Isometry);  // the flange in the base
-    std::array<OpwSolution, 8> branches{};
-    if (group.opw) {
-      branches = opw_inverse(*group.opw, X);
-    } else {
-      const std::array<UrSolution, 8> ur = ur_inverse(*group.ur, X);
-      for (std::size_t b = 0; b < 8; ++b) branches[b] = OpwSolution{ur[b].q, ur[b].valid, ur[b].wrist_singular};
-    }
-    for (const OpwSolution& sol : branches) {
-      ++result.local_searches;
-      if (!sol.valid) continue;
-      Eigen::VectorXd qa = Eigen::Map<const Eigen::VectorXd>(sol.q.data(), 6);
-      project(coords, qa);
-      bool inside = true;
-      for (int a = 0; a < n; ++a) {
-        inside &= qa[a] >= group.limits.lower()[a] - 1e-12 && qa[a] <= group.limits.upper()[a] + 1e-12;
-      }
-      const double F = goal_function(model, group, target, qa);
-      if (F < result.best_residual) {
-        result.best_residual = F;
-        result.best_q = qa;
-      }
-      if (!inside || !(F < 1e-16)) continue;
-      bool dup = false;
-      for (const Configuration& c : found) dup |= distance(coords, qa, c.q, true) < options.duplicate_tolerance;
-      if (dup) continue;
-      Configuration c;
-      c.q = qa;
-      c.residual = F;
-      c.singular = sol.wrist_singular;
-      found.push_back(c);
-    }
-    for (Configuration& c : found) {
-      const bool wrist = c.singular;
-      flag_singularity(model, group, false, options.singular_tolerance, c);
-      c.singular = c.singular || wrist;
-      add_copies(coords, c, result.configurations);
-    }
-    std::sort(result.configurations.begin(), result.configurations.end(),
-              [](const Configuration& a, const Configuration& b) { return lexicographic_less(a.q, b.q); });
-    return result;
-  }
 
   for (const Eigen::VectorXd& s : seeds) run(s);
 

@@ -456,8 +456,6 @@ class CellReader {
       int guided = cell.group.tool_link;
       if (tool) guided = attach_tool(cell.robot, *tool);
       PlanningGroup placed = *make_planning_group(cell.robot, cell.robot.links[static_cast<std::size_t>(guided)].name);
-      placed.opw = cell.group.opw;
-      placed.ur = cell.group.ur;
       placed.flange_link = cell.group.tool_link;
       placed.X_WB = X_WB;
       placed.X_FT = tool ? tool->X_FT : Pose::Identity();
@@ -1011,7 +1009,7 @@ class CellReader {
     if (p.a2 == 0 || p.a3 == 0 || p.d6 == 0) fail(node, f, "a2, a3 and d6 must not be zero");
     // Within one turn: the limits of a UR joint span two.
     check_against_urdf(node, cell, "UR", 4243, true, [&](const Eigen::VectorXd& q) { return ur_forward(p, q.data()); });
-    cell.group.ur = p;
+    cell.ik_solver = std::make_shared<UrIkSolver>(p);
   }
 
   /// robot.ik: {solver: numeric}, {solver: opw} (parameters derived from the URDF),
@@ -1030,8 +1028,9 @@ class CellReader {
     if (std::none_of(std::begin(keys), std::end(keys), [&](const char* k) { return bool(node[k]); })) {
       // No parameters given: read them off the URDF.
       std::string why;
-      cell.group.opw = derive_opw_parameters(cell.robot, cell.group, &why);
-      if (!cell.group.opw) fail(node, f, "cannot derive OPW parameters of '" + cell.robot.name + "': " + why);
+      const std::optional<OpwParameters> derived = derive_opw_parameters(cell.robot, cell.group, &why);
+      if (!derived) fail(node, f, "cannot derive OPW parameters of '" + cell.robot.name + "': " + why);
+      cell.ik_solver = std::make_shared<OpwIkSolver>(*derived);
       return;
     }
     OpwParameters p;
@@ -1054,7 +1053,7 @@ class CellReader {
       }
     }
     check_against_urdf(node, cell, "OPW", 4242, false, [&](const Eigen::VectorXd& q) { return opw_forward(p, q.data()); });
-    cell.group.opw = p;
+    cell.ik_solver = std::make_shared<OpwIkSolver>(p);
   }
 
   /// `generated`: the compiled closed-form kinematics, checked against the generic

@@ -85,16 +85,16 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
   std::ostringstream out;
   out << std::fixed << std::setprecision(4);
   out << "cell " << cell.name << " (" << cell.file << ")\n";
-  if (cell.group.opw) {  // what ELMO solves with; derived ones are worth seeing
-    const OpwParameters& o = *cell.group.opw;
+  if (const auto* opw = dynamic_cast<const OpwIkSolver*>(cell.ik_solver.get())) {  // what ELMO solves with; derived ones are worth seeing
+    const OpwParameters& o = opw->parameters();
     out << "inverse kinematics: analytic OPW, a1 " << o.a1 << ", a2 " << o.a2 << ", b " << o.b << ", c1 " << o.c1 << ", c2 "
         << o.c2 << ", c3 " << o.c3 << ", c4 " << o.c4 << " m; offsets [";
     for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << o.offsets[i];
     out << "] rad; signs [";
     for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << static_cast<int>(o.signs[i]);
     out << "]\n";
-  } else if (cell.group.ur) {
-    const UrParameters& u = *cell.group.ur;
+  } else if (const auto* ur = dynamic_cast<const UrIkSolver*>(cell.ik_solver.get())) {
+    const UrParameters& u = ur->parameters();
     out << "inverse kinematics: analytic UR, d1 " << u.d1 << ", a2 " << u.a2 << ", a3 " << u.a3 << ", d4 " << u.d4 << ", d5 "
         << u.d5 << ", d6 " << u.d6 << " m\n";
   } else {
