@@ -60,7 +60,7 @@ TEST(Proposal, ProposedCurveIsCollisionFreeAndReachableAndTheTimedMotionToo) {
   EXPECT_GT(plan.stretches[1].support_points, 3);
   int proposed = 0;
   for (const SupportPointResult& p : plan.points) {
-    if (!p.point.proposed) continue;
+    if (p.point.curve != CurveKind::kTraced) continue;
     proposed += p.point.inserted ? 0 : 1;  // points inserted on the trace are proposed too
     // Reachable, with a collision-free configuration, and exactly on the proposed trace.
     ASSERT_FALSE(p.ik.configurations.empty()) << p.point.label;
@@ -277,7 +277,7 @@ TEST(Proposal, ABlockedPointCurveGetsADetour) {
   EXPECT_FALSE(plan.stretches[2].proposed);
   std::size_t given = 0;
   for (const SupportPointResult& p : plan.points) {
-    if (p.point.proposed || p.point.inserted) continue;
+    if (p.point.curve == CurveKind::kTraced || p.point.inserted) continue;
     ASSERT_LT(given, cell.support_points.size());
     EXPECT_EQ(p.point.target.p_WT, cell.support_points[given].target.p_WT) << p.point.label;  // kept, bit for bit
     ++given;

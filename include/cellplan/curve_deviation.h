@@ -11,7 +11,7 @@
 namespace cellplan {
 
 /// The point of C at s ∈ [0, 1] between support points a and b: the interpolation of
-/// their task coordinates, or, on a proposed stretch, the guided frame's pose along the
+/// their task coordinates, or, where C is traced (traced_between), the guided frame's pose along the
 /// straight joint-space segment between their trace configurations.
 PoseTarget curve_target(const Cell& cell, const SupportPoint& a, const SupportPoint& b, double s);
 

@@ -40,14 +40,20 @@ struct TaskPoint {
 enum class GripperAction { kNone, kGrasp, kRelease };
 const char* to_string(GripperAction action);  ///< "close", "open", "none"
 
+/// What C is between two support points: the task's curve, interpolated in task
+/// coordinates between the given points, or the trace of a joint path — the guided
+/// frame's pose along a path in joint space (a detour proposed around an obstacle).
+enum class CurveKind { kGiven, kTraced };
+
 struct SupportPoint {
   double lambda = 0.0;  ///< curve parameter in [0, 1]; given points at k/M
   TaskPoint point;
   PoseTarget target;
   bool inserted = false;  ///< inserted by the planner where the motion left C or collided
-  bool proposed = false;  ///< on a support curve proposed by OMPL
-  /// On a proposed stretch (and at its ends): the configuration of OMPL's joint path
-  /// at this point. C there is the guided frame's trace of the joint path.
+  /// kTraced: inside a traced stretch of C (a proposed detour's points, and the points
+  /// inserted between them); plan.json calls such points "proposed".
+  CurveKind curve = CurveKind::kGiven;
+  /// Inside a traced stretch and at its ends: the joint path's configuration here.
   std::optional<Eigen::VectorXd> trace_q;
   std::string label;      ///< "P1", "P2", ... or the cell's label; "I1", ... inserted; "C1.1", ... proposed
   /// A pick (grasp) or place (release) with a gripper or a part: the motion comes to
@@ -62,6 +68,10 @@ struct SupportPoint {
   /// it instead of every solution of the pose, so the loop closes in joint space.
   std::optional<Eigen::VectorXd> pinned_q;
 };
+
+/// Whether C between consecutive points a and b is the trace of a joint path: one of them
+/// lies inside a traced stretch and both carry the path's configuration.
+bool traced_between(const SupportPoint& a, const SupportPoint& b);
 
 /// The point d metres behind p along the hand's approach axis z_T (the pose from
 /// which the hand moves d along its axis into p), in the task's coordinates.

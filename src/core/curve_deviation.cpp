@@ -17,8 +17,7 @@ double rotation_angle(const Eigen::Matrix3d& R) {
 }  // namespace
 
 PoseTarget curve_target(const Cell& cell, const SupportPoint& a, const SupportPoint& b, double s) {
-  if ((a.proposed || b.proposed) && a.trace_q && b.trace_q) {
-    // A proposed stretch of C is the guided frame's trace of OMPL's joint path.
+  if (traced_between(a, b)) {  // the guided frame's pose along the joint path
     const Pose X = tool_pose(cell.robot, cell.group, (1 - s) * *a.trace_q + s * *b.trace_q);
     PoseTarget t;
     t.p_WT = X.translation();

@@ -17,13 +17,13 @@ void insert_support_point(const Cell& cell, Plan& plan, int k, FeasibilityChecke
   SupportPoint mid;
   mid.lambda = 0.5 * (a.lambda + b.lambda);
   mid.target = curve_target(cell, a, b, 0.5);
-  if ((a.proposed || b.proposed) && a.trace_q && b.trace_q) {
+  if (traced_between(a, b)) {
     mid.trace_q = 0.5 * (*a.trace_q + *b.trace_q);
     Pose X = Pose::Identity();
     X.translation() = mid.target.p_WT;
     if (mid.target.R_WT) X.linear() = *mid.target.R_WT;
     mid.point = task_point_of(cell.coordinates, cell.orientation, X);
-    mid.proposed = true;  // on the proposed trace
+    mid.curve = CurveKind::kTraced;  // on the trace
   } else {
     mid.point = interpolate(a.point, b.point, 0.5);
   }

@@ -104,4 +104,8 @@ TaskPoint interpolate(const TaskPoint& a, const TaskPoint& b, double s) {
   return p;
 }
 
+bool traced_between(const SupportPoint& a, const SupportPoint& b) {
+  return (a.curve == CurveKind::kTraced || b.curve == CurveKind::kTraced) && a.trace_q && b.trace_q;
+}
+
 }  // namespace cellplan

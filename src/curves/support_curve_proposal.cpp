@@ -279,7 +279,7 @@ std::vector<SupportPoint> support_points_along(const Cell& cell, const std::vect
     sp.point = task_point_of(cell.coordinates, cell.orientation, X);
     sp.target.p_WT = X.translation();
     if (cell.orientation != TaskOrientation::kNone) sp.target.R_WT = X.linear();  // exactly the trace's pose
-    sp.proposed = true;
+    sp.curve = CurveKind::kTraced;
     sp.trace_q = emitted[i].q;
     sp.label = label_prefix + std::to_string(i + 1);
     out.push_back(std::move(sp));

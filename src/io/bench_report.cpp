@@ -41,7 +41,7 @@ BenchReport bench_report(const std::string& cell_name, const std::vector<Plan>& 
   r.support_points = static_cast<int>(p.points.size());
   for (const SupportPointResult& s : p.points) {
     r.inserted += s.point.inserted ? 1 : 0;
-    r.proposed += s.point.proposed && !s.point.inserted ? 1 : 0;
+    r.proposed += s.point.curve == CurveKind::kTraced && !s.point.inserted ? 1 : 0;
     r.configurations += static_cast<int>(s.ik.configurations.size());
   }
   r.edges = p.collision.edges_in_graph;

@@ -103,7 +103,7 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
   out << "\n";
   out << "given pose      x [m]     y [m]     z [m]   roll [deg] pitch [deg]  yaw [deg]\n";
   for (const SupportPointResult& p : plan.points) {
-    if (p.point.inserted || p.point.proposed) continue;
+    if (p.point.inserted || p.point.curve == CurveKind::kTraced) continue;
     const Eigen::Vector3d& x = p.point.target.p_WT;
     out << std::left << std::setw(12) << p.point.label << std::right << std::setw(10) << x.x() << std::setw(10) << x.y()
         << std::setw(10) << x.z();

@@ -92,7 +92,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       p["rotation"] = R;
     }
     p["inserted"] = r.point.inserted;
-    p["proposed"] = r.point.proposed;
+    p["proposed"] = r.point.curve == CurveKind::kTraced;
     Json configs = Json::array();
     Json singular = Json::array();
     for (const Configuration& c : r.ik.configurations) {
@@ -411,7 +411,7 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
         << " lambda " << r.point.lambda << "  " << r.ik.configurations.size()
         << " configuration(s)";
     if (r.point.inserted) out << "  (inserted)";
-    if (r.point.proposed) out << "  (proposed)";
+    if (r.point.curve == CurveKind::kTraced) out << "  (proposed)";
     if (r.diagnosis) out << "  UNREACHABLE: " << r.diagnosis->message;
     out << "\n";
     // Bounded: the first 16 configurations and the planned one (a free tool axis gives

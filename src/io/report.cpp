@@ -151,7 +151,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
     Json o = Json::object();
     o["label"] = p.point.label;
     o["lambda"] = p.point.lambda;
-    o["kind"] = p.point.inserted ? "inserted" : p.point.proposed ? "proposed" : "given";
+    o["kind"] = p.point.inserted ? "inserted" : p.point.curve == CurveKind::kTraced ? "proposed" : "given";
     o["position"] = Json(Eigen::VectorXd(p.point.target.p_WT));
     o["reachable"] = !p.diagnosis.has_value();
     o["unreachable"] = p.diagnosis ? Json(*p.diagnosis) : Json();
