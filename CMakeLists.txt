@@ -177,6 +177,7 @@ cellplan_warnings(cellplan_symbolic)
 # ---- pipeline: a cell planned as the CLI plans it (collision scene, proposals) --
 add_library(cellplan_pipeline
   src/pipeline/pipeline.cpp
+  src/pipeline/pick_and_place.cpp
 )
 add_library(cellplan::pipeline ALIAS cellplan_pipeline)
 target_compile_features(cellplan_pipeline PUBLIC cxx_std_17)

@@ -10,7 +10,7 @@ target_compile_definitions(cellplan_collision_bench PRIVATE CELLPLAN_SOURCE_DIR=
 cellplan_warnings(cellplan_collision_bench)
 
 add_executable(compare_pick_place compare_pick_place.cpp)
-target_link_libraries(compare_pick_place PRIVATE cellplan_io cellplan_collision cellplan_curves)
+target_link_libraries(compare_pick_place PRIVATE cellplan_io cellplan_pipeline)
 target_compile_definitions(compare_pick_place PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(compare_pick_place)
 
@@ -34,7 +34,7 @@ cellplan_warnings(six_axis_study)
 # docs/timing.md), the peers are compared too.
 set(CELLPLAN_PEERS_PREFIX "" CACHE PATH "Install prefix of TOPP-RA, Ruckig and TOTG for bench/timing_compare")
 add_executable(timing_compare timing_compare.cpp)
-target_link_libraries(timing_compare PRIVATE cellplan_io cellplan_collision cellplan_curves)
+target_link_libraries(timing_compare PRIVATE cellplan_io cellplan_pipeline)
 target_compile_definitions(timing_compare PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(timing_compare)
 if(CELLPLAN_PEERS_PREFIX)

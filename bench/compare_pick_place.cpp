@@ -32,6 +32,7 @@
 #include "cellplan/collision_scene.h"
 #include "cellplan/json.h"
 #include "cellplan/planner.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/time_scaling.h"
 #include "cellplan/timing.h"

@@ -29,6 +29,7 @@
 #include "cellplan/json.h"
 #include "cellplan/planner.h"
 #include "cellplan/random.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/time_optimal.h"
 #include "cellplan/time_scaling.h"

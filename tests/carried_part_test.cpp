@@ -16,6 +16,7 @@
 #include "cellplan/error.h"
 #include "cellplan/holding.h"
 #include "cellplan/planner.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "test_support.h"
 

@@ -21,6 +21,7 @@
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/plan_output.h"
 #include "cellplan/random.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "cellplan/candidates.h"
 #include "cellplan/timing.h"

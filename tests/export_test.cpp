@@ -19,6 +19,7 @@
 #include "cellplan/plan_output.h"
 #include "cellplan/candidates.h"
 #include "cellplan/planner.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "test_support.h"
 

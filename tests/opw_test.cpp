@@ -13,6 +13,7 @@
 #include "cellplan/collision_scene.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "test_support.h"
 

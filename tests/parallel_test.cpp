@@ -11,6 +11,7 @@
 #include "cellplan/cell_loader.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/plan_output.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "test_support.h"
 

@@ -1,5 +1,6 @@
 // OMPL's support-curve proposals for pick-and-place tasks.
 #include "cellplan/elmo.h"
+#include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 
 #include <fstream>

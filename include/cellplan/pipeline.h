@@ -5,9 +5,18 @@
 // a program built against the installed package.
 #pragma once
 
+#include "cellplan/feasibility.h"
 #include "cellplan/planner.h"
 
 namespace cellplan {
+
+/// The pick-and-place flow (src/pipeline/pick_and_place.cpp): each stretch between given poses
+/// is first planned along its straight curve; where that is infeasible OMPL proposes
+/// a curve; then the assembled curve is planned. Point-list tasks are planned as
+/// plan_cell does; when no collision-free sequence follows the given curve, its
+/// blocked stretches get proposals the same way (the given points are kept).
+/// `plan.stretches` records what happened per stretch.
+Plan plan_task(const Cell& cell, FeasibilityChecker* checker);
 
 /// Whether the robot's links or the cell's objects have collision geometry.
 bool has_collision_geometry(const Cell& cell);

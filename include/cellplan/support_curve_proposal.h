@@ -56,12 +56,4 @@ std::vector<SupportPoint> support_points_along(const Cell& cell, const std::vect
                                                double spacing, double lambda_from, double lambda_to,
                                                const std::string& label_prefix);
 
-/// The whole pipeline for a pick-and-place task: each stretch between given poses
-/// is first planned along its straight curve; where that is infeasible OMPL proposes
-/// a curve; then the assembled curve is planned. Point-list tasks are planned as
-/// plan_cell does; when no collision-free sequence follows the given curve, its
-/// blocked stretches get proposals the same way (the given points are kept).
-/// `plan.stretches` records what happened per stretch.
-Plan plan_task(const Cell& cell, FeasibilityChecker* checker);
-
 }  // namespace cellplan

@@ -1,0 +1,229 @@
+// The pick-and-place flow above core, collision and curves: each stretch between given
+// poses planned along its own curve, OMPL's proposals where it is blocked (several,
+// timed, the fastest kept), then the assembled curve planned by plan_cell.
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cellplan/detail/cpu_clock.h"
+#include "cellplan/holding.h"
+#include "cellplan/parallel.h"
+#include "cellplan/pipeline.h"
+#include "cellplan/random.h"
+#include "cellplan/support_curve_proposal.h"
+
+namespace cellplan {
+
+namespace {
+
+/// Each stretch between consecutive given points planned along its own curve; where that
+/// is blocked, OMPL proposes one (K proposals, the fastest kept); then the assembled
+/// curve is planned.
+Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const double cpu0 = detail::process_cpu_ms();
+  const std::vector<SupportPoint>& given = cell.support_points;
+  std::vector<SupportPoint> assembled{given.front()};
+  std::vector<StretchReport> stretches;
+  double proposal_ms = 0, proposal_cpu_ms = 0;
+  // The configuration the chain of stretches has reached at given[k]: each stretch
+  // starts where the previous one ended, so a proposed curve follows the arm's branch.
+  std::optional<Eigen::VectorXd> current = cell.start;
+  for (std::size_t k = 0; k + 1 < given.size(); ++k) {
+    StretchReport report;
+    report.from = given[k].label;
+    report.to = given[k + 1].label;
+    Cell sub = cell;
+    sub.support_points = {given[k], given[k + 1]};
+    sub.start = current;
+    sub.planner.selection = Selection::kProxy;  // only feasibility matters here: time one sequence
+    // A straight curve that needs many inserted points to get past an obstacle is not
+    // the curve to follow: after a few, OMPL proposes one.
+    sub.planner.max_insertions = std::min(sub.planner.max_insertions, 4);
+    const Plan direct = plan_cell(sub, checker);
+    if (direct.status == PlanStatus::kUnreachable) return direct;
+    if (direct.status == PlanStatus::kSuccess) {
+      const int last = direct.graph.num_layers() - 1;
+      current = Eigen::Map<const Eigen::VectorXd>(direct.graph.config(last, direct.path.sequence.back()), direct.graph.dof);
+      report.length = (given[k + 1].target.p_WT - given[k].target.p_WT).norm();
+      assembled.push_back(given[k + 1]);
+      stretches.push_back(report);
+      continue;
+    }
+    // The straight curve is blocked: ask OMPL, between the free configurations.
+    std::vector<Eigen::VectorXd> starts, goals;
+    for (int side : {0, 1}) {
+      const SupportPointResult& p = direct.points[side == 0 ? 0 : direct.points.size() - 1];
+      for (std::size_t j = 0; j < p.ik.configurations.size(); ++j) {
+        if (!collision_free(p, j)) continue;
+        (side == 0 ? starts : goals).push_back(p.ik.configurations[j].q);
+      }
+    }
+    if (current && !starts.empty()) {
+      // Start from the free configuration nearest to where the chain is.
+      std::size_t best = 0;
+      for (std::size_t j = 1; j < starts.size(); ++j) {
+        if ((starts[j] - *current).squaredNorm() < (starts[best] - *current).squaredNorm()) best = j;
+      }
+      starts = {starts[best]};
+    }
+    if (starts.empty() || goals.empty()) return direct;  // its diagnosis names the blocked point
+    // The part in the hand on this stretch, allowed to touch its support where the
+    // stretch leaves the pick or reaches the place.
+    Holding holding;
+    holding.part = given[k].carrying;
+    if (holding.part) {
+      if (given[k].action == GripperAction::kGrasp) {
+        for (const Eigen::VectorXd& q : starts) allow_support(*checker, q, holding);
+      }
+      if (given[k + 1].action == GripperAction::kRelease) {
+        for (const Eigen::VectorXd& q : goals) allow_support(*checker, q, holding);
+      }
+    }
+    // K proposals (planner.proposal.count), each from its own seed (the first from the
+    // cell's, so one proposal is the single-proposal plan); with more than one, each
+    // stretch curve is planned and timed, and the fastest collision-free one is kept
+    // (ties: the lower index). One proposal is a lottery: the cycle time swings with the
+    // seed; the fastest of several is what a programmer would keep.
+    const int count = cell.planner.proposal.count;
+    JointPathProposal proposal;
+    std::vector<SupportPoint> pts;
+    std::string message;
+    double best_duration = std::numeric_limits<double>::infinity();
+    report.proposals = count;
+    report.proposed = true;
+    report.planner = cell.planner.proposal.planner;
+    // OMPL one proposal at a time (its seed is process-wide), then the proposals' stretch
+    // plans concurrently, each on its own fork of the checker (results by index: the same
+    // choice on any number of threads).
+    std::vector<JointPathProposal> candidates(static_cast<std::size_t>(count));
+    std::vector<std::vector<SupportPoint>> candidate_pts(static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) {
+      const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
+      JointPathProposal& c = candidates[static_cast<std::size_t>(i)];
+      const double cpu_before = detail::process_cpu_ms();  // OMPL runs alone here: the process's CPU is its
+      c = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed, holding);
+      proposal_cpu_ms += detail::process_cpu_ms() - cpu_before;
+      proposal_ms += c.planning_ms;
+      report.planning_ms += c.planning_ms;
+      if (!c.solved) {
+        message = c.message;
+        continue;
+      }
+      candidate_pts[static_cast<std::size_t>(i)] = support_points_along(cell, c.waypoints, cell.planner.proposal.support_spacing,
+                                                                        given[k].lambda, given[k + 1].lambda,
+                                                                        "C" + std::to_string(k + 1) + ".");
+      for (SupportPoint& p : candidate_pts[static_cast<std::size_t>(i)]) p.carrying = given[k].carrying;
+    }
+    report.proposal_durations.assign(static_cast<std::size_t>(count), std::numeric_limits<double>::quiet_NaN());
+    if (count == 1 && candidates[0].solved) report.proposal_durations[0] = 0;  // a single proposal is not timed on its own
+    if (count > 1) {
+      std::vector<std::unique_ptr<FeasibilityChecker>> forks;
+      const int threads = std::min(worker_threads(cell.planner.threads), count);
+      for (int w = 1; w < threads; ++w) {
+        forks.push_back(checker->fork());
+        if (!forks.back()) {
+          forks.clear();
+          break;
+        }
+      }
+      parallel_for(static_cast<std::size_t>(count), static_cast<int>(forks.size()) + 1,
+                   [&](std::size_t begin, std::size_t end, int worker) {
+                     FeasibilityChecker* mine = worker == 0 ? checker : forks[static_cast<std::size_t>(worker - 1)].get();
+                     for (std::size_t i = begin; i < end; ++i) {
+                       if (!candidates[i].solved) continue;
+                       Cell stretch = cell;
+                       stretch.support_points = {given[k]};
+                       stretch.support_points.back().trace_q = candidates[i].waypoints.front();
+                       stretch.support_points.insert(stretch.support_points.end(), candidate_pts[i].begin(), candidate_pts[i].end());
+                       stretch.support_points.push_back(given[k + 1]);
+                       stretch.support_points.back().trace_q = candidates[i].waypoints.back();
+                       stretch.start = candidates[i].waypoints.front();
+                       // One timed sequence per proposal (ranks as the k-best do here, measured).
+                       stretch.planner.selection = Selection::kProxy;
+                       stretch.planner.threads = 1;  // the proposals are the parallel work
+                       const Plan timed = plan_cell(stretch, mine);
+                       if (timed.status == PlanStatus::kSuccess && timed.timing) report.proposal_durations[i] = timed.timing->duration;
+                     }
+                   });
+      for (const auto& f : forks) checker->absorb(*f);
+    }
+    for (int i = 0; i < count; ++i) {
+      const double duration = report.proposal_durations[static_cast<std::size_t>(i)];
+      if (duration < best_duration) {  // NaN (not solved, not plannable) never wins
+        best_duration = duration;
+        report.chosen_proposal = i;
+      }
+    }
+    if (best_duration < std::numeric_limits<double>::infinity()) {
+      proposal = std::move(candidates[static_cast<std::size_t>(report.chosen_proposal)]);
+      pts = std::move(candidate_pts[static_cast<std::size_t>(report.chosen_proposal)]);
+    }
+    if (!proposal.solved) {
+      Plan failed = direct;
+      failed.status = PlanStatus::kNoSequence;
+      failed.diagnosis.push_back("the straight curve from " + report.from + " to " + report.to + " is blocked and " +
+                                 (message.empty() ? std::string("no proposed curve could be planned and timed") : message));
+      stretches.push_back(report);
+      failed.stretches = stretches;
+      return failed;
+    }
+    report.support_points = static_cast<int>(pts.size());
+    report.joint_length = proposal.joint_length;
+    Eigen::Vector3d prev = given[k].target.p_WT;
+    for (const SupportPoint& p : pts) {
+      report.length += (p.target.p_WT - prev).norm();
+      prev = p.target.p_WT;
+    }
+    report.length += (given[k + 1].target.p_WT - prev).norm();
+    assembled.back().trace_q = proposal.waypoints.front();  // the stretch's ends on the trace
+    assembled.insert(assembled.end(), pts.begin(), pts.end());
+    assembled.push_back(given[k + 1]);
+    assembled.back().trace_q = proposal.waypoints.back();
+    stretches.push_back(report);
+    current = proposal.waypoints.back();
+  }
+  Cell final_cell = cell;
+  final_cell.support_points = assembled;
+  const double before_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double before_cpu_ms = detail::process_cpu_ms() - cpu0;
+  Plan plan = plan_cell(final_cell, checker);
+  plan.stretches = stretches;
+  plan.timings.insert(plan.timings.begin(), {"proposal", proposal_ms, proposal_cpu_ms});
+  plan.timings.insert(plan.timings.begin() + 1, {"stretch_checks", before_ms - proposal_ms, before_cpu_ms - proposal_cpu_ms});
+  plan.timings.back().ms += before_ms;  // total
+  plan.timings.back().cpu_ms += before_cpu_ms;
+  return plan;
+}
+
+}  // namespace
+
+Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
+  if (!checker || cell.support_points.size() < 2) return plan_cell(cell, checker);
+  if (cell.pick_and_place) return plan_by_stretches(cell, checker);
+  // A point curve is planned as given; only when no collision-free sequence follows it
+  // (an obstacle across a stretch, which inserted points cannot pass) are its blocked
+  // stretches handed to the proposals, between the given points, which are kept.
+  Plan whole = plan_cell(cell, checker);
+  if (whole.status != PlanStatus::kNoSequence) return whole;
+  Plan detour = plan_by_stretches(cell, checker);
+  if (detour.status == PlanStatus::kSuccess) {
+    std::string blocked;
+    for (const StretchReport& r : detour.stretches) {
+      if (r.proposed) blocked += (blocked.empty() ? "" : ", ") + r.from + " -> " + r.to;
+    }
+    detour.warnings.push_back("the given curve is blocked between " + blocked + ": OMPL proposed the detour");
+    return detour;
+  }
+  // Neither: the given curve's diagnosis, then what the detour found.
+  whole.diagnosis.insert(whole.diagnosis.end(), detour.diagnosis.begin(), detour.diagnosis.end());
+  whole.stretches = detour.stretches;
+  return whole;
+}
+
+}  // namespace cellplan
