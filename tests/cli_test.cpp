@@ -7,6 +7,7 @@
 
 #include <thread>
 
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -235,6 +236,33 @@ TEST_F(Cli, PlanReportsCollisionChecks) {
   EXPECT_GT(col["min_clearance"]["distance"].get<double>(), 0.0);
   for (Json& p : json["support_points"]) EXPECT_EQ(p["feasible"], Json({true, true})) << p["label"];
   EXPECT_EQ(json["insertions"], 0);
+}
+
+// The strict parser the tests read outputs with does refuse a key twice and bad syntax.
+TEST(StrictJson, ADuplicateKeyOrASyntaxErrorFails) {
+  EXPECT_NONFATAL_FAILURE(testing::parse_json("{\"a\": 1, \"b\": {\"c\": 1, \"c\": 2}}", "doc"), "key \"c\" twice");
+  EXPECT_NONFATAL_FAILURE(testing::parse_json("{\"a\": [1, 2}", "doc"), "doc: not JSON");
+  EXPECT_EQ(testing::parse_json("{\"a\": {\"c\": 1}, \"b\": {\"c\": 2}}")["b"]["c"], 2);  // same key, other objects
+}
+
+// Every JSON the command writes parses with a strict parser: no syntax error, no key twice
+// in one object (testing::parse_json), and the documents hold what they are for.
+TEST_F(Cli, EveryJsonOutputParsesStrictly) {
+  const std::string bin = CELLPLAN_BINARY, cell = testing::source_path("cells/pick_around_obstacle.yaml");
+  ASSERT_EQ(plan(cell, dir_ + "/p", "--quiet").status, 0);
+  Json plan_json = testing::read_json(dir_ + "/p/plan.json");
+  EXPECT_EQ(plan_json["status"], "success");
+  Json trajectory = testing::read_json(dir_ + "/p/trajectory.json");
+  EXPECT_TRUE(trajectory.is_object() && !trajectory.empty());
+  Json report = testing::read_json(dir_ + "/p/report_data.js");
+  EXPECT_EQ(report["cell"], plan_json["cell"]);
+  std::string out;
+  ASSERT_EQ(testing::run_command(bin + " check --json " + cell, &out), 0) << out;
+  EXPECT_EQ(testing::parse_json(out, "check --json")["deployable"], true);
+  ASSERT_EQ(testing::run_command(bin + " bench --json --repeat 2 " + cell, &out), 0) << out;
+  EXPECT_TRUE(testing::parse_json(out, "bench --json").is_object());
+  ASSERT_EQ(testing::run_command(bin + " workspace --quiet --samples 2000 --out " + dir_ + "/w " + cell, &out), 0) << out;
+  EXPECT_TRUE(testing::read_json(dir_ + "/w/workspace.json").is_object());
 }
 
 TEST_F(Cli, CheckGivesTheVerdict) {
