@@ -152,11 +152,20 @@ TEST_F(TimingCli, PlanJsonReportsTheTimingAndItsExactMaxima) {
       "  velocity_limits: [1, 1, 1, 1]\n  acceleration_limits: [2, 2, 2, 2]\n  jerk_limits: [40, 40, 40, 40]\n"
       "  timing: {output_period: 0.008}\n");
   ASSERT_EQ(plan(cell, &out), 0) << out;
-  const std::string json = testing::read_file(dir_ + "/out/plan.json");
-  for (const char* key : {"\"method\": \"topp\"", "\"active_limits\"", "\"max_jerk\"", "\"jerk_ratio\"",
-                          "\"drive_moment_ratio\"", "\"torque_limits\": \"urdf\"", "\"output_period\": 0.008",
-                          "\"jerk_window\"", "\"acceleration_continuous\": true"}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
+  Json json = testing::read_json(dir_ + "/out/plan.json");
+  Json& timing = json["timing"];
+  Json& limits = json["limits"];
+  EXPECT_EQ(timing["method"], "topp");
+  EXPECT_EQ(timing["output_period"], 0.008);
+  EXPECT_FALSE(timing["active_limits"].empty());
+  EXPECT_TRUE(timing.contains("jerk_window"));
+  EXPECT_EQ(limits["torque_limits"], "urdf");
+  EXPECT_EQ(limits["acceleration_continuous"], true);
+  for (const char* key : {"max_jerk", "jerk_ratio", "drive_moment_ratio"}) {
+    ASSERT_EQ(limits[key].size(), 4u) << key;
+    if (std::string(key).find("ratio") != std::string::npos) {
+      for (const Json& r : limits[key]) EXPECT_LE(r.get<double>(), 1.0 + 1e-9) << key;  // every limit met
+    }
   }
   // trajectory.csv: every number finite, a sample every 8 ms.
   const testing::CsvTable csv = testing::read_csv(dir_ + "/out/trajectory.csv");
@@ -175,8 +184,8 @@ TEST_F(TimingCli, VelocityOnlyTrajectoryHoldsOnlyFiniteNumbers) {
   const std::string cell = cell_with_planner("  velocity_limits: [1, 1, 1, 1]\n  torque_limits: none\n");
   ASSERT_EQ(plan(cell, &out), 0) << out;
   EXPECT_NE(out.find("kinematic only"), std::string::npos) << out;
-  const std::string json = testing::read_file(dir_ + "/out/plan.json");
-  EXPECT_NE(json.find("\"velocity_jumps_at_ends\": true"), std::string::npos);
+  Json json = testing::read_json(dir_ + "/out/plan.json");
+  EXPECT_EQ(json["timing"]["velocity_jumps_at_ends"], true);
   const testing::CsvTable csv = testing::read_csv(dir_ + "/out/trajectory.csv");
   for (const auto& row : csv.rows) {
     for (const std::string& v : row) ASSERT_TRUE(std::isfinite(std::stod(v))) << v;
