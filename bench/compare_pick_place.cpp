@@ -135,7 +135,9 @@ int main(int argc, char** argv) {
     const auto q_retreat = q_pick ? nearest(free_configurations(ik[1]), *q_pick) : std::nullopt;
     const std::vector<Eigen::VectorXd> approach = free_configurations(ik[2]);
     std::optional<JointPathProposal> p;
-    if (q_retreat && !approach.empty()) p = propose_joint_path(pick_r, checker, {*q_retreat}, approach, pick.planner.proposal, pick_r.planner.seed);
+    ProposalOptions plain = pick.planner.proposal;  // OMPL's own simplifier, as a user of OMPL alone has it
+    plain.timed_shortcuts = 0;
+    if (q_retreat && !approach.empty()) p = propose_joint_path(pick_r, checker, {*q_retreat}, approach, plain, pick_r.planner.seed);
     std::vector<Eigen::VectorXd> path;
     if (p && p->solved) {
       const auto q_place = nearest(free_configurations(ik.back()), p->waypoints.back());

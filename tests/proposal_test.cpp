@@ -114,6 +114,45 @@ TEST(Proposal, JointPathIsCollisionFreeBetweenItsWaypoints) {
   }
 }
 
+// The shortcuts for the traversal time τ (planner.proposal.timed_shortcuts) never make a
+// proposed path slower by τ, keep it collision-free and within the limits, and are the
+// same for the same seed; on these seeds they make it faster.
+TEST(Proposal, TimedShortcutsShortenTheTraversalTimeAndKeepThePathFree) {
+  const Cell& cell = pick_cell();
+  const CollisionScene scene(cell);
+  CollisionChecker checker(scene);
+  const auto ends = elmo(cell);
+  std::vector<Eigen::VectorXd> goals;
+  for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
+  const Eigen::VectorXd start = ends[1].ik.configurations.front().q;
+  auto tau = [&](const JointPathProposal& p) {
+    double t = 0;
+    for (std::size_t i = 0; i + 1 < p.waypoints.size(); ++i) {
+      t += (p.waypoints[i + 1] - p.waypoints[i]).cwiseAbs().cwiseQuotient(cell.planner.velocity_limits).maxCoeff();
+    }
+    return t;
+  };
+  int faster = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    ProposalOptions plain = cell.planner.proposal, timed = plain;
+    plain.timed_shortcuts = 0;
+    timed.timed_shortcuts = 50;
+    const JointPathProposal a = propose_joint_path(cell, checker, {start}, goals, plain, seed);
+    const JointPathProposal b = propose_joint_path(cell, checker, {start}, goals, timed, seed);
+    const JointPathProposal again = propose_joint_path(cell, checker, {start}, goals, timed, seed);
+    ASSERT_TRUE(a.solved && b.solved) << seed;
+    EXPECT_EQ(b.waypoints, again.waypoints) << "seed " << seed;
+    EXPECT_LE(tau(b), tau(a) + 1e-12) << "seed " << seed;
+    faster += tau(b) < tau(a) - 1e-6 ? 1 : 0;
+    EXPECT_EQ(b.waypoints.front(), start);
+    for (std::size_t i = 0; i + 1 < b.waypoints.size(); ++i) {
+      EXPECT_TRUE(checker.check_motion(b.waypoints[i], b.waypoints[i + 1]).feasible) << "seed " << seed << " segment " << i;
+      EXPECT_TRUE(cell.group.limits.contains(b.waypoints[i + 1], 1e-12));
+    }
+  }
+  EXPECT_GE(faster, 3) << "of 6 seeds";
+}
+
 using testing::read_file;
 
 std::string cell_text(const std::string& extra_objects, const std::string& place, const std::string& limits) {

@@ -64,6 +64,11 @@ struct ProposalOptions {
   /// 4 by measurement (docs/proposals.md): the cycle-time spread over seeds 2.48 → 1.37,
   /// planning time 86 → 225 ms on pick_around_obstacle.
   int count = 4;
+  /// Shortcut attempts on each proposed joint path with its traversal time under the
+  /// velocity limits (the paper's τ, max_a |Δq_a| / v_a per segment) as the cost, after
+  /// OMPL's shortcutting for length; 0: OMPL's simplifier alone. 50 by measurement
+  /// (docs/proposals.md): the pick_around_obstacle cycle 4.92 → 3.81 s median.
+  int timed_shortcuts = 50;
 };
 
 /// What the collision checks count as a collision and which pairs of bodies they leave

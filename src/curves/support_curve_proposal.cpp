@@ -208,6 +208,16 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
   og::PathSimplifier simplifier(si);
   simplifier.reduceVertices(path);
   simplifier.shortcutPath(path);
+  if (options.timed_shortcuts > 0) {
+    // The timing follows the traversal time more closely than the joint-space length:
+    // shortcut again with τ as the cost (a fixed number of attempts, so deterministic for
+    // the seed), then drop the vertices that became redundant.
+    const auto tau = std::make_shared<detail::TraversalTimeObjective>(si, cell.planner.velocity_limits.cwiseInverse());
+    og::PathSimplifier timed(si, pdef->getGoal(), tau);
+    const auto attempts = static_cast<unsigned>(options.timed_shortcuts);
+    timed.shortcutPath(path, attempts, std::max(1u, attempts / 4));
+    timed.reduceVertices(path);
+  }
   for (std::size_t i = 0; i < path.getStateCount(); ++i) out.waypoints.push_back(detail::to_vector(path.getState(i), n));
   for (std::size_t i = 1; i < out.waypoints.size(); ++i) out.joint_length += (out.waypoints[i] - out.waypoints[i - 1]).norm();
   out.solved = true;

@@ -1094,8 +1094,11 @@ class CellReader {
 
   void read_proposal(const YAML::Node& node, ProposalOptions& o) const {
     const std::string f = "planner.proposal";
-    check_keys(node, f, {"planner", "time_limit", "max_iterations", "support_spacing", "count"});
+    check_keys(node, f, {"planner", "time_limit", "max_iterations", "support_spacing", "count", "timed_shortcuts"});
     if (node["count"]) o.count = static_cast<int>(bounded_integer(node["count"], join(f, "count"), 1, 64));
+    if (node["timed_shortcuts"]) {
+      o.timed_shortcuts = static_cast<int>(bounded_integer(node["timed_shortcuts"], join(f, "timed_shortcuts"), 0, 100000));
+    }
     if (node["planner"]) {
       o.planner = text(node["planner"], join(f, "planner"));
       if (o.planner != "RRTConnect" && o.planner != "BITstar" && o.planner != "RRTstar" && o.planner != "PRMstar") {
