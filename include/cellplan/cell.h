@@ -67,7 +67,7 @@ struct ProposalOptions {
   /// Shortcut attempts on each proposed joint path with its traversal time under the
   /// velocity limits (the paper's τ, max_a |Δq_a| / v_a per segment) as the cost, after
   /// OMPL's shortcutting for length; 0: OMPL's simplifier alone. 50 by measurement
-  /// (docs/proposals.md): the pick_around_obstacle cycle 4.92 → 3.81 s median.
+  /// (docs/proposals.md): the pick_around_obstacle cycle 4.91 → 3.81 s median.
   int timed_shortcuts = 50;
 };
 
