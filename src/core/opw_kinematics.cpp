@@ -58,11 +58,38 @@ std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X) {
   const double atan_f = std::atan2(nx1, dz), atan_b = std::atan2(nb, dz);
   const double th2[4] = {-acos_af + atan_f, acos_af + atan_f, -acos_ab - atan_b, acos_ab - atan_b};
   const double th3[4] = {acos_ef - psi, -acos_ef - psi, acos_eb - psi, -acos_eb - psi};
-  const double sin1[2] = {std::sin(th1[0]), std::sin(th1[1])}, cos1[2] = {std::cos(th1[0]), std::cos(th1[1])};
+  // The sines and cosines of θ1 and θ2 + θ3 by the angle-addition formulas from the
+  // lengths already at hand, not from the angles (twelve sines and cosines fewer per pose,
+  // for two hypot and five square roots): θ1 = t1 ∓ t2 (− π), t1 and t2 the angles of
+  // (c_x, c_y) and (nx1 + a1, b); θ2 + θ3 = φ ∓ (α − ε), α and ε the acos angles, and
+  // φ = atan_f − ψ (front) or −atan_b − ψ (back).
+  const double rho = std::hypot(c.x(), c.y()), rho2 = std::hypot(p.b, nx1 + p.a1);  // equal where reachable
+  const double st1 = rho > 0 ? c.y() / rho : 0, ct1 = rho > 0 ? c.x() / rho : 1;
+  const double st2 = rho2 > 0 ? p.b / rho2 : 0, ct2 = rho2 > 0 ? (nx1 + p.a1) / rho2 : 1;
+  const double sin1[2] = {st1 * ct2 - ct1 * st2, -(st1 * ct2 + ct1 * st2)};
+  const double cos1[2] = {ct1 * ct2 + st1 * st2, -(ct1 * ct2 - st1 * st2)};
+  const double kappa = std::sqrt(kappa2), spsi = kappa > 0 ? p.a2 / kappa : 0, cpsi = kappa > 0 ? p.c3 / kappa : 1;
+  auto clamp1 = [](double x) { return std::clamp(x, -1.0, 1.0); };
+  double s23v[4], c23v[4];
+  for (int side = 0; side < 2; ++side) {
+    const double a = clamp1(side == 0 ? a_front : a_back), e = clamp1(side == 0 ? e_front : e_back);
+    const double sa_ = std::sqrt(std::max(0.0, 1 - a * a)), se = std::sqrt(std::max(0.0, 1 - e * e));
+    const double cd = a * e + sa_ * se, sd = sa_ * e - a * se;  // cos, sin of α − ε
+    const double r = side == 0 ? s1 : s2, y = side == 0 ? nx1 : nb;
+    const double st = r > 0 ? y / r : 0, ct = r > 0 ? dz / r : 1;  // the atan2(y, dz) angle
+    // φ = ±t − ψ: front +t, back −t.
+    const double sign = side == 0 ? 1.0 : -1.0;
+    const double sphi = sign * st * cpsi - ct * spsi, cphi = ct * cpsi + sign * st * spsi;
+    // θ2 + θ3 = φ − (α − ε) for the first arm of the side, φ + (α − ε) for the second.
+    s23v[2 * side] = sphi * cd - cphi * sd;
+    c23v[2 * side] = cphi * cd + sphi * sd;
+    s23v[2 * side + 1] = sphi * cd + cphi * sd;
+    c23v[2 * side + 1] = cphi * cd - sphi * sd;
+  }
   for (int arm = 0; arm < 4; ++arm) {
     const double q1 = th1[arm / 2], q2 = th2[arm], q3 = th3[arm];
     const bool ok = arm < 2 ? ok_front : ok_back;
-    const double sa = sin1[arm / 2], ca = cos1[arm / 2], s23 = std::sin(q2 + q3), c23 = std::cos(q2 + q3);
+    const double sa = sin1[arm / 2], ca = cos1[arm / 2], s23 = s23v[arm], c23 = c23v[arm];
     // The wrist: Rce = R0cᵀ R; θ5 from its (2,2) entry, θ4 and θ6 from its third column and row.
     const double m = R(0, 2) * s23 * ca + R(1, 2) * s23 * sa + R(2, 2) * c23;  // cos θ5
     const double sin5 = std::sqrt(std::max(0.0, 1 - m * m));
