@@ -140,6 +140,7 @@ cellplan_warnings(cellplan_io)
 # ---- collision: FCL ------------------------------------------------------
 add_library(cellplan_collision
   src/collision/collision_scene.cpp
+  src/collision/convex_distance.cpp
 )
 add_library(cellplan::collision ALIAS cellplan_collision)
 target_compile_features(cellplan_collision PUBLIC cxx_std_17)

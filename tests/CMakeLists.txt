@@ -26,6 +26,7 @@ set(CELLPLAN_TESTS
   planner_test
   collision_test
   collision_planner_test
+  convex_distance_test
   carried_part_test
   task_cycle_test
   robot_data_test
@@ -65,6 +66,7 @@ target_include_directories(time_optimal_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(time_optimal_test PRIVATE ${orocos_kdl_LIBRARIES})
 target_link_libraries(collision_test PRIVATE cellplan_collision)
 target_link_libraries(collision_planner_test PRIVATE cellplan_collision)
+target_link_libraries(convex_distance_test PRIVATE cellplan_collision fcl)
 target_link_libraries(proposal_test PRIVATE cellplan_pipeline)
 target_link_libraries(carried_part_test PRIVATE cellplan_pipeline)
 target_link_libraries(task_cycle_test PRIVATE cellplan_pipeline)

@@ -87,6 +87,10 @@ struct CollisionOptions {
   /// Conservative-advancement steps of one continuous check; a check that needs more
   /// answers "not proven free" (never "free").
   long long max_advancement_steps = 10000000;
+  /// Distances between two convex shapes (a box, a cylinder, a convex mesh) by GJK with a
+  /// certified lower bound (convex_distance.h) instead of FCL's triangle-pair BVH
+  /// distance: the same answer within 1e-9 m, several times faster. Off: FCL everywhere.
+  bool convex_distance = true;
 };
 
 struct PlannerOptions {

@@ -9,6 +9,7 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "cellplan/convex_distance.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/random.h"
@@ -19,10 +20,25 @@ namespace detail {
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
+/// Concave meshes of more triangles stay with FCL's BVH (its traversal is logarithmic).
+constexpr std::size_t kMaxTrianglePieces = 512;
+
 struct Geom {
   std::shared_ptr<Bvh> bvh;
   TriangleMesh mesh;                ///< in the geometry frame (containment tests)
   RayParityIndex inside_index;      ///< of `mesh`, for constant-time containment
+  ConvexHull hull;                  ///< `mesh` as a convex polytope, when it is one (else empty)
+  Eigen::Vector3d hull_center = Eigen::Vector3d::Zero();  ///< a ball around `hull`, for pruning
+  double hull_radius = 0.0;
+  /// A concave mesh of up to kMaxTrianglePieces triangles, each as a convex piece with a
+  /// ball around it: its distance to a convex shape is the least over its triangles by
+  /// GJK, the balls skipping the far ones.
+  struct Piece {
+    ConvexHull triangle;
+    Eigen::Vector3d center;
+    double radius;
+  };
+  std::vector<Piece> pieces;
   Pose X_BG = Pose::Identity();     ///< geometry in its body frame (link frame, or world for objects)
   // Bounding capsule in G (segment a–b, radius r): a cheap, tight lower bound of
   // distances for elongated links; exact FCL queries only where it cannot decide.
@@ -55,6 +71,7 @@ struct SceneData {
   std::vector<AllowedPair> allowed;
   double clearance = 0.0;
   long long max_steps = 10000000;
+  bool convex_distance = true;
 };
 
 struct CheckerData {
@@ -63,6 +80,7 @@ struct CheckerData {
   std::vector<std::vector<Pose>> X_WG;  ///< per body, per geometry
   std::vector<Eigen::Vector3d> axis_W, origin_W;  ///< per group coordinate
   std::vector<const Pair*> active;  ///< the pairs of the current check
+  std::vector<std::pair<double, int>> piece_order;  ///< scratch of triangle_pieces_distance
   long long configuration_checks = 0, distance_queries = 0;
 };
 
@@ -87,6 +105,27 @@ Geom make_geom(const Geometry& g, const Pose& X_BG) {
   out.inside_index = make_ray_parity_index(out.mesh);
   if (out.mesh.empty()) throw InputError("", 0, "", "collision geometry without triangles");
   out.bvh = make_bvh(out.mesh);
+  out.hull = convex_hull_of(out.mesh);
+  const auto ball = [](const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d& c, double& r) {
+    Eigen::Vector3d lo = pts.front(), hi = lo;
+    for (const auto& v : pts) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    c = 0.5 * (lo + hi);
+    r = 0;
+    for (const auto& v : pts) r = std::max(r, (v - c).norm());
+  };
+  if (!out.hull.vertices.empty()) {
+    ball(out.hull.vertices, out.hull_center, out.hull_radius);
+  } else if (out.mesh.triangles.size() <= kMaxTrianglePieces) {
+    for (const Eigen::Vector3i& t : out.mesh.triangles) {
+      Geom::Piece piece;
+      for (int k = 0; k < 3; ++k) piece.triangle.vertices.push_back(out.mesh.vertices[static_cast<std::size_t>(t[k])]);
+      ball(piece.triangle.vertices, piece.center, piece.radius);
+      out.pieces.push_back(std::move(piece));
+    }
+  }
   out.X_BG = X_BG;
   Eigen::Vector3d lo = out.mesh.vertices.front(), hi = lo;
   for (const auto& v : out.mesh.vertices) {
@@ -252,6 +291,30 @@ double sphere_bound(const SceneData& s, const CheckerData& d, const Pair& p) {
   return lb;
 }
 
+/// Distance from a convex geometry to a concave mesh's triangles (their surface), or a
+/// value ≥ `known` when none comes closer than that: each triangle's ball gives a lower
+/// bound, the triangles are measured by GJK nearest bound first, and the search stops at
+/// the first bound not below the best so far.
+double triangle_pieces_distance(const Geom& convex, const Pose& Xc, const Geom& concave, const Pose& Xm, double known,
+                                CheckerData& d) {
+  const Eigen::Vector3d c = Xm.inverse() * (Xc * convex.hull_center);  // in the mesh's frame
+  auto& order = d.piece_order;
+  order.clear();
+  for (std::size_t i = 0; i < concave.pieces.size(); ++i) {
+    const Geom::Piece& piece = concave.pieces[i];
+    const double lb = (c - piece.center).norm() - convex.hull_radius - piece.radius;
+    if (lb < known) order.emplace_back(lb, static_cast<int>(i));
+  }
+  std::sort(order.begin(), order.end());
+  double best = known;
+  for (const auto& [lb, i] : order) {
+    if (lb >= best) break;
+    best = std::min(best, convex_distance(convex.hull, Xc, concave.pieces[static_cast<std::size_t>(i)].triangle, Xm).lower);
+    if (best <= 0) break;
+  }
+  return best;
+}
+
 /// Exact distance of a pair (0 when touching or intersecting); with `containment`,
 /// a body wholly inside the other's closed mesh also gives 0.
 double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool containment) {
@@ -261,6 +324,31 @@ double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool con
     for (std::size_t j = 0; j < B.geoms.size(); ++j) {
       const Pose& Xa = d.X_WG[static_cast<std::size_t>(p.a)][i];
       const Pose& Xb = d.X_WG[static_cast<std::size_t>(p.b)][j];
+      const Geom &ga = A.geoms[i], &gb = B.geoms[j];
+      if (s.convex_distance && !ga.hull.vertices.empty() && !gb.hull.vertices.empty()) {
+        // Both convex: GJK's certified lower bound (0 when they meet, containment included).
+        ++d.distance_queries;
+        best = std::min(best, convex_distance(ga.hull, Xa, gb.hull, Xb).lower);
+        continue;
+      }
+      if (s.convex_distance && ((!ga.hull.vertices.empty() && !gb.pieces.empty()) ||
+                                (!gb.hull.vertices.empty() && !ga.pieces.empty()))) {
+        // A convex shape and a concave mesh: the least over the mesh's triangles.
+        ++d.distance_queries;
+        const bool a_convex = !ga.hull.vertices.empty();
+        const Geom& convex = a_convex ? ga : gb;
+        const Geom& concave = a_convex ? gb : ga;
+        const Pose& Xc = a_convex ? Xa : Xb;
+        const Pose& Xm = a_convex ? Xb : Xa;
+        double dist = triangle_pieces_distance(convex, Xc, concave, Xm, best, d);
+        if (containment && dist > 0) {
+          const Eigen::Vector3d vc = Xm.inverse() * (Xc * convex.mesh.vertices.front());
+          const Eigen::Vector3d vm = Xc.inverse() * (Xm * concave.mesh.vertices.front());
+          if (point_inside(concave.mesh, concave.inside_index, vc) || point_inside(convex.mesh, convex.inside_index, vm)) dist = 0;
+        }
+        best = std::min(best, dist);
+        continue;
+      }
       fcl::DistanceRequestd request;
       fcl::DistanceResultd result;  // fresh per call (FCL keeps state in results)
       fcl::distance(A.geoms[i].bvh.get(), Xa, B.geoms[j].bvh.get(), Xb, request, result);
@@ -342,6 +430,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
   data->group = &group;
   data->clearance = options.clearance;
   data->max_steps = options.max_advancement_steps;
+  data->convex_distance = options.convex_distance;
   for (int j : group.chain_joints) {
     if (model.joints[static_cast<std::size_t>(j)].q_index < 0) continue;
     data->group_joint.push_back(j);
