@@ -84,6 +84,20 @@ TEST(CellLoader, ReadsTheSchema) {
   EXPECT_EQ(cell.planner.velocity_limits, Eigen::Vector4d::Ones());
 }
 
+// The proposals' relaxation (planner.proposal.relax_sweeps, relax_piece): read, and
+// refused outside their range with the field and line named.
+TEST(CellLoader, ProposalRelaxationKeys) {
+  const std::string with = base_cell() + "  proposal: {relax_sweeps: 3, relax_piece: 0.2}\n";
+  const Cell cell = load_cell(write_temp("relax.yaml", with));
+  EXPECT_EQ(cell.planner.proposal.relax_sweeps, 3);
+  EXPECT_DOUBLE_EQ(cell.planner.proposal.relax_piece, 0.2);
+  const Cell defaults = load_cell(write_temp("ok.yaml", base_cell()));
+  EXPECT_EQ(defaults.planner.proposal.relax_sweeps, 8);
+  EXPECT_DOUBLE_EQ(defaults.planner.proposal.relax_piece, 0.1);
+  expect_error(base_cell() + "  proposal: {relax_piece: 0}\n", 21, "planner.proposal.relax_piece", "must be between");
+  expect_error(base_cell() + "  proposal: {relax_sweeps: -1}\n", 21, "planner.proposal.relax_sweeps", "");
+}
+
 TEST(CellLoader, DefaultsComeFromTheUrdf) {
   const std::string text = replace(base_cell(), "  velocity_limits: [1, 1, 1, 1]\n", "");
   const Cell cell = load_cell(write_temp("defaults.yaml", text));

@@ -153,6 +153,47 @@ TEST(Proposal, TimedShortcutsShortenTheTraversalTimeAndKeepThePathFree) {
   EXPECT_GE(faster, 3) << "of 6 seeds";
 }
 
+// Pulling a proposed path taut for τ (pull_joint_path, relax_joint_path) keeps its
+// ends, never makes τ grow, leaves every segment free by the continuous check, keeps
+// the relaxed points 1 cm off the obstacles, gives the same path twice, and on these
+// seeds makes τ shorter than OMPL's simplifier and the timed shortcuts left it.
+TEST(Proposal, RelaxingAProposalShortensTauKeepsItFreeAndIsDeterministic) {
+  const Cell& cell = pick_cell();
+  const CollisionScene scene(cell);
+  CollisionChecker checker(scene);
+  const auto ends = elmo(cell);
+  std::vector<Eigen::VectorXd> goals;
+  for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
+  const Eigen::VectorXd start = ends[1].ik.configurations.front().q;
+  const Eigen::VectorXd inv_v = cell.planner.velocity_limits.cwiseInverse();
+  int shorter = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const JointPathProposal p = propose_joint_path(cell, checker, {start}, goals, cell.planner.proposal, seed);
+    ASSERT_TRUE(p.solved) << seed;
+    const std::vector<Eigen::VectorXd> pulled = pull_joint_path(checker, p.waypoints);
+    const std::vector<Eigen::VectorXd> relaxed = relax_joint_path(checker, pulled, inv_v, 0.1, 8, 0.01);
+    EXPECT_EQ(relaxed, relax_joint_path(checker, pulled, inv_v, 0.1, 8, 0.01)) << "seed " << seed;
+    EXPECT_LE(traversal_time(pulled, inv_v), traversal_time(p.waypoints, inv_v) + 1e-12) << "seed " << seed;
+    EXPECT_LE(traversal_time(relaxed, inv_v), traversal_time(pulled, inv_v) + 1e-12) << "seed " << seed;
+    shorter += traversal_time(relaxed, inv_v) < traversal_time(p.waypoints, inv_v) - 1e-3 ? 1 : 0;
+    ASSERT_GE(relaxed.size(), 2u);
+    EXPECT_EQ(relaxed.front(), p.waypoints.front());
+    EXPECT_EQ(relaxed.back(), p.waypoints.back());
+    for (std::size_t i = 0; i + 1 < relaxed.size(); ++i) {
+      EXPECT_TRUE(checker.check_motion(relaxed[i], relaxed[i + 1]).feasible) << "seed " << seed << " segment " << i;
+      EXPECT_TRUE(cell.group.limits.contains(relaxed[i + 1], 1e-12));
+    }
+    // Its interior corners are points that moved (1 cm off) or OMPL's (already free).
+    for (std::size_t i = 1; i + 1 < relaxed.size(); ++i) {
+      EXPECT_FALSE(checker.check_configuration(relaxed[i]).collision) << "seed " << seed << " point " << i;
+    }
+  }
+  EXPECT_GE(shorter, 4) << "of 6 seeds";
+  // No sweeps: the path as it came.
+  const JointPathProposal p = propose_joint_path(cell, checker, {start}, goals, cell.planner.proposal, 1);
+  EXPECT_EQ(relax_joint_path(checker, p.waypoints, inv_v, 0.1, 0, 0.01), p.waypoints);
+}
+
 using testing::read_file;
 
 std::string cell_text(const std::string& extra_objects, const std::string& place, const std::string& limits) {

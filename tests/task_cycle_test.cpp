@@ -87,7 +87,9 @@ TEST(TaskCycle, TheLoopLeavesHomeAndComesBackTheGripperActsAtRestAndTheCycleIsTh
       tr.evaluate(events[i].time + events[i].duration * s / 10.0, qa, qd, qdd);
       EXPECT_LT((qa - q0).cwiseAbs().maxCoeff(), 1e-12) << events[i].label;
     }
-    if (i > 0) EXPECT_GT(events[i].time, events[i - 1].time + events[i - 1].duration);
+    if (i > 0) {
+      EXPECT_GT(events[i].time, events[i - 1].time + events[i - 1].duration);
+    }
   }
   // The part is in the hand from each closed gripper until it has opened.
   ASSERT_EQ(plan.timing->carrying.size(), 2u);

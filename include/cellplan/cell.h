@@ -69,6 +69,13 @@ struct ProposalOptions {
   /// OMPL's shortcutting for length; 0: OMPL's simplifier alone. 50 by measurement
   /// (docs/proposals.md): the pick_around_obstacle cycle 4.91 → 3.81 s median.
   int timed_shortcuts = 50;
+  /// Passes pulling each proposed joint path taut for τ (relax_joint_path: every point
+  /// towards its neighbours' middle, where the continuous check allows), after the
+  /// shortcuts; 0: off. 8 by measurement (docs/proposals.md): with the neighbour timing,
+  /// the pick_around_obstacle cycle 3.81 → 3.41 s median, spread 1.33 → 1.14.
+  int relax_sweeps = 8;
+  /// τ (s) of the pieces the relaxed path is cut into.
+  double relax_piece = 0.1;
 };
 
 /// What the collision checks count as a collision and which pairs of bodies they leave

@@ -41,6 +41,28 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
                                      const ProposalOptions& options, std::uint64_t seed,
                                      const Holding& holding = {});
 
+/// A joint path pulled taut for the traversal time, deterministically: the path is cut
+/// into pieces of at most `piece` of τ (the paper's time criterion, max_a |Δq_a| / v_a,
+/// `inv_v` = 1 / v), then `sweeps` passes move every interior point towards the middle
+/// of its neighbours (the whole way, half or a quarter), a move kept only when both of
+/// its motions pass the continuous check and τ does not grow; last, every point whose
+/// neighbours see each other freely is dropped. Moving a point to its neighbours' middle
+/// never lengthens the path in any norm, so τ never grows; the path slides along the
+/// obstacles to the locally shortest one of its way around them, whatever the seed that
+/// found it. The ends stay where they are.
+std::vector<Eigen::VectorXd> relax_joint_path(FeasibilityChecker& checker, std::vector<Eigen::VectorXd> path,
+                                              const Eigen::VectorXd& inv_v, double piece, int sweeps, double margin,
+                                              const Holding& holding = {});
+
+/// The joint path pulled like a string: from the start, every point whose neighbours
+/// (the last point kept and the next) see each other by the continuous check is dropped.
+/// τ and the length never grow (the triangle inequality).
+std::vector<Eigen::VectorXd> pull_joint_path(FeasibilityChecker& checker, const std::vector<Eigen::VectorXd>& path,
+                                             const Holding& holding = {});
+
+/// τ of a joint path: Σ over its segments of max_a |Δq_a| * inv_v[a].
+double traversal_time(const std::vector<Eigen::VectorXd>& path, const Eigen::VectorXd& inv_v);
+
 /// Benchmarks OMPL's planners (RRTConnect, RRTstar, PRMstar; the optimizing
 /// ones with the traversal-time objective) on the joint-space query from `starts` to
 /// `goals`, `runs` runs each, and writes OMPL's benchmark log (Planner Arena reads it;

@@ -225,6 +225,74 @@ JointPathProposal propose_joint_path(const Cell& cell, FeasibilityChecker& check
   return out;
 }
 
+namespace {
+double segment_time(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& inv_v) {
+  return (b - a).cwiseAbs().cwiseProduct(inv_v).maxCoeff();
+}
+}  // namespace
+
+double traversal_time(const std::vector<Eigen::VectorXd>& path, const Eigen::VectorXd& inv_v) {
+  double t = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) t += segment_time(path[i - 1], path[i], inv_v);
+  return t;
+}
+
+std::vector<Eigen::VectorXd> pull_joint_path(FeasibilityChecker& checker, const std::vector<Eigen::VectorXd>& path,
+                                             const Holding& holding) {
+  if (path.size() < 3) return path;
+  std::vector<Eigen::VectorXd> out{path.front()};
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    if (!checker.check_motion(out.back(), path[i + 1], holding).feasible) out.push_back(path[i]);
+  }
+  out.push_back(path.back());
+  return out;
+}
+
+std::vector<Eigen::VectorXd> relax_joint_path(FeasibilityChecker& checker, std::vector<Eigen::VectorXd> path,
+                                              const Eigen::VectorXd& inv_v, double piece, int sweeps, double margin,
+                                              const Holding& holding) {
+  if (path.size() < 2 || sweeps <= 0 || !(piece > 0)) return path;
+  // A move is kept only when both its motions stay `margin` off every obstacle: a path
+  // grazing them is slow to prove free (conservative advancement's steps shrink with
+  // the distance), and the timed motion leaves the path by up to max_deviation anyway.
+  const auto clear = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    const MotionReport r = checker.check_motion(a, b, holding);
+    return r.feasible && r.contact.distance >= margin;
+  };
+  constexpr double kTiny = 1e-9;  // rad: a move smaller than this is no move
+  constexpr int kRounds = 3;
+  for (int round = 0; round < kRounds; ++round) {
+    // Pieces of at most `piece`: the points that can slide.
+    std::vector<Eigen::VectorXd> w{path.front()};
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const int cuts = std::max(1, static_cast<int>(std::ceil(segment_time(path[i - 1], path[i], inv_v) / piece)));
+      for (int c = 1; c < cuts; ++c) w.push_back(path[i - 1] + (path[i] - path[i - 1]) * (static_cast<double>(c) / cuts));
+      w.push_back(path[i]);  // exactly: the ends and OMPL's corners are not rounded
+    }
+    const double start_tau = traversal_time(w, inv_v);
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      bool moved = false;
+      for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+        const Eigen::VectorXd step = 0.5 * (w[i - 1] + w[i + 1]) - w[i];
+        if (step.cwiseAbs().maxCoeff() < kTiny) continue;
+        const double before = segment_time(w[i - 1], w[i], inv_v) + segment_time(w[i], w[i + 1], inv_v);
+        for (const double fraction : {1.0, 0.5, 0.25}) {
+          const Eigen::VectorXd q = w[i] + fraction * step;
+          if (segment_time(w[i - 1], q, inv_v) + segment_time(q, w[i + 1], inv_v) > before + kTiny) continue;
+          if (!clear(w[i - 1], q) || !clear(q, w[i + 1])) continue;
+          w[i] = q;
+          moved = true;
+          break;
+        }
+      }
+      if (!moved) break;
+    }
+    path = pull_joint_path(checker, w, holding);
+    if (traversal_time(path, inv_v) > start_tau - 1e-3) break;  // converged
+  }
+  return path;
+}
+
 void write_ompl_benchmark_log(const Cell& cell, FeasibilityChecker& checker, const std::vector<Eigen::VectorXd>& starts,
                               const std::vector<Eigen::VectorXd>& goals, const std::string& path, int runs,
                               double time_limit, std::uint64_t seed) {

@@ -1,7 +1,9 @@
 // The pick-and-place flow above core, collision and curves: each stretch between given
 // poses planned along its own curve, OMPL's proposals where it is blocked (several,
 // timed, the fastest kept), then the assembled curve planned by plan_cell.
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -20,6 +22,9 @@ namespace cellplan {
 
 namespace {
 
+/// m: the relaxed proposals keep this far off the obstacles (relax_joint_path).
+constexpr double kRelaxMargin = 0.01;
+
 /// Each stretch between consecutive given points planned along its own curve; where that
 /// is blocked, OMPL proposes one (K proposals, the fastest kept); then the assembled
 /// curve is planned.
@@ -34,6 +39,10 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
   // The configuration the chain of stretches has reached at given[k]: each stretch
   // starts where the previous one ended, so a proposed curve follows the arm's branch.
   std::optional<Eigen::VectorXd> current = cell.start;
+  // The given point before given[k] and the configuration there, when the stretch to
+  // given[k] followed the given curve: the proposals are timed with it (see below).
+  std::optional<Eigen::VectorXd> previous_q;
+  std::optional<SupportPoint> previous_point;
   for (std::size_t k = 0; k + 1 < given.size(); ++k) {
     StretchReport report;
     report.from = given[k].label;
@@ -49,6 +58,8 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     if (direct.status == PlanStatus::kUnreachable) return direct;
     if (direct.status == PlanStatus::kSuccess) {
       const int last = direct.graph.num_layers() - 1;
+      previous_q = current;
+      previous_point = given[k];
       current = Eigen::Map<const Eigen::VectorXd>(direct.graph.config(last, direct.path.sequence.back()), direct.graph.dof);
       report.length = (given[k + 1].target.p_WT - given[k].target.p_WT).norm();
       assembled.push_back(given[k + 1]);
@@ -115,44 +126,84 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
         message = c.message;
         continue;
       }
-      candidate_pts[static_cast<std::size_t>(i)] = support_points_along(cell, c.waypoints, cell.planner.proposal.support_spacing,
-                                                                        given[k].lambda, given[k + 1].lambda,
-                                                                        "C" + std::to_string(k + 1) + ".");
-      for (SupportPoint& p : candidate_pts[static_cast<std::size_t>(i)]) p.carrying = given[k].carrying;
     }
+    // Each proposal pulled like a string, then taut for τ (relax_joint_path), and its
+    // support points, concurrently, each on its own fork of the checker (results by
+    // index: the same on any number of threads).
+    const ProposalOptions& po = cell.planner.proposal;
+    const Eigen::VectorXd inv_v = cell.planner.velocity_limits.cwiseInverse();
+    const auto to_support_points = [&](std::size_t i, FeasibilityChecker& mine) {
+      JointPathProposal& c = candidates[i];
+      if (!c.solved) return;
+      c.waypoints = relax_joint_path(mine, pull_joint_path(mine, c.waypoints, holding), inv_v, po.relax_piece,
+                                     po.relax_sweeps, kRelaxMargin, holding);
+      c.joint_length = 0;
+      for (std::size_t j = 1; j < c.waypoints.size(); ++j) c.joint_length += (c.waypoints[j] - c.waypoints[j - 1]).norm();
+      candidate_pts[i] = support_points_along(cell, c.waypoints, po.support_spacing, given[k].lambda, given[k + 1].lambda,
+                                              "C" + std::to_string(k + 1) + ".");
+      for (SupportPoint& p : candidate_pts[i]) p.carrying = given[k].carrying;
+    };
     report.proposal_durations.assign(static_cast<std::size_t>(count), std::numeric_limits<double>::quiet_NaN());
-    if (count == 1 && candidates[0].solved) report.proposal_durations[0] = 0;  // a single proposal is not timed on its own
-    if (count > 1) {
-      std::vector<std::unique_ptr<FeasibilityChecker>> forks;
-      const int threads = std::min(worker_threads(cell.planner.threads), count);
-      for (int w = 1; w < threads; ++w) {
-        forks.push_back(checker->fork());
-        if (!forks.back()) {
-          forks.clear();
-          break;
-        }
+    std::vector<std::unique_ptr<FeasibilityChecker>> forks;
+    const int threads = std::min(worker_threads(cell.planner.threads), count);
+    for (int w = 1; w < threads; ++w) {
+      forks.push_back(checker->fork());
+      if (!forks.back()) {
+        forks.clear();
+        break;
       }
+    }
+    // Each proposal timed with its neighbours: the given point before (where the stretch
+    // to given[k] followed C) and the next given point. The motion does not stop at
+    // given[k] and given[k + 1], and how fast it passes them depends on the proposal
+    // (measured: as much of the cycle time's spread over seeds as the stretch's own
+    // duration). Timed alone when no proposal can be planned with them (the next
+    // stretch blocked, say).
+    const bool before = previous_point.has_value() && previous_q.has_value();
+    const bool after = k + 2 < given.size();
+    const auto timed_duration = [&](std::size_t i, FeasibilityChecker& mine, bool with_neighbours) {
+      Cell stretch = cell;
+      stretch.support_points.clear();
+      if (with_neighbours && before) stretch.support_points.push_back(*previous_point);
+      stretch.support_points.push_back(given[k]);
+      stretch.support_points.back().trace_q = candidates[i].waypoints.front();
+      stretch.support_points.insert(stretch.support_points.end(), candidate_pts[i].begin(), candidate_pts[i].end());
+      stretch.support_points.push_back(given[k + 1]);
+      stretch.support_points.back().trace_q = candidates[i].waypoints.back();
+      if (with_neighbours && after) stretch.support_points.push_back(given[k + 2]);
+      stretch.start = with_neighbours && before ? *previous_q : candidates[i].waypoints.front();
+      // One timed sequence per proposal (ranks as the k-best do here, measured).
+      stretch.planner.selection = Selection::kProxy;
+      stretch.planner.threads = 1;  // the proposals are the parallel work
+      const Plan timed = plan_cell(stretch, &mine);
+      return timed.status == PlanStatus::kSuccess && timed.timing ? timed.timing->duration
+                                                                  : std::numeric_limits<double>::quiet_NaN();
+    };
+    const auto on_workers = [&](const std::function<void(std::size_t, FeasibilityChecker&)>& work) {
       parallel_for(static_cast<std::size_t>(count), static_cast<int>(forks.size()) + 1,
                    [&](std::size_t begin, std::size_t end, int worker) {
                      FeasibilityChecker* mine = worker == 0 ? checker : forks[static_cast<std::size_t>(worker - 1)].get();
-                     for (std::size_t i = begin; i < end; ++i) {
-                       if (!candidates[i].solved) continue;
-                       Cell stretch = cell;
-                       stretch.support_points = {given[k]};
-                       stretch.support_points.back().trace_q = candidates[i].waypoints.front();
-                       stretch.support_points.insert(stretch.support_points.end(), candidate_pts[i].begin(), candidate_pts[i].end());
-                       stretch.support_points.push_back(given[k + 1]);
-                       stretch.support_points.back().trace_q = candidates[i].waypoints.back();
-                       stretch.start = candidates[i].waypoints.front();
-                       // One timed sequence per proposal (ranks as the k-best do here, measured).
-                       stretch.planner.selection = Selection::kProxy;
-                       stretch.planner.threads = 1;  // the proposals are the parallel work
-                       const Plan timed = plan_cell(stretch, mine);
-                       if (timed.status == PlanStatus::kSuccess && timed.timing) report.proposal_durations[i] = timed.timing->duration;
-                     }
+                     for (std::size_t i = begin; i < end; ++i) work(i, *mine);
                    });
-      for (const auto& f : forks) checker->absorb(*f);
+    };
+    if (count == 1) {
+      to_support_points(0, *checker);
+      if (candidates[0].solved) report.proposal_durations[0] = 0;  // a single proposal is not timed on its own
+    } else {
+      const bool neighbours = before || after;
+      on_workers([&](std::size_t i, FeasibilityChecker& mine) {
+        to_support_points(i, mine);
+        if (candidates[i].solved) report.proposal_durations[i] = timed_duration(i, mine, neighbours);
+      });
+      const bool none = std::none_of(report.proposal_durations.begin(), report.proposal_durations.end(),
+                                     [](double d) { return std::isfinite(d); });
+      if (neighbours && none) {
+        on_workers([&](std::size_t i, FeasibilityChecker& mine) {
+          if (candidates[i].solved) report.proposal_durations[i] = timed_duration(i, mine, false);
+        });
+      }
     }
+    for (const auto& f : forks) checker->absorb(*f);
     for (int i = 0; i < count; ++i) {
       const double duration = report.proposal_durations[static_cast<std::size_t>(i)];
       if (duration < best_duration) {  // NaN (not solved, not plannable) never wins
@@ -187,6 +238,8 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     assembled.back().trace_q = proposal.waypoints.back();
     stretches.push_back(report);
     current = proposal.waypoints.back();
+    previous_q.reset();  // the stretch to given[k + 1] was proposed
+    previous_point.reset();
   }
   Cell final_cell = cell;
   final_cell.support_points = assembled;
