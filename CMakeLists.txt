@@ -41,9 +41,19 @@ function(cellplan_warnings target)
     # which frees with plain free(). glibc on x86-64 aligns to 16 bytes, Eigen's default.
     target_compile_definitions(${target} PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
-  if(CELLPLAN_FUZZ)
+  if(CELLPLAN_FUZZ AND NOT CELLPLAN_SANITIZE)
     target_compile_options(${target} PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# The sanitizer build with CELLPLAN_FUZZ as well (clang; what scripts/test.sh builds): one
+# build for the sanitized test suite and the fuzz harnesses. Coverage feedback only where
+# the harnesses' inputs are parsed (the loaders, the sweep file), so the rest of the suite
+# does not pay for it; a standalone CELLPLAN_FUZZ build instruments every target.
+function(cellplan_fuzz_coverage target)
+  if(CELLPLAN_FUZZ AND CELLPLAN_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
 endfunction()
 
@@ -136,6 +146,7 @@ target_include_directories(cellplan_io PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(cellplan_io PUBLIC cellplan_core nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp)
 cellplan_warnings(cellplan_io)
+cellplan_fuzz_coverage(cellplan_io)
 
 # ---- collision: FCL ------------------------------------------------------
 add_library(cellplan_collision
@@ -203,6 +214,7 @@ target_include_directories(cellplan_sweep PUBLIC
 target_link_libraries(cellplan_sweep PUBLIC cellplan_io cellplan_pipeline
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 cellplan_warnings(cellplan_sweep)
+cellplan_fuzz_coverage(cellplan_sweep)
 
 # ---- CLI: a thin layer over the library -----------------------------------
 add_executable(cellplan src/cli/main.cpp)

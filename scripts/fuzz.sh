@@ -11,9 +11,13 @@ SECONDS_EACH=${1:-60}
 shift || true
 FUZZ_DIR=${FUZZ_DIR:-build-fuzz}
 mkdir -p "$FUZZ_DIR"
-CC=clang CXX=clang++ cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCELLPLAN_FUZZ=ON \
-  -DCELLPLAN_BUILD_TESTS=OFF -DCELLPLAN_BUILD_BENCHMARKS=OFF > "$FUZZ_DIR/configure.log" 2>&1 ||
-  { cat "$FUZZ_DIR/configure.log"; exit 2; }
+# A build already configured with the harnesses (scripts/test.sh's sanitizer build) is
+# used as it is; otherwise a standalone fuzz build, every target instrumented.
+if ! grep -qs '^CELLPLAN_FUZZ:BOOL=ON' "$FUZZ_DIR/CMakeCache.txt"; then
+  CC=clang CXX=clang++ cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCELLPLAN_FUZZ=ON \
+    -DCELLPLAN_BUILD_TESTS=OFF -DCELLPLAN_BUILD_BENCHMARKS=OFF > "$FUZZ_DIR/configure.log" 2>&1 ||
+    { cat "$FUZZ_DIR/configure.log"; exit 2; }
+fi
 cmake --build "$FUZZ_DIR" -j "$(nproc)" --target fuzz_cell_loader fuzz_urdf_loader fuzz_mesh_loader fuzz_sweep_file
 mkdir -p "$FUZZ_DIR/findings"
 status=0

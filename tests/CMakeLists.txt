@@ -6,7 +6,8 @@ target_link_libraries(cellplan_test_support PUBLIC cellplan_io GTest::gtest)
 target_compile_definitions(cellplan_test_support PUBLIC
   CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CELLPLAN_PAPER_DIR="${PROJECT_SOURCE_DIR}/tests/data/paper"
-  CELLPLAN_BINARY="$<TARGET_FILE:cellplan>")
+  CELLPLAN_BINARY="$<TARGET_FILE:cellplan>"
+  $<$<BOOL:${CELLPLAN_SANITIZE}>:CELLPLAN_SANITIZED>)
 cellplan_warnings(cellplan_test_support)
 
 set(CELLPLAN_TESTS

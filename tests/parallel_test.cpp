@@ -72,7 +72,11 @@ TEST(Threads, TheNumberOfThreadsDoesNotChangeThePlan) {
   for (const Cell* cell : {static_cast<const Cell*>(&seam), &paper}) {
     const std::string one = plan_text(*cell, 1);
     ASSERT_EQ(testing::parse_json(one + "\"end\": 0}")["status"], "success") << cell->name;
-    for (int threads : {2, 3, 5}) EXPECT_EQ(one, plan_text(*cell, threads)) << cell->name << " on " << threads << " threads";
+    // Under the sanitizers two threads only (each plan there takes some 25 s).
+    for (int threads : {2, 3, 5}) {
+      if (testing::sanitized() && threads != 2) continue;
+      EXPECT_EQ(one, plan_text(*cell, threads)) << cell->name << " on " << threads << " threads";
+    }
   }
 }
 

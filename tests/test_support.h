@@ -52,4 +52,14 @@ Json read_json(const std::string& path);
 /// A fresh empty temporary folder.
 std::string make_temp_dir();
 
+/// True in the sanitizer build (scripts/test.sh's second suite), where a test that only
+/// repeats the same code on more inputs may take fewer: the Release suite runs them all.
+constexpr bool sanitized() {
+#ifdef CELLPLAN_SANITIZED
+  return true;
+#else
+  return false;
+#endif
+}
+
 }  // namespace cellplan::testing
