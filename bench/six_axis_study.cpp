@@ -1,6 +1,8 @@
 // Completeness and speed of the numeric ELMO against the analytic OPW solver on seeded
 // random reachable poses of each six-axis robot in cells/robots/:
-//   build/bench/six_axis_study [poses]        (default 10 000; JSON on stdout)
+//   build/bench/six_axis_study [poses] [ik]   (default 10 000; JSON on stdout)
+// `ik` (optional) is a YAML flow map of planner.ik keys for the numeric search, e.g.
+// "{starts_per_region: 1}", to measure a setting against the defaults.
 // recall = the share of the analytic in-limit solutions (every 2π copy) that the numeric
 // search also finds, to 1e-6 rad.
 #include <chrono>
@@ -17,6 +19,7 @@ using namespace cellplan;
 
 int main(int argc, char** argv) {
   const int poses = argc > 1 ? std::atoi(argv[1]) : 10000;
+  const std::string ik_keys = argc > 2 ? argv[2] : "{}";
   const std::string dir = "/tmp/cellplan_six_axis_study";
   std::system(("mkdir -p " + dir).c_str());
   struct Robot {
@@ -33,11 +36,12 @@ int main(int argc, char** argv) {
     const std::string path = dir + "/" + r.urdf + ".yaml";
     std::ofstream(path) << "cellplan: 1\nrobot:\n  urdf: " << CELLPLAN_SOURCE_DIR << "/cells/robots/" << r.urdf
                         << "\n  tool_link: tool0\n  ik: " << r.ik
-                        << "\ntask:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n    - {x: 0.5, y: 0, z: 0.5, rpy: [3.14159, 0, 0]}\n";
+                        << "\nplanner:\n  ik: " << ik_keys << "\ntask:\n  coordinates: cartesian\n  orientation: rpy\n  points:\n    - {x: 0.5, y: 0, z: 0.5, rpy: [3.14159, 0, 0]}\n";
     const Cell cell = load_cell(path);
     const auto& opw = dynamic_cast<const OpwIkSolver&>(*cell.ik_solver);
     Rng rng(2026);
-    long analytic = 0, matched = 0, near_limit_misses = 0;
+    long analytic = 0, matched = 0, near_limit_misses = 0, away = 0, away_matched = 0;
+    long long searches = 0, iterations = 0;
     double t_analytic = 0, t_numeric = 0, t_opw = 0;
     for (int t = 0; t < poses; ++t) {
       Eigen::VectorXd q(6);
@@ -55,6 +59,8 @@ int main(int argc, char** argv) {
       const IkResult b = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r2);
       auto t3 = std::chrono::steady_clock::now();
       (void)raw;
+      searches += b.local_searches;
+      iterations += b.iterations;
       t_opw += std::chrono::duration<double, std::micro>(t1 - t0).count();
       t_analytic += std::chrono::duration<double, std::micro>(t2 - t1).count();
       t_numeric += std::chrono::duration<double, std::micro>(t3 - t2).count();
@@ -62,13 +68,12 @@ int main(int argc, char** argv) {
         ++analytic;
         bool found = false;
         for (const Configuration& d : b.configurations) found |= (c.q - d.q).cwiseAbs().maxCoeff() < 1e-6;
-        if (found) {
-          ++matched;
-          continue;
-        }
         bool near = false;
         for (int k = 0; k < 6; ++k) near |= c.q[k] - cell.group.limits.lower()[k] < 0.05 || cell.group.limits.upper()[k] - c.q[k] < 0.05;
-        near_limit_misses += near ? 1 : 0;
+        away += near ? 0 : 1;
+        away_matched += !near && found ? 1 : 0;
+        matched += found ? 1 : 0;
+        near_limit_misses += near && !found ? 1 : 0;
       }
     }
     Json o = Json::object();
@@ -78,6 +83,9 @@ int main(int argc, char** argv) {
     o["found_by_numeric"] = static_cast<long long>(matched);
     o["recall"] = static_cast<double>(matched) / static_cast<double>(analytic);
     o["misses_within_0.05_rad_of_a_limit"] = static_cast<long long>(near_limit_misses);
+    o["recall_away_from_limits"] = static_cast<double>(away_matched) / static_cast<double>(away);
+    o["local_searches_per_pose"] = static_cast<double>(searches) / poses;
+    o["iterations_per_pose"] = static_cast<double>(iterations) / poses;
     o["opw_inverse_us"] = t_opw / poses;
     o["analytic_elmo_us"] = t_analytic / poses;
     o["numeric_elmo_us"] = t_numeric / poses;

@@ -197,5 +197,28 @@ TEST(ForwardKinematics, TreeBranchMovesOnlyItsLink) {
   }
 }
 
+TEST(ForwardKinematics, PostRotateIsTheAxisAngleRotationForEveryAxis) {
+  // The plane-rotation shortcut for ±x, ±y, ±z and Rodrigues for any other axis, against
+  // Eigen's angle-axis matrix, on a random pose.
+  Rng rng(7);
+  const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                  -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                  Eigen::Vector3d(1, 2, -2) / 3.0};
+  for (int t = 0; t < 50; ++t) {
+    Pose X = Pose::Identity();
+    X.linear() = Eigen::AngleAxisd(rng.uniform(-M_PI, M_PI), Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), 1).normalized())
+                     .toRotationMatrix();
+    X.translation() = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    for (const Eigen::Vector3d& axis : axes) {
+      const double angle = rng.uniform(-7, 7);
+      Pose Y = X;
+      post_rotate(Y, axis, angle);
+      const Eigen::Matrix3d expected = X.linear() * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+      EXPECT_LT((Y.linear() - expected).cwiseAbs().maxCoeff(), 1e-14) << axis.transpose() << " by " << angle;
+      EXPECT_EQ(Y.translation(), X.translation());
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cellplan

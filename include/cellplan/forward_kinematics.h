@@ -19,6 +19,11 @@ struct KinematicsData {
 /// Child pose relative to parent: X_PC(q) = X_PJ * motion(q).
 Pose joint_transform(const Joint& joint, double q);
 
+/// X ← X · Rot(axis, angle) for a unit axis through X's origin: a plane rotation of two
+/// columns when the axis is a coordinate axis (as URDF joints mostly are), Rodrigues'
+/// matrix otherwise.
+void post_rotate(Pose& X, const Eigen::Vector3d& axis, double angle);
+
 /// Poses of all links for the full model configuration q (size model.dof).
 void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data);
 

@@ -110,6 +110,17 @@ double distance(const std::vector<Coordinate>& coords, const Eigen::VectorXd& a,
   return d;
 }
 
+/// distance(coords, a, b, true) < tol, leaving at the first coordinate that differs by
+/// more (the check runs against every known solution in every iteration).
+bool within(const std::vector<Coordinate>& coords, const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol) {
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    double d = std::abs(a[i] - b[i]);
+    if (d > tol && coords[static_cast<std::size_t>(i)].periodic) d = std::abs(d - kTwoPi * std::nearbyint(d / kTwoPi));
+    if (!(d < tol)) return false;
+  }
+  return true;
+}
+
 /// Residual r(q) of (1.9) and its Jacobian dr/dq. Returns F = |r|².
 double residual(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
                 const Eigen::VectorXd& q, Vec12& r, MatJ* Jr, Jac6& J) {
@@ -131,6 +142,38 @@ double residual(const RobotModel& model, const PlanningGroup& group, const PoseT
     }
   }
   return r.squaredNorm();
+}
+
+/// x = −(A + μ (diag A + 1e-9))⁻¹ g by Cholesky on the leading n×n block: the damped
+/// Levenberg–Marquardt system, symmetric positive definite for μ > 0. A plain loop over
+/// at most kMaxGroupDof unknowns: several times faster than a general dynamic-size LDLT
+/// for the six of an arm. False when a pivot is not positive (μ too small for rounding).
+bool damped_solve(const MatN& A, double mu, const VecN& g, int n, VecN& x) {
+  double L[kMaxGroupDof][kMaxGroupDof];
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      double v = A(i, j);
+      if (i == j) v += mu * (A(i, i) + 1e-9);
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      if (i == j) {
+        if (!(v > 0)) return false;
+        L[i][i] = std::sqrt(v);
+      } else {
+        L[i][j] = v / L[j][j];
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = −g
+    double v = -g[i];
+    for (int k = 0; k < i; ++k) v -= L[i][k] * x[k];
+    x[i] = v / L[i][i];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // Lᵀ x = y
+    double v = x[i];
+    for (int k = i + 1; k < n; ++k) v -= L[k][i] * x[k];
+    x[i] = v / L[i][i];
+  }
+  return true;
 }
 
 struct Search {
@@ -174,18 +217,39 @@ struct Search {
       // (for a regular Jacobian): it would only find that solution again.
       if (it >= 1) {
         for (const Configuration& c : known) {
-          if (distance(coords, q, c.q, true) < 1e-3) return HUGE_VAL;
+          if (within(coords, q, c.q, 1e-3)) return HUGE_VAL;
         }
       }
       const auto Jm = Jr.topRows(m);
-      A.noalias() = Jm.transpose() * Jm;
-      g.noalias() = Jm.transpose() * r.head(m);
+      // Coefficient-wise products: at 12 × 6 the general matrix-product kernel's packing
+      // costs more than it saves. A holds its lower triangle only.
+      for (int i = 0; i < n; ++i) {  // the lower triangle, all damped_solve reads
+        for (int j = 0; j <= i; ++j) A(i, j) = Jm.col(i).dot(Jm.col(j));
+      }
+      g.noalias() = Jm.transpose().lazyProduct(r.head(m));
+      // Coordinates held at a bound of D_q that the descent would push out of it stay
+      // fixed (active set): the step is taken in the others, and a search that has
+      // reached a minimum of F on the boundary with F > 0 stops there instead of
+      // pressing against the bound until its iterations run out.
+      for (int a = 0; a < n; ++a) {
+        const Coordinate& c = coords[static_cast<std::size_t>(a)];
+        if (c.domain == Domain::kWrapped) continue;
+        const bool held = (q[a] <= c.lo && g[a] > 0) || (q[a] >= c.hi && g[a] < 0);
+        if (!held) continue;
+        for (int b = 0; b < n; ++b) A(std::max(a, b), std::min(a, b)) = 0.0;
+        A(a, a) = 1.0;
+        g[a] = 0.0;
+      }
+      // Stationary with a residual: the gradient Jᵀr has turned (nearly) orthogonal to
+      // the columns of J, |Jᵀr|² < κ² tr(JᵀJ) F with κ = 1e-3 (a local minimum of F
+      // with F > 0 here, or on the boundary; a zero of F would have |Jᵀr|² ~ σ² F).
+      if (F > 1e-12 && g.squaredNorm() < 1e-6 * A.trace() * F) return F;
       bool improved = false;
       while (mu < 1e12) {
-        MatN Ad = A;
-        for (int i = 0; i < n; ++i) Ad(i, i) += mu * (A(i, i) + 1e-9);
-        ldlt.compute(Ad);
-        delta = -ldlt.solve(g);
+        if (!damped_solve(A, mu, g, n, delta)) {
+          mu *= 8.0;
+          continue;
+        }
         q_trial = q + delta;
         project(coords, q_trial);
         // The trial's Jacobian comes with it: most LM steps are accepted.
@@ -390,14 +454,20 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
   // Finite solution sets only, one pass; for arms of six or more joints, where the random
   // starts miss branches (the paper arm's 1000-target test needs none).
   if (options.explore_branches && target.R_WT && n >= 6) {
-    const std::size_t explored = found.size();
-    for (std::size_t i = 0; i < explored; ++i) {
-      for (int a = 0; a < n; ++a) {
-        if (!coords[static_cast<std::size_t>(a)].periodic) continue;
-        Eigen::VectorXd s = found[i].q;
-        s[a] += M_PI;
-        run(s);
+    // A finite set (six joints) is explored to closure: from the branches exploration
+    // found as well, until no new one appears. A redundant arm's sample gets one pass.
+    std::size_t from = 0;
+    for (int round = 0; from < found.size() && (round == 0 || n == 6); ++round) {
+      const std::size_t to = found.size();
+      for (std::size_t i = from; i < to; ++i) {
+        for (int a = 0; a < n; ++a) {
+          if (!coords[static_cast<std::size_t>(a)].periodic) continue;
+          Eigen::VectorXd s = found[i].q;
+          s[a] += M_PI;
+          run(s);
+        }
       }
+      from = to;
     }
   }
   for (Configuration& c : found) {

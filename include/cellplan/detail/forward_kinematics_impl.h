@@ -47,11 +47,16 @@ void tool_pose_and_jacobian(const RobotModel& model, const PlanningGroup& group,
       X = X * joint.X_PJ;
       continue;
     }
-    const Pose X_WJ = X * joint.X_PJ;
-    axis_W[g] = X_WJ.linear() * joint.axis;
-    origin_W[g] = X_WJ.translation();
+    X = X * joint.X_PJ;  // the joint frame in W
+    axis_W[g] = X.linear() * joint.axis;
+    origin_W[g] = X.translation();
     prismatic[g] = joint.type == JointType::kPrismatic;
-    X = X * joint_transform(joint, q[g]);
+    // The joint's motion applied in place (X · motion(q)), not as a second product.
+    if (prismatic[g]) {
+      X.translation() += axis_W[g] * q[g];
+    } else {
+      post_rotate(X, joint.axis, q[g]);
+    }
     ++g;
   }
   X_WT = X;
