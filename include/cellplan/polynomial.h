@@ -12,8 +12,12 @@ namespace cellplan {
 
 constexpr int kMaxPolynomialOrder = 10;
 
-/// Σ c_i u^i (Horner).
-double polynomial_value(const double* c, int order, double u);
+/// Σ c_i u^i (Horner). Inline: the timing stages' inner loops call it per piece.
+inline double polynomial_value(const double* c, int order, double u) {
+  double v = c[order - 1];
+  for (int i = order - 2; i >= 0; --i) v = v * u + c[i];
+  return v;
+}
 
 /// The coefficients of the d-th derivative (order − d of them, at least one).
 /// Returns the order of the result.

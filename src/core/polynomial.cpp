@@ -6,12 +6,6 @@
 
 namespace cellplan {
 
-double polynomial_value(const double* c, int order, double u) {
-  double v = c[order - 1];
-  for (int i = order - 2; i >= 0; --i) v = v * u + c[i];
-  return v;
-}
-
 int polynomial_derivative(const double* c, int order, int d, double* out) {
   double tmp[kMaxPolynomialOrder];
   std::copy(c, c + order, tmp);
