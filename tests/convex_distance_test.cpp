@@ -18,23 +18,14 @@
 #include "cellplan/random.h"
 #include "cellplan/mesh_loader.h"
 #include "cellplan/urdf_loader.h"
+#include "fcl_support.h"
 #include "test_support.h"
 
 namespace cellplan {
 namespace {
 
-using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
-
-std::shared_ptr<Bvh> bvh_of(const TriangleMesh& mesh) {
-  auto bvh = std::make_shared<Bvh>();
-  std::vector<fcl::Vector3d> pts(mesh.vertices.begin(), mesh.vertices.end());
-  std::vector<fcl::Triangle> tris;
-  for (const auto& t : mesh.triangles) tris.emplace_back(t[0], t[1], t[2]);
-  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(pts.size()));
-  bvh->addSubModel(pts, tris);
-  bvh->endModel();
-  return bvh;
-}
+using testing::Bvh;
+using testing::bvh_of;
 
 Geometry box(double x, double y, double z) {
   Geometry g;

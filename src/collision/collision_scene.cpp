@@ -315,6 +315,14 @@ double triangle_pieces_distance(const Geom& convex, const Pose& Xc, const Geom& 
   return best;
 }
 
+/// One closed mesh wholly inside the other: a vertex of either inside the other (the
+/// surfaces do not meet, so one vertex decides).
+bool one_inside_other(const Geom& ga, const Pose& Xa, const Geom& gb, const Pose& Xb) {
+  const Eigen::Vector3d va = Xb.inverse() * (Xa * ga.mesh.vertices.front());
+  const Eigen::Vector3d vb = Xa.inverse() * (Xb * gb.mesh.vertices.front());
+  return point_inside(gb.mesh, gb.inside_index, va) || point_inside(ga.mesh, ga.inside_index, vb);
+}
+
 /// Exact distance of a pair (0 when touching or intersecting); with `containment`,
 /// a body wholly inside the other's closed mesh also gives 0.
 double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool containment) {
@@ -341,27 +349,16 @@ double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool con
         const Pose& Xc = a_convex ? Xa : Xb;
         const Pose& Xm = a_convex ? Xb : Xa;
         double dist = triangle_pieces_distance(convex, Xc, concave, Xm, best, d);
-        if (containment && dist > 0) {
-          const Eigen::Vector3d vc = Xm.inverse() * (Xc * convex.mesh.vertices.front());
-          const Eigen::Vector3d vm = Xc.inverse() * (Xm * concave.mesh.vertices.front());
-          if (point_inside(concave.mesh, concave.inside_index, vc) || point_inside(convex.mesh, convex.inside_index, vm)) dist = 0;
-        }
+        if (containment && dist > 0 && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
         best = std::min(best, dist);
         continue;
       }
       fcl::DistanceRequestd request;
       fcl::DistanceResultd result;  // fresh per call (FCL keeps state in results)
-      fcl::distance(A.geoms[i].bvh.get(), Xa, B.geoms[j].bvh.get(), Xb, request, result);
+      fcl::distance(ga.bvh.get(), Xa, gb.bvh.get(), Xb, request, result);
       ++d.distance_queries;
       double dist = std::max(0.0, result.min_distance);
-      if (containment && dist > 0) {
-        const Eigen::Vector3d va = Xb.inverse() * (Xa * A.geoms[i].mesh.vertices.front());
-        const Eigen::Vector3d vb = Xa.inverse() * (Xb * B.geoms[j].mesh.vertices.front());
-        if (point_inside(B.geoms[j].mesh, B.geoms[j].inside_index, va) ||
-            point_inside(A.geoms[i].mesh, A.geoms[i].inside_index, vb)) {
-          dist = 0;
-        }
-      }
+      if (containment && dist > 0 && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
       best = std::min(best, dist);
     }
   }
