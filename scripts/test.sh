@@ -45,5 +45,8 @@ CELLPLAN_TOPP_SOAK=200 CELLPLAN_PLAN_SOAK=120 \
 phase "sanitizer suite"
 
 # Fuzzing: each harness for a short run with the seed corpora, from the sanitizer build.
-FUZZ_DIR=$ASAN_DIR scripts/fuzz.sh "${CELLPLAN_FUZZ_SECONDS:-15}"
+# A fixed seed, so the test command fails on the same commit every time or never (the
+# time limit only cuts the same sequence of inputs shorter or longer); long runs with a
+# new seed each are scripts/fuzz.sh on its own.
+FUZZ_DIR=$ASAN_DIR scripts/fuzz.sh "${CELLPLAN_FUZZ_SECONDS:-15}" -seed="${CELLPLAN_FUZZ_SEED:-1}"
 phase "fuzzing"

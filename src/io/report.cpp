@@ -413,11 +413,12 @@ Json report_data(const Cell& cell, const Plan& plan) {
 }  // namespace
 
 std::string three_js_dir() {
+  std::error_code ec;  // a folder that cannot be looked into counts as one without three.js
   if (const char* env = std::getenv("CELLPLAN_THREE_DIR")) {
-    if (fs::exists(fs::path(env) / "three.min.js")) return env;
+    if (fs::exists(fs::path(env) / "three.min.js", ec)) return env;
   }
   const std::string debian = "/usr/share/javascript/three";
-  return fs::exists(fs::path(debian) / "three.min.js") ? debian : std::string();
+  return fs::exists(fs::path(debian) / "three.min.js", ec) ? debian : std::string();
 }
 
 bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan) {

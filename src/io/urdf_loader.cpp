@@ -233,11 +233,20 @@ std::string resolve_mesh(const std::string& filename, const std::string& urdf_pa
   if (f.rfind("file://", 0) == 0) f = f.substr(7);
   fs::path p(f);
   if (p.is_relative()) p = fs::path(urdf_path).parent_path() / p;
-  if (!fs::exists(p)) {
+  // The error_code forms: a name the file system refuses (too long, a loop of links) is
+  // bad input, not an exception from the standard library.
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    throw InputError(urdf_path, line, "link '" + link + "' <mesh filename>",
+                     "cannot open mesh file " + p.string() + ": " + ec.message());
+  }
+  if (!fs::exists(st)) {
     throw InputError(urdf_path, line, "link '" + link + "' <mesh filename>",
                      "mesh file not found: " + p.string());
   }
-  return fs::absolute(p).lexically_normal().string();
+  const fs::path abs = fs::absolute(p, ec);
+  return (ec ? p : abs).lexically_normal().string();
 }
 
 Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const std::string& path,
