@@ -4,7 +4,9 @@
 // whole scene checked both ways.
 #include "cellplan/convex_distance.h"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -64,6 +66,42 @@ TEST(ConvexDistance, BoxesAndCylindersAreConvexAnLShapeIsNot) {
   l.vertices.insert(l.vertices.end(), c.vertices.begin(), c.vertices.end());
   for (const auto& t : c.triangles) l.triangles.push_back(t + Eigen::Vector3i::Constant(offset));
   EXPECT_TRUE(convex_hull_of(l).vertices.empty());
+}
+
+// A mesh made of closed convex shells one after the other is those solids; anything
+// else is not decomposed (its triangles stay the pieces).
+TEST(ConvexDistance, AMeshOfClosedConvexShellsIsItsSolids) {
+  const TriangleMesh tray = *load_mesh(testing::source_path("meshes/tray.stl"));
+  const std::vector<ConvexHull> parts = convex_parts_of(tray);
+  ASSERT_EQ(parts.size(), 5u);  // scripts/make_meshes.py: the floor and four walls
+  for (const ConvexHull& p : parts) EXPECT_EQ(p.vertices.size(), 8u);
+  // The same triangles out of order: the first run never closes.
+  TriangleMesh shuffled = tray;
+  std::rotate(shuffled.triangles.begin(), shuffled.triangles.begin() + 1, shuffled.triangles.end());
+  EXPECT_TRUE(convex_parts_of(shuffled).empty());
+  // One convex box is its hull already, not parts.
+  const TriangleMesh b = geometry_mesh(box(0.1, 0.2, 0.3));
+  EXPECT_TRUE(convex_parts_of(b).empty());
+  // Two boxes one after the other: two parts.
+  TriangleMesh two = b;
+  TriangleMesh c = geometry_mesh(box(0.1, 0.2, 0.1));
+  for (auto& v : c.vertices) v += Eigen::Vector3d(0.05, 0.15, 0);
+  const int offset = static_cast<int>(two.vertices.size());
+  two.vertices.insert(two.vertices.end(), c.vertices.begin(), c.vertices.end());
+  for (const auto& t : c.triangles) two.triangles.push_back(t + Eigen::Vector3i::Constant(offset));
+  EXPECT_EQ(convex_parts_of(two).size(), 2u);
+  // A closed shell that is not convex (one corner of the second box pushed in past the
+  // plane of its three neighbours): none.
+  TriangleMesh dented = two;
+  const Eigen::Vector3d corner = c.vertices.front();
+  for (std::size_t v = static_cast<std::size_t>(offset); v < dented.vertices.size(); ++v) {
+    if (dented.vertices[v] == corner) dented.vertices[v] = 0.2 * corner + 0.8 * Eigen::Vector3d(0.05, 0.15, 0);
+  }
+  EXPECT_TRUE(convex_parts_of(dented).empty());
+  // An open one (a box less a triangle): none.
+  TriangleMesh open = two;
+  open.triangles.pop_back();
+  EXPECT_TRUE(convex_parts_of(open).empty());
 }
 
 // The exact answers: two unit-free boxes face to face, edge to edge, and overlapping.
@@ -159,10 +197,14 @@ TEST(ConvexDistance, SceneAnswersAsFclDoes) {
 }
 
 // A convex link against a concave mesh (a tray: floor and walls as one surface) is the
-// least over the mesh's triangles by GJK: the same answers as FCL's mesh distance over
-// 2000 random poses of a box and of a cylinder, hovering above, inside the tray between
-// its walls, through a wall, and far away.
-TEST(ConvexDistance, ConvexAgainstAConcaveMeshAnswersAsFclDoes) {
+// least over the mesh's convex solids (the tray's five boxes) or, its triangles out of
+// order, over its triangles, by GJK: either way the same answers as FCL's mesh distance
+// over 2000 random poses of a box and of a cylinder, hovering above, inside the tray
+// between its walls, through a wall, and far away.
+class ConvexAgainstConcave : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ConvexAgainstConcave, AnswersAsFclDoes) {
+  const bool as_solids = GetParam();
   const char* urdf = R"(<?xml version="1.0"?>
 <robot name="gantry"><link name="base"/>
   <joint name="x" type="prismatic"><parent link="base"/><child link="lx"/><axis xyz="1 0 0"/>
@@ -183,7 +225,10 @@ TEST(ConvexDistance, ConvexAgainstAConcaveMeshAnswersAsFclDoes) {
   WorldObject tray;
   tray.name = "tray";
   tray.geometry.shape = Geometry::Shape::kMesh;
-  tray.geometry.mesh = load_mesh(testing::source_path("meshes/tray.stl"));
+  TriangleMesh mesh = *load_mesh(testing::source_path("meshes/tray.stl"));
+  if (!as_solids) std::rotate(mesh.triangles.begin(), mesh.triangles.begin() + 1, mesh.triangles.end());
+  ASSERT_EQ(convex_parts_of(mesh).empty(), !as_solids);
+  tray.geometry.mesh = std::make_shared<const TriangleMesh>(mesh);
   ASSERT_TRUE(convex_hull_of(*tray.geometry.mesh).vertices.empty());  // concave
   CollisionOptions gjk_options, fcl_options;
   fcl_options.convex_distance = false;
@@ -207,6 +252,9 @@ TEST(ConvexDistance, ConvexAgainstAConcaveMeshAnswersAsFclDoes) {
   EXPECT_GT(collisions, 100);
   EXPECT_GT(near, 100);
 }
+
+INSTANTIATE_TEST_SUITE_P(ConvexDistance, ConvexAgainstConcave, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Solids" : "Triangles"; });
 
 }  // namespace
 }  // namespace cellplan

@@ -34,6 +34,15 @@ constexpr std::size_t kMaxConvexMeshVertices = 4096;
 /// the hull holds the surface, so distances to it never exceed those to the surface.
 ConvexHull convex_hull_of(const TriangleMesh& mesh, double tolerance = 1e-9);
 
+/// A concave mesh as the convex solids it was made of, when it is a sequence of closed
+/// convex shells (a fixture or tray built from boxes, a CAD assembly exported as one
+/// file): the triangles, in the file's order, fall into runs that each close up (every
+/// edge, matched by vertex position, used once in each direction) and are convex
+/// (convex_hull_of). The solid is then the union of the parts, so the distance to it is
+/// the least over the parts, and 0 inside one. Empty when the mesh is not such a
+/// sequence (a run does not close, or closes concave), or is a single part.
+std::vector<ConvexHull> convex_parts_of(const TriangleMesh& mesh, double tolerance = 1e-9);
+
 struct ConvexDistance {
   double lower = 0.0;  ///< certified: ≤ the distance between the hulls (0 when they meet)
   double upper = 0.0;  ///< ≥ the distance (|v|)

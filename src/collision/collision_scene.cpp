@@ -30,15 +30,18 @@ struct Geom {
   ConvexHull hull;                  ///< `mesh` as a convex polytope, when it is one (else empty)
   Eigen::Vector3d hull_center = Eigen::Vector3d::Zero();  ///< a ball around `hull`, for pruning
   double hull_radius = 0.0;
-  /// A concave mesh of up to kMaxTrianglePieces triangles, each as a convex piece with a
-  /// ball around it: its distance to a convex shape is the least over its triangles by
-  /// GJK, the balls skipping the far ones.
+  /// A concave mesh of up to kMaxTrianglePieces triangles as convex pieces, each with a
+  /// ball around it: its distance to a convex shape is the least over its pieces by GJK,
+  /// the balls skipping the far ones. The pieces are the convex solids the mesh is made
+  /// of when it is a sequence of them (convex_parts_of: a tray of five boxes is five
+  /// pieces, not 60 triangles), else its triangles.
   struct Piece {
-    ConvexHull triangle;
+    ConvexHull hull;
     Eigen::Vector3d center;
     double radius;
   };
   std::vector<Piece> pieces;
+  bool pieces_are_solids = false;  ///< then GJK's 0 inside a piece is the containment test
   Pose X_BG = Pose::Identity();     ///< geometry in its body frame (link frame, or world for objects)
   // Bounding capsule in G (segment a–b, radius r): a cheap, tight lower bound of
   // distances for elongated links; exact FCL queries only where it cannot decide.
@@ -80,7 +83,7 @@ struct CheckerData {
   std::vector<std::vector<Pose>> X_WG;  ///< per body, per geometry
   std::vector<Eigen::Vector3d> axis_W, origin_W;  ///< per group coordinate
   std::vector<const Pair*> active;  ///< the pairs of the current check
-  std::vector<std::pair<double, int>> piece_order;  ///< scratch of triangle_pieces_distance
+  std::vector<std::pair<double, int>> piece_order;  ///< scratch of pieces_distance
   long long configuration_checks = 0, distance_queries = 0;
 };
 
@@ -119,10 +122,18 @@ Geom make_geom(const Geometry& g, const Pose& X_BG) {
   if (!out.hull.vertices.empty()) {
     ball(out.hull.vertices, out.hull_center, out.hull_radius);
   } else if (out.mesh.triangles.size() <= kMaxTrianglePieces) {
-    for (const Eigen::Vector3i& t : out.mesh.triangles) {
+    std::vector<ConvexHull> parts = convex_parts_of(out.mesh);
+    out.pieces_are_solids = !parts.empty();
+    if (parts.empty()) {
+      for (const Eigen::Vector3i& t : out.mesh.triangles) {
+        ConvexHull& triangle = parts.emplace_back();
+        for (int k = 0; k < 3; ++k) triangle.vertices.push_back(out.mesh.vertices[static_cast<std::size_t>(t[k])]);
+      }
+    }
+    for (ConvexHull& part : parts) {
       Geom::Piece piece;
-      for (int k = 0; k < 3; ++k) piece.triangle.vertices.push_back(out.mesh.vertices[static_cast<std::size_t>(t[k])]);
-      ball(piece.triangle.vertices, piece.center, piece.radius);
+      piece.hull = std::move(part);
+      ball(piece.hull.vertices, piece.center, piece.radius);
       out.pieces.push_back(std::move(piece));
     }
   }
@@ -291,11 +302,11 @@ double sphere_bound(const SceneData& s, const CheckerData& d, const Pair& p) {
   return lb;
 }
 
-/// Distance from a convex geometry to a concave mesh's triangles (their surface), or a
-/// value ≥ `known` when none comes closer than that: each triangle's ball gives a lower
-/// bound, the triangles are measured by GJK nearest bound first, and the search stops at
-/// the first bound not below the best so far.
-double triangle_pieces_distance(const Geom& convex, const Pose& Xc, const Geom& concave, const Pose& Xm, double known,
+/// Distance from a convex geometry to a concave mesh's pieces (its surface, or its solid
+/// parts), or a value ≥ `known` when none comes closer than that: each piece's ball gives
+/// a lower bound, the pieces are measured by GJK nearest bound first, and the search
+/// stops at the first bound not below the best so far.
+double pieces_distance(const Geom& convex, const Pose& Xc, const Geom& concave, const Pose& Xm, double known,
                                 CheckerData& d) {
   const Eigen::Vector3d c = Xm.inverse() * (Xc * convex.hull_center);  // in the mesh's frame
   auto& order = d.piece_order;
@@ -309,7 +320,7 @@ double triangle_pieces_distance(const Geom& convex, const Pose& Xc, const Geom& 
   double best = known;
   for (const auto& [lb, i] : order) {
     if (lb >= best) break;
-    best = std::min(best, convex_distance(convex.hull, Xc, concave.pieces[static_cast<std::size_t>(i)].triangle, Xm).lower);
+    best = std::min(best, convex_distance(convex.hull, Xc, concave.pieces[static_cast<std::size_t>(i)].hull, Xm).lower);
     if (best <= 0) break;
   }
   return best;
@@ -348,8 +359,8 @@ double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool con
         const Geom& concave = a_convex ? gb : ga;
         const Pose& Xc = a_convex ? Xa : Xb;
         const Pose& Xm = a_convex ? Xb : Xa;
-        double dist = triangle_pieces_distance(convex, Xc, concave, Xm, best, d);
-        if (containment && dist > 0 && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
+        double dist = pieces_distance(convex, Xc, concave, Xm, best, d);
+        if (containment && dist > 0 && !concave.pieces_are_solids && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
         best = std::min(best, dist);
         continue;
       }

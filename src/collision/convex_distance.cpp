@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
+#include <utility>
 
 #include <Eigen/LU>
 
@@ -39,6 +42,37 @@ ConvexHull convex_hull_of(const TriangleMesh& mesh, double tolerance) {
     if (-lo > tol && hi > tol) return {};
   }
   return hull;
+}
+
+std::vector<ConvexHull> convex_parts_of(const TriangleMesh& mesh, double tolerance) {
+  // Vertices by position (an STL repeats them per facet), then each run of triangles
+  // until its open directed edges cancel out.
+  std::map<std::array<double, 3>, int> id_of;
+  std::vector<int> id(mesh.vertices.size());
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = mesh.vertices[v];
+    id[v] = id_of.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(id_of.size())).first->second;
+  }
+  std::vector<ConvexHull> parts;
+  std::set<std::pair<int, int>> open;  // directed edges of the run without their reverse
+  TriangleMesh run;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const std::pair<int, int> e{id[static_cast<std::size_t>(t[k])], id[static_cast<std::size_t>(t[(k + 1) % 3])]};
+      if (e.first == e.second) continue;  // a degenerate triangle's edge
+      if (!open.erase({e.second, e.first}) && !open.insert(e).second) return {};  // an edge used twice one way
+    }
+    const int base = static_cast<int>(run.vertices.size());
+    for (int k = 0; k < 3; ++k) run.vertices.push_back(mesh.vertices[static_cast<std::size_t>(t[k])]);
+    run.triangles.emplace_back(base, base + 1, base + 2);
+    if (!open.empty()) continue;
+    ConvexHull hull = convex_hull_of(run, tolerance);
+    if (hull.vertices.size() < 4) return {};  // concave, or flat
+    parts.push_back(std::move(hull));
+    run = TriangleMesh{};
+  }
+  if (!open.empty() || parts.size() < 2) return {};
+  return parts;
 }
 
 namespace {
