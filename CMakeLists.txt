@@ -164,6 +164,7 @@ cellplan_warnings(cellplan_collision)
 # ---- support curves: OMPL ------------------------------------------------
 add_library(cellplan_curves
   src/curves/support_curve_proposal.cpp
+  src/curves/joint_roadmap.cpp
 )
 add_library(cellplan::curves ALIAS cellplan_curves)
 target_compile_features(cellplan_curves PUBLIC cxx_std_17)

@@ -76,4 +76,8 @@ planner:
   clearance: 0.005
   acceleration_limits: [8, 8, 10, 15, 15, 20]   # rad/s², a cautious set-up for a part in the gripper
   max_deviation: 0.02
-  proposal: {planner: RRTConnect, time_limit: 5.0, support_spacing: 0.05}
+  # No roadmap proposals here (docs/proposals.md): the roadmap's shorter unload transfer
+  # wins its stretch but leads the later stretches into a slower branch (whole cycle
+  # 7.03 s against 6.82 s; each stretch's proposal is chosen on its own), and in six
+  # joints it costs 0.45 s more planning.
+  proposal: {planner: RRTConnect, time_limit: 5.0, support_spacing: 0.05, roadmap_points: 0}

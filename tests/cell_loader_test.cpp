@@ -98,6 +98,18 @@ TEST(CellLoader, ProposalRelaxationKeys) {
   expect_error(base_cell() + "  proposal: {relax_sweeps: -1}\n", 21, "planner.proposal.relax_sweeps", "");
 }
 
+// The deterministic roadmap's keys (planner.proposal.roadmap_points, roadmap_alternatives).
+TEST(CellLoader, ProposalRoadmapKeys) {
+  const Cell cell = load_cell(write_temp("roadmap.yaml", base_cell() + "  proposal: {roadmap_points: 0, roadmap_alternatives: 5}\n"));
+  EXPECT_EQ(cell.planner.proposal.roadmap_points, 0);
+  EXPECT_EQ(cell.planner.proposal.roadmap_alternatives, 5);
+  const Cell defaults = load_cell(write_temp("ok.yaml", base_cell()));
+  EXPECT_EQ(defaults.planner.proposal.roadmap_points, 300);
+  EXPECT_EQ(defaults.planner.proposal.roadmap_alternatives, 3);
+  expect_error(base_cell() + "  proposal: {roadmap_alternatives: 0}\n", 21, "planner.proposal.roadmap_alternatives", "");
+  expect_error(base_cell() + "  proposal: {roadmap_points: -5}\n", 21, "planner.proposal.roadmap_points", "");
+}
+
 TEST(CellLoader, DefaultsComeFromTheUrdf) {
   const std::string text = replace(base_cell(), "  velocity_limits: [1, 1, 1, 1]\n", "");
   const Cell cell = load_cell(write_temp("defaults.yaml", text));

@@ -1,8 +1,11 @@
 // OMPL's support-curve proposals for pick-and-place tasks.
 #include "cellplan/elmo.h"
+#include "cellplan/joint_roadmap.h"
 #include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -194,6 +197,65 @@ TEST(Proposal, RelaxingAProposalShortensTauKeepsItFreeAndIsDeterministic) {
   EXPECT_EQ(relax_joint_path(checker, p.waypoints, inv_v, 0.1, 0, 0.01), p.waypoints);
 }
 
+// The Halton sequence: radical inverses in bases 2, 3, 5, ...
+TEST(Roadmap, HaltonPointsAreTheRadicalInverses) {
+  EXPECT_EQ(halton_point(1, 3), Eigen::Vector3d(0.5, 1.0 / 3, 0.2));
+  EXPECT_EQ(halton_point(2, 2), Eigen::Vector2d(0.25, 2.0 / 3));
+  const Eigen::VectorXd p = halton_point(11, 2);  // 11 = 1011₂ = 102₃
+  EXPECT_DOUBLE_EQ(p[0], 1.0 / 2 + 1.0 / 4 + 0.0 / 8 + 1.0 / 16);
+  EXPECT_DOUBLE_EQ(p[1], 2.0 / 3 + 0.0 / 9 + 1.0 / 27);
+  for (int k = 1; k < 500; ++k) {
+    const Eigen::VectorXd x = halton_point(k, 6);
+    EXPECT_TRUE((x.array() > 0).all() && (x.array() < 1).all()) << k;
+  }
+}
+
+// The roadmap's paths on the pick cell's blocked transfer: from the start to a goal,
+// every motion free by the continuous check and inside the limits, each alternative
+// avoiding the interior points of those before, the first the τ-shortest, and the same
+// every time (no seed is involved).
+TEST(Roadmap, PathsAreFreeDistinctAndDeterministic) {
+  const Cell& cell = pick_cell();
+  const CollisionScene scene(cell);
+  CollisionChecker checker(scene);
+  const auto ends = elmo(cell);
+  std::vector<Eigen::VectorXd> goals;
+  for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
+  const Eigen::VectorXd start = ends[1].ik.configurations.front().q;
+  ASSERT_FALSE(checker.check_motion(start, goals.front()).feasible) << "the straight motion is blocked";
+  RoadmapOptions options;
+  const std::vector<JointPathProposal> paths = roadmap_joint_paths(cell, checker, {start}, goals, options);
+  ASSERT_EQ(paths.size(), static_cast<std::size_t>(options.alternatives));
+  const Eigen::VectorXd inv_v = cell.planner.velocity_limits.cwiseInverse();
+  std::vector<Eigen::VectorXd> interior;
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const JointPathProposal& p = paths[k];
+    ASSERT_TRUE(p.solved) << k << ": " << p.message;
+    ASSERT_GE(p.waypoints.size(), 3u);
+    EXPECT_EQ(p.waypoints.front(), start);
+    EXPECT_TRUE(std::find(goals.begin(), goals.end(), p.waypoints.back()) != goals.end());
+    for (std::size_t i = 0; i + 1 < p.waypoints.size(); ++i) {
+      EXPECT_TRUE(checker.check_motion(p.waypoints[i], p.waypoints[i + 1]).feasible) << k << " segment " << i;
+      EXPECT_TRUE(cell.group.limits.contains(p.waypoints[i + 1], 1e-12));
+    }
+    for (std::size_t i = 1; i + 1 < p.waypoints.size(); ++i) {
+      EXPECT_TRUE(std::find(interior.begin(), interior.end(), p.waypoints[i]) == interior.end()) << k << " point " << i;
+    }
+    for (std::size_t i = 1; i + 1 < p.waypoints.size(); ++i) interior.push_back(p.waypoints[i]);
+    if (k > 0) {
+      EXPECT_GE(traversal_time(p.waypoints, inv_v), traversal_time(paths[0].waypoints, inv_v) - 1e-12);
+    }
+  }
+  CollisionChecker fresh(scene);
+  const std::vector<JointPathProposal> again = roadmap_joint_paths(cell, fresh, {start}, goals, options);
+  for (std::size_t k = 0; k < paths.size(); ++k) EXPECT_EQ(again[k].waypoints, paths[k].waypoints) << k;
+  // A roadmap too coarse to get round: no path, and a message saying so.
+  options.points = 3;
+  const std::vector<JointPathProposal> none = roadmap_joint_paths(cell, checker, {start}, goals, options);
+  EXPECT_FALSE(none.front().solved);
+  EXPECT_NE(none.front().message.find("roadmap"), std::string::npos);
+}
+
 using testing::read_file;
 
 std::string cell_text(const std::string& extra_objects, const std::string& place, const std::string& limits) {
@@ -305,10 +367,12 @@ TEST(Proposal, SeveralProposalsKeepTheFastestDeterministically) {
   const StretchReport& r = four.stretches[1];
   ASSERT_TRUE(r.proposed);
   EXPECT_EQ(r.proposals, 4);
-  ASSERT_EQ(r.proposal_durations.size(), 4u);
+  EXPECT_TRUE(r.roadmap);
+  const int roadmap = cell.planner.proposal.roadmap_alternatives;
+  ASSERT_EQ(r.proposal_durations.size(), static_cast<std::size_t>(4 + roadmap)) << "OMPL's, then the roadmap's";
   double best = std::numeric_limits<double>::infinity();
   int argmin = -1;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 4 + roadmap; ++i) {
     const double d = r.proposal_durations[static_cast<std::size_t>(i)];
     if (d < best) {
       best = d;
@@ -321,12 +385,43 @@ TEST(Proposal, SeveralProposalsKeepTheFastestDeterministically) {
     EXPECT_EQ(four.timing->duration, one.timing->duration);
   }
   EXPECT_EQ(one.stretches[1].proposals, 1);
+  EXPECT_FALSE(one.stretches[1].roadmap) << "a single proposal is OMPL's alone";
   EXPECT_EQ(one.stretches[1].chosen_proposal, 0);
+  ASSERT_EQ(one.stretches[1].proposal_durations.size(), 1u);
+  // The roadmap's proposals do not depend on the seed: another seed, the same durations
+  // (to rounding: their timing runs the seeded numeric ELMO on the same points).
+  cell.planner.seed = 7;
+  const Plan other_seed = plan_task(cell, &checker);
+  ASSERT_EQ(other_seed.status, PlanStatus::kSuccess);
+  const auto& d7 = other_seed.stretches[1].proposal_durations;
+  ASSERT_EQ(d7.size(), r.proposal_durations.size());
+  int timed = 0;
+  for (std::size_t i = 4; i < d7.size(); ++i) {
+    if (std::isnan(r.proposal_durations[i])) {
+      EXPECT_TRUE(std::isnan(d7[i])) << i;
+    } else {
+      EXPECT_NEAR(d7[i], r.proposal_durations[i], 1e-9) << i;
+    }
+    timed += std::isfinite(d7[i]) ? 1 : 0;
+  }
+  EXPECT_GE(timed, 1);
+  // So every seed's plan is at least as fast as the roadmap's best (its ranked duration).
+  double roadmap_best = HUGE_VAL;
+  for (std::size_t i = 4; i < d7.size(); ++i) {
+    if (std::isfinite(d7[i])) roadmap_best = std::min(roadmap_best, d7[i]);
+  }
+  EXPECT_LE(other_seed.timing->duration, roadmap_best + 1e-9);
+  EXPECT_LE(four.timing->duration, roadmap_best + 1e-9);
   // Deterministic whatever the thread count: bit for bit.
   ASSERT_EQ(four_again.status, PlanStatus::kSuccess);
   EXPECT_EQ(four.path.sequence, four_again.path.sequence);
   EXPECT_EQ(four.timing->duration, four_again.timing->duration);
-  EXPECT_EQ(four.stretches[1].proposal_durations, four_again.stretches[1].proposal_durations);
+  const auto& d1 = four.stretches[1].proposal_durations;
+  const auto& d2 = four_again.stretches[1].proposal_durations;
+  ASSERT_EQ(d1.size(), d2.size());
+  for (std::size_t i = 0; i < d1.size(); ++i) {
+    EXPECT_TRUE(d1[i] == d2[i] || (std::isnan(d1[i]) && std::isnan(d2[i]))) << i;  // NaN: not timed
+  }
   expect_collision_free(checker, four.timing->trajectory, 2000);
 }
 

@@ -76,6 +76,13 @@ struct ProposalOptions {
   int relax_sweeps = 8;
   /// τ (s) of the pieces the relaxed path is cut into.
   double relax_piece = 0.1;
+  /// Halton points of the deterministic joint-space roadmap (joint_roadmap.h) whose
+  /// paths join the proposals when count > 1; 0: off. 300 by measurement
+  /// (docs/proposals.md): pick_around_obstacle's spread over 30 seeds 1.14 → 1.013
+  /// (400–800 points: 1.049), irb2400_pick_place 2.33 → 2.01 s.
+  int roadmap_points = 300;
+  /// Roadmap paths per goal configuration, each avoiding the points of those before.
+  int roadmap_alternatives = 3;
 };
 
 /// What the collision checks count as a collision and which pairs of bodies they leave

@@ -132,8 +132,9 @@ struct StretchReport {
   double length = 0.0;       ///< m, of the guided point's path on this stretch's curve
   int support_points = 0;    ///< proposed points
   double joint_length = 0.0; ///< Σ |Δq| of OMPL's simplified path
-  int proposals = 0;          ///< proposals made (planner.proposal.count)
-  int chosen_proposal = 0;    ///< the one kept: the fastest
+  int proposals = 0;          ///< OMPL's proposals made (planner.proposal.count)
+  bool roadmap = false;       ///< one more, last, from the deterministic roadmap
+  int chosen_proposal = 0;    ///< the one kept: the fastest (index `proposals`: the roadmap's)
   /// Per proposal the stretch's timed duration (s; NaN: not solved or not plannable;
   /// 0 with a single proposal, which is not timed on its own).
   std::vector<double> proposal_durations;

@@ -1095,13 +1095,20 @@ class CellReader {
   void read_proposal(const YAML::Node& node, ProposalOptions& o) const {
     const std::string f = "planner.proposal";
     check_keys(node, f, {"planner", "time_limit", "max_iterations", "support_spacing", "count", "timed_shortcuts",
-                          "relax_sweeps", "relax_piece"});
+                          "relax_sweeps", "relax_piece", "roadmap_points", "roadmap_alternatives"});
     if (node["count"]) o.count = static_cast<int>(bounded_integer(node["count"], join(f, "count"), 1, 64));
     if (node["timed_shortcuts"]) {
       o.timed_shortcuts = static_cast<int>(bounded_integer(node["timed_shortcuts"], join(f, "timed_shortcuts"), 0, 100000));
     }
     if (node["relax_sweeps"]) {
       o.relax_sweeps = static_cast<int>(bounded_integer(node["relax_sweeps"], join(f, "relax_sweeps"), 0, 100000));
+    }
+    if (node["roadmap_points"]) {
+      o.roadmap_points = static_cast<int>(bounded_integer(node["roadmap_points"], join(f, "roadmap_points"), 0, 100000));
+    }
+    if (node["roadmap_alternatives"]) {
+      o.roadmap_alternatives =
+          static_cast<int>(bounded_integer(node["roadmap_alternatives"], join(f, "roadmap_alternatives"), 1, 16));
     }
     if (node["relax_piece"]) o.relax_piece = bounded(node["relax_piece"], join(f, "relax_piece"), 1e-3, 100.0);
     if (node["planner"]) {

@@ -305,6 +305,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
       o["proposed_points"] = r.support_points;
       o["joint_path_length"] = r.joint_length;
       o["proposals"] = r.proposals;
+      o["roadmap_proposal"] = r.roadmap;
       o["chosen_proposal"] = r.proposed ? Json(r.chosen_proposal) : Json();
       o["proposal_durations"] = Json(r.proposal_durations);  // s; null: not solved or not plannable
       st.push_back(o);

@@ -13,6 +13,7 @@
 
 #include "cellplan/detail/cpu_clock.h"
 #include "cellplan/holding.h"
+#include "cellplan/joint_roadmap.h"
 #include "cellplan/parallel.h"
 #include "cellplan/pipeline.h"
 #include "cellplan/random.h"
@@ -22,6 +23,8 @@ namespace cellplan {
 
 namespace {
 
+/// Proposals are timed only when their relaxed τ is at most this times the least one's.
+constexpr double kTimedTauRatio = 1.5;
 /// m: the relaxed proposals keep this far off the obstacles (relax_joint_path).
 constexpr double kRelaxMargin = 0.01;
 
@@ -101,12 +104,20 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     // stretch curve is planned and timed, and the fastest collision-free one is kept
     // (ties: the lower index). One proposal is a lottery: the cycle time swings with the
     // seed; the fastest of several is what a programmer would keep.
-    const int count = cell.planner.proposal.count;
+    const int ompl_count = cell.planner.proposal.count;
+    // With several proposals, one more from the deterministic roadmap (joint_roadmap.h),
+    // last: the same for every seed, so every seed's plan is at least as fast as its.
+    const bool roadmap = ompl_count > 1 && cell.planner.proposal.roadmap_points > 0;
+    RoadmapOptions ro;
+    ro.points = cell.planner.proposal.roadmap_points;
+    ro.alternatives = cell.planner.proposal.roadmap_alternatives;
+    const int count = ompl_count + (roadmap ? ro.alternatives : 0);
     JointPathProposal proposal;
     std::vector<SupportPoint> pts;
     std::string message;
     double best_duration = std::numeric_limits<double>::infinity();
-    report.proposals = count;
+    report.proposals = ompl_count;
+    report.roadmap = roadmap;
     report.proposed = true;
     report.planner = cell.planner.proposal.planner;
     // OMPL one proposal at a time (its seed is process-wide), then the proposals' stretch
@@ -114,7 +125,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     // choice on any number of threads).
     std::vector<JointPathProposal> candidates(static_cast<std::size_t>(count));
     std::vector<std::vector<SupportPoint>> candidate_pts(static_cast<std::size_t>(count));
-    for (int i = 0; i < count; ++i) {
+    for (int i = 0; i < ompl_count; ++i) {
       const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
       JointPathProposal& c = candidates[static_cast<std::size_t>(i)];
       const double cpu_before = detail::process_cpu_ms();  // OMPL runs alone here: the process's CPU is its
@@ -125,6 +136,17 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
       if (!c.solved) {
         message = c.message;
         continue;
+      }
+    }
+    if (roadmap) {
+      const double cpu_before = detail::process_cpu_ms();
+      std::vector<JointPathProposal> paths = roadmap_joint_paths(cell, *checker, starts, goals, ro, holding);
+      proposal_cpu_ms += detail::process_cpu_ms() - cpu_before;
+      for (std::size_t g = 0; g < paths.size(); ++g) {
+        proposal_ms += paths[g].planning_ms;
+        report.planning_ms += paths[g].planning_ms;
+        if (!paths[g].solved && message.empty()) message = paths[g].message;
+        candidates[static_cast<std::size_t>(ompl_count) + g] = std::move(paths[g]);
       }
     }
     // Each proposal pulled like a string, then taut for τ (relax_joint_path), and its
@@ -191,8 +213,19 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
       if (candidates[0].solved) report.proposal_durations[0] = 0;  // a single proposal is not timed on its own
     } else {
       const bool neighbours = before || after;
+      on_workers([&](std::size_t i, FeasibilityChecker& mine) { to_support_points(i, mine); });
+      // Only the proposals whose relaxed τ is within kTimedTauRatio of the least are timed:
+      // a way round that much longer never won (measured, docs/proposals.md), and timing
+      // is the costly part. τ is the same on any thread count, so is the choice.
+      std::vector<double> tau(static_cast<std::size_t>(count), HUGE_VAL);
+      for (int i = 0; i < count; ++i) {
+        if (candidates[static_cast<std::size_t>(i)].solved) tau[static_cast<std::size_t>(i)] = traversal_time(candidates[static_cast<std::size_t>(i)].waypoints, inv_v);
+      }
+      const double tau_cut = kTimedTauRatio * *std::min_element(tau.begin(), tau.end());
+      for (int i = 0; i < count; ++i) {
+        if (tau[static_cast<std::size_t>(i)] > tau_cut) candidates[static_cast<std::size_t>(i)].solved = false;
+      }
       on_workers([&](std::size_t i, FeasibilityChecker& mine) {
-        to_support_points(i, mine);
         if (candidates[i].solved) report.proposal_durations[i] = timed_duration(i, mine, neighbours);
       });
       const bool none = std::none_of(report.proposal_durations.begin(), report.proposal_durations.end(),
