@@ -292,12 +292,17 @@ TimeScalingResult time_scale(const std::vector<Eigen::VectorXd>& configurations,
   }
   build_and_check(y, t, v, opt, &res.trajectory);
 
-  // The delivered trajectory's peaks, exact, whatever was checked.
+  // The delivered trajectory's peaks, exact, whatever was checked: the cubic pieces in
+  // closed form (q̇ quadratic, q̈ linear), the quintic ends by their derivatives' roots.
   for (int k = 0; k < res.trajectory.num_pieces(); ++k) {
     const double h = t[static_cast<std::size_t>(k + 1)] - t[static_cast<std::size_t>(k)];
     for (int a = 0; a < n; ++a) {
-      res.max_velocity[a] = std::max(res.max_velocity[a], max_abs_derivative(res.trajectory.coeffs(k, a), h, 1));
-      res.max_acceleration[a] = std::max(res.max_acceleration[a], max_abs_derivative(res.trajectory.coeffs(k, a), h, 2));
+      const double* c = res.trajectory.coeffs(k, a);
+      const bool cubic = c[4] == 0.0 && c[5] == 0.0;
+      const double peak_v = cubic ? cubic_peak_velocity(c, h) : max_abs_derivative(c, h, 1);
+      const double peak_a = cubic ? std::max(std::abs(2 * c[2]), std::abs(2 * c[2] + 6 * c[3] * h)) : max_abs_derivative(c, h, 2);
+      res.max_velocity[a] = std::max(res.max_velocity[a], peak_v);
+      res.max_acceleration[a] = std::max(res.max_acceleration[a], peak_a);
     }
   }
   for (int k : knot_of) res.knot_of_support_point.push_back(t[static_cast<std::size_t>(k)]);
