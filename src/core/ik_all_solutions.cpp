@@ -16,7 +16,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
-using MatJ = Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, kMaxGroupDof>;
 using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxGroupDof, kMaxGroupDof>;
 using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxGroupDof, 1>;
 using Jac6 = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxGroupDof>;
@@ -121,34 +120,51 @@ bool within(const std::vector<Coordinate>& coords, const Eigen::VectorXd& a, con
   return true;
 }
 
-/// Residual r(q) of (1.9) and its Jacobian dr/dq. Returns F = |r|².
+/// Residual r(q) of (1.9) — the position error, then the three columns of R_target − R —
+/// and the tool Jacobian J (6 × n). Returns F = |r|².
 double residual(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
-                const Eigen::VectorXd& q, Vec12& r, MatJ* Jr, Jac6& J) {
+                const Eigen::VectorXd& q, Vec12& r, Jac6& J) {
   Pose X_WT;
   tool_pose_and_jacobian(model, group, q, X_WT, J);
   r.head<3>() = target.p_WT - X_WT.translation();
-  if (Jr) Jr->topRows<3>() = -J.topRows<3>();
   if (!target.R_WT) return r.head<3>().squaredNorm();
   const Eigen::Matrix3d& R_target = *target.R_WT;
-  const Eigen::Matrix3d R = X_WT.linear();
-  for (int col = 0; col < 3; ++col) r.segment<3>(3 + 3 * col) = R_target.col(col) - R.col(col);
-  if (Jr) {
-    // dR/dq_a = [ω_a]× R for a rotary joint, 0 for a prismatic one.
-    for (int a = 0; a < group.dof(); ++a) {
-      const Eigen::Vector3d w = J.block<3, 1>(3, a);
-      for (int col = 0; col < 3; ++col) {
-        Jr->block<3, 1>(3 + 3 * col, a) = -w.cross(R.col(col));
-      }
-    }
-  }
+  for (int col = 0; col < 3; ++col) r.segment<3>(3 + 3 * col) = R_target.col(col) - X_WT.linear().col(col);
   return r.squaredNorm();
+}
+
+/// The Gauss–Newton normal equations of r: A = JrᵀJr (its lower triangle) and g = Jrᵀr,
+/// with Jr = dr/dq, from J without forming Jr. The position rows give −J_p; the column c
+/// of R moves with dR_c/dq_a = ω_a × R_c, so Jr's rotation rows are −ω_a × R_c, and for
+/// orthonormal R (Binet–Cauchy, Σ_c R_c R_cᵀ = I)
+///   Σ_c (ω_a × R_c)·(ω_b × R_c) = 3 ω_a·ω_b − ω_a·ω_b = 2 ω_a·ω_b,
+///   −Σ_c (ω_a × R_c)·(R_target,c − R_c) = ω_a · Σ_c r_c × R_target,c,
+/// so A = J_pᵀJ_p + 2 J_ωᵀJ_ω and g = −J_pᵀ r_p + J_ωᵀ u, u = Σ_c r_c × R_target,c:
+/// half the products of forming the 12 × n matrix Jr, every iteration.
+void normal_equations(const PoseTarget& target, const Jac6& J, const Vec12& r, int n, MatN& A, VecN& g) {
+  const bool orientation = target.R_WT.has_value();
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  if (orientation) {
+    for (int col = 0; col < 3; ++col) u += r.segment<3>(3 + 3 * col).cross(target.R_WT->col(col));
+  }
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d pi = J.block<3, 1>(0, i), wi = J.block<3, 1>(3, i);
+    for (int j = 0; j <= i; ++j) {
+      A(i, j) = pi.dot(J.block<3, 1>(0, j)) + (orientation ? 2.0 * wi.dot(J.block<3, 1>(3, j)) : 0.0);
+    }
+    g[i] = -pi.dot(r.head<3>()) + (orientation ? wi.dot(u) : 0.0);
+  }
 }
 
 /// x = −(A + μ (diag A + 1e-9))⁻¹ g by Cholesky on the leading n×n block: the damped
 /// Levenberg–Marquardt system, symmetric positive definite for μ > 0. A plain loop over
 /// at most kMaxGroupDof unknowns: several times faster than a general dynamic-size LDLT
 /// for the six of an arm. False when a pivot is not positive (μ too small for rounding).
-bool damped_solve(const MatN& A, double mu, const VecN& g, int n, VecN& x) {
+/// N > 0: the loops' bounds known to the compiler (unrolled for an arm's four or six
+/// joints); N = 0: n at run time.
+template <int N>
+bool damped_solve_n(const MatN& A, double mu, const VecN& g, int n_runtime, VecN& x) {
+  const int n = N > 0 ? N : n_runtime;
   double L[kMaxGroupDof][kMaxGroupDof];
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j <= i; ++j) {
@@ -176,6 +192,14 @@ bool damped_solve(const MatN& A, double mu, const VecN& g, int n, VecN& x) {
   return true;
 }
 
+bool damped_solve(const MatN& A, double mu, const VecN& g, int n, VecN& x) {
+  switch (n) {  // the same arithmetic in the same order, whichever
+    case 4: return damped_solve_n<4>(A, mu, g, n, x);
+    case 6: return damped_solve_n<6>(A, mu, g, n, x);
+    default: return damped_solve_n<0>(A, mu, g, n, x);
+  }
+}
+
 struct Search {
   const RobotModel& model;
   const PlanningGroup& group;
@@ -186,8 +210,7 @@ struct Search {
   int n;
   // Workspace, sized once.
   Vec12 r, r_trial;
-  MatJ Jr, Jr_trial;
-  Jac6 J;
+  Jac6 J, J_trial;
   MatN A;
   VecN g, delta;
   Eigen::VectorXd q_trial;
@@ -197,18 +220,15 @@ struct Search {
          const IkOptions& opt, const std::vector<Coordinate>& cs)
       : model(mdl), group(grp), target(tgt), options(opt), coords(cs),
         m(tgt.R_WT ? 12 : 3), n(grp.dof()),
-        Jr(12, grp.dof()), Jr_trial(12, grp.dof()), J(6, grp.dof()), A(grp.dof(), grp.dof()), g(grp.dof()),
-        delta(grp.dof()), q_trial(grp.dof()), ldlt(grp.dof()) {
-    Jr.setZero();
-    Jr_trial.setZero();
-  }
+        J(6, grp.dof()), J_trial(6, grp.dof()), A(grp.dof(), grp.dof()), g(grp.dof()),
+        delta(grp.dof()), q_trial(grp.dof()), ldlt(grp.dof()) {}
 
   /// One local search from q (modified in place). Returns F at the end.
   /// Stops early (returning +inf) when q comes within the merge distance of a
   /// known solution: it would only find that one again.
   double descend(Eigen::VectorXd& q, const std::vector<Configuration>& known, int& iterations) {
     project(coords, q);
-    double F = residual(model, group, target, q, r, &Jr, J);
+    double F = residual(model, group, target, q, r, J);
     double mu = 1e-3;
     for (int it = 0; it < options.max_iterations; ++it) {
       ++iterations;
@@ -220,13 +240,7 @@ struct Search {
           if (within(coords, q, c.q, 1e-3)) return HUGE_VAL;
         }
       }
-      const auto Jm = Jr.topRows(m);
-      // Coefficient-wise products: at 12 × 6 the general matrix-product kernel's packing
-      // costs more than it saves. A holds its lower triangle only.
-      for (int i = 0; i < n; ++i) {  // the lower triangle, all damped_solve reads
-        for (int j = 0; j <= i; ++j) A(i, j) = Jm.col(i).dot(Jm.col(j));
-      }
-      g.noalias() = Jm.transpose().lazyProduct(r.head(m));
+      normal_equations(target, J, r, n, A, g);  // A: the lower triangle, all damped_solve reads
       // Coordinates held at a bound of D_q that the descent would push out of it stay
       // fixed (active set): the step is taken in the others, and a search that has
       // reached a minimum of F on the boundary with F > 0 stops there instead of
@@ -253,11 +267,11 @@ struct Search {
         q_trial = q + delta;
         project(coords, q_trial);
         // The trial's Jacobian comes with it: most LM steps are accepted.
-        const double F_trial = residual(model, group, target, q_trial, r_trial, &Jr_trial, J);
+        const double F_trial = residual(model, group, target, q_trial, r_trial, J_trial);
         if (F_trial < F) {
           q.swap(q_trial);
           r.swap(r_trial);
-          Jr.swap(Jr_trial);
+          J.swap(J_trial);
           F = F_trial;
           mu = std::max(mu * 0.2, 1e-15);
           improved = true;
@@ -273,18 +287,18 @@ struct Search {
   /// Gauss–Newton polish (Newton's method on the zero-residual problem).
   double polish(Eigen::VectorXd& q, double F) {
     for (int it = 0; it < 3; ++it) {
-      const auto Jm = Jr.topRows(m);
-      A.noalias() = Jm.transpose() * Jm;
-      g.noalias() = Jm.transpose() * r.head(m);
-      ldlt.compute(A);
+      normal_equations(target, J, r, n, A, g);
+      ldlt.compute(A);  // reads the lower triangle
       delta = -ldlt.solve(g);
       if (!delta.allFinite()) break;
       q_trial = q + delta;
       project(coords, q_trial);
-      const double F_trial = residual(model, group, target, q_trial, r_trial, nullptr, J);
+      const double F_trial = residual(model, group, target, q_trial, r_trial, J_trial);
       if (!(F_trial < F)) break;
       q = q_trial;
-      F = residual(model, group, target, q, r, &Jr, J);
+      r = r_trial;
+      J = J_trial;
+      F = F_trial;
     }
     return F;
   }
@@ -338,7 +352,7 @@ double goal_function(const RobotModel& model, const PlanningGroup& group,
                      const PoseTarget& target, const Eigen::VectorXd& q) {
   detail::Vec12 r;
   detail::Jac6 J(6, group.dof());
-  return detail::residual(model, group, target, q, r, nullptr, J);
+  return detail::residual(model, group, target, q, r, J);
 }
 
 IkResult closed_form_solutions(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
