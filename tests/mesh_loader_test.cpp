@@ -91,6 +91,21 @@ end_header
   EXPECT_NEAR(max_corner(*dae).y(), 0.5, 1e-9);
 }
 
+// The importer is reused per thread: a mesh reads the same whatever was read before it.
+TEST(MeshLoader, AMeshReadsTheSameAfterOthers) {
+  const std::vector<std::string> files = {"meshes/kuka_kr6_r700_sixx/link_1.stl", "meshes/tray.stl",
+                                          "meshes/kuka_kr6_r700_sixx/link_3.stl", "meshes/obstacle.stl"};
+  std::vector<TriangleMesh> first;
+  for (const std::string& f : files) first.push_back(*load_mesh(testing::source_path(f)));
+  for (int round = 0; round < 2; ++round) {
+    for (std::size_t i = files.size(); i-- > 0;) {
+      const TriangleMesh again = *load_mesh(testing::source_path(files[i]));
+      EXPECT_EQ(again.vertices, first[i].vertices) << files[i] << " round " << round;
+      EXPECT_EQ(again.triangles, first[i].triangles) << files[i] << " round " << round;
+    }
+  }
+}
+
 TEST(MeshLoader, TheCellMeshesLoad) {
   const auto tray = load_mesh(testing::source_path("meshes/tray.stl"));
   EXPECT_EQ(tray->triangles.size(), 5u * 12u);
