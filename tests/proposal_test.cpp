@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <limits>
 
@@ -27,6 +28,15 @@ const Cell& pick_cell() {
 }
 
 /// The timed motion collides nowhere on `samples` + 1 evenly spaced times.
+/// The pick cell's blocked transfer: post-pick's first configuration, and every
+/// configuration of pre-place.
+std::pair<Eigen::VectorXd, std::vector<Eigen::VectorXd>> blocked_transfer(const Cell& cell) {
+  const auto ends = elmo(cell);
+  std::vector<Eigen::VectorXd> goals;
+  for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
+  return {ends[1].ik.configurations.front().q, goals};
+}
+
 void expect_collision_free(CollisionChecker& checker, const Trajectory& tr, int samples) {
   Eigen::VectorXd q, qd, qdd;
   for (int i = 0; i <= samples; ++i) {
@@ -124,10 +134,7 @@ TEST(Proposal, TimedShortcutsShortenTheTraversalTimeAndKeepThePathFree) {
   const Cell& cell = pick_cell();
   const CollisionScene scene(cell);
   CollisionChecker checker(scene);
-  const auto ends = elmo(cell);
-  std::vector<Eigen::VectorXd> goals;
-  for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
-  const Eigen::VectorXd start = ends[1].ik.configurations.front().q;
+  const auto [start, goals] = blocked_transfer(cell);
   auto tau = [&](const JointPathProposal& p) {
     double t = 0;
     for (std::size_t i = 0; i + 1 < p.waypoints.size(); ++i) {
@@ -164,10 +171,7 @@ TEST(Proposal, RelaxingAProposalShortensTauKeepsItFreeAndIsDeterministic) {
   const Cell& cell = pick_cell();
   const CollisionScene scene(cell);
   CollisionChecker checker(scene);
-  const auto ends = elmo(cell);
-  std::vector<Eigen::VectorXd> goals;
-  for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
-  const Eigen::VectorXd start = ends[1].ik.configurations.front().q;
+  const auto [start, goals] = blocked_transfer(cell);
   const Eigen::VectorXd inv_v = cell.planner.velocity_limits.cwiseInverse();
   int shorter = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
@@ -218,10 +222,7 @@ TEST(Roadmap, PathsAreFreeDistinctAndDeterministic) {
   const Cell& cell = pick_cell();
   const CollisionScene scene(cell);
   CollisionChecker checker(scene);
-  const auto ends = elmo(cell);
-  std::vector<Eigen::VectorXd> goals;
-  for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
-  const Eigen::VectorXd start = ends[1].ik.configurations.front().q;
+  const auto [start, goals] = blocked_transfer(cell);
   ASSERT_FALSE(checker.check_motion(start, goals.front()).feasible) << "the straight motion is blocked";
   RoadmapOptions options;
   const std::vector<JointPathProposal> paths = roadmap_joint_paths(cell, checker, {start}, goals, options);

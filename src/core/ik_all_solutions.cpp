@@ -206,7 +206,6 @@ struct Search {
   const PoseTarget& target;
   const IkOptions& options;
   const std::vector<Coordinate>& coords;
-  int m;  ///< residual rows
   int n;
   // Workspace, sized once.
   Vec12 r, r_trial;
@@ -219,7 +218,7 @@ struct Search {
   Search(const RobotModel& mdl, const PlanningGroup& grp, const PoseTarget& tgt,
          const IkOptions& opt, const std::vector<Coordinate>& cs)
       : model(mdl), group(grp), target(tgt), options(opt), coords(cs),
-        m(tgt.R_WT ? 12 : 3), n(grp.dof()),
+        n(grp.dof()),
         J(6, grp.dof()), J_trial(6, grp.dof()), A(grp.dof(), grp.dof()), g(grp.dof()),
         delta(grp.dof()), q_trial(grp.dof()), ldlt(grp.dof()) {}
 
