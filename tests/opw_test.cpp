@@ -121,6 +121,45 @@ TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
   }
 }
 
+// Poses the random ones of six_axis_study came close to: a shoulder almost over axis 1,
+// an elbow almost stretched, a wrist almost at q5 = 0, an arm bent back near q2's lower
+// limit. There σ_min/σ_max is 1e-5 to 5e-2, the solutions sit in long valleys of F or in
+// pairs at a fold with narrow basins, and the numeric search missed branches before
+// the valley walk and the fold exploration (q rounded from those poses, so each is near
+// its singularity, not on it).
+TEST(Opw, NumericElmoFindsEveryBranchNearSingularities) {
+  const Cell cell = robots().front();  // the KR 6
+  const double poses[][6] = {
+      {-0.1207, -3.1143, 2.5610, -1.2493, -0.0064, -2.5762},    // wrist
+      {-2.0462, -2.3876, 1.5014, -2.9426, 1.9133, -4.8491},     // shoulder
+      {1.2283, -2.7072, 2.0328, 0.7967, 0.0884, -1.6227},       // shoulder and wrist
+      {-1.3686, 0.1265, 2.7085, -2.4571, 0.6708, -1.0994},      // shoulder, a valley of F
+      {-1.8641, -0.4342, 0.0957, -3.1246, 0.7092, -5.5695},     // elbow fold
+      {-0.68365, 0.10170, 0.01164, -0.65395, 2.02236, -5.66367},  // elbow
+      {-2.65837, -3.17935, 0.50356, -0.70440, 0.67732, -0.15187},  // bent back near q2's limit
+  };
+  int solutions = 0;
+  for (const auto& p : poses) {
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(p, 6);
+    const Pose X = tool_pose(cell.robot, cell.group, q);
+    PoseTarget target;
+    target.p_WT = X.translation();
+    target.R_WT = X.linear();
+    Rng r1(1), r2(1);
+    const IkResult analytic = cell.ik_solver->solve(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
+    const IkResult num = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r2);
+    for (const Configuration& c : analytic.configurations) {
+      ++solutions;
+      bool found = false;
+      for (const Configuration& d : num.configurations) found |= (c.q - d.q).cwiseAbs().maxCoeff() < 1e-6;
+      EXPECT_TRUE(found) << "pose q = " << q.transpose() << ": " << c.q.transpose() << " (sigma ratio "
+                         << c.sigma_ratio << ")";
+    }
+    for (const Configuration& d : num.configurations) EXPECT_LT(goal_function(cell.robot, cell.group, target, d.q), 1e-18);
+  }
+  EXPECT_GT(solutions, 40);
+}
+
 TEST(Opw, WristSingularPosesAreFlaggedAndStillExact) {
   for (const Cell& cell : robots()) {
     Rng rng(31);

@@ -39,9 +39,21 @@ struct IkOptions {
   double duplicate_tolerance = 1e-6;   ///< max |Δq| for two solutions to be one
   double singular_tolerance = 1e-6;    ///< σ_min/σ_max below this flags a singularity
   bool respect_joint_limits = true;    ///< false: search all of R^n (diagnosis)
-  /// From every solution, searches with one rotary joint turned by π (finds wrist flips
-  /// and elbow partners the random starts missed). Used for chains of six or more joints.
+  /// From every solution, searches from its flips: for each three consecutive rotary
+  /// joints (a, b, c), q_a + π, −q_b, q_c + π — exactly the other solution of a
+  /// spherical wrist, a nearby start elsewhere. Used for chains of six or more joints.
   bool explore_branches = true;
+  /// Early rejection: a local search that after this many iterations still has
+  /// F > abandon_above is abandoned. Measured on 10⁴ poses of two six-axis arms such a
+  /// search almost never ends at a zero that no other start reaches, and it costs about
+  /// as many iterations again to run it to its local minimum (six_axis_study).
+  /// Negative: never (the diagnosis of an unreachable point wants the minima).
+  int abandon_after = 5;
+  double abandon_above = 3e-2;
+  /// A search that stops near a zero (F < valley_below) without reaching ε walks along
+  /// the weakest direction of JᵀJ: near a singularity the zeros sit in a narrow, curved
+  /// valley of F that Levenberg–Marquardt crosses only in tiny steps.
+  double valley_below = 1e-6;
 };
 
 /// One configuration q_j(k).

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "cellplan/forward_kinematics.h"
@@ -166,6 +167,7 @@ template <int N>
 bool damped_solve_n(const MatN& A, double mu, const VecN& g, int n_runtime, VecN& x) {
   const int n = N > 0 ? N : n_runtime;
   double L[kMaxGroupDof][kMaxGroupDof];
+  double inv[kMaxGroupDof];  // 1 / L_jj: one division per pivot instead of one per entry
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j <= i; ++j) {
       double v = A(i, j);
@@ -174,20 +176,21 @@ bool damped_solve_n(const MatN& A, double mu, const VecN& g, int n_runtime, VecN
       if (i == j) {
         if (!(v > 0)) return false;
         L[i][i] = std::sqrt(v);
+        inv[i] = 1.0 / L[i][i];
       } else {
-        L[i][j] = v / L[j][j];
+        L[i][j] = v * inv[j];
       }
     }
   }
   for (int i = 0; i < n; ++i) {  // L y = −g
     double v = -g[i];
     for (int k = 0; k < i; ++k) v -= L[i][k] * x[k];
-    x[i] = v / L[i][i];
+    x[i] = v * inv[i];
   }
   for (int i = n - 1; i >= 0; --i) {  // Lᵀ x = y
     double v = x[i];
     for (int k = i + 1; k < n; ++k) v -= L[k][i] * x[k];
-    x[i] = v / L[i][i];
+    x[i] = v * inv[i];
   }
   return true;
 }
@@ -199,6 +202,16 @@ bool damped_solve(const MatN& A, double mu, const VecN& g, int n, VecN& x) {
     default: return damped_solve_n<0>(A, mu, g, n, x);
   }
 }
+
+/// How close a search must come to a known solution c to be merged into it: 1e-3 rad
+/// for a well-conditioned c, shrinking with σ_min/σ_max below 1e-2. Near a singularity
+/// two solutions can be closer than 1e-3 (at a fold they meet, their distance and σ_min
+/// shrinking together): a fixed radius would merge the search heading to the other one.
+double merge_radius(const Configuration& c) { return 1e-3 * std::min(1.0, c.sigma_ratio / 1e-2); }
+
+/// Below this σ_min/σ_max a solution's neighbourhood along its weakest direction is
+/// searched as well (branch exploration). Chosen on the six-axis study's poses.
+constexpr double kFoldRatio = 5e-2;
 
 struct Search {
   const RobotModel& model;
@@ -214,13 +227,15 @@ struct Search {
   VecN g, delta;
   Eigen::VectorXd q_trial;
   Eigen::LDLT<MatN> ldlt;
+  MatN A_full;
+  Eigen::SelfAdjointEigenSolver<MatN> eigen;
 
   Search(const RobotModel& mdl, const PlanningGroup& grp, const PoseTarget& tgt,
          const IkOptions& opt, const std::vector<Coordinate>& cs)
       : model(mdl), group(grp), target(tgt), options(opt), coords(cs),
         n(grp.dof()),
         J(6, grp.dof()), J_trial(6, grp.dof()), A(grp.dof(), grp.dof()), g(grp.dof()),
-        delta(grp.dof()), q_trial(grp.dof()), ldlt(grp.dof()) {}
+        delta(grp.dof()), q_trial(grp.dof()), ldlt(grp.dof()), A_full(grp.dof(), grp.dof()), eigen(grp.dof()) {}
 
   /// One local search from q (modified in place). Returns F at the end.
   /// Stops early (returning +inf) when q comes within the merge distance of a
@@ -232,13 +247,14 @@ struct Search {
     for (int it = 0; it < options.max_iterations; ++it) {
       ++iterations;
       if (F < options.tolerance) break;
-      // Within 1e-3 of a known zero of F the search is inside its quadratic basin
-      // (for a regular Jacobian): it would only find that solution again.
+      // Within merge_radius of a known zero of F the search is inside its quadratic
+      // basin: it would only find that solution again.
       if (it >= 1) {
         for (const Configuration& c : known) {
-          if (within(coords, q, c.q, 1e-3)) return HUGE_VAL;
+          if (within(coords, q, c.q, merge_radius(c))) return HUGE_VAL;
         }
       }
+      if (it == options.abandon_after && F > options.abandon_above) return F;
       normal_equations(target, J, r, n, A, g);  // A: the lower triangle, all damped_solve reads
       // Coordinates held at a bound of D_q that the descent would push out of it stay
       // fixed (active set): the step is taken in the others, and a search that has
@@ -281,6 +297,70 @@ struct Search {
       if (!improved || delta.lpNorm<Eigen::Infinity>() < 1e-15) break;
     }
     return F;
+  }
+
+  /// Valley walk from q near a zero (F small, not yet ε): a predictor step along the
+  /// weakest direction v of A = JrᵀJr — Newton's step for the residual's component along
+  /// v, at most 0.3 rad — then Gauss–Newton correctors in the other directions, back to
+  /// the valley floor; the step halves while F does not fall. Near a singularity the
+  /// zeros lie in a long, curved valley of F (σ_min ≪ σ_max): the damped full steps of
+  /// Levenberg–Marquardt leave it and are refused, the walk follows it.
+  double valley_walk(Eigen::VectorXd& q, double F, int& iterations) {
+    Eigen::VectorXd q_walk(n);
+    Vec12 r_walk;
+    Jac6 J_walk(6, n);
+    for (int k = 0; k < 30 && !(F < options.tolerance); ++k) {
+      ++iterations;
+      decompose(J, r);
+      const VecN v = eigen.eigenvectors().col(0);
+      const double t_newton = -v.dot(g) / std::max(eigen.eigenvalues()[0], 1e-300);
+      bool accepted = false;
+      double t = std::clamp(t_newton, -0.3, 0.3);
+      for (int halving = 0; halving < 5 && !accepted; ++halving, t *= 0.5) {
+        q_walk = q + t * v;
+        project(coords, q_walk);
+        double F_walk = residual(model, group, target, q_walk, r_walk, J_walk);
+        for (int c = 0; c < 3; ++c) {
+          decompose(J_walk, r_walk);
+          delta.setZero(n);  // Gauss–Newton without the weakest direction
+          for (int i = 1; i < n; ++i) {
+            delta -= (eigen.eigenvectors().col(i).dot(g) / eigen.eigenvalues()[i]) * eigen.eigenvectors().col(i);
+          }
+          q_trial = q_walk + delta;
+          project(coords, q_trial);
+          const double F_trial = residual(model, group, target, q_trial, r_trial, J_trial);
+          if (!(F_trial < F_walk)) break;
+          q_walk.swap(q_trial);
+          r_walk.swap(r_trial);
+          J_walk.swap(J_trial);
+          F_walk = F_trial;
+        }
+        if (F_walk < F) {
+          q.swap(q_walk);
+          r.swap(r_walk);
+          J.swap(J_walk);
+          F = F_walk;
+          accepted = true;
+        }
+      }
+      if (!accepted) break;
+    }
+    return F;
+  }
+
+  /// The eigenvector of A's smallest eigenvalue at q: the direction in which the pose
+  /// moves least (the singular direction near a singularity).
+  VecN weakest_direction_at(const Eigen::VectorXd& q) {
+    residual(model, group, target, q, r, J);
+    decompose(J, r);
+    return eigen.eigenvectors().col(0);
+  }
+
+  /// g and the eigen decomposition of A (eigenvalues ascending) at a point's J and r.
+  void decompose(const Jac6& Jx, const Vec12& rx) {
+    normal_equations(target, Jx, rx, n, A, g);
+    A_full = A.selfadjointView<Eigen::Lower>();
+    eigen.compute(A_full);
   }
 
   /// Gauss–Newton polish (Newton's method on the zero-residual problem).
@@ -416,6 +496,7 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     ++result.local_searches;
     double F = search.descend(q, found, result.iterations);
     if (!std::isfinite(F)) return;  // merged into a known solution
+    if (!(F < options.tolerance) && F < options.valley_below) F = search.valley_walk(q, F, result.iterations);
     if (F < options.tolerance * 1e4) F = search.polish(q, F);
     if (F < result.best_residual) {
       result.best_residual = F;
@@ -428,6 +509,7 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     Configuration c;
     c.q = q;
     c.residual = F;
+    flag_singularity(model, group, !target.R_WT, options.singular_tolerance, c);  // merge_radius reads it
     found.push_back(c);
   };
 
@@ -461,11 +543,12 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     }
   }
 
-  // Branch exploration: from every solution found, half a turn of one rotary joint at a
-  // time. Neighbouring branches of an arm (a wrist flip, the other elbow) sit there,
-  // where random starts are least likely to land when the joint ranges are wide.
-  // Finite solution sets only, one pass; for arms of six or more joints, where the random
-  // starts miss branches (the paper arm's 1000-target test needs none).
+  // Branch exploration: from every solution found, its flips (q_a + π, −q_b, q_c + π)
+  // over three consecutive rotary joints. For a spherical wrist (axes meeting in a point,
+  // the middle one at right angles to the others) the flip of the wrist joints is the
+  // other wrist solution exactly, found in one iteration; elsewhere a start away from
+  // the known branches. For arms of six or more joints, where the random starts miss
+  // branches (the paper arm's 1000-target test needs none).
   if (options.explore_branches && target.R_WT && n >= 6) {
     // A finite set (six joints) is explored to closure: from the branches exploration
     // found as well, until no new one appears. A redundant arm's sample gets one pass.
@@ -473,20 +556,33 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     for (int round = 0; from < found.size() && (round == 0 || n == 6); ++round) {
       const std::size_t to = found.size();
       for (std::size_t i = from; i < to; ++i) {
-        for (int a = 0; a < n; ++a) {
-          if (!coords[static_cast<std::size_t>(a)].periodic) continue;
+        // A singular solution may lie on a continuum of them (a wrist at q5 = 0 turns
+        // q4 against q6): its flips are more of the same continuum, each "new".
+        if (found[i].singular) continue;
+        for (int a = 0; a + 2 < n; ++a) {
+          const auto k = static_cast<std::size_t>(a);
+          if (!coords[k].periodic || !coords[k + 1].periodic || !coords[k + 2].periodic) continue;
           Eigen::VectorXd s = found[i].q;
           s[a] += M_PI;
+          s[a + 1] = -s[a + 1];
+          s[a + 2] += M_PI;
           run(s);
+        }
+        // Near a fold (σ_min/σ_max < kFoldRatio: an elbow almost stretched, a shoulder
+        // almost over its axis) the other branch that meets this one lies along the
+        // weakest direction, in a basin too narrow for the random starts.
+        if (found[i].sigma_ratio < kFoldRatio) {
+          const VecN v = search.weakest_direction_at(found[i].q);
+          for (double t : {-0.6, -0.2, 0.2, 0.6}) {
+            Eigen::VectorXd s = found[i].q + t * v;
+            run(s);
+          }
         }
       }
       from = to;
     }
   }
-  for (Configuration& c : found) {
-    flag_singularity(model, group, !target.R_WT, options.singular_tolerance, c);
-    add_copies(coords, c, result.configurations);
-  }
+  for (const Configuration& c : found) add_copies(coords, c, result.configurations);
   std::sort(result.configurations.begin(), result.configurations.end(),
             [](const Configuration& a, const Configuration& b) {
               return lexicographic_less(a.q, b.q);
@@ -577,6 +673,8 @@ ReachabilityDiagnosis diagnose_unreachable(const RobotModel& model, const Planni
   if (!limited.configurations.empty()) return d;
   IkOptions free = options;
   free.respect_joint_limits = false;
+  // The gaps below come from the nearest point found: searches run to their minima.
+  free.abandon_after = -1;
   const IkResult unlimited = ik_all_solutions(model, group, target, free, {}, rng);
   std::ostringstream msg;
   msg.precision(4);
