@@ -6,7 +6,11 @@
 // D_q is split into sub-regions D'_q, local searches start from seeded Monte-Carlo
 // points in each, descend (Levenberg–Marquardt here, the paper used Gauss–Seidel),
 // are polished by Gauss–Newton (Newton's method on the zero-residual problem) and
-// are accepted at F < ε. Distinct solutions are numbered j = 1, 2, ... in
+// are accepted at F < ε. Beyond the paper: searches far from any zero after a few
+// iterations are abandoned, searches that stall in the narrow valley of F near a
+// singularity walk along it, and on six-joint arms every solution's flips and (near a
+// fold) its weakest direction are searched (docs/six_axis.md). Distinct solutions are
+// numbered j = 1, 2, ... in
 // lexicographic order of q. Solutions of the previous support point seed the search
 // (continuation).
 //
