@@ -2,6 +2,7 @@
 // the pose and geometric Jacobian of the guided frame.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,7 +23,39 @@ Pose joint_transform(const Joint& joint, double q);
 /// X ← X · Rot(axis, angle) for a unit axis through X's origin: a plane rotation of two
 /// columns when the axis is a coordinate axis (as URDF joints mostly are), Rodrigues'
 /// matrix otherwise.
-void post_rotate(Pose& X, const Eigen::Vector3d& axis, double angle);
+/// Inline: it runs once per joint in every forward kinematics of ELMO's searches.
+inline void post_rotate(Pose& X, const Eigen::Vector3d& axis, double angle) {
+  auto R = X.linear();
+  // Columns i, j of R turned by angle in their plane (k the axis): R·Rot_k.
+  auto plane = [&R](int i, int j, double a) {
+    const double c = std::cos(a), s = std::sin(a);
+    const Eigen::Vector3d ri = R.col(i), rj = R.col(j);
+    R.col(i) = c * ri + s * rj;
+    R.col(j) = c * rj - s * ri;
+  };
+  const double x = axis.x(), y = axis.y(), z = axis.z();
+  if (x == 0 && y == 0 && std::abs(z) == 1) {
+    plane(0, 1, z * angle);
+  } else if (y == 0 && z == 0 && std::abs(x) == 1) {
+    plane(1, 2, x * angle);
+  } else if (x == 0 && z == 0 && std::abs(y) == 1) {
+    plane(2, 0, y * angle);
+  } else {
+    R = Eigen::Matrix3d(R) * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  }
+}
+
+/// X ← X · P. A joint origin without rotation (URDF's rpy="0 0 0", the usual case) only
+/// moves the origin: one 3 × 3 by 3 product instead of a full rigid-transform product.
+inline void post_multiply(Pose& X, const Pose& P) {
+  const auto& R = P.linear();
+  if (R(0, 0) == 1 && R(1, 1) == 1 && R(2, 2) == 1 && R(0, 1) == 0 && R(0, 2) == 0 && R(1, 0) == 0 &&
+      R(1, 2) == 0 && R(2, 0) == 0 && R(2, 1) == 0) {
+    X.translation() += X.linear() * P.translation();
+  } else {
+    X = X * P;
+  }
+}
 
 /// Poses of all links for the full model configuration q (size model.dof).
 void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data);

@@ -5,27 +5,6 @@
 
 namespace cellplan {
 
-void post_rotate(Pose& X, const Eigen::Vector3d& axis, double angle) {
-  auto R = X.linear();
-  // Columns i, j of R turned by angle in their plane (k the axis): R·Rot_k.
-  auto plane = [&R](int i, int j, double a) {
-    const double c = std::cos(a), s = std::sin(a);
-    const Eigen::Vector3d ri = R.col(i), rj = R.col(j);
-    R.col(i) = c * ri + s * rj;
-    R.col(j) = c * rj - s * ri;
-  };
-  const double x = axis.x(), y = axis.y(), z = axis.z();
-  if (x == 0 && y == 0 && std::abs(z) == 1) {
-    plane(0, 1, z * angle);
-  } else if (y == 0 && z == 0 && std::abs(x) == 1) {
-    plane(1, 2, x * angle);
-  } else if (x == 0 && z == 0 && std::abs(y) == 1) {
-    plane(2, 0, y * angle);
-  } else {
-    R = Eigen::Matrix3d(R) * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-  }
-}
-
 Pose joint_transform(const Joint& joint, double q) {
   switch (joint.type) {
     case JointType::kRevolute:

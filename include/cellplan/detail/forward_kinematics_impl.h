@@ -44,10 +44,10 @@ void tool_pose_and_jacobian(const RobotModel& model, const PlanningGroup& group,
   for (int j : group.chain_joints) {
     const Joint& joint = model.joints[j];
     if (joint.q_index < 0) {
-      X = X * joint.X_PJ;
+      post_multiply(X, joint.X_PJ);
       continue;
     }
-    X = X * joint.X_PJ;  // the joint frame in W
+    post_multiply(X, joint.X_PJ);  // the joint frame in W
     axis_W[g] = X.linear() * joint.axis;
     origin_W[g] = X.translation();
     prismatic[g] = joint.type == JointType::kPrismatic;
