@@ -79,14 +79,13 @@ TEST(Opw, ForwardOfEveryInverseSolutionIsThePoseOnTenThousandPoses) {
   }
 }
 
-// Every analytic in-limit solution is also found by the numeric ELMO, on a seeded sample.
-// Poses are skipped (and counted) when a solution lies within 0.05 rad of a joint bound
-// or two distinct solutions within 1e-3 rad of each other (an elbow near its
-// singularity): there the numeric search's recall is below 100 % (docs/six_axis.md).
+// Every analytic in-limit solution is also found by the numeric ELMO, on a seeded sample,
+// near the joint bounds and near singularities as well (until 2026-12-17 such poses were
+// skipped: the numeric search missed some there; docs/six_axis.md).
 TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
   for (const Cell& cell : robots()) {
     Rng rng(23);
-    int compared = 0, skipped = 0, solutions = 0;
+    int solutions = 0;
     for (int t = 0; t < 40; ++t) {
       const Eigen::VectorXd q = random_q(cell, rng);
       const Pose X = tool_pose(cell.robot, cell.group, q);
@@ -95,19 +94,6 @@ TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
       target.R_WT = X.linear();
       Rng r1(static_cast<std::uint64_t>(t)), r2(static_cast<std::uint64_t>(t));
       const IkResult analytic = cell.ik_solver->solve(cell.robot, cell.group, target, cell.planner.ik, {}, r1);
-      bool skip = false;
-      for (std::size_t i = 0; i < analytic.configurations.size(); ++i) {
-        const Eigen::VectorXd& c = analytic.configurations[i].q;
-        for (int a = 0; a < 6; ++a) {
-          skip |= c[a] - cell.group.limits.lower()[a] < 0.05 || cell.group.limits.upper()[a] - c[a] < 0.05;
-        }
-        for (std::size_t k = 0; k < i; ++k) skip |= (c - analytic.configurations[k].q).cwiseAbs().maxCoeff() < 1e-3;
-      }
-      if (skip) {
-        ++skipped;
-        continue;
-      }
-      ++compared;
       const IkResult num = ik_all_solutions(cell.robot, cell.group, target, cell.planner.ik, {}, r2);  // the numeric search
       for (const Configuration& c : analytic.configurations) {
         ++solutions;
@@ -116,8 +102,7 @@ TEST(Opw, NumericElmoFindsEveryAnalyticSolution) {
         EXPECT_TRUE(found) << cell.robot.name << " pose " << t << ": " << c.q.transpose();
       }
     }
-    EXPECT_GT(compared, 20) << "skipped " << skipped;
-    EXPECT_GT(solutions, 100);
+    EXPECT_GT(solutions, 200);
   }
 }
 
