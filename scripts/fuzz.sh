@@ -18,15 +18,17 @@ if ! grep -qs '^CELLPLAN_FUZZ:BOOL=ON' "$FUZZ_DIR/CMakeCache.txt"; then
     -DCELLPLAN_BUILD_TESTS=OFF -DCELLPLAN_BUILD_BENCHMARKS=OFF > "$FUZZ_DIR/configure.log" 2>&1 ||
     { cat "$FUZZ_DIR/configure.log"; exit 2; }
 fi
-cmake --build "$FUZZ_DIR" -j "$(nproc)" --target fuzz_cell_loader fuzz_urdf_loader fuzz_mesh_loader fuzz_sweep_file
+cmake --build "$FUZZ_DIR" -j "$(nproc)" --target fuzz_cell_loader fuzz_urdf_loader fuzz_mesh_loader fuzz_sweep_file fuzz_export
 mkdir -p "$FUZZ_DIR/findings"
 status=0
-for h in cell_loader urdf_loader mesh_loader sweep_file; do
+for h in cell_loader urdf_loader mesh_loader sweep_file export; do
   corpus="$FUZZ_DIR/corpus/$h"
   mkdir -p "$corpus"
   case $h in
     cell_loader) cp cells/*.yaml "$corpus/" ;;
     sweep_file) cp cells/sweeps/*.yaml "$corpus/" ;;
+    # The export harness: its seeds are in tests/fuzz/regressions/export (hostile names, a plan.json).
+    export) ;;
     urdf_loader) cp cells/robots/*.urdf "$corpus/" ;;
     # The mesh harness takes the format from the first byte (0 STL, 1 OBJ, 2 PLY, 3 DAE).
     mesh_loader) for f in meshes/*.stl meshes/*/*.stl; do

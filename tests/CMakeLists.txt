@@ -42,6 +42,7 @@ set(CELLPLAN_TESTS
   dynamics_test
   cli_test
   hostile_input_test
+  security_test
   plan_soak_test
   sweep_test
 )
@@ -58,6 +59,8 @@ add_dependencies(export_test cellplan)
 target_link_libraries(export_test PRIVATE cellplan_pipeline)
 add_dependencies(timing_test cellplan)
 add_dependencies(hostile_input_test cellplan)
+add_dependencies(security_test cellplan)
+target_link_libraries(security_test PRIVATE cellplan_sweep)
 target_link_libraries(hostile_input_test PRIVATE cellplan_collision)
 
 find_package(orocos_kdl REQUIRED)

@@ -200,7 +200,7 @@ TEST(CellLoaderErrors, InvertedJointLimitsInTheUrdf) {
   std::ifstream in(testing::source_path("cells/robots/paper_arm.urdf"));
   std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (auto pos = urdf.find("../../meshes/"); pos != std::string::npos; pos = urdf.find("../../meshes/")) {
-    urdf.replace(pos, 13, testing::source_path("meshes/"));  // the copy lives elsewhere
+    urdf.replace(pos, 13, testing::meshes_from_temp_dir());  // the copy lives elsewhere
   }
   urdf = replace(urdf, R"(lower="-1.5707963267948966" upper="1.5707963267948966")",
                  R"(lower="1.5707963267948966" upper="-1.5707963267948966")");

@@ -168,7 +168,7 @@ TEST_F(Cli, NonNumericCoordinate) {
 TEST_F(Cli, InvertedJointLimits) {
   std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
   for (auto pos = urdf.find("../../meshes/"); pos != std::string::npos; pos = urdf.find("../../meshes/")) {
-    urdf.replace(pos, 13, testing::source_path("meshes/"));  // the copy lives elsewhere
+    urdf.replace(pos, 13, testing::meshes_from_temp_dir());  // the copy lives elsewhere
   }
   urdf = replace(urdf, R"(<limit lower="0" upper="6.283185307179586" velocity="2.0" effort="40"/>)",
                  R"(<limit lower="6.283185307179586" upper="0" velocity="2.0" effort="40"/>)");
@@ -291,7 +291,7 @@ TEST_F(Cli, CheckGivesTheVerdict) {
   // A drive too weak for the motion: not deployable, the drive named.
   std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
   for (auto pos = urdf.find("../../meshes/"); pos != std::string::npos; pos = urdf.find("../../meshes/")) {
-    urdf.replace(pos, 13, testing::source_path("meshes/"));
+    urdf.replace(pos, 13, testing::meshes_from_temp_dir());
   }
   urdf = replace(urdf, R"(velocity="2.0" effort="80")", R"(velocity="2.0" effort="5")");
   const std::string weak = write("weak.yaml", replace(paper_cell_text(), testing::source_path("cells/robots/paper_arm.urdf"), write("weak.urdf", urdf)));

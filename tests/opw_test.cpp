@@ -233,7 +233,7 @@ TEST(Opw, ChainsThatAreNotOrthoParallelAreRefused) {
   v >> x >> y >> z;
   urdf.replace(xyz + 5, end - xyz - 5, std::to_string(x) + " " + std::to_string(y + 0.01) + " " + std::to_string(z));
   for (std::size_t at; (at = urdf.find("../../meshes/")) != std::string::npos;) {
-    urdf.replace(at, 13, testing::source_path("meshes") + "/");
+    urdf.replace(at, 13, testing::meshes_from_temp_dir());
   }
   const std::string dir = testing::make_temp_dir();
   std::ofstream(dir + "/bent.urdf") << urdf;

@@ -234,7 +234,7 @@ TEST(GeneratedCode, SelectedAsTheKinematicsBackend) {
   // A URDF the generated code does not fit is refused.
   std::string urdf = read_file(testing::source_path("cells/robots/paper_arm.urdf"));
   for (auto pos = urdf.find("../../meshes/"); pos != std::string::npos; pos = urdf.find("../../meshes/")) {
-    urdf.replace(pos, 13, testing::source_path("meshes/"));
+    urdf.replace(pos, 13, testing::meshes_from_temp_dir());
   }
   urdf.replace(urdf.find(R"(<origin xyz="0 0 0.45" rpy="0 0 0"/>)"), 36, R"(<origin xyz="0 0 0.46" rpy="0 0 0"/>)");
   std::ofstream(dir + "/bent.urdf") << urdf;

@@ -185,6 +185,11 @@ int run_command(const std::string& command, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::string meshes_from_temp_dir() {
+  // Temporary folders are /tmp/cellplan_test_*: two levels below the root.
+  return "../.." + source_path("meshes/");
+}
+
 std::string make_temp_dir() {
   char tmpl[] = "/tmp/cellplan_test_XXXXXX";
   const char* d = ::mkdtemp(tmpl);

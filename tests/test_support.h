@@ -52,6 +52,11 @@ Json read_json(const std::string& path);
 /// A fresh empty temporary folder.
 std::string make_temp_dir();
 
+/// The repository's meshes/ folder relative to a folder of make_temp_dir(), with a
+/// trailing slash: for a copy of a URDF there (a URDF's absolute mesh paths must lie in
+/// its own, the cell's or a package's folder; README, Security).
+std::string meshes_from_temp_dir();
+
 /// True in the sanitizer build (scripts/test.sh's second suite), where a test that only
 /// repeats the same code on more inputs may take fewer: the Release suite runs them all.
 constexpr bool sanitized() {

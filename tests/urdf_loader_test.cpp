@@ -75,7 +75,7 @@ TEST(UrdfLoader, AllJointTypesInertialsAndGeometry) {
   <link name="b"/>
   <joint name="j3" type="fixed"><parent link="b"/><child link="c"/></joint>
   <link name="c"/>
-)"), "/tmp/r.urdf");
+)"), testing::source_path("meshes/r.urdf"));  // an absolute mesh path: inside the URDF's folder (README, Security)
   EXPECT_EQ(m.dof, 2);
   EXPECT_EQ(m.joints[0].type, JointType::kContinuous);
   EXPECT_TRUE(std::isinf(m.limits.lower()[0]) && m.limits.lower()[0] < 0);

@@ -4,6 +4,9 @@
 // every stage.
 #pragma once
 
+#include <chrono>
+#include <stdexcept>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -132,7 +135,24 @@ struct PlannerOptions {
   int max_insertions = 32;    ///< inserted points at most, then the plan fails
   double joint_margin = 5.0 * M_PI / 180.0;  ///< rad: `check` warns when a rotary joint comes closer to a limit
   ProposalOptions proposal;
+  /// planner.time_budget (s): a plan not done by then stops as an ordinary outcome
+  /// (status time_budget_exceeded, exit 1). plan_with_checks sets `deadline` from it;
+  /// the stages ask check_time_budget between steps of their work.
+  double time_budget = 300;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
+
+/// The plan ran out of planner.time_budget (thrown by check_time_budget between steps of
+/// a stage, caught where the plan is assembled: an ordinary outcome, not bad input).
+class TimeBudgetExceeded : public std::runtime_error {
+ public:
+  explicit TimeBudgetExceeded(const std::string& stage) : std::runtime_error(stage) {}
+};
+
+/// Throws TimeBudgetExceeded(stage) when `options` carry a deadline that has passed.
+inline void check_time_budget(const PlannerOptions& options, const char* stage) {
+  if (options.deadline && std::chrono::steady_clock::now() > *options.deadline) throw TimeBudgetExceeded(stage);
+}
 
 /// Everything a plan needs, loaded and validated (see cell_loader.h).
 /// robot.controller: how the robot's own controller numbers and measures its axes, for

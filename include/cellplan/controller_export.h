@@ -83,6 +83,26 @@ const char* to_string(ExportFormat format);
 /// first, at most 24 characters (KRL's limit; RAPID and URScript allow more).
 std::string program_name(const std::string& text);
 
+/// Text from the cell (its name, point labels, the tool's name) as it may stand in a
+/// comment of a program in `format`: only letters, digits, space and `_-.,:+()/=*%` (no
+/// line break, no comment or string delimiter of any of the languages: URScript `#` `"`
+/// `'`, RAPID `!` `"` `\`, KRL `;` `"` `&` `$`), every other character `_`, at most
+/// `max_length` characters (a longer text ends in "..."). The one way cell text enters a
+/// program: a program runs only the statements the exporter writes.
+std::string program_text(ExportFormat format, const std::string& text, std::size_t max_length = 60);
+
+/// Why a gripper output is not one of `vendor`'s (empty when it is): UR digital_out 0..7,
+/// an ABB RAPID signal name (a letter, then letters, digits or _, at most 32), a KUKA
+/// $OUT number 1..4096. Shared by the cell loader and the reader of plan.json.
+std::string gripper_output_problem(const std::string& vendor, const std::string& output);
+
+/// The first field of a controller convention that breaks the cell file's rules, as
+/// {field below robot.controller, message}; nullopt when it keeps them.
+struct FieldProblem {
+  std::string field, message;
+};
+std::optional<FieldProblem> controller_problem(const ControllerConvention& c, int dof);
+
 /// InputError (exit 2) unless the robot has a controller convention that fits the format.
 void check_exportable(const std::optional<ControllerConvention>& controller, int dof, ExportFormat format, const std::string& cell,
                       const std::string& file);

@@ -9,7 +9,8 @@
 namespace cellplan {
 
 /// Bad input. what() is one line: "FILE:LINE: FIELD: message" (parts that are
-/// unknown are left out). The CLI maps it to exit status 2.
+/// unknown are left out; control characters in any part are escaped). The CLI maps it to
+/// exit status 2.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, std::string field, const std::string& message);
@@ -26,5 +27,10 @@ class InputError : public std::runtime_error {
   std::string field_;
   std::string message_;
 };
+
+/// A token of the input as an error message may quote it: in single quotes, control
+/// characters and non-ASCII bytes escaped (\n, \xHH), at most `max_length` characters of
+/// it (then "..."). A message never carries more of a file than that.
+std::string excerpt(const std::string& token, std::size_t max_length = 40);
 
 }  // namespace cellplan

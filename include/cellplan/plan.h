@@ -20,7 +20,7 @@ namespace cellplan {
 
 /// kLimitsExceeded: a motion was timed, but it would break a limit (or hold a number that
 /// is not finite), so it is not delivered.
-enum class PlanStatus { kSuccess, kUnreachable, kNoSequence, kLimitsExceeded };
+enum class PlanStatus { kSuccess, kUnreachable, kNoSequence, kLimitsExceeded, kTimeBudgetExceeded };
 const char* to_string(PlanStatus status);
 
 struct SupportPointResult {

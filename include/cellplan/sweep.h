@@ -151,10 +151,15 @@ struct SweepResult {
   std::vector<SweepRow> rows;
   std::vector<Shard> missing;    ///< shards with no file (then nothing else is written)
   std::optional<std::size_t> best;
+  /// Set when the best row disagrees with its variant re-planned (a shard edited or of
+  /// another build): the message names the shard and its line; nothing was written.
+  std::optional<std::string> refused;
 };
 
-/// Reads every shard of DIR and, when none is missing, writes results.csv,
-/// results.jsonl, best.yaml (and best/, its planned outputs and report) and sweep.html.
+/// Reads every shard of DIR (each row validated: InputError naming the shard file, line
+/// and field) and, when none is missing and the best row re-plans to its cycle time,
+/// writes results.csv, results.jsonl, best.yaml (and best/, its planned outputs and
+/// report) and sweep.html — all computed before the first is written.
 SweepResult merge_sweep(const SweepSpec& spec, const std::vector<std::vector<double>>& variants,
                         const std::string& dir);
 

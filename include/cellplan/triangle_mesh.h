@@ -15,6 +15,9 @@ namespace cellplan {
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;  ///< indices into vertices
+  /// Triangles the mesh loader dropped as repeats of another (same three vertices, either
+  /// orientation); a mesh made mostly of them is refused (README, Resource policy).
+  std::size_t duplicates_removed = 0;
 
   bool empty() const { return triangles.empty(); }
   /// Largest distance of a vertex from the frame origin.

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "cellplan/robot_model.h"
 
@@ -22,9 +23,14 @@ using PackagePaths = std::map<std::string, std::string>;
 /// element where known, and the field: missing file, malformed XML, non-numeric or NaN
 /// attribute, unsupported joint type (floating, planar), inverted or missing limits,
 /// missing mesh file, unresolved package.
-RobotModel load_urdf(const std::string& path, const PackagePaths& packages = {});
+/// Where meshes may come from (README, Security): package://NAME/rest stays inside NAME's
+/// folder after `..` and symbolic links are resolved; file:// and absolute paths lie
+/// inside the URDF's folder, a folder of `packages` or one of `mesh_folders` (the cell
+/// loader passes the cell's folder); a relative path is the URDF author's own layout.
+RobotModel load_urdf(const std::string& path, const PackagePaths& packages = {}, const std::vector<std::string>& mesh_folders = {});
 
 /// Same, from a string; `path` is used for messages and relative mesh paths.
-RobotModel parse_urdf(const std::string& xml, const std::string& path, const PackagePaths& packages = {});
+RobotModel parse_urdf(const std::string& xml, const std::string& path, const PackagePaths& packages = {},
+                      const std::vector<std::string>& mesh_folders = {});
 
 }  // namespace cellplan

@@ -77,14 +77,14 @@ long count_value(const std::string& flag, const std::string& v, long lo, long hi
   char* end = nullptr;
   errno = 0;
   const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end || errno == ERANGE || n < lo || n > hi) throw cellplan::InputError("", 0, flag, "expected " + what + ", got '" + v + "'");
+  if (v.empty() || *end || errno == ERANGE || n < lo || n > hi) throw cellplan::InputError("", 0, flag, "expected " + what + ", got " + cellplan::excerpt(v));
   return n;
 }
 
 double real_value(const std::string& flag, const std::string& v, double lo, double hi, const std::string& what) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end || !(x >= lo && x <= hi)) throw cellplan::InputError("", 0, flag, "expected " + what + ", got '" + v + "'");
+  if (v.empty() || *end || !(x >= lo && x <= hi)) throw cellplan::InputError("", 0, flag, "expected " + what + ", got " + cellplan::excerpt(v));
   return x;
 }
 
@@ -178,10 +178,10 @@ Args parse_args(int argc, char** argv) {
     errno = 0;
     const unsigned long long x = std::strtoull(seed.c_str(), &end, 10);
     if (*end || seed[0] == '-' || seed[0] == '+' || seed[0] == ' ') {
-      throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got '" + seed + "'");
+      throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got " + cellplan::excerpt(seed));
     }
     if (errno == ERANGE || x > 9223372036854775807ull) {
-      throw cellplan::InputError("", 0, "--seed", "must be at most 9223372036854775807, got '" + seed + "'");
+      throw cellplan::InputError("", 0, "--seed", "must be at most 9223372036854775807, got " + cellplan::excerpt(seed));
     }
     a.seed = x;
   }
@@ -192,10 +192,10 @@ Args parse_args(int argc, char** argv) {
   if (!jobs.empty()) a.jobs = static_cast<int>(count_value("--jobs", jobs, 1, 1024, "a thread count from 1 to 1024"));
   if (!period.empty()) a.period = real_value("--period", period, 1e-4, 1.0, "a period from 0.0001 to 1 s");
   if (a.program != "servoj" && a.program != "movej") {
-    throw cellplan::InputError("", 0, "--program", "expected servoj or movej, got '" + a.program + "'");
+    throw cellplan::InputError("", 0, "--program", "expected servoj or movej, got " + cellplan::excerpt(a.program));
   }
   if (a.command == "sweep") {
-    if (a.engine != "local" && a.engine != "slurm") throw cellplan::InputError("", 0, "--engine", "expected local or slurm, got '" + a.engine + "'");
+    if (a.engine != "local" && a.engine != "slurm") throw cellplan::InputError("", 0, "--engine", "expected local or slurm, got " + cellplan::excerpt(a.engine));
     if (!a.merge.empty()) {
       if (!a.cell.empty() || !a.out.empty()) throw cellplan::InputError("", 0, "--merge", "takes the sweep folder only: cellplan sweep --merge DIR");
       if (!a.shard.empty() || a.engine != "local" || a.no_wait) {
@@ -210,7 +210,7 @@ Args parse_args(int argc, char** argv) {
     return a;
   }
   if (a.command == "equations" && a.format != "text" && a.format != "latex" && a.format != "cpp") {
-    throw cellplan::InputError("", 0, "--format", "expected text, latex or cpp, got '" + a.format + "'");
+    throw cellplan::InputError("", 0, "--format", "expected text, latex or cpp, got " + cellplan::excerpt(a.format));
   }
   if (a.command == "export") (void)cellplan::parse_export_format(a.format);
   if (!export_format.empty()) {
@@ -242,9 +242,10 @@ int run_export(const Args& args) {
   if (fs::is_directory(out, ec)) throw cellplan::InputError("", 0, "--out", "'" + args.out + "' is a folder; give a file name");
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   if (!fs::is_directory(parent, ec)) throw cellplan::InputError("", 0, "--out", "folder '" + parent.string() + "' does not exist");
+  cellplan::check_output_file(args.out, "--out");
   const cellplan::ExportFormat format = cellplan::parse_export_format(args.format);
   if (format == cellplan::ExportFormat::kKrl && out.extension() != ".src") {
-    throw cellplan::InputError("", 0, "--out", "a KRL program is NAME.src (NAME.dat is written beside it), got '" + args.out + "'");
+    throw cellplan::InputError("", 0, "--out", "a KRL program is NAME.src (NAME.dat is written beside it), got " + cellplan::excerpt(args.out));
   }
   const std::string stem = out.stem().string();
   const std::string name = cellplan::program_name(stem);
@@ -254,10 +255,15 @@ int run_export(const Args& args) {
   }
   const cellplan::PlannedMotion motion = cellplan::read_plan_folder(args.cell);
   const std::vector<cellplan::ExportedFile> files = cellplan::export_motion(motion, export_options(args, args.format, name));
-  for (auto it = files.rbegin(); it != files.rend(); ++it) {  // KRL: the .dat before the .src that uses it
+  auto target = [&](const cellplan::ExportedFile& f) {
     fs::path path = out;
-    if (files.size() > 1) path.replace_extension(it->extension);
-    cellplan::write_file_atomically(path.string(), it->content);
+    if (files.size() > 1) path.replace_extension(f.extension);
+    return path.string();
+  };
+  // Every target checked before the first is written: a device or FIFO is never replaced.
+  for (const cellplan::ExportedFile& f : files) cellplan::check_output_file(target(f), "--out");
+  for (auto it = files.rbegin(); it != files.rend(); ++it) {  // KRL: the .dat before the .src that uses it
+    cellplan::write_file_atomically(target(*it), it->content);
   }
   if (!args.quiet) {
     std::cout << "exported " << motion.cell << " (" << cellplan::to_string(format) << ", cycle " << motion.duration << " s) to "
@@ -281,21 +287,24 @@ int run_sweep(const Args& args) {
   const cellplan::SweepSpec spec = cellplan::load_sweep(merging ? cellplan::recorded_sweep_file(dir) : args.cell);
   const std::vector<std::vector<double>> variants = cellplan::sweep_variants(spec);
   const std::vector<cellplan::Shard> shards = cellplan::sweep_shards(spec, variants.size());
+  // A refused --shard writes nothing: it is checked before the folder is prepared.
+  unsigned long i = 0, n = 0;
+  if (!args.shard.empty()) {
+    char slash = 0;
+    std::istringstream in(args.shard);
+    if (!(in >> i >> slash >> n) || slash != '/' || !in.eof() || i >= n) {
+      throw cellplan::InputError("", 0, "--shard", "expected I/N with 0 <= I < N, got " + cellplan::excerpt(args.shard));
+    }
+    if (n != shards.size()) {
+      throw cellplan::InputError("", 0, "--shard", "this sweep has " + std::to_string(shards.size()) + " shards, not " + std::to_string(n));
+    }
+  }
   cellplan::prepare_sweep_folder(spec, variants.size(), dir);
   const int jobs = cellplan::worker_threads(args.jobs);
   auto say = [&](const std::string& line) {
     if (!args.quiet) std::cerr << "cellplan sweep: " << line << "\n";
   };
   if (!args.shard.empty()) {  // one shard of a job array
-    unsigned long i = 0, n = 0;
-    char slash = 0;
-    std::istringstream in(args.shard);
-    if (!(in >> i >> slash >> n) || slash != '/' || !in.eof() || i >= n) {
-      throw cellplan::InputError("", 0, "--shard", "expected I/N with 0 <= I < N, got '" + args.shard + "'");
-    }
-    if (n != shards.size()) {
-      throw cellplan::InputError("", 0, "--shard", "this sweep has " + std::to_string(shards.size()) + " shards, not " + std::to_string(n));
-    }
     // Test seam: CELLPLAN_SWEEP_FAIL_SHARD=I makes shard I fail as a lost node would
     // (tests/sweep_test.cpp: the merge names it, a rerun submits it alone).
     if (const char* fail = std::getenv("CELLPLAN_SWEEP_FAIL_SHARD"); fail && std::to_string(i) == fail) {
@@ -345,6 +354,10 @@ int run_sweep(const Args& args) {
     }
     std::cerr << "\n  their logs: " << dir << "/slurm/shard-<i>.log (Slurm); run the same command again to plan them"
               << " (finished shards are kept)\n";
+    return kNotPlanned;
+  }
+  if (result.refused) {
+    std::cerr << "cellplan: sweep not merged: " << *result.refused << "\n";
     return kNotPlanned;
   }
   std::size_t deployable = 0;
@@ -447,6 +460,7 @@ int main(int argc, char** argv) {
     }
 
     if (args.command == "bench") {
+      if (!args.ompl_log.empty()) cellplan::check_output_file(args.ompl_log, "--ompl-log");
       // Collision checking whenever the robot or the cell has geometry; the scene is built
       // once and timed, each plan gets a fresh checker.
       std::optional<cellplan::CollisionScene> scene;

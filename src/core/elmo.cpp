@@ -76,7 +76,10 @@ std::vector<SupportPointResult> elmo(const Cell& cell) {
     // Each point from its own random stream: the same result on any number of threads.
     std::vector<SupportPointResult> out(m);
     parallel_for(m, worker_threads(cell.planner.threads), [&](std::size_t begin, std::size_t end, int) {
-      for (std::size_t k = begin; k < end; ++k) out[k] = solve_support_point(cell, cell.support_points[k], {}, k);
+      for (std::size_t k = begin; k < end; ++k) {
+        check_time_budget(cell.planner, "elmo");
+        out[k] = solve_support_point(cell, cell.support_points[k], {}, k);
+      }
     });
     return out;
   }
@@ -84,6 +87,7 @@ std::vector<SupportPointResult> elmo(const Cell& cell) {
   out.reserve(m);
   std::vector<Eigen::VectorXd> seeds;
   for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
+    check_time_budget(cell.planner, "elmo");
     out.push_back(solve_support_point(cell, cell.support_points[k], seeds, k));
     if (cell.planner.continuation) {
       seeds.clear();
@@ -155,7 +159,10 @@ long long check_all_nodes(const Cell& cell, std::vector<SupportPointResult>& poi
   std::vector<long long> checks(forks.size() + 1, 0);
   parallel_for(points.size(), static_cast<int>(forks.size()) + 1, [&](std::size_t begin, std::size_t end, int worker) {
     FeasibilityChecker* mine = worker == 0 ? checker : forks[static_cast<std::size_t>(worker - 1)].get();
-    for (std::size_t k = begin; k < end; ++k) checks[static_cast<std::size_t>(worker)] += check_nodes(cell, points[k], mine);
+    for (std::size_t k = begin; k < end; ++k) {
+      check_time_budget(cell.planner, "node checks");
+      checks[static_cast<std::size_t>(worker)] += check_nodes(cell, points[k], mine);
+    }
   });
   for (const auto& f : forks) checker->absorb(*f);
   long long total = 0;

@@ -23,6 +23,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::kUnreachable: return "unreachable";
     case PlanStatus::kNoSequence: return "no_sequence";
     case PlanStatus::kLimitsExceeded: return "limits_exceeded";
+    case PlanStatus::kTimeBudgetExceeded: return "time_budget_exceeded";
   }
   return "?";
 }
@@ -119,6 +120,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   std::optional<Cell> carrying;  // the cell with task.part on the TCP
   if (cell.part) carrying = cell_with_part(cell);
   for (;;) {
+    check_time_budget(opt, "insertion");
     // An inserted point can be unreachable: C itself leaves the workspace there.
     if (std::vector<std::string> u = unreachable_points(plan.points); !u.empty()) {
       fail(PlanStatus::kUnreachable, u);
@@ -154,6 +156,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     }
     // The timed selection, then the chosen sequence timed in full (stopping for the
     // gripper at the pick and the place).
+    check_time_budget(opt, "time_scaling");
     const MotionStops stops = motion_stops(plan.points, carrying ? &*carrying : nullptr);
     const CandidateSelection sel = clock.time("time_scaling", [&] {
       return select_candidate(cell, fg, plan.minpath, plan.start_index, metric, checker, &stops);
@@ -201,6 +204,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     return plan;
   }
 
+  check_time_budget(opt, "dynamics");
   clock.time("dynamics", [&] { trajectory_dynamics(cell, *plan.timing, plan.samples, plan.dynamics); });
   plan.warnings = plan_warnings(cell, plan);
   clock.report(plan.timings, {"dynamics"});

@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
+#include "cellplan/controller_export.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/generated_kinematics.h"
@@ -39,7 +40,7 @@ class CellReader {
   }
 
   static std::string describe(const YAML::Node& node) {
-    if (node.IsScalar()) return "'" + node.Scalar() + "'";
+    if (node.IsScalar()) return excerpt(node.Scalar());
     if (node.IsSequence()) return "a list";
     if (node.IsMap()) return "a mapping";
     return "nothing";
@@ -80,7 +81,7 @@ class CellReader {
     char* end = nullptr;
     const double x = std::strtod(s.c_str(), &end);
     if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(x)) {
-      fail(node, field, "expected a finite number, got '" + s + "'");
+      fail(node, field, "expected a finite number, got " + excerpt(s));
     }
     return x;
   }
@@ -123,7 +124,7 @@ class CellReader {
     errno = 0;
     const long long x = std::strtoll(s.c_str(), &end, 10);
     if (s.empty() || end != s.c_str() + s.size()) {
-      fail(node, field, "expected an integer, got '" + s + "'");
+      fail(node, field, "expected an integer, got " + excerpt(s));
     }
     if (errno == ERANGE) fail(node, field, "out of range: '" + s + "' (at most 9223372036854775807)");
     return x;
@@ -138,7 +139,7 @@ class CellReader {
     const std::string s = text(node, field);
     if (s == "true") return true;
     if (s == "false") return false;
-    fail(node, field, "expected true or false, got '" + s + "'");
+    fail(node, field, "expected true or false, got " + excerpt(s));
   }
 
   Eigen::VectorXd vector(const YAML::Node& node, const std::string& field, int size) const {
@@ -216,6 +217,10 @@ class CellReader {
       g.shape = Geometry::Shape::kMesh;
       g.mesh_path = file_path(node["mesh"], join(field, "mesh"), "mesh file");
       g.mesh = meshes_.get(g.mesh_path, path_, node["mesh"].Mark().line + 1, join(field, "mesh"));
+      if (g.mesh->duplicates_removed > 0) {
+        mesh_warnings_.push_back(join(field, "mesh") + ": " + g.mesh_path + " repeats " + std::to_string(g.mesh->duplicates_removed) +
+                                 " triangles; the repeats were dropped");
+      }
       if (node["scale"]) {
         const YAML::Node s = node["scale"];
         g.mesh_scale = s.IsSequence() ? Eigen::Vector3d(positive_vector(s, join(field, "scale"), 3, 1e3))
@@ -394,11 +399,15 @@ class CellReader {
       throw InputError(path_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "malformed YAML: " + e.msg);
     }
+    // Anything else (a password file, a URDF given by mistake) is refused before any of
+    // its text could reach a message.
+    if (!root.IsMap() || !root["cellplan"]) {
+      throw InputError(path_, 0, "", "not a cellplan cell file (a cell file is a YAML mapping with 'cellplan: 1' at its top)");
+    }
     check_keys(root, "", {"cellplan", "name", "robot", "tool", "objects", "task", "planner"});
     const YAML::Node version = require(root, "", "cellplan");
     if (integer(version, "cellplan") != 1) {
-      fail(version, "cellplan", "unsupported schema version '" + version.Scalar() +
-                                    "'; this cellplan reads version 1");
+      fail(version, "cellplan", "unsupported schema version " + excerpt(version.Scalar()) + "; this cellplan reads version 1");
     }
 
     Cell cell;
@@ -423,7 +432,11 @@ class CellReader {
         packages[name] = fs::absolute(dir, ec).lexically_normal().string();
       }
     }
-    cell.robot = load_urdf(cell.urdf_path, packages);
+    {
+      std::error_code ec;
+      const std::string cell_folder = fs::absolute(fs::path(path_), ec).parent_path().string();
+      cell.robot = load_urdf(cell.urdf_path, packages, {cell_folder});
+    }
     // The guided frame: the URDF's tool_link, or the TCP of the cell's tool.
     const YAML::Node tool_node = root["tool"];
     if (tool_node && robot["tool_link"]) {
@@ -489,13 +502,13 @@ class CellReader {
     const std::string c = text(cn, "task.coordinates");
     if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
     else if (c == "cartesian") cell.coordinates = TaskCoordinates::kCartesian;
-    else fail(cn, "task.coordinates", "expected cylindrical or cartesian, got '" + c + "'");
+    else fail(cn, "task.coordinates", "expected cylindrical or cartesian, got " + excerpt(c));
     const YAML::Node on = require(task, "task", "orientation");
     const std::string o = text(on, "task.orientation");
     if (o == "hand_angle") cell.orientation = TaskOrientation::kHandAngle;
     else if (o == "rpy") cell.orientation = TaskOrientation::kRpy;
     else if (o == "none") cell.orientation = TaskOrientation::kNone;
-    else fail(on, "task.orientation", "expected hand_angle, rpy or none, got '" + o + "'");
+    else fail(on, "task.orientation", "expected hand_angle, rpy or none, got " + excerpt(o));
     std::vector<TaskPoint> points;
     std::vector<GripperAction> actions;  // per point: the gripper closes at a pick, opens at a place
     auto add = [&](TaskPoint p, const std::string& label, GripperAction action) {
@@ -691,7 +704,7 @@ class CellReader {
                                  "continuation", "ik", "selection", "candidates",
                                  "acceleration_limits", "timing", "dynamics", "clearance", "collision",
                                  "max_deviation", "max_orientation_deviation", "max_insertions", "proposal",
-                                 "kinematics", "torque_limits", "jerk_limits", "threads", "joint_margin"});
+                                 "kinematics", "torque_limits", "jerk_limits", "threads", "joint_margin", "time_budget"});
       if (pl["metric"]) {
         try {
           p.metric = parse_metric(text(pl["metric"], "planner.metric"));
@@ -707,6 +720,7 @@ class CellReader {
         p.seed = static_cast<std::uint64_t>(s);
       }
       if (pl["continuation"]) p.continuation = boolean(pl["continuation"], "planner.continuation");
+      if (pl["time_budget"]) p.time_budget = bounded(pl["time_budget"], "planner.time_budget", 0.001, 1e6);
       if (pl["joint_margin"]) p.joint_margin = bounded(pl["joint_margin"], "planner.joint_margin", 0.0, 90.0) * M_PI / 180.0;
       if (pl["threads"]) p.threads = static_cast<int>(bounded_integer(pl["threads"], "planner.threads", 0, 256));
       if (pl["ik"]) read_ik(pl["ik"], p.ik);
@@ -714,7 +728,7 @@ class CellReader {
         const std::string v = text(pl["selection"], "planner.selection");
         if (v == "timed") p.selection = Selection::kTimed;
         else if (v == "proxy") p.selection = Selection::kProxy;
-        else fail(pl["selection"], "planner.selection", "expected timed or proxy, got '" + v + "'");
+        else fail(pl["selection"], "planner.selection", "expected timed or proxy, got " + excerpt(v));
       }
       if (pl["candidates"]) p.candidates = static_cast<int>(bounded_integer(pl["candidates"], "planner.candidates", 1, 10000));
       if (pl["acceleration_limits"]) {
@@ -751,6 +765,8 @@ class CellReader {
                                                               " samples to trajectory.csv, more than the cap of " +
                                                               std::to_string(kMaxOutputSamples));
     }
+    // The loader's warnings travel with the model's into every plan's warnings.
+    cell.robot.warnings.insert(cell.robot.warnings.end(), mesh_warnings_.begin(), mesh_warnings_.end());
     return cell;
   }
 
@@ -782,13 +798,13 @@ class CellReader {
     }
     const std::string v = node && !node.IsNull() ? text(node, f) : "urdf";
     if (v == "none" || cell.planner.timing.method != TimingOptions::Method::kTopp) {
-      if (v != "none" && v != "urdf") fail(node, f, "expected urdf, none or a list of " + std::to_string(n) + " limits (N·m), got '" + v + "'");
+      if (v != "none" && v != "urdf") fail(node, f, "expected urdf, none or a list of " + std::to_string(n) + " limits (N·m), got " + excerpt(v));
       // SOTOS has no torque limits: it reports the torques only.
       d.limit_source = TorqueLimitSource::kNone;
       d.drive_moment_limits.reset();
       return;
     }
-    if (v != "urdf") fail(node, f, "expected urdf, none or a list of " + std::to_string(n) + " limits (N·m), got '" + v + "'");
+    if (v != "urdf") fail(node, f, "expected urdf, none or a list of " + std::to_string(n) + " limits (N·m), got " + excerpt(v));
     if (!cell.robot.dynamics_known) {  // unknown torques: nothing to limit (the model's warning says so)
       d.limit_source = TorqueLimitSource::kNone;
       d.drive_moment_limits.reset();
@@ -806,7 +822,7 @@ class CellReader {
       const std::string v = text(node["method"], join(f, "method"));
       if (v == "topp") t.method = TimingOptions::Method::kTopp;
       else if (v == "sotos") t.method = TimingOptions::Method::kSotos;
-      else fail(node["method"], join(f, "method"), "expected topp or sotos, got '" + v + "'");
+      else fail(node["method"], join(f, "method"), "expected topp or sotos, got " + excerpt(v));
     }
     const bool sotos = t.method == TimingOptions::Method::kSotos;
     for (const char* key : {"stretch", "rule", "check", "z_steps", "quintic_ends", "mode", "max_iterations"}) {
@@ -833,19 +849,19 @@ class CellReader {
       const std::string v = text(node["rule"], join(f, "rule"));
       if (v == "fixed") t.rule = TimingOptions::StretchRule::kFixed;
       else if (v == "exceedance") t.rule = TimingOptions::StretchRule::kExceedance;
-      else fail(node["rule"], join(f, "rule"), "expected fixed or exceedance, got '" + v + "'");
+      else fail(node["rule"], join(f, "rule"), "expected fixed or exceedance, got " + excerpt(v));
     }
     if (node["check"]) {
       const std::string v = text(node["check"], join(f, "check"));
       if (v == "exact") t.check = TimingOptions::Check::kExact;
       else if (v == "sampled") t.check = TimingOptions::Check::kSampled;
-      else fail(node["check"], join(f, "check"), "expected exact or sampled, got '" + v + "'");
+      else fail(node["check"], join(f, "check"), "expected exact or sampled, got " + excerpt(v));
     }
     if (node["mode"]) {
       const std::string v = text(node["mode"], join(f, "mode"));
       if (v == "default") t.check_quintic = true;
       else if (v == "paper") t.check_quintic = false;
-      else fail(node["mode"], join(f, "mode"), "expected default or paper, got '" + v + "'");
+      else fail(node["mode"], join(f, "mode"), "expected default or paper, got " + excerpt(v));
     }
     if (node["z_steps"]) t.z_steps = static_cast<int>(bounded_integer(node["z_steps"], join(f, "z_steps"), 1, 100000));
     if (node["quintic_ends"]) t.quintic_ends = boolean(node["quintic_ends"], join(f, "quintic_ends"));
@@ -926,15 +942,15 @@ class CellReader {
     const int n = cell.group.dof();
     c.vendor = text(require(node, f, "vendor"), join(f, "vendor"));
     if (c.vendor != "ur" && c.vendor != "abb" && c.vendor != "kuka") {
-      fail(node["vendor"], join(f, "vendor"), "expected ur, abb or kuka, got '" + c.vendor + "'");
+      fail(node["vendor"], join(f, "vendor"), "expected ur, abb or kuka, got " + excerpt(c.vendor));
     }
     const std::string default_model = c.vendor == "ur" ? "e-series" : c.vendor == "abb" ? "irc5" : "krc4";
     c.model = node["model"] ? text(node["model"], join(f, "model")) : default_model;
     if (c.vendor == "ur" && c.model != "e-series" && c.model != "cb3") {
-      fail(node["model"], join(f, "model"), "expected e-series or cb3 for a UR controller, got '" + c.model + "'");
+      fail(node["model"], join(f, "model"), "expected e-series or cb3 for a UR controller, got " + excerpt(c.model));
     }
     if (c.vendor != "ur" && c.model != default_model) {
-      fail(node["model"], join(f, "model"), "expected " + default_model + " for a " + c.vendor + " controller, got '" + c.model + "'");
+      fail(node["model"], join(f, "model"), "expected " + default_model + " for a " + c.vendor + " controller, got " + excerpt(c.model));
     }
     if (n != 6) fail(node, f, "controller programs are written for six-axis arms, this one has " + std::to_string(n));
     c.signs = Eigen::VectorXd::Ones(n);
@@ -953,19 +969,8 @@ class CellReader {
     c.gripper_output = c.vendor == "ur" ? "0" : c.vendor == "abb" ? "doGripper" : "1";
     if (node["gripper_output"]) {
       c.gripper_output = text(node["gripper_output"], join(f, "gripper_output"));
-      const bool numeric = !c.gripper_output.empty() && c.gripper_output.size() <= 4 &&
-                           std::all_of(c.gripper_output.begin(), c.gripper_output.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
-      bool name = !c.gripper_output.empty() && c.gripper_output.size() <= 32 && std::isalpha(static_cast<unsigned char>(c.gripper_output[0]));
-      for (char ch : c.gripper_output) name &= std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
-      if (c.vendor == "abb" ? !name : !numeric) {
-        fail(node["gripper_output"], join(f, "gripper_output"),
-             c.vendor == "abb" ? "expected a RAPID signal name (a letter, then letters, digits or _), got '" + c.gripper_output + "'"
-                               : "expected an output number, got '" + c.gripper_output + "'");
-      }
-      if (c.vendor == "ur" && std::stoi(c.gripper_output) > 7) fail(node["gripper_output"], join(f, "gripper_output"), "a UR controller has digital outputs 0..7");
-      if (c.vendor == "kuka" && (std::stoi(c.gripper_output) < 1 || std::stoi(c.gripper_output) > 4096)) {
-        fail(node["gripper_output"], join(f, "gripper_output"), "KUKA outputs are $OUT[1]..$OUT[4096]");
-      }
+      const std::string problem = gripper_output_problem(c.vendor, c.gripper_output);
+      if (!problem.empty()) fail(node["gripper_output"], join(f, "gripper_output"), problem + ", got " + excerpt(c.gripper_output));
     }
     return c;
   }
@@ -1022,7 +1027,7 @@ class CellReader {
     if (solver == "ur") return read_ur_solver(node, cell);
     check_keys(node, f, {"solver", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"});
     if (solver == "numeric") return;
-    if (solver != "opw") fail(node["solver"], join(f, "solver"), "expected numeric, opw or ur, got '" + solver + "'");
+    if (solver != "opw") fail(node["solver"], join(f, "solver"), "expected numeric, opw or ur, got " + excerpt(solver));
     if (cell.group.dof() != 6) fail(node, f, "OPW needs a six-axis chain, this one has " + std::to_string(cell.group.dof()));
     const char* keys[] = {"a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"};
     if (std::none_of(std::begin(keys), std::end(keys), [&](const char* k) { return bool(node[k]); })) {
@@ -1061,7 +1066,7 @@ class CellReader {
   void select_kinematics(const YAML::Node& node, Cell& cell) const {
     const std::string v = text(node, "planner.kinematics");
     if (v == "generic") return;
-    if (v != "generated") fail(node, "planner.kinematics", "expected generic or generated, got '" + v + "'");
+    if (v != "generated") fail(node, "planner.kinematics", "expected generic or generated, got " + excerpt(v));
     const std::string tool = cell.robot.links[static_cast<std::size_t>(cell.group.flange_link)].name;
     const GeneratedKinematics* g = find_generated_kinematics(cell.robot.name, tool);
     if (!g || g->dof != cell.group.dof()) {
@@ -1114,7 +1119,7 @@ class CellReader {
     if (node["planner"]) {
       o.planner = text(node["planner"], join(f, "planner"));
       if (o.planner != "RRTConnect" && o.planner != "BITstar" && o.planner != "RRTstar" && o.planner != "PRMstar") {
-        fail(node["planner"], join(f, "planner"), "expected RRTConnect, BITstar, RRTstar or PRMstar, got '" + o.planner + "'");
+        fail(node["planner"], join(f, "planner"), "expected RRTConnect, BITstar, RRTstar or PRMstar, got " + excerpt(o.planner));
       }
     }
     if (node["time_limit"]) o.time_limit = bounded(node["time_limit"], join(f, "time_limit"), 1e-3, 3600.0);
@@ -1158,6 +1163,7 @@ class CellReader {
   std::string path_;
   std::optional<std::string> text_;  ///< the cell's text when it is not read from path_
   mutable MeshCache meshes_;
+  mutable std::vector<std::string> mesh_warnings_;  // repaired meshes of the cell's own shapes
 };
 
 }  // namespace
@@ -1165,12 +1171,13 @@ class CellReader {
 Metric parse_metric(const std::string& text) {
   if (text == "time") return Metric::kTime;
   if (text == "energy") return Metric::kEnergy;
-  throw InputError("", 0, "", "expected time or energy, got '" + text + "'");
+  throw InputError("", 0, "", "expected time or energy, got " + excerpt(text));
 }
 
 Cell load_cell(const std::string& path) { return load_cell_text(path, std::nullopt); }
 
 Cell load_cell_text(const std::string& path, std::optional<std::string> text) {
+  if (path.find('\0') != std::string::npos) throw InputError("", 0, "path", "a path cannot hold a NUL character");
   try {
     return CellReader(path, std::move(text)).read();
   } catch (const fs::filesystem_error& e) {

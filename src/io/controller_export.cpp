@@ -52,6 +52,25 @@ class PlanFile {
     if (!std::isfinite(x)) fail(field, "expected a finite number");
     return x;
   }
+  /// A number in [lo, hi] (the ranges of the cell file's resource policy: a plan folder is
+  /// read as carefully as a cell, since a program goes from it to a controller).
+  double bounded(const nlohmann::json& j, const std::string& field, double lo, double hi) const {
+    const double x = number(j, field);
+    if (!(x >= lo && x <= hi)) fail(field, "must be between " + format_number(lo) + " and " + format_number(hi) + ", got " + format_number(x));
+    return x;
+  }
+  Eigen::VectorXd bounded_vector(const nlohmann::json& j, const std::string& field, int size, double lo, double hi,
+                                 bool null_is_inf = false) const {
+    const Eigen::VectorXd v = vector(j, field, size, null_is_inf);
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (null_is_inf && std::isinf(v[i])) continue;
+      if (!(v[i] >= lo && v[i] <= hi)) {
+        fail(field + "[" + std::to_string(i) + "]", "must be between " + format_number(lo) + " and " + format_number(hi) + ", got " +
+                                                         format_number(v[i]));
+      }
+    }
+    return v;
+  }
   /// null reads as +inf (how plan.json writes an unbounded value).
   double number_or_inf(const nlohmann::json& j, const std::string& field) const {
     return j.is_null() ? std::numeric_limits<double>::infinity() : number(j, field);
@@ -77,9 +96,12 @@ class PlanFile {
   nlohmann::json root_;
 };
 
+// The cell file's ranges (README, resource policy), applied again to what plan.json says.
+constexpr double kMaxLength = 100, kMaxAngle = 1000, kMaxTime = 1e6, kMaxMass = 1e5, kMaxInertia = 1e6;
+
 Pose pose_of(const PlanFile& f, const nlohmann::json& j, const std::string& field) {
-  const Eigen::VectorXd xyz = f.vector(f.at(j, "xyz", field + ".xyz"), field + ".xyz", 3);
-  const Eigen::VectorXd rpy = f.vector(f.at(j, "rpy", field + ".rpy"), field + ".rpy", 3);
+  const Eigen::VectorXd xyz = f.bounded_vector(f.at(j, "xyz", field + ".xyz"), field + ".xyz", 3, -kMaxLength, kMaxLength);
+  const Eigen::VectorXd rpy = f.bounded_vector(f.at(j, "rpy", field + ".rpy"), field + ".rpy", 3, -kMaxAngle, kMaxAngle);
   Pose X = Pose::Identity();
   X.linear() = rotation_from_rpy(rpy[0], rpy[1], rpy[2]);
   X.translation() = xyz;
@@ -88,9 +110,9 @@ Pose pose_of(const PlanFile& f, const nlohmann::json& j, const std::string& fiel
 
 Inertial inertial_of(const PlanFile& f, const nlohmann::json& j, const std::string& field) {
   Inertial in;
-  in.mass = f.number(f.at(j, "mass", field + ".mass"), field + ".mass");
-  in.p_LCom = f.vector(f.at(j, "com", field + ".com"), field + ".com", 3);
-  const Eigen::VectorXd I = f.vector(f.at(j, "inertia", field + ".inertia"), field + ".inertia", 6);
+  in.mass = f.bounded(f.at(j, "mass", field + ".mass"), field + ".mass", 0, kMaxMass);
+  in.p_LCom = f.bounded_vector(f.at(j, "com", field + ".com"), field + ".com", 3, -kMaxLength, kMaxLength);
+  const Eigen::VectorXd I = f.bounded_vector(f.at(j, "inertia", field + ".inertia"), field + ".inertia", 6, -kMaxInertia, kMaxInertia);
   in.I_Com_L << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
   return in;
 }
@@ -136,12 +158,21 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
   if (!names.is_array() || names.empty()) plan.fail("joint_names", "expected a list of joint names");
   for (std::size_t i = 0; i < names.size(); ++i) m.joint_names.push_back(plan.text(names[i], "joint_names[" + std::to_string(i) + "]"));
   const int n = static_cast<int>(m.joint_names.size());
-  m.duration = plan.number(plan.at(j, "duration", "duration"), "duration");
+  m.duration = plan.bounded(plan.at(j, "duration", "duration"), "duration", 0, kMaxTime);
   const nlohmann::json& limits = plan.at(j, "joint_limits", "joint_limits");
-  m.lower = plan.vector(plan.at(limits, "lower", "joint_limits.lower"), "joint_limits.lower", n, true);
-  m.upper = plan.vector(plan.at(limits, "upper", "joint_limits.upper"), "joint_limits.upper", n, true);
-  m.velocity_limits = plan.vector(plan.at(j, "velocity_limits", "velocity_limits"), "velocity_limits", n, true);
-  m.max_deviation = plan.number_or_inf(plan.at(j, "max_deviation", "max_deviation"), "max_deviation");
+  // null is an unbounded (continuous) joint: -inf below, +inf above.
+  m.lower = plan.bounded_vector(plan.at(limits, "lower", "joint_limits.lower"), "joint_limits.lower", n, -kMaxAngle, kMaxAngle, true);
+  for (int a = 0; a < n; ++a) {
+    if (std::isinf(m.lower[a])) m.lower[a] = -m.lower[a];
+  }
+  m.upper = plan.bounded_vector(plan.at(limits, "upper", "joint_limits.upper"), "joint_limits.upper", n, -kMaxAngle, kMaxAngle, true);
+  for (int a = 0; a < n; ++a) {
+    if (!(m.lower[a] <= m.upper[a])) plan.fail("joint_limits.lower[" + std::to_string(a) + "]", "is above the upper limit");
+  }
+  m.velocity_limits = plan.bounded_vector(plan.at(j, "velocity_limits", "velocity_limits"), "velocity_limits", n, 1e-9, 1e3, true);
+  m.max_deviation = plan.at(j, "max_deviation", "max_deviation").is_null()
+                        ? std::numeric_limits<double>::infinity()
+                        : plan.bounded(j["max_deviation"], "max_deviation", 0, kMaxLength);
 
   const nlohmann::json& points = plan.at(j, "support_points", "support_points");
   const nlohmann::json& qs = plan.at(j, "sequence_configurations", "sequence_configurations");
@@ -154,9 +185,9 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
     const std::string f = "support_points[" + std::to_string(k) + "]";
     PlannedMotion::Point p;
     p.label = plan.text(plan.at(points[k], "label", f + ".label"), f + ".label");
-    p.position = plan.vector(plan.at(points[k], "position", f + ".position"), f + ".position", 3);
-    p.q = plan.vector(qs[k], "sequence_configurations[" + std::to_string(k) + "]", n);
-    p.time = plan.number(times[k], "time_scale[" + std::to_string(k) + "]");
+    p.position = plan.bounded_vector(plan.at(points[k], "position", f + ".position"), f + ".position", 3, -kMaxLength, kMaxLength);
+    p.q = plan.bounded_vector(qs[k], "sequence_configurations[" + std::to_string(k) + "]", n, -kMaxAngle, kMaxAngle);
+    p.time = plan.bounded(times[k], "time_scale[" + std::to_string(k) + "]", 0, kMaxTime);
     if (k > 0 && !(p.time >= m.points.back().time)) plan.fail("time_scale[" + std::to_string(k) + "]", "times must not decrease");
     m.points.push_back(std::move(p));
   }
@@ -166,10 +197,10 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
     for (std::size_t i = 0; i < ev.size(); ++i) {
       const std::string f = "events[" + std::to_string(i) + "]";
       PlannedMotion::Event e;
-      e.time = plan.number(plan.at(ev[i], "time", f + ".time"), f + ".time");
-      e.duration = plan.number(plan.at(ev[i], "duration", f + ".duration"), f + ".duration");
+      e.time = plan.bounded(plan.at(ev[i], "time", f + ".time"), f + ".time", 0, kMaxTime);
+      e.duration = plan.bounded(plan.at(ev[i], "duration", f + ".duration"), f + ".duration", 0, kMaxTime);
       const std::string kind = plan.text(plan.at(ev[i], "event", f + ".event"), f + ".event");
-      if (kind != "close" && kind != "open") plan.fail(f + ".event", "expected close or open, got '" + kind + "'");
+      if (kind != "close" && kind != "open") plan.fail(f + ".event", "expected close or open, got " + excerpt(kind));
       e.close = kind == "close";
       e.point = plan.text(plan.at(ev[i], "point", f + ".point"), f + ".point");
       m.events.push_back(e);
@@ -187,7 +218,6 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
     const nlohmann::json& c = j["controller"];
     ControllerConvention cc;
     cc.vendor = plan.text(plan.at(c, "vendor", "controller.vendor"), "controller.vendor");
-    if (cc.vendor != "ur" && cc.vendor != "abb" && cc.vendor != "kuka") plan.fail("controller.vendor", "expected ur, abb or kuka");
     cc.model = plan.text(plan.at(c, "model", "controller.model"), "controller.model");
     cc.signs = plan.vector(plan.at(c, "signs", "controller.signs"), "controller.signs", n);
     cc.offsets = plan.vector(plan.at(c, "offsets", "controller.offsets"), "controller.offsets", n);
@@ -195,6 +225,10 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
     if (!coupled.is_boolean()) plan.fail("controller.j23_coupled", "expected true or false");
     cc.j23_coupled = coupled.get<bool>();
     cc.gripper_output = plan.text(plan.at(c, "gripper_output", "controller.gripper_output"), "controller.gripper_output");
+    // The cell loader's rules, again: plan.json may have been edited since it was written.
+    if (const auto problem = controller_problem(cc, n)) {
+      plan.fail(problem->field.empty() ? "controller" : "controller." + problem->field, problem->message);
+    }
     m.controller = cc;
   }
 
@@ -208,7 +242,7 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
   }
   m.trajectory.dof = n;
   m.trajectory.order = order.get<int>();
-  const Eigen::VectorXd knots = traj.vector(traj.at(t, "knots", "knots"), "knots", -1);
+  const Eigen::VectorXd knots = traj.bounded_vector(traj.at(t, "knots", "knots"), "knots", -1, 0, kMaxTime);
   const Eigen::VectorXd coefficients = traj.vector(traj.at(t, "coefficients", "coefficients"), "coefficients", -1);
   if (knots.size() < 2) traj.fail("knots", "expected at least two knots");
   for (Eigen::Index k = 1; k < knots.size(); ++k) {
@@ -245,7 +279,7 @@ ExportFormat parse_export_format(const std::string& text) {
   if (text == "rapid") return ExportFormat::kRapid;
   if (text == "krl") return ExportFormat::kKrl;
   if (text == "csv") return ExportFormat::kCsv;
-  throw InputError("", 0, "--format", "expected urscript, rapid, krl or csv, got '" + text + "'");
+  throw InputError("", 0, "--format", "expected urscript, rapid, krl or csv, got " + excerpt(text));
 }
 
 std::string program_name(const std::string& text) {
@@ -254,6 +288,58 @@ std::string program_name(const std::string& text) {
   if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) s = "p_" + s;
   if (s.size() > 24) s.resize(24);
   return s;
+}
+
+std::string program_text(ExportFormat format, const std::string& text, std::size_t max_length) {
+  // One set for every language: none of its characters opens a comment or a string or
+  // ends a line in URScript, RAPID or KRL, so the format only bounds the length.
+  (void)format;
+  static const std::string kSafePunctuation = " _-.,:+()/=*%";
+  std::string s;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    s += (u < 0x80 && (std::isalnum(u) || kSafePunctuation.find(c) != std::string::npos)) ? c : '_';
+  }
+  max_length = std::max<std::size_t>(max_length, 4);
+  if (s.size() > max_length) s = s.substr(0, max_length - 3) + "...";
+  return s;
+}
+
+std::string gripper_output_problem(const std::string& vendor, const std::string& output) {
+  if (vendor == "abb") {
+    bool name = !output.empty() && output.size() <= 32 && std::isalpha(static_cast<unsigned char>(output[0]));
+    for (char ch : output) name = name && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+    return name ? "" : "expected a RAPID signal name (a letter, then letters, digits or _, at most 32)";
+  }
+  const bool numeric = !output.empty() && output.size() <= 4 &&
+                       std::all_of(output.begin(), output.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  if (!numeric) return "expected an output number";
+  const int k = std::stoi(output);
+  if (vendor == "ur" && k > 7) return "a UR controller has digital outputs 0..7";
+  if (vendor == "kuka" && (k < 1 || k > 4096)) return "KUKA outputs are $OUT[1]..$OUT[4096]";
+  return "";
+}
+
+std::optional<FieldProblem> controller_problem(const ControllerConvention& c, int dof) {
+  if (c.vendor != "ur" && c.vendor != "abb" && c.vendor != "kuka") return FieldProblem{"vendor", "expected ur, abb or kuka"};
+  const std::string default_model = c.vendor == "ur" ? "e-series" : c.vendor == "abb" ? "irc5" : "krc4";
+  if (c.vendor == "ur" ? (c.model != "e-series" && c.model != "cb3") : c.model != default_model) {
+    return FieldProblem{"model", c.vendor == "ur" ? "expected e-series or cb3 for a UR controller"
+                                                  : "expected " + default_model + " for a " + c.vendor + " controller"};
+  }
+  if (dof != 6) return FieldProblem{"", "controller programs are written for six-axis arms"};
+  if (c.signs.size() != dof) return FieldProblem{"signs", "expected " + std::to_string(dof) + " numbers"};
+  if (c.offsets.size() != dof) return FieldProblem{"offsets", "expected " + std::to_string(dof) + " numbers"};
+  for (int a = 0; a < dof; ++a) {
+    if (c.signs[a] != 1.0 && c.signs[a] != -1.0) return FieldProblem{"signs[" + std::to_string(a) + "]", "must be 1 or -1"};
+    if (!(std::abs(c.offsets[a]) <= 2 * M_PI)) {
+      return FieldProblem{"offsets[" + std::to_string(a) + "]", "must be between -2π and 2π (rad)"};
+    }
+  }
+  if (c.j23_coupled && c.vendor != "abb") return FieldProblem{"j23_coupled", "only ABB controllers couple axes 2 and 3"};
+  const std::string output = gripper_output_problem(c.vendor, c.gripper_output);
+  if (!output.empty()) return FieldProblem{"gripper_output", output};
+  return std::nullopt;
 }
 
 const char* to_string(ExportFormat format) {
@@ -292,7 +378,16 @@ namespace {
 
 const char* kVendorName(const std::string& v) { return v == "ur" ? "Universal Robots" : v == "abb" ? "ABB" : "KUKA"; }
 
+/// Every number of a program goes through here or exact(): a value that is not finite
+/// never reaches a controller.
+void require_finite(double x) {
+  if (!std::isfinite(x)) {
+    throw InputError("", 0, "", "a value to be written into the program is not finite (the plan folder is damaged): nothing exported");
+  }
+}
+
 std::string fixed(double x, int decimals) {
+  require_finite(x);
   if (x == 0) x = 0;  // no "-0.000"
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
@@ -302,7 +397,10 @@ std::string fixed(double x, int decimals) {
 }
 
 /// The shortest text that reads back as the same double.
-std::string exact(double x) { return format_number(x); }
+std::string exact(double x) {
+  require_finite(x);
+  return format_number(x);
+}
 
 std::string axis_list(const Eigen::VectorXd& a, bool round_trip, int decimals) {
   std::string s;
@@ -462,9 +560,9 @@ void principal_axes(const Eigen::Matrix3d& I, Eigen::Vector3d& moments, Eigen::M
   }
 }
 
-std::string header_lines(const PlannedMotion& m, const std::string& comment, const std::string& what) {
+std::string header_lines(const PlannedMotion& m, ExportFormat f, const std::string& comment, const std::string& what) {
   std::ostringstream o;
-  o << comment << " cellplan export of cell '" << m.cell << "': " << what << "\n";
+  o << comment << " cellplan export of cell '" << program_text(f, m.cell) << "': " << what << "\n";
   o << comment << " Planned cycle time " << fixed(m.duration, 4) << " s through " << m.points.size() << " support points";
   if (!m.events.empty()) o << ", " << m.events.size() << " gripper action(s)";
   o << ".\n";
@@ -496,6 +594,8 @@ std::string ur_output(const PlannedMotion& m, bool close) {
   return "set_standard_digital_out(" + m.controller->gripper_output + ", " + (close ? "True" : "False") + ")";
 }
 
+std::string ur_text(const std::string& text) { return program_text(ExportFormat::kUrscript, text); }
+
 std::string urscript(const PlannedMotion& m, const ExportOptions& o) {
   const ControllerConvention& c = *m.controller;
   const std::vector<PointEvent> events = point_events(m);
@@ -505,7 +605,7 @@ std::string urscript(const PlannedMotion& m, const ExportOptions& o) {
     const double period = export_period(m, o);
     const std::vector<double> times = stream_times(m.duration, period);
     const std::vector<Eigen::VectorXd> qs = stream_samples(m, times);
-    s << header_lines(m, "#", "URScript servoj stream for a UR " + series + " controller");
+    s << header_lines(m, ExportFormat::kUrscript, "#", "URScript servoj stream for a UR " + series + " controller");
     s << "# " << times.size() << " servoj targets every " << exact(period) << " s reproduce the planned motion q(t) at the\n"
       << "# controller's period; lookahead_time 0.1 s smooths them with a lag of up to 0.1 s, gain 300 is the\n"
       << "# controller's default stiffness. The program first moves to the start with movej at the controller's pace.\n";
@@ -520,7 +620,7 @@ std::string urscript(const PlannedMotion& m, const ExportOptions& o) {
     for (std::size_t i = 0; i < times.size(); ++i) {
       while (next_event < events.size() && events[next_event].event->time <= times[i] + 1e-12) {
         const PlannedMotion::Event& e = *events[next_event].event;
-        s << "  " << ur_output(m, e.close) << "  # " << (e.close ? "close" : "open") << " at " << e.point << ", "
+        s << "  " << ur_output(m, e.close) << "  # " << (e.close ? "close" : "open") << " at " << ur_text(e.point) << ", "
           << exact(e.duration) << " s\n";
         pending.emplace_back(e.time + e.duration, ur_payload(m, e.close));
         ++next_event;
@@ -541,14 +641,14 @@ std::string urscript(const PlannedMotion& m, const ExportOptions& o) {
     return s.str();
   }
   check_targets(m);
-  s << header_lines(m, "#", "URScript movej program for a UR " + series + " controller");
+  s << header_lines(m, ExportFormat::kUrscript, "#", "URScript movej program for a UR " + series + " controller");
   s << "# Each movej takes the planned segment time t (a and v are then ignored); blend radii r round the\n"
     << "# pass-through points within the cell's allowed deviation, so the controller's motion differs from the\n"
     << "# plan near them. For the planned timing exactly, export the servoj stream.\n";
   s << "def cellplan_" << o.name << "():\n";
   if (m.tool) s << "  set_tcp(" << ur_pose(m.tool->X_FT) << ")\n";
   s << "  " << ur_payload(m, false) << "\n";
-  s << "  movej([" << axis_list(controller_axes(c, m.points.front().q), true, 0) << "], a=1.0, v=0.5)  # " << m.points.front().label
+  s << "  movej([" << axis_list(controller_axes(c, m.points.front().q), true, 0) << "], a=1.0, v=0.5)  # " << ur_text(m.points.front().label)
     << ", at the controller's pace\n";
   auto actions = [&](std::size_t k) {
     for (const PointEvent& pe : events) {
@@ -564,7 +664,7 @@ std::string urscript(const PlannedMotion& m, const ExportOptions& o) {
     const double t = m.points[k].time - start;
     if (t <= 0) continue;  // a merged point: nothing to move
     s << "  movej([" << axis_list(controller_axes(c, m.points[k].q), true, 0) << "], a=1.4, v=1.05, t=" << exact(t)
-      << ", r=" << fixed(blend_radius(m, events, k), 4) << ")  # " << m.points[k].label << "\n";
+      << ", r=" << fixed(blend_radius(m, events, k), 4) << ")  # " << ur_text(m.points[k].label) << "\n";
     actions(k);
   }
   s << "end\n";
@@ -601,13 +701,15 @@ std::string rapid_zone(double radius_m) {
   return "fine";
 }
 
+std::string rapid_text(const std::string& text) { return program_text(ExportFormat::kRapid, text); }
+
 std::string rapid(const PlannedMotion& m, const ExportOptions& o) {
   check_targets(m);
   const ControllerConvention& c = *m.controller;
   const std::vector<PointEvent> events = point_events(m);
   std::ostringstream s;
   s << "MODULE " << o.name << "\n";
-  s << header_lines(m, "  !", "RAPID module for an ABB IRC5 controller (RobotWare 6)");
+  s << header_lines(m, ExportFormat::kRapid, "  !", "RAPID module for an ABB IRC5 controller (RobotWare 6)");
   s << "  ! MoveAbsJ reaches each support point in the planned segment time (\\T); zones round the\n"
     << "  ! pass-through points within the cell's allowed deviation, and the controller's own path planner\n"
     << "  ! times the moves between the targets, so the motion in between may differ from the plan. Joint\n"
@@ -631,13 +733,13 @@ std::string rapid(const PlannedMotion& m, const ExportOptions& o) {
   }
   s << "\n  PROC main()\n";
   auto target = [&](std::size_t k) { return "jt" + std::to_string(k) + "_" + identifier(m.points[k].label, 20); };
-  s << "    MoveAbsJ " << target(0) << "\\NoEOffs, v200, fine, " << tool_name << ";  ! " << m.points[0].label
+  s << "    MoveAbsJ " << target(0) << "\\NoEOffs, v200, fine, " << tool_name << ";  ! " << rapid_text(m.points[0].label)
     << ", at the controller's pace\n";
   auto actions = [&](std::size_t k) {
     for (const PointEvent& pe : events) {
       if (pe.point != k) continue;
       s << "    SetDO " << c.gripper_output << ", " << (pe.event->close ? 1 : 0) << ";  ! " << (pe.event->close ? "close" : "open")
-        << " the gripper at " << m.points[k].label << "\n";
+        << " the gripper at " << rapid_text(m.points[k].label) << "\n";
       s << "    WaitTime " << fixed(pe.event->duration, 4) << ";\n";
       if (m.part) s << "    GripLoad " << (pe.event->close ? "l_part" : "load0") << ";\n";
     }
@@ -675,6 +777,8 @@ std::string krl_load(const Inertial& in) {
          fixed(moments.z(), 6) + "}}";
 }
 
+std::string krl_text(const std::string& text) { return program_text(ExportFormat::kKrl, text); }
+
 std::vector<ExportedFile> krl(const PlannedMotion& m, const ExportOptions& o) {
   check_targets(m);
   const ControllerConvention& c = *m.controller;
@@ -682,17 +786,17 @@ std::vector<ExportedFile> krl(const PlannedMotion& m, const ExportOptions& o) {
   auto target = [&](std::size_t k) { return "XP" + std::to_string(k + 1); };
   std::ostringstream dat, src;
   dat << "&ACCESS RVP\n&REL 1\nDEFDAT " << o.name << " PUBLIC\n";
-  dat << header_lines(m, ";", "the joint targets (KRL .dat)");
+  dat << header_lines(m, ExportFormat::kKrl, ";", "the joint targets (KRL .dat)");
   for (std::size_t k = 0; k < m.points.size(); ++k) {
     const Eigen::VectorXd a = controller_axes(c, m.points[k].q);
     dat << "DECL E6AXIS " << target(k) << "={";
     for (int i = 0; i < 6; ++i) dat << (i ? "," : "") << "A" << i + 1 << " " << fixed(a[i], 6);
-    dat << ",E1 0.0,E2 0.0,E3 0.0,E4 0.0,E5 0.0,E6 0.0}  ; " << m.points[k].label << "\n";
+    dat << ",E1 0.0,E2 0.0,E3 0.0,E4 0.0,E5 0.0,E6 0.0}  ; " << krl_text(m.points[k].label) << "\n";
   }
   dat << "ENDDAT\n";
 
   src << "&ACCESS RVP\n&REL 1\nDEF " << o.name << "( )\n";
-  src << header_lines(m, ";", "KRL program for a KUKA KR C4 controller (KSS 8.3 or later)");
+  src << header_lines(m, ExportFormat::kKrl, ";", "KRL program for a KUKA KR C4 controller (KSS 8.3 or later)");
   src << "; SPTP moves through the support points with the axis velocities ($VEL_AXIS, % of each axis's\n"
       << "; maximum) the plan needs on each segment; the controller's own spline planner times the moves, so\n"
       << "; the cycle may differ from the planned one (each segment's planned time is in its comment). For\n"
@@ -704,12 +808,12 @@ std::vector<ExportedFile> krl(const PlannedMotion& m, const ExportOptions& o) {
     src << "; The cell names no tool (it guides the flange): $TOOL and $LOAD stay as the controller has them.\n";
   }
   src << "$APO.CDIS = 10.0\n";
-  src << "SPTP " << target(0) << "  ; " << m.points[0].label << ", at the controller's pace\n";
+  src << "SPTP " << target(0) << "  ; " << krl_text(m.points[0].label) << ", at the controller's pace\n";
   auto actions = [&](std::size_t k) {
     for (const PointEvent& pe : events) {
       if (pe.point != k) continue;
       src << "$OUT[" << c.gripper_output << "] = " << (pe.event->close ? "TRUE" : "FALSE") << "  ; " << (pe.event->close ? "close" : "open")
-          << " the gripper at " << m.points[k].label << "\n";
+          << " the gripper at " << krl_text(m.points[k].label) << "\n";
       src << "WAIT SEC " << fixed(pe.event->duration, 4) << "\n";
       if (m.part) src << "$LOAD = " << krl_load(flange_load(m, pe.event->close)) << "\n";
     }
@@ -725,7 +829,7 @@ std::vector<ExportedFile> krl(const PlannedMotion& m, const ExportOptions& o) {
       const double pct = std::clamp(std::ceil(1000.0 * peak[i] / m.velocity_limits[i]) / 10.0, 0.1, 100.0);
       src << (i ? ", " : "") << "$VEL_AXIS[" << i + 1 << "] = SVEL_JOINT(" << fixed(pct, 1) << ")";
     }
-    src << (blend_radius(m, events, k) > 0 ? " C_SPL" : "") << "  ; " << m.points[k].label << ", planned " << fixed(t, 4) << " s\n";
+    src << (blend_radius(m, events, k) > 0 ? " C_SPL" : "") << "  ; " << krl_text(m.points[k].label) << ", planned " << fixed(t, 4) << " s\n";
     actions(k);
   }
   src << "END\n";
@@ -778,6 +882,12 @@ void check_exportable(const std::optional<ControllerConvention>& controller, int
 
 std::vector<ExportedFile> export_motion(const PlannedMotion& motion, const ExportOptions& options) {
   require_controller(motion, options.format);
+  if (const auto problem = controller_problem(*motion.controller, static_cast<int>(motion.joint_names.size()))) {
+    throw InputError(motion.source, 0, "controller." + problem->field, problem->message);
+  }
+  if (options.name.empty() || program_name(options.name) != options.name) {
+    throw InputError("", 0, "name", "a program name is lower-case letters, digits and _, a letter first, at most 24 characters");
+  }
   if (options.period != 0 && !(options.period >= 1e-4 && options.period <= 1.0)) {
     throw InputError("", 0, "--period", "must be between 0.0001 and 1 s, got " + format_number(options.period));
   }

@@ -4,6 +4,10 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <array>
+#include <set>
+
 #include "cellplan/error.h"
 #include "cellplan/resource_limits.h"
 
@@ -48,6 +52,25 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const std
   }
   for (const Eigen::Vector3d& v : mesh->vertices) {
     if (!v.allFinite()) throw InputError(where, line, field, "mesh " + path + " has a non-finite vertex");
+  }
+  // Repeated triangles (assimp has joined identical vertices and dropped the zero-area
+  // ones already) add nothing to the shape and cost every distance query: dropped, and a
+  // mesh that is mostly repeats is not a body's surface.
+  {
+    std::set<std::array<int, 3>> seen;
+    std::vector<Eigen::Vector3i> kept;
+    kept.reserve(mesh->triangles.size());
+    for (const Eigen::Vector3i& t : mesh->triangles) {
+      std::array<int, 3> key{t[0], t[1], t[2]};
+      std::sort(key.begin(), key.end());
+      if (seen.insert(key).second) kept.push_back(t);
+    }
+    mesh->duplicates_removed = mesh->triangles.size() - kept.size();
+    if (!kept.empty() && mesh->duplicates_removed > kept.size()) {
+      throw InputError(where, line, field, "mesh " + path + " is degenerate: " + std::to_string(mesh->duplicates_removed) + " of its " +
+                                               std::to_string(mesh->triangles.size()) + " triangles repeat another");
+    }
+    mesh->triangles.swap(kept);
   }
   if (mesh->empty()) throw InputError(where, line, field, "mesh " + path + " has no triangles");
   if (mesh->triangles.size() > kMaxMeshTriangles) {

@@ -83,18 +83,26 @@ OutputFolder::OutputFolder(std::string dir) {
   if (fs::exists(st)) {
     if (fs::is_symlink(st)) throw InputError("", 0, "--out", "'" + dir + "' is a symbolic link; give the folder itself");
     if (!fs::is_directory(st)) throw InputError("", 0, "--out", "'" + dir + "' exists and is not a folder");
-    bool ours = fs::exists(p / kMarker, ec);
-    if (!ours) {
-      ours = true;
-      for (const auto& e : fs::directory_iterator(p, ec)) {
-        if (!kKnownFiles.count(e.path().filename().string())) {
-          ours = false;
-          break;
-        }
+    // Ours: every entry is a file cellplan wrote there, as the manifest of the last run
+    // lists them (older folders carry no manifest: then only names cellplan writes). The
+    // switch below replaces the whole folder, so anything else would be deleted: refused.
+    std::set<std::string> written = kKnownFiles;
+    const fs::path marker = p / kMarker;
+    if (fs::is_regular_file(fs::symlink_status(marker, ec))) {
+      written = {kMarker};
+      std::ifstream in(marker);
+      for (std::string name; std::getline(in, name);) {
+        if (!name.empty()) written.insert(name);
       }
     }
-    if (!ours) {
-      throw InputError("", 0, "--out", "'" + dir + "' holds files cellplan did not write; give a new or empty folder");
+    for (const auto& e : fs::directory_iterator(p, ec)) {
+      const std::string name = e.path().filename().string();
+      if (!written.count(name) || !fs::is_regular_file(fs::symlink_status(e.path(), ec))) {
+        throw InputError("", 0, "--out",
+                         "'" + dir + "' holds " + excerpt(name, 60) +
+                             ", which cellplan did not write there (a re-plan replaces the whole folder): move it away or give "
+                             "a new or empty folder; nothing written");
+      }
     }
   }
   dir_ = p.string();

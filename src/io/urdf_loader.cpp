@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
@@ -63,7 +64,7 @@ void check_numbers(const TiXmlElement* first, const std::string& path) {
         const double x = std::strtod(token.c_str(), &end);
         if (end == token.c_str() || *end != '\0' || !std::isfinite(x)) {
           throw InputError(path, e->Row(), std::string("<") + e->Value() + " " + a->Name() + ">",
-                           "expected a finite number, got '" + token + "'");
+                           "expected a finite number, got " + excerpt(token));
         }
       }
     }
@@ -214,9 +215,28 @@ fs::path find_package(const std::string& name, const std::string& urdf_path, con
   return {};
 }
 
+/// The path with `..` and symbolic links resolved (as far as it exists).
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  return ec ? fs::absolute(p, ec).lexically_normal() : r;
+}
+
+/// Whether `p` (resolved) lies inside folder `dir` (resolved).
+bool inside(const fs::path& p, const fs::path& dir) {
+  const fs::path rp = resolved(p), rd = resolved(dir);
+  auto a = rd.begin(), b = rp.begin();
+  for (; a != rd.end(); ++a, ++b) {
+    if (a->empty()) continue;  // a trailing separator
+    if (b == rp.end() || *a != *b) return false;
+  }
+  return true;
+}
+
 std::string resolve_mesh(const std::string& filename, const std::string& urdf_path, int line,
-                         const std::string& link, const PackagePaths& packages) {
+                         const std::string& link, const PackagePaths& packages, const std::vector<std::string>& mesh_folders) {
   std::string f = filename;
+  const std::string field = "link '" + link + "' <mesh filename>";
   if (f.rfind("package://", 0) == 0) {
     const std::string rest = f.substr(10);
     const std::size_t slash = rest.find('/');
@@ -229,9 +249,31 @@ std::string resolve_mesh(const std::string& filename, const std::string& urdf_pa
                            "URDF inside the package (a folder with its package.xml)");
     }
     f = (folder / (slash == std::string::npos ? "" : rest.substr(slash + 1))).string();
+    // A package's file stays in its package: no `..` out of it, no symbolic link leading
+    // elsewhere (a vendor's URDF must not read the user's files into the outputs).
+    if (!inside(f, folder)) {
+      throw InputError(urdf_path, line, field,
+                       excerpt(filename, 120) + " leaves the folder of package '" + name + "' (" + folder.string() +
+                           ") after resolving '..' and symbolic links: refused");
+    }
   }
-  if (f.rfind("file://", 0) == 0) f = f.substr(7);
+  const bool by_uri = f.rfind("file://", 0) == 0;
+  if (by_uri) f = f.substr(7);
   fs::path p(f);
+  if ((by_uri || p.is_absolute()) && filename.rfind("package://", 0) != 0) {
+    // file:// and absolute paths only inside the URDF's folder, the cell's folder or a
+    // folder of robot.packages (README, Security).
+    bool allowed = inside(p, fs::path(urdf_path).parent_path());
+    for (const std::string& d : mesh_folders) allowed = allowed || inside(p, d);
+    for (const auto& [n, d] : packages) allowed = allowed || inside(p, d);
+    if (!allowed) {
+      throw InputError(urdf_path, line, field,
+                       excerpt(filename, 120) +
+                           " is outside the folders a mesh may come from (the URDF's folder, the cell's folder, the folders "
+                           "of robot.packages): give it relative to the URDF or as package://, or list its folder in "
+                           "robot.packages");
+    }
+  }
   if (p.is_relative()) p = fs::path(urdf_path).parent_path() / p;
   // The error_code forms: a name the file system refuses (too long, a loop of links) is
   // bad input, not an exception from the standard library.
@@ -249,19 +291,72 @@ std::string resolve_mesh(const std::string& filename, const std::string& urdf_pa
   return (ec ? p : abs).lexically_normal().string();
 }
 
+// ---- the resource policy for a URDF's numbers (README, "Resource policy"): a model
+// that no robot has (a joint range of 1e308 rad, a negative inertia) is refused before
+// any stage sizes its work by it.
+constexpr double kMaxRevoluteRange = 100.0;  // rad, |lower|, |upper| of a revolute joint
+constexpr double kMaxLinkMass = 1e5;         // kg
+constexpr double kMaxLinkInertia = 1e5;      // kg·m², an entry of a link's inertia tensor
+constexpr double kMaxMeshScale = 1e3;
+
+void require_range(double x, double lo, double hi, const std::string& path, int line, const std::string& field, const char* unit) {
+  if (!(x >= lo && x <= hi)) {
+    std::ostringstream msg;
+    msg << "must be between " << lo << " and " << hi << " " << unit << ", got " << x;
+    throw InputError(path, line, field, msg.str());
+  }
+}
+
+void require_origin(const urdf::Pose& p, const std::string& path, int line, const std::string& field) {
+  for (double v : {p.position.x, p.position.y, p.position.z}) require_range(v, -kMaxExtent, kMaxExtent, path, line, field + " xyz", "m");
+  for (double v : {p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w}) {
+    if (!std::isfinite(v)) throw InputError(path, line, field + " rpy", "expected finite angles");
+  }
+}
+
+/// A body's inertia about its centre of mass: symmetric positive semi-definite with
+/// principal moments that satisfy the triangle inequality (I1 + I2 >= I3), to 1 % of the
+/// largest moment (CAD exports round).
+void require_inertia(const Eigen::Matrix3d& I, const std::string& path, int line, const std::string& field) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) require_range(I(r, c), -kMaxLinkInertia, kMaxLinkInertia, path, line, field, "kg·m²");
+  }
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();  // ascending
+  const double tol = 1e-2 * std::max(std::abs(m[2]), 1e-12);
+  if (m[0] < -tol) {
+    std::ostringstream msg;
+    msg << "not a body's inertia: a principal moment is negative (" << m[0] << " kg·m²)";
+    throw InputError(path, line, field, msg.str());
+  }
+  if (m[0] + m[1] < m[2] - tol) {
+    std::ostringstream msg;
+    msg << "not a body's inertia: the principal moments " << m[0] << ", " << m[1] << ", " << m[2]
+        << " kg·m² break the triangle inequality (I1 + I2 >= I3)";
+    throw InputError(path, line, field, msg.str());
+  }
+}
+
 Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const std::string& path,
-                     int line, const std::string& link, const PackagePaths& packages) {
+                     int line, const std::string& link, const PackagePaths& packages, const std::vector<std::string>& mesh_folders) {
   Geometry out;
+  const std::string where = "link '" + link + "' <collision>";
+  require_origin(origin, path, line, where + " <origin>");
   out.X_LG = to_pose(origin);
+  auto size = [&](double x, const std::string& field) { require_range(x, kMinExtent, kMaxExtent, path, line, where + " " + field, "m"); };
   switch (g.type) {
     case urdf::Geometry::BOX: {
       const auto& b = static_cast<const urdf::Box&>(g);
+      size(b.dim.x, "<box size>");
+      size(b.dim.y, "<box size>");
+      size(b.dim.z, "<box size>");
       out.shape = Geometry::Shape::kBox;
       out.box_size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
       break;
     }
     case urdf::Geometry::CYLINDER: {
       const auto& c = static_cast<const urdf::Cylinder&>(g);
+      size(c.radius, "<cylinder radius>");
+      size(c.length, "<cylinder length>");
       out.shape = Geometry::Shape::kCylinder;
       out.radius = c.radius;
       out.length = c.length;
@@ -270,12 +365,20 @@ Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const st
     case urdf::Geometry::SPHERE: {
       out.shape = Geometry::Shape::kSphere;
       out.radius = static_cast<const urdf::Sphere&>(g).radius;
+      size(out.radius, "<sphere radius>");
       break;
     }
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(g);
+      for (double sc : {m.scale.x, m.scale.y, m.scale.z}) {
+        if (!(std::abs(sc) >= kMinExtent && std::abs(sc) <= kMaxMeshScale)) {
+          std::ostringstream msg;
+          msg << "each factor's size must be between " << kMinExtent << " and " << kMaxMeshScale << ", got " << sc;
+          throw InputError(path, line, "link '" + link + "' <mesh scale>", msg.str());
+        }
+      }
       out.shape = Geometry::Shape::kMesh;
-      out.mesh_path = resolve_mesh(m.filename, path, line, link, packages);
+      out.mesh_path = resolve_mesh(m.filename, path, line, link, packages, mesh_folders);
       out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
       out.mesh = load_mesh(out.mesh_path, path, line, "link '" + link + "' <mesh filename>");
       break;
@@ -286,7 +389,8 @@ Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const st
 
 }  // namespace
 
-RobotModel parse_urdf(const std::string& text, const std::string& path, const PackagePaths& packages) {
+RobotModel parse_urdf(const std::string& text, const std::string& path, const PackagePaths& packages,
+                      const std::vector<std::string>& mesh_folders) {
   // TinyXML 2.6.2 (Debian's, under urdfdom too) steps over a UTF-8 sequence whole even
   // where the end of the text cuts it short, and then reads on past the end — into
   // whatever the heap holds there, so it shows only sometimes (the URDF fuzzer found it
@@ -339,9 +443,17 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
         throw InputError(path, line, "link '" + l->name + "' <mass value>",
                          "mass must not be negative, got " + std::to_string(in.mass));
       }
+      require_range(in.mass, 0, kMaxLinkMass, path, line, "link '" + l->name + "' <mass value>", "kg");
+      require_origin(in.origin, path, line, "link '" + l->name + "' <inertial> <origin>");
+      require_inertia(I, path, line, "link '" + l->name + "' <inertia>");
     }
     for (const auto& c : l->collision_array) {
-      if (c && c->geometry) link.collision.push_back(to_geometry(*c->geometry, c->origin, path, line, l->name, packages));
+      if (!c || !c->geometry) continue;
+      link.collision.push_back(to_geometry(*c->geometry, c->origin, path, line, l->name, packages, mesh_folders));
+      if (const auto& mesh = link.collision.back().mesh; mesh && mesh->duplicates_removed > 0) {
+        model.warnings.push_back("link '" + l->name + "': mesh " + link.collision.back().mesh_path + " repeats " +
+                                 std::to_string(mesh->duplicates_removed) + " triangles; the repeats were dropped");
+      }
     }
     model.links.push_back(std::move(link));
   }
@@ -358,6 +470,7 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
     joint.name = uj->name;
     joint.parent_link = link_index.at(uj->parent_link_name);
     joint.child_link = link_index.at(uj->child_link_name);
+    require_origin(uj->parent_to_joint_origin_transform, path, line, field + " <origin>");
     joint.X_PJ = to_pose(uj->parent_to_joint_origin_transform);
     joint.axis = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
     switch (uj->type) {
@@ -383,6 +496,16 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
         msg << "inverted position limits: lower " << lower << " > upper " << upper;
         throw InputError(path, line, field + " <limit>", msg.str());
       }
+      if (joint.type != JointType::kContinuous) {
+        // A revolute joint turns at most 100 rad either way (16 turns), a prismatic one
+        // travels at most 100 m: beyond that, stages that sample the range would not end.
+        const double cap = joint.type == JointType::kRevolute ? kMaxRevoluteRange : kMaxExtent;
+        const char* unit = joint.type == JointType::kRevolute ? "rad" : "m";
+        require_range(lower, -cap, cap, path, line, field + " <limit lower>", unit);
+        require_range(upper, -cap, cap, path, line, field + " <limit upper>", unit);
+      }
+      require_range(L.velocity, -1e3, 1e3, path, line, field + " <limit velocity>", "(rad/s or m/s)");
+      require_range(L.effort, -1e7, 1e7, path, line, field + " <limit effort>", "(N·m or N)");
       if (!(L.velocity > 0)) {
         throw InputError(path, line, field + " <limit velocity>",
                          "must be positive, got " + std::to_string(L.velocity));
@@ -428,8 +551,8 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
   return model;
 }
 
-RobotModel load_urdf(const std::string& path, const PackagePaths& packages) {
-  return parse_urdf(read_input_file(path, kMaxUrdfBytes, "URDF file"), path, packages);
+RobotModel load_urdf(const std::string& path, const PackagePaths& packages, const std::vector<std::string>& mesh_folders) {
+  return parse_urdf(read_input_file(path, kMaxUrdfBytes, "URDF file"), path, packages, mesh_folders);
 }
 
 }  // namespace cellplan

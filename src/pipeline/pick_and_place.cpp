@@ -50,6 +50,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     StretchReport report;
     report.from = given[k].label;
     report.to = given[k + 1].label;
+    check_time_budget(cell.planner, "stretches");
     Cell sub = cell;
     sub.support_points = {given[k], given[k + 1]};
     sub.start = current;
@@ -127,6 +128,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     std::vector<std::vector<SupportPoint>> candidate_pts(static_cast<std::size_t>(count));
     for (int i = 0; i < ompl_count; ++i) {
       const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
+      check_time_budget(cell.planner, "proposals");
       JointPathProposal& c = candidates[static_cast<std::size_t>(i)];
       const double cpu_before = detail::process_cpu_ms();  // OMPL runs alone here: the process's CPU is its
       c = propose_joint_path(cell, *checker, starts, goals, cell.planner.proposal, seed, holding);

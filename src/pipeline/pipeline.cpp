@@ -1,8 +1,11 @@
 #include "cellplan/pipeline.h"
 
+#include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "cellplan/collision_scene.h"
+#include "cellplan/json.h"
 #include "cellplan/support_curve_proposal.h"
 
 namespace cellplan {
@@ -14,15 +17,31 @@ bool has_collision_geometry(const Cell& cell) {
 }
 
 Plan plan_with_checks(const Cell& cell) {
-  std::optional<CollisionScene> scene;
-  std::optional<CollisionChecker> checker;
-  if (cell.planner.collision_checking && has_collision_geometry(cell)) {
-    scene.emplace(cell);
-    checker.emplace(*scene);
+  const auto start = std::chrono::steady_clock::now();
+  // planner.time_budget from here on: every stage and every copy of the cell sees it.
+  Cell budgeted = cell;
+  budgeted.planner.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                          std::chrono::duration<double>(cell.planner.time_budget));
+  try {
+    std::optional<CollisionScene> scene;
+    std::optional<CollisionChecker> checker;
+    if (budgeted.planner.collision_checking && has_collision_geometry(budgeted)) {
+      scene.emplace(budgeted);
+      checker.emplace(*scene);
+    }
+    Plan plan = plan_task(budgeted, checker ? &*checker : nullptr);
+    if (checker) plan.collision.distance_queries = checker->distance_queries();
+    return plan;
+  } catch (const TimeBudgetExceeded& e) {
+    // An ordinary outcome: the outputs of a failed plan, the diagnosis naming the budget.
+    Plan plan;
+    plan.status = PlanStatus::kTimeBudgetExceeded;
+    plan.diagnosis.push_back("not planned within " + format_number(cell.planner.time_budget) +
+                             " s (planner.time_budget): stopped in the stage '" + e.what() + "' after " +
+                             format_number(std::round(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 10) / 10) +
+                             " s; raise planner.time_budget or make the task smaller");
+    return plan;
   }
-  Plan plan = plan_task(cell, checker ? &*checker : nullptr);
-  if (checker) plan.collision.distance_queries = checker->distance_queries();
-  return plan;
 }
 
 }  // namespace cellplan

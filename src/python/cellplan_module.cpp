@@ -29,12 +29,36 @@ struct PlanResult {
   cellplan::Plan plan;
 };
 
-std::shared_ptr<const cellplan::Cell> load(const std::string& path) {
-  return std::make_shared<const cellplan::Cell>(cellplan::load_cell(path));
+/// A path as Python gives it: str or os.PathLike (pathlib.Path); anything else is a
+/// TypeError, a NUL character a ValueError (the CLI's InputError), never a cut path.
+std::string path_argument(const py::object& path, const char* function) {
+  if (path.is_none() || !(py::isinstance<py::str>(path) || py::hasattr(path, "__fspath__"))) {
+    throw py::type_error(std::string("cellplan.") + function + ": path must be str or os.PathLike, got " +
+                         std::string(py::str(path.get_type().attr("__name__"))));
+  }
+  const py::object text = py::module_::import("os").attr("fspath")(path);
+  if (!py::isinstance<py::str>(text)) {
+    throw py::type_error(std::string("cellplan.") + function + ": path must be str or os.PathLike of str, got bytes");
+  }
+  const std::string p = text.cast<std::string>();
+  if (p.find('\0') != std::string::npos) throw cellplan::InputError("", 0, "path", "a path cannot hold a NUL character");
+  return p;
+}
+
+/// The cell argument: a cellplan.Cell, not None (pybind11 would pass None as a null cell).
+const std::shared_ptr<const cellplan::Cell>& cell_argument(const std::shared_ptr<const cellplan::Cell>& cell, const char* function) {
+  if (!cell) throw py::type_error(std::string("cellplan.") + function + ": cell must be a cellplan.Cell (from cellplan.load_cell), got None");
+  return cell;
+}
+
+std::shared_ptr<const cellplan::Cell> load(const py::object& path) {
+  const std::string p = path_argument(path, "load_cell");
+  py::gil_scoped_release release;
+  return std::make_shared<const cellplan::Cell>(cellplan::load_cell(p));
 }
 
 PlanResult plan(const std::shared_ptr<const cellplan::Cell>& cell, std::optional<std::uint64_t> seed) {
-  std::shared_ptr<const cellplan::Cell> c = cell;
+  std::shared_ptr<const cellplan::Cell> c = cell_argument(cell, "plan");
   if (seed) {
     auto copy = std::make_shared<cellplan::Cell>(*cell);
     copy->planner.seed = *seed;
@@ -104,7 +128,11 @@ PYBIND11_MODULE(cellplan, m) {
         return r.plan.timing->trajectory.duration();
       })
       .def_property_readonly("sequence", [](const PlanResult& r) { return r.plan.path.sequence; })
-      .def_property_readonly("trajectory", &trajectory)
+      // As the CLI withholds trajectory.csv: no samples of a plan that did not succeed.
+      .def_property_readonly("trajectory", [](const PlanResult& r) -> std::optional<py::array_t<double>> {
+        if (r.plan.status != cellplan::PlanStatus::kSuccess) return std::nullopt;
+        return trajectory(r);
+      })
       .def_property_readonly("trajectory_columns", [](const PlanResult& r) { return trajectory_columns(*r.cell); })
       .def_property_readonly("diagnosis", [](const PlanResult& r) { return r.plan.diagnosis; })
       .def_property_readonly("warnings", [](const PlanResult& r) { return r.plan.warnings; })
@@ -116,13 +144,14 @@ PYBIND11_MODULE(cellplan, m) {
         return s + ">";
       });
 
-  m.def("load_cell", &load, py::arg("path"), "Loads and validates a cell file (raises InputError)");
+  m.def("load_cell", &load, py::arg("path"),
+        "Loads and validates a cell file, a str or os.PathLike (raises InputError, TypeError for another type)");
   m.def("plan", &plan, py::arg("cell"), py::arg("seed") = py::none(),
         "Plans the cell as `cellplan plan` does; seed overrides planner.seed");
   m.def(
       "check",
       [](const std::shared_ptr<const cellplan::Cell>& cell) {
-        const PlanResult r = plan(cell, std::nullopt);
+        const PlanResult r = plan(cell_argument(cell, "check"), std::nullopt);
         const cellplan::CheckVerdict v = cellplan::check_verdict(*r.cell, r.plan);
         return json_loads(cellplan::dump_json(cellplan::check_to_json(*r.cell, r.plan, v)));
       },

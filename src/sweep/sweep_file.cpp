@@ -275,7 +275,7 @@ class SweepReader {
       if (s == "grid") spec.sampling = SweepSampling::kGrid;
       else if (s == "lhs") spec.sampling = SweepSampling::kLatinHypercube;
       else if (s == "sobol") spec.sampling = SweepSampling::kSobol;
-      else fail(root["sampling"], "sampling", "expected grid, lhs or sobol, got '" + s + "'");
+      else fail(root["sampling"], "sampling", "expected grid, lhs or sobol, got " + excerpt(s));
     }
     if (root["max_variants"]) spec.max_variants = integer(root["max_variants"], "max_variants", 1, kHardMaxVariants);
     if (spec.sampling == SweepSampling::kGrid) {
@@ -337,7 +337,7 @@ class SweepReader {
       if (m == "set") p.mode = SweepMode::kSet;
       else if (m == "offset") p.mode = SweepMode::kOffset;
       else if (m == "scale") p.mode = SweepMode::kScale;
-      else fail(node["mode"], f + ".mode", "expected set, offset or scale, got '" + m + "'");
+      else fail(node["mode"], f + ".mode", "expected set, offset or scale, got " + excerpt(m));
     }
     if (node["path"] && node["paths"]) fail(node, f, "give path or paths, not both");
     if (node["path"]) {
@@ -410,7 +410,7 @@ class SweepReader {
       for (std::size_t k = 0; k < o.size(); ++k) {
         const std::string opt = text(o[k], f + ".options[" + std::to_string(k) + "]");
         if (opt.rfind("--", 0) != 0 || opt.find('\n') != std::string::npos) {
-          fail(o[k], f + ".options[" + std::to_string(k) + "]", "expected an sbatch option starting with --, got '" + opt + "'");
+          fail(o[k], f + ".options[" + std::to_string(k) + "]", "expected an sbatch option starting with --, got " + excerpt(opt));
         }
         s.options.push_back(opt);
       }

@@ -40,7 +40,11 @@ double number_from(const ojson& j, const char* key) {
   return it->get<double>();
 }
 
-std::string csv_field(const std::string& s) {
+std::string csv_field(const std::string& text) {
+  // A text cell a spreadsheet would read as a formula (=, +, -, @, or a tab or CR first)
+  // gets a leading apostrophe, as OWASP's advice on CSV injection has it.
+  std::string s = text;
+  if (!s.empty() && std::string("=+-@\t\r").find(s[0]) != std::string::npos) s = "'" + s;
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -120,7 +124,36 @@ std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row) {
   return j.dump() + "\n";
 }
 
+namespace {
+SweepRow parse_row(const SweepSpec& spec, const std::string& line, const std::string& where);
+}
+
 SweepRow row_from_json_line(const SweepSpec& spec, const std::string& line, const std::string& where) {
+  SweepRow row = parse_row(spec, line, where);
+  // A shard file is read as carefully as a cell: ranges, and what a verdict implies.
+  auto bad = [&](const std::string& field, const std::string& message) -> void {
+    throw InputError(where, 0, field, message + " (variant " + std::to_string(row.variant) + ")");
+  };
+  auto in_range = [&](double x, const char* field, double lo, double hi) {
+    if (!std::isnan(x) && !(x >= lo && x <= hi)) bad(field, "must be between " + format_number(lo) + " and " + format_number(hi));
+  };
+  in_range(row.cycle_time, "cycle_time", 0, 1e6);
+  in_range(row.min_clearance, "min_clearance", 0, 1e3);
+  in_range(row.peak_torque_ratio, "peak_torque_ratio", 0, 1e9);
+  in_range(row.peak_velocity_ratio, "peak_velocity_ratio", 0, 1e9);
+  in_range(row.joint_margin, "joint_margin", -1e3, 1e3);
+  if (!(row.plan_ms >= 0 && row.plan_ms <= 1e9)) bad("plan_ms", "must be between 0 and 1e9");
+  if (row.inserted_points < 0 || row.inserted_points > 1000000) bad("inserted_points", "must be between 0 and 1000000");
+  if (row.reason.size() > 4096 || row.clearance_between.size() > 4096) bad("reason", "longer than 4096 characters");
+  if (row.deployable) {
+    if (!row.planned) bad("deployable", "a deployable variant must have been planned");
+    if (!(std::isfinite(row.cycle_time) && row.cycle_time > 0)) bad("deployable", "a deployable variant must have a finite cycle time");
+  }
+  return row;
+}
+
+namespace {
+SweepRow parse_row(const SweepSpec& spec, const std::string& line, const std::string& where) {
   try {
     const ojson j = ojson::parse(line);
     SweepRow row;
@@ -142,6 +175,7 @@ SweepRow row_from_json_line(const SweepSpec& spec, const std::string& line, cons
     throw InputError(where, 0, "", std::string("not a row of this sweep: ") + e.what());
   }
 }
+}  // namespace
 
 std::string results_csv(const SweepSpec& spec, const std::vector<SweepRow>& rows) {
   std::string out;
@@ -330,53 +364,75 @@ SweepResult merge_sweep(const SweepSpec& spec, const std::vector<std::vector<dou
   const std::vector<Shard> shards = sweep_shards(spec, variants.size());
   result.missing = missing_shards(shards, dir);
   if (!result.missing.empty()) return result;
+  std::vector<std::pair<int, int>> origin;  // (shard, line) of each row, for messages
   for (const Shard& s : shards) {
     const std::string file = shard_file(dir, s.index);
     std::istringstream in(read_input_file(file, std::size_t{1} << 30, "shard file"));
     std::string line;
     std::size_t expected = s.first;
+    int line_number = 0;
     while (std::getline(in, line)) {
+      ++line_number;
       if (line.empty()) continue;
-      SweepRow row = row_from_json_line(spec, line, file);
+      SweepRow row = row_from_json_line(spec, line, file + ":" + std::to_string(line_number));
       if (row.variant != expected || expected >= s.last) {
-        throw InputError(file, static_cast<int>(expected - s.first + 1), "", "expected the row of variant " + std::to_string(expected));
+        throw InputError(file, line_number, "variant", "expected the row of variant " + std::to_string(expected));
       }
-      row.values = variants[row.variant];  // exactly the sweep's numbers, not their decimal round trip
+      if (row.values != variants[row.variant]) {
+        throw InputError(file, line_number, "parameters", "are not the sweep's values of variant " + std::to_string(expected));
+      }
+      row.values = variants[row.variant];
       result.rows.push_back(std::move(row));
+      origin.emplace_back(s.index, line_number);
       ++expected;
     }
     if (expected != s.last) throw InputError(file, 0, "", "the shard ends before variant " + std::to_string(expected));
   }
+  // Everything is computed before anything in DIR is rewritten: a refused merge leaves the
+  // folder as it was.
   std::string jsonl;
   for (const SweepRow& r : result.rows) jsonl += row_to_json_line(spec, r);
   result.best = best_row(result.rows);
-  std::string link;
+  std::string link, best_text;
+  std::optional<OutputFolder> best_out;
+  const std::string best_file = (fs::path(dir) / "best.yaml").string();
   if (result.best) {
     const SweepRow& b = result.rows[*result.best];
     std::ostringstream head;
     head << "# The fastest deployable variant (" << b.variant << ") of the sweep " << spec.file << ":\n#  ";
     for (std::size_t d = 0; d < spec.parameters.size(); ++d) head << " " << spec.parameters[d].name << " = " << format_number(b.values[d]);
     head << "; cycle time " << format_number(b.cycle_time) << " s\n";
-    const std::string best_file = (fs::path(dir) / "best.yaml").string();
-    write_file_atomically(best_file, head.str() + variant_cell_text(spec, b.values, dir));
-    // The full outputs and report of the best layout, planned from the file just written.
-    const Cell cell = load_cell(best_file);
+    best_text = head.str() + variant_cell_text(spec, b.values, dir);
+    // The full outputs and report of the best layout, planned from the text to be written.
+    const Cell cell = load_cell_text(best_file, best_text);
     const Plan plan = plan_with_checks(cell);
-    if (!(plan.timing && plan.timing->trajectory.duration() == b.cycle_time)) {
-      // The same cell and seed give the same plan, bit for bit: anything else is a bug.
-      throw std::logic_error("best.yaml re-planned does not give the sweep's cycle time of variant " + std::to_string(b.variant));
+    if (!(plan.status == PlanStatus::kSuccess && plan.timing && plan.timing->trajectory.duration() == b.cycle_time)) {
+      // The same cell and seed give the same plan, bit for bit: the shard's row is not
+      // what this sweep computes (edited, or of another build).
+      const auto [shard, line] = origin[*result.best];
+      result.refused = "shard " + std::to_string(shard) + " (" + shard_file(dir, shard) + ":" + std::to_string(line) + ") says variant " +
+                       std::to_string(b.variant) + " is deployable in " + format_number(b.cycle_time) +
+                       " s, but re-planned it gives " +
+                       (plan.timing && plan.status == PlanStatus::kSuccess ? format_number(plan.timing->trajectory.duration()) + " s"
+                                                                            : std::string("status ") + to_string(plan.status)) +
+                       ": nothing merged (plan that shard again: remove its file and run the sweep)";
+      return result;
     }
-    OutputFolder out((fs::path(dir) / "best").string());
-    add_plan_outputs(out, cell, plan);
-    out.commit();
+    best_out.emplace((fs::path(dir) / "best").string());
+    add_plan_outputs(*best_out, cell, plan);
     link = "best/report.html";
+  }
+  const std::string csv = results_csv(spec, result.rows), html = sweep_html(spec, result.rows, link);
+  if (best_out) {
+    best_out->commit();
+    write_file_atomically(best_file, best_text);
   } else {
     std::error_code ec;
-    fs::remove(fs::path(dir) / "best.yaml", ec);
+    fs::remove(best_file, ec);
   }
   write_file_atomically((fs::path(dir) / "results.jsonl").string(), jsonl);
-  write_file_atomically((fs::path(dir) / "results.csv").string(), results_csv(spec, result.rows));
-  write_file_atomically((fs::path(dir) / "sweep.html").string(), sweep_html(spec, result.rows, link));
+  write_file_atomically((fs::path(dir) / "results.csv").string(), csv);
+  write_file_atomically((fs::path(dir) / "sweep.html").string(), html);
   return result;
 }
 

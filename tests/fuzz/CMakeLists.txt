@@ -2,7 +2,7 @@
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCELLPLAN_FUZZ=ON
 # Every cellplan target is then instrumented (-fsanitize=fuzzer-no-link,address,undefined)
 # and these link libFuzzer. scripts/fuzz.sh runs them with the seed corpora.
-foreach(h fuzz_cell_loader fuzz_urdf_loader fuzz_mesh_loader)
+foreach(h fuzz_cell_loader fuzz_urdf_loader fuzz_mesh_loader fuzz_export)
   add_executable(${h} ${h}.cpp)
   target_link_libraries(${h} PRIVATE cellplan_io)
   target_compile_definitions(${h} PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -94,7 +94,7 @@ def test_an_unreachable_point_is_a_status_not_an_exception():
     assert result.status == "unreachable"
     assert result.duration is None
     assert any("P11" in d for d in result.diagnosis)
-    assert result.trajectory.shape[0] == 0
+    assert result.trajectory is None  # as the CLI withholds trajectory.csv
 
 
 def test_the_seed_argument_is_the_cli_seed():
@@ -105,3 +105,28 @@ def test_the_seed_argument_is_the_cli_seed():
             reference = json.load(f)
     assert cellplan.plan(cell, seed=5).duration == reference["duration"]
     assert cell.seed == 1  # the loaded cell is not changed
+
+
+def test_bad_arguments_raise_type_and_value_errors_not_a_crash():
+    """SecurityTest's Python side: None, other types and NUL bytes are refused with a
+    message; os.PathLike is a path; a failed plan hands out no trajectory."""
+    import pathlib
+
+    for call in (lambda: cellplan.plan(None), lambda: cellplan.check(None), lambda: cellplan.plan(None, seed=1)):
+        with pytest.raises(TypeError, match="cell must be a cellplan.Cell"):
+            call()
+    for bad in (None, 42, b"cells/paper_pick_place.yaml", ["x"]):
+        with pytest.raises(TypeError, match="path must be str or os.PathLike"):
+            cellplan.load_cell(bad)
+    with pytest.raises(ValueError, match="a path cannot hold a NUL character"):
+        cellplan.load_cell(PAPER + "\0.evil")
+    with pytest.raises(cellplan.InputError, match="a path cannot hold a NUL character"):
+        cellplan.load_cell("x\0y")
+    with pytest.raises(TypeError):
+        cellplan.plan(cellplan.load_cell(PAPER), seed="5")
+    cell = cellplan.load_cell(pathlib.Path(PAPER))
+    assert cell.name == "paper-pick-place"
+    with tempfile.TemporaryDirectory() as d:
+        missing = pathlib.Path(d) / "none.yaml"
+        with pytest.raises(cellplan.InputError, match="none.yaml"):
+            cellplan.load_cell(missing)
