@@ -219,6 +219,7 @@ cellplan_fuzz_coverage(cellplan_sweep)
 
 # ---- CLI: a thin layer over the library -----------------------------------
 add_executable(cellplan src/cli/main.cpp)
+target_compile_definitions(cellplan PRIVATE CELLPLAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cellplan PRIVATE cellplan_io cellplan_pipeline cellplan_symbolic cellplan_sweep)
 cellplan_warnings(cellplan)
 

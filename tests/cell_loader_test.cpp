@@ -249,3 +249,32 @@ TEST(CellLoaderErrors, SizesSignsAndChoices) {
 
 }  // namespace
 }  // namespace cellplan
+
+namespace cellplan {
+namespace {
+
+// Unit guards (README, Cell files): an angle beyond ±2π is refused with the degrees hint,
+// a position beyond 10 m with the millimetres hint, a joint vector outside the limits
+// always (the paper cell's joint ranges: q1, q3 in [0, 2π], q2 in ±π/2, q4 in [−π/2, 3π/2]).
+TEST(UnitGuards, DegreesAndMillimetresWhereRadiansAndMetresAreExpectedAreNamed) {
+  const std::string degrees = "(degrees? this field is in radians)", millimetres = "(millimetres? this field is in metres)";
+  expect_error(replace(base_cell(), "theta: 1.0471975511965976, chi: 0}\n    - {r: 0.4, zeta: 0.20", "theta: 60, chi: 0}\n    - {r: 0.4, zeta: 0.20"),
+               16, "task.points[0].theta", "must be between -2π and 2π, got 60 " + degrees);
+  expect_error(replace(base_cell(), "theta: 1.0471975511965976, chi: 0}\n    - {r: 0.4, zeta: 0.20", "theta: 1.0471975511965976, chi: 90}\n    - {r: 0.4, zeta: 0.20"),
+               16, "task.points[0].chi", degrees);
+  expect_error(replace(base_cell(), "rpy: [0, 0, 0.5]", "rpy: [180, 0, 0]"), 9, "objects[0].pose.rpy[0]", degrees);
+  expect_error(replace(base_cell(), "{r: 0.4, zeta: 0.15", "{r: 400, zeta: 0.15"), 16, "task.points[0].r",
+               "must be between -10 and 10 m, got 400 " + millimetres);
+  expect_error(replace(base_cell(), "xyz: [0.5, 0, 0]", "xyz: [500, 0, 0]"), 9, "objects[0].pose.xyz[0]", millimetres);
+  // A start outside the joint limits is refused whatever its size; far outside, with the hint.
+  expect_error(base_cell().insert(base_cell().find("planner:"), "  start: [60, -47.7, 219.6, 98.1]\n"), 18, "task.start[0]",
+               "joint q1 at 60 is outside its limits [0, 6.28319] " + degrees);
+  expect_error(base_cell().insert(base_cell().find("planner:"), "  start: [1, 1.6, 1, 1]\n"), 18, "task.start[1]",
+               "joint q2 at 1.6 is outside its limits");
+  // Within ±2π and 10 m, and inside the limits: loads.
+  const std::string ok = replace(replace(base_cell(), "rpy: [0, 0, 0.5]", "rpy: [-6.28, 0, 6.28]"), "xyz: [0.5, 0, 0]", "xyz: [9.5, 0, 0]");
+  EXPECT_NO_THROW(load_cell(write_temp("ok.yaml", ok.substr(0, ok.find("planner:")) + "  start: [1, 1.5, 1, 1]\n" + ok.substr(ok.find("planner:")))));
+}
+
+}  // namespace
+}  // namespace cellplan

@@ -428,6 +428,65 @@ TEST(RosPackages, APublishedPackageLoadsAndClaimsNoTorqueItDoesNotKnow) {
   expect_input_error(package_cell(pkg.urdf, "") + "  torque_limits: [1, 1, 1, 1, 1, 1]\n", "planner.torque_limits", "inertial");
 }
 
+// Verdicts a production engineer can sign (issue 30): what could not be checked is said in
+// the verdict, every warning is in every output, ratios are against the limits in force.
+TEST(Verdicts, TorquesNotVerifiedAreSaidInTheVerdictAndEveryWarningIsInEveryOutput) {
+  const std::string ws = testing::make_temp_dir();
+  const RosPackage pkg = make_ros_package(ws + "/src", false, false);
+  const Cell cell = load_text("ros.yaml", package_cell(pkg.urdf));
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const CheckVerdict v = check_verdict(cell, plan);
+  ASSERT_TRUE(v.deployable) << check_table(cell, plan, v);
+  ASSERT_EQ(v.torques_not_verified.size(), 2u);
+  EXPECT_EQ(verdict_text(v), "DEPLOYABLE (torques not verified: the URDF gives no <inertial> for a moving link; the effort of "
+                             "joint_a1, joint_a2, joint_a3, joint_a4, joint_a5, joint_a6 is unknown (effort=\"0\" in the URDF))");
+  const std::string table = check_table(cell, plan, v);
+  EXPECT_NE(table.find("verdict: " + verdict_text(v)), std::string::npos) << table;
+  // The loader's warnings reach check's text and JSON, plan.json and the plan's summary.
+  const Json check = testing::parse_json(dump_json(check_to_json(cell, plan, v)), "check --json");
+  const Json planned = testing::parse_json(dump_json(plan_to_json(cell, plan)), "plan.json");
+  for (const std::string& w : cell.robot.warnings) {
+    EXPECT_NE(table.find("WARNING: " + w), std::string::npos) << w;
+    EXPECT_NE(std::find(check["warnings"].begin(), check["warnings"].end(), Json(w)), check["warnings"].end()) << w;
+    EXPECT_NE(std::find(planned["warnings"].begin(), planned["warnings"].end(), Json(w)), planned["warnings"].end()) << w;
+  }
+  EXPECT_EQ(check["verdict"], verdict_text(v));
+  EXPECT_EQ(check["torques_not_verified"].size(), 2u);
+  // Efforts that are all one round number are placeholders: said, not trusted.
+  std::string urdf = testing::read_file(pkg.urdf);
+  const RosPackage known = make_ros_package(ws + "/known", true, true);
+  urdf = std::regex_replace(testing::read_file(known.urdf), std::regex("effort=\"[^\"]*\""), "effort=\"100\"");
+  std::ofstream(known.urdf) << urdf;
+  const Cell placeholder = load_text("placeholder.yaml", package_cell(known.urdf));
+  const Plan p2 = plan_with_collision(placeholder);
+  const CheckVerdict v2 = check_verdict(placeholder, p2);
+  ASSERT_EQ(v2.torques_not_verified.size(), 1u) << check_table(placeholder, p2, v2);
+  EXPECT_NE(v2.torques_not_verified[0].find("every joint's effort is 100 N·m in the URDF, a placeholder"), std::string::npos);
+  EXPECT_NE(std::find_if(v2.warnings.begin(), v2.warnings.end(), [](const std::string& w) { return w.find("placeholder") != std::string::npos; }),
+            v2.warnings.end());
+  std::filesystem::remove_all(ws);
+}
+
+TEST(Verdicts, TheTorqueRatioIsAgainstTheLimitsInForce) {
+  const std::string ws = testing::make_temp_dir();
+  const RosPackage pkg = make_ros_package(ws + "/src", true, true);
+  const Cell cell = load_text("limits.yaml", package_cell(pkg.urdf, "") + "  torque_limits: [400, 400, 200, 60, 60, 30]\n");
+  ASSERT_EQ(cell.planner.dynamics.limit_source, TorqueLimitSource::kCell);
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const Json json = testing::parse_json(dump_json(plan_to_json(cell, plan)), "plan.json");
+  const CheckVerdict v = check_verdict(cell, plan);
+  const double limits[] = {400, 400, 200, 60, 60, 30};
+  for (int a = 0; a < 6; ++a) {
+    const double expect = plan.dynamics.peak_drive_moment[a] / limits[a];
+    EXPECT_DOUBLE_EQ(json["torque_ratio"][static_cast<std::size_t>(a)].get<double>(), expect) << a;
+    EXPECT_DOUBLE_EQ(v.joints[static_cast<std::size_t>(a)].torque_ratio, expect) << a;
+    EXPECT_NE(expect, plan.dynamics.peak_torque[a] / cell.group.limits.effort()[a]) << "not the URDF's effort";
+  }
+  std::filesystem::remove_all(ws);
+}
+
 TEST(RosPackages, AnUnknownEffortTurnsOffThatLimitOnly) {
   const std::string ws = testing::make_temp_dir();
   const RosPackage pkg = make_ros_package(ws + "/src", true, false);

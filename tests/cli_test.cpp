@@ -8,6 +8,8 @@
 #include <thread>
 
 #include <gtest/gtest-spi.h>
+#include <regex>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -67,6 +69,30 @@ class Cli : public ::testing::Test {
   }
   std::string dir_;
 };
+
+TEST_F(Cli, VersionAndATrajectoryThatEndsAtTheCycleTimeThroughTheLastDwell) {
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " --version", &out), 0);
+  EXPECT_TRUE(std::regex_match(out, std::regex("cellplan [0-9]+\\.[0-9]+\\.[0-9]+\n"))) << out;
+  // The UR5e cell ends with the gripper opening at the place (0.2 s at rest).
+  const CliRun r = plan(testing::source_path("cells/ur5e_pick_place.yaml"), dir_ + "/ur5e", "--quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json json = testing::read_json(dir_ + "/ur5e/plan.json");
+  const testing::CsvTable csv = testing::read_csv(dir_ + "/ur5e/trajectory.csv");
+  ASSERT_FALSE(csv.rows.empty());
+  const double T = json["duration"].get<double>();
+  EXPECT_EQ(std::stod(csv.rows.back()[0]), T) << "the last row is at T";
+  // Through the final dwell the robot rests: every row after the arrival has q̇ = 0.
+  const double arrival = json["time_scale"].back().get<double>();
+  ASSERT_LT(arrival, T - 0.1);
+  int rows_in_dwell = 0;
+  for (const auto& row : csv.rows) {
+    if (std::stod(row[0]) <= arrival) continue;
+    ++rows_in_dwell;
+    for (int a = 1; a <= 6; ++a) EXPECT_EQ(std::stod(row[static_cast<std::size_t>(csv.column("qd" + std::to_string(a)))]), 0.0) << row[0];
+  }
+  EXPECT_GT(rows_in_dwell, 1);
+}
 
 TEST_F(Cli, PlansThePaperCell) {
   const std::string out = dir_ + "/paper";

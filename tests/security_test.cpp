@@ -414,6 +414,31 @@ TEST(SecurityTest, AMeshOfRepeatedTrianglesIsRefusedNotPlannedForMinutes) {
   fs::remove_all(dir);
 }
 
+TEST(SecurityTest, JointRangesAndFineToolAxesAreBoundedBeforeTheyCostHours) {
+  const std::string dir = testing::make_temp_dir();
+  // Joint ranges of 32 turns each: a million 2π copies of every configuration, refused at load.
+  std::string arm = testing::read_file(testing::source_path("cells/robots/paper_arm.urdf"));
+  arm = std::regex_replace(arm, std::regex("\\.\\./\\.\\./meshes/"), testing::meshes_from_temp_dir());
+  arm = std::regex_replace(arm, std::regex(R"(lower="[^"]*" upper="[^"]*")"), R"(lower="-100" upper="100")");
+  const CliRun turns = cli("check '" + write(dir + "/c.yaml", cell_for(write(dir + "/arm.urdf", arm))) + "'");
+  expect_one_line_error(turns, "robot.joint_limits: the joint ranges (q1 31.831 turns");
+  EXPECT_NE(turns.output.find("2π copies of each configuration, more than the cap of 4096"), std::string::npos) << turns.output;
+  // A tool axis sampled every 0.5° on four seam points: Γ_L would have 2.1e8 edges, a
+  // diagnosis naming the cap (exit 1), not minutes of search.
+  std::string seam = testing::read_file(testing::source_path("cells/kr6_seam_900.yaml"));
+  std::string head = seam.substr(0, seam.find("    - {"));
+  std::string points;
+  std::istringstream in(seam.substr(seam.find("    - {")));
+  for (std::string line; std::getline(in, line) && points.size() < 1000 && std::count(points.begin(), points.end(), '\n') < 4;) points += line + "\n";
+  head = replace(replace(head, "urdf: robots/", "urdf: " + testing::source_path("cells/robots/")), "step_deg: 10", "step_deg: 0.5");
+  const CliRun graph = cli("plan '" + write(dir + "/seam.yaml", head + points) + "' --out '" + dir + "/seam' --quiet");
+  EXPECT_EQ(graph.status, 1) << graph.output;
+  EXPECT_NE(graph.output.find("the graph of configuration sequences would have 2.1168e+08 edges, more than the cap of 2e+08"),
+            std::string::npos) << graph.output;
+  EXPECT_EQ(testing::read_json(dir + "/seam/plan.json")["status"], "no_sequence");
+  fs::remove_all(dir);
+}
+
 TEST(SecurityTest, APlanThatOutrunsItsTimeBudgetStopsAsAFailedPlan) {
   const std::string dir = testing::make_temp_dir();
   const std::string cell = write(dir + "/c.yaml", replace(testing::paper_cell_text(), "planner:\n", "planner:\n  time_budget: 0.001\n"));

@@ -12,14 +12,26 @@ namespace cellplan {
 struct JointMargin {
   double to_lower = 0.0, to_upper = 0.0;  ///< smallest distance of the motion to each bound (rad or m)
   double velocity_ratio = 0.0;            ///< peak |q̇| / v_max
-  double torque_ratio = 0.0;              ///< peak |τ| / effort limit
+  double torque_ratio = 0.0;              ///< peak against the torque limit in force (torque_ratios)
 };
+
+/// Per joint, the motion's peak torque against the limit the timing kept: with
+/// planner.torque_limits, peak |M^s| (drive side) / the cell's limit; otherwise peak |τ| /
+/// the URDF's effort. NaN where the torques or the limit are unknown (and where it is 0).
+Eigen::VectorXd torque_ratios(const Cell& cell, const Plan& plan);
 
 struct CheckVerdict {
   bool deployable = false;
   std::vector<std::string> reasons;  ///< why not (empty when deployable)
-  /// Deployable but worth a look: a joint closer to a limit than planner.joint_margin.
+  /// Every warning of the plan and the loader (unknown or placeholder efforts, missing
+  /// inertials, repaired meshes, inserted points, a kinematic-only cycle time, ...) and the
+  /// verdict's own: a joint closer to a limit than planner.joint_margin. The one list that
+  /// plan.json, check (text and --json), the report and Python show.
   std::vector<std::string> warnings;
+  /// What the verdict could not check about the drive torques (unknown masses, unknown or
+  /// placeholder efforts): a deployable cell is then "DEPLOYABLE (torques
+  /// not verified: ...)".
+  std::vector<std::string> torques_not_verified;
   std::vector<JointMargin> joints;   ///< of the planned motion (empty when not planned)
 };
 
@@ -27,6 +39,9 @@ struct CheckVerdict {
 /// checking is on) keeping the clearance, velocities within v_max, positions within
 /// the joint limits and torques within the effort limits.
 CheckVerdict check_verdict(const Cell& cell, const Plan& plan);
+
+/// "DEPLOYABLE", "DEPLOYABLE (torques not verified: ...)" or "NOT DEPLOYABLE".
+std::string verdict_text(const CheckVerdict& verdict);
 
 /// The verdict as a readable table.
 std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& verdict);

@@ -1,6 +1,6 @@
 // The resource policy: how large an input may be, so that a small file can never make
 // cellplan hang, exhaust memory or write without bound. Exceeding a cap is bad input
-// (exit 2) naming the field and the cap. README.md ("Resource policy") lists them.
+// (exit 2) naming the field and the cap. README.md ("Resource limits") lists them.
 #pragma once
 
 #include <cstddef>
@@ -22,6 +22,9 @@ constexpr double kMinExtent = 1e-6;                    ///< m, the smallest size
 constexpr double kMaxMass = 1e4;                       ///< kg, a tool or a carried part
 constexpr double kMaxInertia = 1e4;                    ///< kg·m², an entry of an inertia tensor
 constexpr double kMaxAngle = 1000.0;                   ///< rad, |angle| in a pose or task point
+constexpr int kMaxTurnCopies = 4096;                   ///< 2π copies of a configuration the joint ranges hold
+constexpr double kMaxGraphEdges = 2e8;                 ///< edges of Γ_L (the 900-point seam has 8.1e7)
+constexpr int kMaxProposalEnds = 64;                   ///< start and goal configurations of one proposal
 
 /// The whole of a regular file of at most `cap` bytes (no devices, FIFOs or folders,
 /// which could block or never end). Throws InputError naming `where` (the file that

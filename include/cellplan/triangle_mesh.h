@@ -16,7 +16,7 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;  ///< indices into vertices
   /// Triangles the mesh loader dropped as repeats of another (same three vertices, either
-  /// orientation); a mesh made mostly of them is refused (README, Resource policy).
+  /// orientation); a mesh made mostly of them is refused (README, Resource limits).
   std::size_t duplicates_removed = 0;
 
   bool empty() const { return triangles.empty(); }

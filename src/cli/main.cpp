@@ -5,6 +5,7 @@
 //   cellplan export PLAN_DIR --format urscript|rapid|krl|csv [--period S] [--program servoj|movej] --out FILE
 //   cellplan sweep SWEEP --out DIR [--jobs N] [--engine local|slurm] [--no-wait] [--shard I/N]
 //   cellplan sweep --merge DIR
+//   cellplan --version
 // Exit status: 0 success / deployable, 1 no feasible plan / not deployable, 2 bad input,
 // 3 internal error (out of memory, a bug): not the input's fault.
 #include <algorithm>
@@ -381,6 +382,10 @@ int run_sweep(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::cout << "cellplan " << CELLPLAN_VERSION << "\n";
+    return kOk;
+  }
   Args args;
   try {
     args = parse_args(argc, argv);

@@ -129,14 +129,37 @@ long long check_nodes(const Cell& cell, SupportPointResult& r, FeasibilityChecke
   long long checks = 0;
   const auto& cs = r.ik.configurations;
   const Holding holding = node_holding(r.point);
+  // A 2π copy reuses the check of the first configuration with its placement. Only the
+  // configurations checked so far can be that first one, and each one's rotary
+  // coordinates are wrapped once: a cheap test (within 1e-9, or of 2π across the wrap)
+  // leaves same_placement to decide on the few that pass. Linear in the copies, not
+  // quadratic in all configurations (a free tool axis sampled finely has 10⁴ per point).
+  std::vector<Eigen::VectorXd> wrapped;
+  std::vector<std::size_t> checked;
+  auto may_match = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    for (Eigen::Index k = 0; k < a.size(); ++k) {
+      const double d = std::abs(a[k] - b[k]);
+      if (d == 0) continue;
+      if (!rotary[static_cast<std::size_t>(k)] || (d > 1e-9 && d < 2 * M_PI - 1e-9)) return false;
+    }
+    return true;
+  };
   for (std::size_t i = 0; i < cs.size(); ++i) {
-    std::size_t same = 0;
-    while (same < i && !same_placement(cs[same].q, cs[i].q, rotary)) ++same;
+    Eigen::VectorXd w = cs[i].q;
+    for (Eigen::Index k = 0; k < w.size(); ++k) {
+      if (rotary[static_cast<std::size_t>(k)]) w[k] = std::remainder(w[k], 2 * M_PI);
+    }
+    std::size_t same = i;
+    for (std::size_t c = 0; c < checked.size() && same == i; ++c) {
+      if (may_match(wrapped[c], w) && same_placement(cs[checked[c]].q, cs[i].q, rotary)) same = checked[c];
+    }
     if (same < i) {
       r.contacts.push_back(r.contacts[same]);
       continue;
     }
     r.contacts.push_back(checker->check_configuration(cs[i].q, holding));
+    wrapped.push_back(std::move(w));
+    checked.push_back(i);
     ++checks;
   }
   return checks;

@@ -1,5 +1,9 @@
 #include "cellplan/planner.h"
 
+#include <sstream>
+
+#include "cellplan/resource_limits.h"
+
 #include "cellplan/detail/cpu_clock.h"
 
 #include <chrono>
@@ -86,6 +90,12 @@ MotionStops motion_stops(const std::vector<SupportPointResult>& points, const Ce
   return stops;
 }
 
+std::size_t max_configurations(const std::vector<SupportPointResult>& points) {
+  std::size_t m = 0;
+  for (const SupportPointResult& p : points) m = std::max(m, p.ik.configurations.size());
+  return m;
+}
+
 }  // namespace
 
 Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
@@ -125,6 +135,21 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     if (std::vector<std::string> u = unreachable_points(plan.points); !u.empty()) {
       fail(PlanStatus::kUnreachable, u);
       break;
+    }
+    // Γ_L's size is known before it is built: beyond the cap it is a diagnosis, not hours.
+    {
+      double edges = 0;
+      for (std::size_t k = 0; k + 1 < plan.points.size(); ++k) {
+        edges += static_cast<double>(plan.points[k].ik.configurations.size()) * static_cast<double>(plan.points[k + 1].ik.configurations.size());
+      }
+      if (edges > kMaxGraphEdges) {
+        std::ostringstream msg;
+        msg << "the graph of configuration sequences would have " << edges << " edges, more than the cap of " << kMaxGraphEdges
+            << " (configurations per support point up to " << max_configurations(plan.points)
+            << "): narrow robot.joint_limits, sample task.free_axis more coarsely or give fewer support points";
+        fail(PlanStatus::kNoSequence, {msg.str()});
+        break;
+      }
     }
     // Γ_L and MINPATH over its feasible subgraph.
     plan.collision.edge_checks += fg.edge_checks;  // of the previous round's graph

@@ -322,7 +322,14 @@ std::vector<double> output_sample_times(const Cell& cell, const TimingResult& ti
     out.push_back(T);
     return out;
   }
-  return sample_times_between(timing.knot_of_support_point, cell.planner.timing.output_samples);
+  std::vector<double> out = sample_times_between(timing.knot_of_support_point, cell.planner.timing.output_samples);
+  // A cycle that ends in a gripper dwell ends at T, the robot at rest through it: the
+  // dwell sampled as an interval of its own.
+  if (!out.empty() && timing.duration > out.back()) {
+    const std::vector<double> dwell = sample_times_between({out.back(), timing.duration}, cell.planner.timing.output_samples);
+    out.insert(out.end(), dwell.begin() + 1, dwell.end());
+  }
+  return out;
 }
 
 }  // namespace cellplan

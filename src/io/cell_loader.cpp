@@ -93,6 +93,62 @@ class CellReader {
     return x;
   }
 
+  // Unit guards: an angle beyond ±2π was almost always meant in degrees, a position
+  // beyond 10 m in millimetres (README, Cell files). Both are refused with the hint.
+  static constexpr double kMaxPlainAngle = 2 * M_PI + 1e-9;  // rad
+  static constexpr double kMaxPlainLength = 10.0;             // m
+
+  double angle(const YAML::Node& node, const std::string& field) const {
+    const double x = number(node, field);
+    if (!(std::abs(x) <= kMaxPlainAngle)) {
+      fail(node, field, "must be between -2π and 2π, got " + format(x) + " (degrees? this field is in radians)");
+    }
+    return x;
+  }
+  Eigen::VectorXd angle_vector(const YAML::Node& node, const std::string& field, int size) const {
+    Eigen::VectorXd v = vector(node, field, size);
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(std::abs(v[i]) <= kMaxPlainAngle)) {
+        fail(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
+             "must be between -2π and 2π, got " + format(v[i]) + " (degrees? this field is in radians)");
+      }
+    }
+    return v;
+  }
+  double length(const YAML::Node& node, const std::string& field) const {
+    const double x = number(node, field);
+    if (!(std::abs(x) <= kMaxPlainLength)) {
+      fail(node, field, "must be between -10 and 10 m, got " + format(x) + " (millimetres? this field is in metres)");
+    }
+    return x;
+  }
+  Eigen::VectorXd length_vector(const YAML::Node& node, const std::string& field, int size) const {
+    Eigen::VectorXd v = vector(node, field, size);
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(std::abs(v[i]) <= kMaxPlainLength)) {
+        fail(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
+             "must be between -10 and 10 m, got " + format(v[i]) + " (millimetres? this field is in metres)");
+      }
+    }
+    return v;
+  }
+  /// A joint vector (home, start) inside the group's joint limits; a rotary value beyond
+  /// ±2π gets the degrees hint.
+  Eigen::VectorXd joint_vector(const YAML::Node& node, const std::string& field, const Cell& cell) const {
+    const int n = cell.group.dof();
+    const Eigen::VectorXd v = bounded_vector(node, field, n, -1e3, 1e3);
+    for (int a = 0; a < n; ++a) {
+      const double lo = cell.group.limits.lower()[a], hi = cell.group.limits.upper()[a];
+      if (v[a] >= lo && v[a] <= hi) continue;
+      const int joint = cell.robot.joint_of_q[static_cast<std::size_t>(cell.group.q_indices[static_cast<std::size_t>(a)])];
+      const bool rotary = cell.robot.joints[static_cast<std::size_t>(joint)].type != JointType::kPrismatic;
+      fail(node[static_cast<std::size_t>(a)], field + "[" + std::to_string(a) + "]",
+           "joint " + cell.group.joint_names[static_cast<std::size_t>(a)] + " at " + format(v[a]) + " is outside its limits [" + format(lo) +
+               ", " + format(hi) + "]" + (rotary && std::abs(v[a]) > kMaxPlainAngle ? " (degrees? this field is in radians)" : ""));
+    }
+    return v;
+  }
+
   /// A list of `size` numbers, each in [lo, hi].
   Eigen::VectorXd bounded_vector(const YAML::Node& node, const std::string& field, int size, double lo, double hi) const {
     Eigen::VectorXd v = vector(node, field, size);
@@ -189,8 +245,8 @@ class CellReader {
   Pose pose(const YAML::Node& node, const std::string& field) const {
     check_keys(node, field, {"xyz", "rpy"});
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
-    if (node["xyz"]) xyz = bounded_vector(node["xyz"], join(field, "xyz"), 3, -kMaxCoordinate, kMaxCoordinate);
-    if (node["rpy"]) rpy = bounded_vector(node["rpy"], join(field, "rpy"), 3, -kMaxAngle, kMaxAngle);
+    if (node["xyz"]) xyz = length_vector(node["xyz"], join(field, "xyz"), 3);
+    if (node["rpy"]) rpy = angle_vector(node["rpy"], join(field, "rpy"), 3);
     return pose_from_xyz_rpy(xyz, rpy);
   }
 
@@ -329,13 +385,14 @@ class CellReader {
     p.source_line = node.Mark().line + 1;
     for (int i = 0; i < 3; ++i) {
       const bool angle = coords == TaskCoordinates::kCylindrical && i == 2;  // theta
-      p.c[i] = bounded(require(node, field, position[static_cast<std::size_t>(i)]), join(field, position[static_cast<std::size_t>(i)]),
-                       angle ? -kMaxAngle : -kMaxCoordinate, angle ? kMaxAngle : kMaxCoordinate);
+      const YAML::Node c = require(node, field, position[static_cast<std::size_t>(i)]);
+      const std::string fc = join(field, position[static_cast<std::size_t>(i)]);
+      p.c[i] = angle ? this->angle(c, fc) : length(c, fc);
     }
     if (orient == TaskOrientation::kHandAngle) {
-      p.o = Eigen::VectorXd::Constant(1, bounded(require(node, field, "chi"), join(field, "chi"), -kMaxAngle, kMaxAngle));
+      p.o = Eigen::VectorXd::Constant(1, angle(require(node, field, "chi"), join(field, "chi")));
     } else if (orient == TaskOrientation::kRpy) {
-      p.o = bounded_vector(require(node, field, "rpy"), join(field, "rpy"), 3, -kMaxAngle, kMaxAngle);
+      p.o = angle_vector(require(node, field, "rpy"), join(field, "rpy"), 3);
     } else {
       p.o = Eigen::VectorXd(0);
     }
@@ -479,6 +536,7 @@ class CellReader {
     }
     const int n = cell.group.dof();
     if (robot["joint_limits"]) read_joint_limits(robot["joint_limits"], cell);
+    check_turns(robot["joint_limits"] ? robot["joint_limits"] : robot["urdf"], cell);
     if (robot["controller"]) cell.controller = read_controller(robot["controller"], cell);
 
     // objects
@@ -525,14 +583,7 @@ class CellReader {
     TaskPoint home_point;
     if (task["home"]) {
       if (task["start"]) fail(task["start"], "task.start", "give home or start, not both (the loop starts at home)");
-      home = bounded_vector(task["home"], "task.home", n, -1e3, 1e3);
-      for (int a = 0; a < n; ++a) {
-        if ((*home)[a] < cell.group.limits.lower()[a] || (*home)[a] > cell.group.limits.upper()[a]) {
-          fail(task["home"], "task.home[" + std::to_string(a) + "]",
-               "joint " + cell.group.joint_names[static_cast<std::size_t>(a)] + " at " + format((*home)[a]) +
-                   " is outside its limits [" + format(cell.group.limits.lower()[a]) + ", " + format(cell.group.limits.upper()[a]) + "]");
-        }
-      }
+      home = joint_vector(task["home"], "task.home", cell);
       home_point = task_point_of(cell.coordinates, cell.orientation, tool_pose(cell.robot, cell.group, *home));
       home_point.source_line = task["home"].Mark().line + 1;
       add(home_point, "home", GripperAction::kNone);
@@ -672,7 +723,7 @@ class CellReader {
       }
       fail(task, "task", "two support points are labelled '" + cell.support_points[i].label + "'; label the via points differently");
     }
-    if (task["start"] && !home) cell.start = bounded_vector(task["start"], "task.start", n, -1e3, 1e3);
+    if (task["start"] && !home) cell.start = joint_vector(task["start"], "task.start", cell);
     if (task["free_axis"]) {
       const YAML::Node fa = task["free_axis"];
       const std::string f = "task.free_axis";
@@ -932,6 +983,30 @@ class CellReader {
       }
     }
     cell.group.limits = JointLimits(urdf.names(), lo, hi, urdf.velocity(), urdf.effort());
+  }
+
+  /// ELMO lists every 2π copy of a configuration that a revolute joint's range holds; the
+  /// copies multiply over the joints, and Γ_L's edges with their square. Ranges that would
+  /// give more than kMaxTurnCopies copies of each configuration are refused here, naming
+  /// the joints, before any stage sizes its work by them.
+  void check_turns(const YAML::Node& at, const Cell& cell) const {
+    const JointLimits& L = cell.group.limits;
+    double copies = 1;
+    std::string turns;
+    for (int a = 0; a < cell.group.dof(); ++a) {
+      const int joint = cell.robot.joint_of_q[static_cast<std::size_t>(cell.group.q_indices[static_cast<std::size_t>(a)])];
+      if (cell.robot.joints[static_cast<std::size_t>(joint)].type != JointType::kRevolute) continue;
+      const double range = L.upper()[a] - L.lower()[a];
+      if (!(range > 2 * M_PI + 1e-12)) continue;
+      const double k = std::floor(range / (2 * M_PI)) + 1;  // copies of one value in the range, at most
+      copies *= k;
+      turns += (turns.empty() ? "" : ", ") + cell.group.joint_names[static_cast<std::size_t>(a)] + " " + format(range / (2 * M_PI)) + " turns";
+    }
+    if (copies > kMaxTurnCopies) {
+      fail(at, "robot.joint_limits",
+           "the joint ranges (" + turns + ") hold up to " + format(copies) + " 2π copies of each configuration, more than the cap of " +
+               std::to_string(kMaxTurnCopies) + ": narrow them with robot.joint_limits (the controller's soft limits)");
+    }
   }
 
   /// robot.controller: {vendor: ur|abb|kuka, model, signs, offsets, j23_coupled, gripper_output}.

@@ -30,14 +30,70 @@ std::string margin_text(const Cell& cell, std::size_t a, double margin) {
 
 }  // namespace
 
+Eigen::VectorXd torque_ratios(const Cell& cell, const Plan& plan) {
+  const int n = cell.group.dof();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd r = Eigen::VectorXd::Constant(n, nan);
+  if (!cell.robot.dynamics_known || plan.dynamics.peak_torque.size() != n) return r;
+  const DynamicsOptions& d = cell.planner.dynamics;
+  const bool cell_limits = d.limit_source == TorqueLimitSource::kCell && d.drive_moment_limits &&
+                           plan.dynamics.peak_drive_moment.size() == n;
+  for (int a = 0; a < n; ++a) {
+    const double peak = cell_limits ? plan.dynamics.peak_drive_moment[a] : plan.dynamics.peak_torque[a];
+    const double limit = cell_limits ? (*d.drive_moment_limits)[a] : cell.group.limits.effort()[a];
+    if (std::isfinite(limit) && limit > 0 && peak != 0) r[a] = peak / limit;
+  }
+  return r;
+}
+
+std::string verdict_text(const CheckVerdict& verdict) {
+  if (!verdict.deployable) return "NOT DEPLOYABLE";
+  if (verdict.torques_not_verified.empty()) return "DEPLOYABLE";
+  std::string s;
+  for (const std::string& t : verdict.torques_not_verified) s += (s.empty() ? "" : "; ") + t;
+  return "DEPLOYABLE (torques not verified: " + s + ")";
+}
+
+namespace {
+
+/// What cannot be verified about the torques, and a warning for efforts that look like
+/// placeholders (every joint the same round number, as some published packages ship).
+void torque_coverage(const Cell& cell, CheckVerdict& v) {
+  const int n = cell.group.dof();
+  const DynamicsOptions& d = cell.planner.dynamics;
+  if (!cell.robot.dynamics_known) v.torques_not_verified.push_back("the URDF gives no <inertial> for a moving link");
+  // planner.torque_limits: none still has the peaks checked against the URDF's efforts
+  // (check_verdict's torque ratios): verified, only not a limit of the timing.
+  if (d.limit_source == TorqueLimitSource::kCell) return;  // the cell's own limits
+  const Eigen::VectorXd& e = cell.group.limits.effort();
+  std::string unknown;
+  for (int a = 0; a < n; ++a) {
+    if (!std::isfinite(e[a])) unknown += (unknown.empty() ? "" : ", ") + cell.group.joint_names[static_cast<std::size_t>(a)];
+  }
+  if (!unknown.empty()) v.torques_not_verified.push_back("the effort of " + unknown + " is unknown (effort=\"0\" in the URDF)");
+  bool placeholder = n >= 3 && std::isfinite(e[0]) && e[0] > 0 && std::fmod(e[0], 10.0) == 0;
+  for (int a = 1; a < n; ++a) placeholder = placeholder && e[a] == e[0];
+  if (placeholder) {
+    const std::string what = "every joint's effort is " + fixed(e[0], 0) + " N·m in the URDF, a placeholder rather than the drives' data";
+    v.torques_not_verified.push_back(what);
+    v.warnings.push_back(what + ": give planner.torque_limits from the data sheet");
+  }
+}
+
+}  // namespace
+
 CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
   CheckVerdict v;
   const PlannerOptions& opt = cell.planner;
   for (const std::string& d : plan.diagnosis) v.reasons.push_back(d);
+  // The plan's warnings (the loader's among them); a plan that failed has only the loader's.
+  v.warnings = plan.status == PlanStatus::kSuccess ? plan.warnings : cell.robot.warnings;
+  torque_coverage(cell, v);
   if (plan.status == PlanStatus::kSuccess && plan.timing) {
     const int n = cell.group.dof();
     const JointLimits& L = cell.group.limits;
     v.joints.assign(static_cast<std::size_t>(n), JointMargin{});
+    const Eigen::VectorXd ratios = torque_ratios(cell, plan);
     for (int a = 0; a < n; ++a) {
       JointMargin& m = v.joints[static_cast<std::size_t>(a)];
       m.to_lower = m.to_upper = HUGE_VAL;
@@ -46,12 +102,11 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
         m.to_upper = std::min(m.to_upper, L.upper()[a] - q[a]);
       }
       m.velocity_ratio = plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];
-      m.torque_ratio = cell.robot.dynamics_known && std::isfinite(L.effort()[a]) ? plan.dynamics.peak_torque[a] / L.effort()[a]
-                                                                               : std::numeric_limits<double>::quiet_NaN();
+      m.torque_ratio = ratios[a];
       const std::string& name = cell.group.joint_names[static_cast<std::size_t>(a)];
       if (m.to_lower < -1e-9 || m.to_upper < -1e-9) v.reasons.push_back("joint " + name + " leaves its position limits");
       if (m.velocity_ratio > 1 + 1e-9) v.reasons.push_back("joint " + name + " exceeds its velocity limit");
-      if (m.torque_ratio > 1) v.reasons.push_back("drive " + name + " exceeds its effort limit");
+      if (m.torque_ratio > 1) v.reasons.push_back("drive " + name + " exceeds its " + (opt.dynamics.limit_source == TorqueLimitSource::kCell ? "torque limit (planner.torque_limits)" : "effort limit"));
       const bool rotary = rotary_coordinate(cell, static_cast<std::size_t>(a));
       const double margin = std::min(m.to_lower, m.to_upper);
       if (rotary && margin >= -1e-9 && margin < opt.joint_margin) {
@@ -149,7 +204,7 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
     }
     out << ", " << plan.insertions << " support point(s) inserted\n";
   }
-  out << "\nverdict: " << (verdict.deployable ? "DEPLOYABLE" : "NOT DEPLOYABLE") << "\n";
+  out << "\nverdict: " << verdict_text(verdict) << "\n";
   for (const std::string& r : verdict.reasons) out << "  - " << r << "\n";
   for (const std::string& w : verdict.warnings) out << "WARNING: " << w << "\n";
   return out.str();
@@ -161,6 +216,8 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
   j["deployable"] = verdict.deployable;
   j["reasons"] = Json(verdict.reasons);
   j["warnings"] = Json(verdict.warnings);
+  j["verdict"] = verdict_text(verdict);
+  j["torques_not_verified"] = Json(verdict.torques_not_verified);
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
     Json o = Json::object();

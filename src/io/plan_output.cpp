@@ -1,5 +1,7 @@
 #include "cellplan/plan_output.h"
 
+#include "cellplan/check_report.h"
+
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -248,9 +250,8 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     j["peak_torque"] = known ? Json(d.peak_torque) : Json();
     j["peak_torque_time"] = known ? Json(d.peak_time) : Json();
     j["effort_limits"] = Json(cell.group.limits.effort());  // an unknown one (+inf) is null
-    j["torque_ratio"] = known ? Json(Eigen::VectorXd(d.peak_torque.cwiseQuotient(cell.group.limits.effort()).unaryExpr(
-                                      [](double r) { return r == 0 ? std::numeric_limits<double>::quiet_NaN() : r; })))
-                                : Json();
+    // Against the limits in force (planner.torque_limits when given, else the URDF's effort).
+    j["torque_ratio"] = known ? Json(torque_ratios(cell, plan)) : Json();
     j["peak_drive_moment"] = known ? Json(d.peak_drive_moment) : Json();
     j["peak_power"] = known ? Json(d.peak_power) : Json();
     Json ex = Json::array();
@@ -327,7 +328,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     d["trajectory_orientation"] = plan.trajectory_deviation.orientation;
     j["deviation"] = d;
   }
-  j["warnings"] = Json(plan.warnings);
+  j["warnings"] = Json(check_verdict(cell, plan).warnings);  // the one list (check_report.h)
   j["diagnosis"] = Json(plan.diagnosis);
 
   Json t = Json::object();
@@ -491,7 +492,7 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
     if (r.proposed) out << ", " << r.support_points << " support points, planned in " << r.planning_ms << " ms";
     out << "\n";
   }
-  for (const std::string& w : plan.warnings) out << "WARNING: " << w << "\n";
+  for (const std::string& w : check_verdict(cell, plan).warnings) out << "WARNING: " << w << "\n";
   for (const std::string& d : plan.diagnosis) out << "NOT PLANNED: " << d << "\n";
   return out.str();
 }

@@ -130,6 +130,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
   Json v = Json::object();
   v["deployable"] = verdict.deployable;
   v["reasons"] = Json(verdict.reasons);
+  v["text"] = verdict_text(verdict);
   Json joints = Json::array();
   for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
     Json o = Json::object();
@@ -143,7 +144,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
   v["joints"] = joints;
   j["verdict"] = v;
   j["diagnosis"] = Json(plan.diagnosis);
-  j["warnings"] = Json(plan.warnings);
+  j["warnings"] = Json(verdict.warnings);  // the one list: the plan's, the loader's and the verdict's
 
   // Support points and their configurations.
   Json pts = Json::array();

@@ -1,9 +1,11 @@
 #include "cellplan/urdf_loader.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -167,6 +169,59 @@ XmlLines scan_xml(const std::string& xml, const std::string& path) {
   return lines;
 }
 
+/// Where urdfdom's complaint points when it names no link or joint: the first element it
+/// can mean ("joint limit: no velocity": a <limit> without velocity=; "Inertial element
+/// must have inertia element": an <inertial> without <inertia>; a <mass>, <origin> or
+/// geometry it names), else the <robot> element. Sets `field` to that element.
+int urdfdom_error_line(const std::string& xml, const std::string& message, std::string& field) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return 1;
+  std::vector<const TiXmlElement*> all;  // document order, iteratively
+  std::vector<const TiXmlElement*> stack{robot};
+  while (!stack.empty()) {
+    const TiXmlElement* e = stack.back();
+    stack.pop_back();
+    all.push_back(e);
+    std::vector<const TiXmlElement*> children;
+    for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) children.push_back(c);
+    stack.insert(stack.end(), children.rbegin(), children.rend());
+  }
+  auto first = [&](const std::function<bool(const TiXmlElement&)>& match, const std::string& what) {
+    for (const TiXmlElement* e : all) {
+      if (match(*e)) {
+        field = what;
+        return e->Row();
+      }
+    }
+    return 0;
+  };
+  for (const char* attribute : {"velocity", "effort", "lower", "upper"}) {
+    if (message.find(std::string("no ") + attribute) == std::string::npos) continue;
+    if (const int row = first([&](const TiXmlElement& e) { return std::string(e.Value()) == "limit" && !e.Attribute(attribute); },
+                              std::string("<limit ") + attribute + ">")) {
+      return row;
+    }
+  }
+  for (const char* tag : {"inertia", "mass", "origin", "geometry", "mesh", "box", "cylinder", "sphere", "material", "axis"}) {
+    if (message.find(tag) == std::string::npos && message.find(std::string(1, static_cast<char>(std::toupper(tag[0]))) + (tag + 1)) == std::string::npos) {
+      continue;
+    }
+    // An element that should hold `tag` and does not, or the first `tag` itself.
+    const std::string t = tag;
+    const std::string holder = t == "inertia" || t == "mass" ? "inertial" : t == "mesh" || t == "box" || t == "cylinder" || t == "sphere" ? "geometry" : "";
+    if (!holder.empty()) {
+      if (const int row = first([&](const TiXmlElement& e) { return holder == e.Value() && !e.FirstChildElement(tag); }, "<" + holder + ">")) {
+        return row;
+      }
+    }
+    if (const int row = first([&](const TiXmlElement& e) { return t == e.Value(); }, "<" + t + ">")) return row;
+  }
+  field = "<robot>";
+  return robot->Row();
+}
+
 Pose to_pose(const urdf::Pose& p) {
   Pose X = Pose::Identity();
   X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
@@ -291,7 +346,7 @@ std::string resolve_mesh(const std::string& filename, const std::string& urdf_pa
   return (ec ? p : abs).lexically_normal().string();
 }
 
-// ---- the resource policy for a URDF's numbers (README, "Resource policy"): a model
+// ---- the resource policy for a URDF's numbers (README, "Resource limits"): a model
 // that no robot has (a joint range of 1e308 rad, a negative inertia) is refused before
 // any stage sizes its work by it.
 constexpr double kMaxRevoluteRange = 100.0;  // rad, |lower|, |upper| of a revolute joint
@@ -414,7 +469,9 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
         if (line == 0 && (m.find("[" + name + "]") != std::string::npos || m.find("'" + name + "'") != std::string::npos)) line = row;
       }
     }
-    throw InputError(path, line, "", "invalid URDF: " + (m.empty() ? "urdfdom rejected it" : m));
+    std::string field;
+    if (line == 0) line = urdfdom_error_line(xml, m, field);
+    throw InputError(path, line, field, "invalid URDF: " + (m.empty() ? "urdfdom rejected it" : m));
   }
 
   RobotModel model;

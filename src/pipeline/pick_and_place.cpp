@@ -16,6 +16,7 @@
 #include "cellplan/joint_roadmap.h"
 #include "cellplan/parallel.h"
 #include "cellplan/pipeline.h"
+#include "cellplan/resource_limits.h"
 #include "cellplan/random.h"
 #include "cellplan/support_curve_proposal.h"
 
@@ -78,6 +79,14 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
         if (!collision_free(p, j)) continue;
         (side == 0 ? starts : goals).push_back(p.ik.configurations[j].q);
       }
+    }
+    // The proposals join every start to every goal: beyond kMaxProposalEnds of either
+    // (a finely sampled free tool axis gives 10⁴), an evenly spaced subset in ELMO's order.
+    for (std::vector<Eigen::VectorXd>* ends : {&starts, &goals}) {
+      if (ends->size() <= static_cast<std::size_t>(kMaxProposalEnds)) continue;
+      std::vector<Eigen::VectorXd> kept;
+      for (int i = 0; i < kMaxProposalEnds; ++i) kept.push_back((*ends)[i * ends->size() / static_cast<std::size_t>(kMaxProposalEnds)]);
+      *ends = std::move(kept);
     }
     if (current && !starts.empty()) {
       // Start from the free configuration nearest to where the chain is.

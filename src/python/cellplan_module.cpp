@@ -135,7 +135,7 @@ PYBIND11_MODULE(cellplan, m) {
       })
       .def_property_readonly("trajectory_columns", [](const PlanResult& r) { return trajectory_columns(*r.cell); })
       .def_property_readonly("diagnosis", [](const PlanResult& r) { return r.plan.diagnosis; })
-      .def_property_readonly("warnings", [](const PlanResult& r) { return r.plan.warnings; })
+      .def_property_readonly("warnings", [](const PlanResult& r) { return cellplan::check_verdict(*r.cell, r.plan).warnings; })
       .def("json", [](const PlanResult& r) { return json_loads(cellplan::dump_json(cellplan::plan_to_json(*r.cell, r.plan))); },
            "plan.json as a dict")
       .def("__repr__", [](const PlanResult& r) {

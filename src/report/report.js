@@ -14,7 +14,7 @@ function row(table, cells, header) { var tr = el('tr'); cells.forEach(function (
 document.getElementById('title').textContent = 'cellplan report: ' + R.cell;
 document.getElementById('file').textContent = R.file + ' — status ' + R.status;
 var vd = document.getElementById('verdict');
-vd.appendChild(el('div', {'class': R.verdict.deployable ? 'ok' : 'bad', id: 'verdict-text'}, R.verdict.deployable ? 'DEPLOYABLE' : 'NOT DEPLOYABLE'));
+vd.appendChild(el('div', {'class': R.verdict.deployable ? 'ok' : 'bad', id: 'verdict-text'}, R.verdict.text));
 var ul = el('ul'); R.verdict.reasons.concat(R.warnings).forEach(function (r) { ul.appendChild(el('li', {}, r)); }); vd.appendChild(ul);
 if (R.verdict.joints.length) {
   var jt = el('table'); row(jt, ['joint', 'margin to lower', 'margin to upper', 'peak |q̇|/v_max', 'peak |τ|/limit'], true);
