@@ -477,6 +477,12 @@ TEST(Verdicts, TheTorqueRatioIsAgainstTheLimitsInForce) {
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
   const Json json = testing::parse_json(dump_json(plan_to_json(cell, plan)), "plan.json");
   const CheckVerdict v = check_verdict(cell, plan);
+  // Each limit says where it comes from.
+  EXPECT_EQ(json["limit_sources"]["position"], "urdf");
+  EXPECT_EQ(json["limit_sources"]["velocity"], "urdf");
+  EXPECT_EQ(json["limit_sources"]["acceleration"], "cell");
+  EXPECT_TRUE(json["limit_sources"]["jerk"].is_null());
+  EXPECT_EQ(json["limit_sources"]["torque"], "cell");
   const double limits[] = {400, 400, 200, 60, 60, 30};
   for (int a = 0; a < 6; ++a) {
     const double expect = plan.dynamics.peak_drive_moment[a] / limits[a];

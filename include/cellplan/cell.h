@@ -203,6 +203,9 @@ struct Cell {
   /// robot.rated_payload: the data sheet's rated payload (kg); `check` refuses a tool and
   /// part heavier than it.
   std::optional<double> rated_payload;
+  /// Where the position and velocity limits come from: "urdf", or "cell" when
+  /// robot.joint_limits / planner.velocity_limits give them (plan.json limit_sources).
+  std::string position_limits_source = "urdf", velocity_limits_source = "urdf";
   PlannerOptions planner;
 };
 

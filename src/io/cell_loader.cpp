@@ -95,42 +95,32 @@ class CellReader {
 
   // Unit guards: an angle beyond ±2π was almost always meant in degrees, a position
   // beyond 10 m in millimetres (README, Cell files). Both are refused with the hint.
+  struct UnitGuard {
+    double max;
+    const char* range;
+    const char* hint;
+  };
   static constexpr double kMaxPlainAngle = 2 * M_PI + 1e-9;  // rad
-  static constexpr double kMaxPlainLength = 10.0;             // m
+  static constexpr UnitGuard kAngle{kMaxPlainAngle, "-2π and 2π", "(degrees? this field is in radians)"};
+  static constexpr UnitGuard kLength{10.0, "-10 and 10 m", "(millimetres? this field is in metres)"};
 
-  double angle(const YAML::Node& node, const std::string& field) const {
+  double guarded(const YAML::Node& node, const std::string& field, const UnitGuard& g) const {
     const double x = number(node, field);
-    if (!(std::abs(x) <= kMaxPlainAngle)) {
-      fail(node, field, "must be between -2π and 2π, got " + format(x) + " (degrees? this field is in radians)");
-    }
+    if (!(std::abs(x) <= g.max)) fail(node, field, std::string("must be between ") + g.range + ", got " + format(x) + " " + g.hint);
     return x;
   }
-  Eigen::VectorXd angle_vector(const YAML::Node& node, const std::string& field, int size) const {
+  Eigen::VectorXd guarded_vector(const YAML::Node& node, const std::string& field, int size, const UnitGuard& g) const {
     Eigen::VectorXd v = vector(node, field, size);
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      if (!(std::abs(v[i]) <= kMaxPlainAngle)) {
-        fail(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
-             "must be between -2π and 2π, got " + format(v[i]) + " (degrees? this field is in radians)");
-      }
-    }
+    for (Eigen::Index i = 0; i < v.size(); ++i) (void)guarded(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]", g);
     return v;
   }
-  double length(const YAML::Node& node, const std::string& field) const {
-    const double x = number(node, field);
-    if (!(std::abs(x) <= kMaxPlainLength)) {
-      fail(node, field, "must be between -10 and 10 m, got " + format(x) + " (millimetres? this field is in metres)");
-    }
-    return x;
+  double angle(const YAML::Node& node, const std::string& field) const { return guarded(node, field, kAngle); }
+  double length(const YAML::Node& node, const std::string& field) const { return guarded(node, field, kLength); }
+  Eigen::VectorXd angle_vector(const YAML::Node& node, const std::string& field, int size) const {
+    return guarded_vector(node, field, size, kAngle);
   }
   Eigen::VectorXd length_vector(const YAML::Node& node, const std::string& field, int size) const {
-    Eigen::VectorXd v = vector(node, field, size);
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      if (!(std::abs(v[i]) <= kMaxPlainLength)) {
-        fail(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
-             "must be between -10 and 10 m, got " + format(v[i]) + " (millimetres? this field is in metres)");
-      }
-    }
-    return v;
+    return guarded_vector(node, field, size, kLength);
   }
   /// A joint vector (home, start) inside the group's joint limits; a rotary value beyond
   /// ±2π gets the degrees hint.
@@ -535,7 +525,10 @@ class CellReader {
       cell.tool = tool;
     }
     const int n = cell.group.dof();
-    if (robot["joint_limits"]) read_joint_limits(robot["joint_limits"], cell);
+    if (robot["joint_limits"]) {
+      read_joint_limits(robot["joint_limits"], cell);
+      cell.position_limits_source = "cell";
+    }
     check_turns(robot["joint_limits"] ? robot["joint_limits"] : robot["urdf"], cell);
     if (robot["controller"]) cell.controller = read_controller(robot["controller"], cell);
 
@@ -763,7 +756,10 @@ class CellReader {
           fail(pl["metric"], "planner.metric", e.message());
         }
       }
-      if (pl["velocity_limits"]) p.velocity_limits = positive_vector(pl["velocity_limits"], "planner.velocity_limits", n, 1e3);
+      if (pl["velocity_limits"]) {
+        p.velocity_limits = positive_vector(pl["velocity_limits"], "planner.velocity_limits", n, 1e3);
+        cell.velocity_limits_source = "cell";
+      }
       if (pl["energy_coefficients"]) p.energy_coefficients = positive_vector(pl["energy_coefficients"], "planner.energy_coefficients", n, 1e6);
       if (pl["seed"]) {
         const long long s = integer(pl["seed"], "planner.seed");

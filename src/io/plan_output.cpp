@@ -124,6 +124,17 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
 
   j["metric"] = to_string(cell.planner.metric);
   j["velocity_limits"] = Json(cell.planner.velocity_limits);
+  {
+    // Where each limit in force comes from (null: no such limit).
+    Json src = Json::object();
+    src["position"] = cell.position_limits_source;
+    src["velocity"] = cell.velocity_limits_source;
+    src["acceleration"] = cell.planner.timing.acceleration_limits ? Json("cell") : Json();
+    src["jerk"] = cell.planner.timing.jerk_limits ? Json("cell") : Json();
+    const TorqueLimitSource t = cell.planner.dynamics.limit_source;
+    src["torque"] = t == TorqueLimitSource::kUrdf ? Json("urdf") : t == TorqueLimitSource::kCell ? Json("cell") : Json();
+    j["limit_sources"] = src;
+  }
   j["max_deviation"] = cell.planner.max_deviation;  // null: unbounded
   if (cell.planner.metric == Metric::kEnergy) {
     j["energy_coefficients"] = Json(cell.planner.energy_coefficients);
