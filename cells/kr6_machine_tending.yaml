@@ -73,7 +73,6 @@ task:
 planner:
   metric: time
   seed: 1
-  clearance: 0.005
   acceleration_limits: [8, 8, 10, 15, 15, 20]   # rad/s², a cautious set-up for a part in the gripper
   max_deviation: 0.02
   # No roadmap proposals here (docs/proposals.md): the roadmap's shorter unload transfer

@@ -4,7 +4,7 @@
 # tray with the hand vertical (chi = 0), carry it around an obstacle and place it at
 # P11 with the hand horizontal (chi = pi/2).
 #
-# Reading of Table 1 (see ../shared/SPEC.md, "Reading of the example"): the gripper
+# Reading of Table 1 (docs/paper_reproduction.md): the gripper
 # tip Q is guided (tool_link: tip, L4 = 0.05 m) and its targets are Table 1's points
 # lowered by L4, i.e. (r, zeta - 0.05, theta, chi); with chi = 0 that puts the wrist P
 # exactly on Table 1's point. P8's r = 0.26 in the printed table is an OCR slip for

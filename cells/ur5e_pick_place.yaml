@@ -48,8 +48,7 @@ task:
 planner:
   metric: time
   seed: 1
-  clearance: 0.005
-  collision: {allowed: [[base_link, table]]}   # the robot stands on the table
+  collision: {allowed: [[base_link, table]], self_clearance: 0.005}   # the robot stands on the table; 5 mm between its simplified links
   acceleration_limits: [10, 10, 10, 15, 15, 15]
   max_deviation: 0.02
   proposal: {planner: RRTConnect, time_limit: 5.0, support_spacing: 0.05}

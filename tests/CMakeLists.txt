@@ -93,6 +93,14 @@ if(NOT CELLPLAN_SANITIZE AND NOT CELLPLAN_FUZZ)
   add_test(NAME Package.AConsumerBuildsAgainstTheInstalledPackage
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Package.AConsumerBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
+  # Docs that cannot drift: the figures README.md and docs/*.md quote, re-run (Release
+  # only: the sanitizers would only make the same plans slower).
+  if(CELLPLAN_BUILD_BENCHMARKS)
+    add_test(NAME Docs.QuotedFiguresMatchARun
+             COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/docs_figures.py --quick
+                     --cellplan $<TARGET_FILE:cellplan> --bench-dir ${CMAKE_BINARY_DIR}/bench)
+    set_tests_properties(Docs.QuotedFiguresMatchARun PROPERTIES TIMEOUT 600)
+  endif()
 endif()
 if(CELLPLAN_PYTHON)
   add_test(NAME Python.ModuleMatchesTheCli

@@ -52,10 +52,18 @@ WorldObject box(const std::string& name, const Eigen::Vector3d& size, const Eige
 
 Eigen::VectorXd q1(double x) { return Eigen::VectorXd::Constant(1, x); }
 
+/// Touching is the collision: the geometry tests below measure exact contact, not the
+/// default safety distance.
+CollisionOptions touching() {
+  CollisionOptions o;
+  o.clearance = 0.0;
+  return o;
+}
+
 TEST(CollisionScene, SliderDistancesAreExact) {
   const Robot r = robot(kSlider, "cart");
   // Obstacle face at x = 0.9; the cube's face at q + 0.02: distance 0.88 − q.
-  const CollisionScene scene(r.model, r.group, {box("wall", {0.2, 1, 1}, {1.0, 0, 0})}, CollisionOptions{});
+  const CollisionScene scene(r.model, r.group, {box("wall", {0.2, 1, 1}, {1.0, 0, 0})}, touching());
   CollisionChecker checker(scene);
   for (double q : {-1.0, 0.0, 0.3, 0.7, 0.87}) {
     const ContactReport c = checker.proximity(q1(q));
@@ -75,7 +83,7 @@ TEST(CollisionScene, SliderDistancesAreExact) {
 TEST(CollisionScene, ThinWallThatACoarseDiscreteCheckWouldMiss) {
   const Robot r = robot(kSlider, "cart");
   // A 1 mm wall at x = 0.33: samples every 0.1 see the cube at [s ± 0.02] and miss it.
-  const CollisionScene scene(r.model, r.group, {box("foil", {0.001, 1, 1}, {0.33, 0, 0})}, CollisionOptions{});
+  const CollisionScene scene(r.model, r.group, {box("foil", {0.001, 1, 1}, {0.33, 0, 0})}, touching());
   CollisionChecker checker(scene);
   for (int i = 0; i <= 10; ++i) EXPECT_FALSE(checker.check_configuration(q1(0.1 * i)).collision) << i;
   const MotionReport m = checker.check_motion(q1(0.0), q1(1.0));
@@ -88,7 +96,7 @@ TEST(CollisionScene, ThinWallThatACoarseDiscreteCheckWouldMiss) {
 TEST(CollisionScene, RevoluteSweepThroughAThinPost) {
   const Robot r = robot(kArm, "bar");
   // A 2 mm post at radius 0.4 on the x axis: the bar sweeps through it from −0.5 to 0.5 rad.
-  const CollisionScene scene(r.model, r.group, {box("post", {0.002, 0.002, 1}, {0.4, 0, 0})}, CollisionOptions{});
+  const CollisionScene scene(r.model, r.group, {box("post", {0.002, 0.002, 1}, {0.4, 0, 0})}, touching());
   CollisionChecker checker(scene);
   EXPECT_FALSE(checker.check_configuration(q1(-0.5)).collision);
   EXPECT_FALSE(checker.check_configuration(q1(0.5)).collision);
@@ -99,7 +107,7 @@ TEST(CollisionScene, RevoluteSweepThroughAThinPost) {
   EXPECT_LT(angle, 0.0);
   EXPECT_GT(angle, -0.06);
   // Passing above the post (it is lowered below the bar): feasible, and dense sampling agrees.
-  const CollisionScene low(r.model, r.group, {box("post", {0.002, 0.002, 0.1}, {0.4, 0, -0.07})}, CollisionOptions{});
+  const CollisionScene low(r.model, r.group, {box("post", {0.002, 0.002, 0.1}, {0.4, 0, -0.07})}, touching());
   CollisionChecker c2(low);
   EXPECT_TRUE(c2.check_motion(q1(-0.5), q1(0.5)).feasible);
   for (int i = 0; i <= 1000; ++i) EXPECT_GT(c2.proximity(q1(-0.5 + i / 1000.0)).distance, 0.0);
@@ -124,6 +132,96 @@ TEST(CollisionScene, ClearanceMargin) {
   EXPECT_FALSE(m.feasible);
   EXPECT_NEAR(m.s_blocked * 0.876, 0.875, 1e-4);
   EXPECT_TRUE(cl.check_motion(q1(0.0), q).feasible);
+}
+
+TEST(CollisionScene, ObjectsKeepTheDefaultSafetyDistanceLinksTheirOwn) {
+  // Two slides in series along x: the second cart moves against the base's cube (a self
+  // pair: two movable joints between them) and against a wall at x = 0.9.
+  const char* two_slides = R"(<?xml version="1.0"?>
+<robot name="slides"><link name="base"><collision><geometry><box size="0.04 0.04 0.04"/></geometry></collision></link>
+  <joint name="x1" type="prismatic"><parent link="base"/><child link="c1"/><axis xyz="1 0 0"/>
+    <limit lower="-2" upper="2" velocity="1" effort="1"/></joint>
+  <link name="c1"/>
+  <joint name="x2" type="prismatic"><parent link="c1"/><child link="c2"/><axis xyz="1 0 0"/>
+    <limit lower="-2" upper="2" velocity="1" effort="1"/></joint>
+  <link name="c2"><collision><geometry><box size="0.04 0.04 0.04"/></geometry></collision></link>
+</robot>)";
+  const Robot r = robot(two_slides, "c2");
+  const std::vector<WorldObject> wall{box("wall", {0.2, 1, 1}, {1.0, 0, 0})};
+  const CollisionOptions defaults;
+  EXPECT_EQ(defaults.clearance, 0.01);
+  EXPECT_EQ(defaults.self_clearance, 0.0);
+  const CollisionScene scene(r.model, r.group, wall, defaults);
+  CollisionChecker checker(scene);
+  const Eigen::Vector2d near_base(0.044, 0.0), near_wall(0.436, 0.44), nine_mm(0.871, 0.0), eleven_mm(0.869, 0.0);
+  // 4 mm from the base's cube: links may come that close by default.
+  EXPECT_FALSE(checker.check_configuration(near_base).collision);
+  EXPECT_NEAR(checker.proximity(near_base).distance, 0.004, 1e-9);
+  EXPECT_EQ(checker.proximity(near_base).clearance, 0.0);
+  // 4 and 9 mm from the wall: closer than 10 mm is a collision; 11 mm is not.
+  const ContactReport w = checker.check_configuration(near_wall);
+  EXPECT_TRUE(w.collision);
+  EXPECT_EQ(w.body_b, "wall");
+  EXPECT_EQ(w.clearance, 0.01);
+  EXPECT_TRUE(checker.check_configuration(nine_mm).collision);
+  EXPECT_FALSE(checker.check_configuration(eleven_mm).collision);
+  // A motion towards the wall stops where it is 10 mm away.
+  const MotionReport m = checker.check_motion(Eigen::Vector2d(0.2, 0.0), nine_mm);
+  EXPECT_FALSE(m.feasible);
+  EXPECT_NEAR(0.2 + m.s_blocked * 0.671, 0.870, 1e-4);
+  // Its record of the closest approach per pair, to within 0.5 mm: the wall at the end.
+  const Eigen::Vector2d from(0.2, 0.0), dq = eleven_mm - from;
+  const MotionReport free = checker.check_path([&](double s) -> Eigen::VectorXd { return from + s * dq; }, dq.cwiseAbs(),
+                                               Holding{}, 0.0005);
+  ASSERT_TRUE(free.feasible);
+  bool saw_wall = false;
+  for (const Approach& a : free.approaches) {
+    if (a.contact.body_b == "wall") {
+      saw_wall = true;
+      EXPECT_NEAR(a.contact.distance, 0.011, 1e-6);
+      EXPECT_EQ(a.contact.clearance, 0.01);
+    }
+  }
+  EXPECT_TRUE(saw_wall);
+  // planner.collision.self_clearance: links keep 5 mm.
+  CollisionOptions self5 = defaults;
+  self5.self_clearance = 0.005;
+  const CollisionScene strict(r.model, r.group, wall, self5);
+  CollisionChecker cs(strict);
+  const ContactReport b = cs.check_configuration(near_base);
+  EXPECT_TRUE(b.collision);
+  EXPECT_EQ(b.clearance, 0.005);
+  EXPECT_EQ(b.body_a, "base");
+}
+
+TEST(CollisionScene, ApproachesAreRecordedToTheirResolution) {
+  // The bar sweeps over a post 15 mm below it: the closest approach is mid-motion, where
+  // nothing is measured unless the check records approaches.
+  const Robot r = robot(kArm, "bar");
+  const CollisionScene scene(r.model, r.group, {box("post", {0.002, 0.002, 0.1}, {0.4, 0, -0.065})}, CollisionOptions{});
+  CollisionChecker checker(scene);
+  const Eigen::VectorXd from = q1(-0.5), dq = q1(1.0);
+  const auto q_of_s = [&](double s) -> Eigen::VectorXd { return from + s * dq; };
+  double truth = HUGE_VAL;
+  for (int i = 0; i <= 20000; ++i) truth = std::min(truth, checker.proximity(q_of_s(i / 20000.0)).distance);
+  EXPECT_NEAR(truth, 0.005, 1e-4);  // the post's top at z = −0.015, the bar's bottom at −0.01
+  for (double resolution : {0.002, 0.0005}) {
+    const MotionReport m = checker.check_path(q_of_s, dq.cwiseAbs(), Holding{}, resolution);
+    ASSERT_FALSE(m.feasible);  // 5 mm is inside the 10 mm default
+    ASSERT_EQ(m.approaches.size(), 1u);
+    EXPECT_GE(m.approaches[0].contact.distance, truth - 1e-9);
+  }
+  CollisionOptions touching_ok;
+  touching_ok.clearance = 0.004;  // a 5 mm pass is allowed; the band is 8 mm
+  const CollisionScene loose(r.model, r.group, {box("post", {0.002, 0.002, 0.1}, {0.4, 0, -0.065})}, touching_ok);
+  CollisionChecker cl(loose);
+  for (double resolution : {0.002, 0.0005}) {
+    const MotionReport m = cl.check_path(q_of_s, dq.cwiseAbs(), Holding{}, resolution);
+    ASSERT_TRUE(m.feasible);
+    ASSERT_EQ(m.approaches.size(), 1u);
+    EXPECT_GE(m.approaches[0].contact.distance, truth - 1e-9);
+    EXPECT_LE(m.approaches[0].contact.distance, truth + resolution) << resolution;
+  }
 }
 
 TEST(CollisionScene, ContainmentCounts) {

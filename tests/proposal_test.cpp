@@ -475,10 +475,10 @@ TEST(Proposal, PlaceInsideTheObstacleFailsClearly) {
 }
 
 TEST(Proposal, EnclosedPlaceEndsWithinItsBoundAndFailsClearly) {
-  // A wall along θ = π/2 from r = 0.07 outward and a roof at z = 0.70: the arm cannot
+  // A wall along θ = π/2 from r = 0.09 outward and a roof at z = 0.70: the arm cannot
   // turn from θ = π/3 to 2π/3 (q1 cannot wrap), though both poses are free.
   const std::string walls =
-      "  - name: wall\n    box: [0.01, 0.93, 0.70]\n    pose: {xyz: [0.0, 0.535, 0.35], rpy: [0, 0, 0]}\n"
+      "  - name: wall\n    box: [0.01, 0.91, 0.70]\n    pose: {xyz: [0.0, 0.545, 0.35], rpy: [0, 0, 0]}\n"
       "  - name: roof\n    box: [2.0, 2.0, 0.02]\n    pose: {xyz: [0.0, 0.0, 0.71], rpy: [0, 0, 0]}\n";
   const CliRun r = run_cell(cell_text(walls, "", "    time_limit: 2.0\n    max_iterations: 400\n"));
   EXPECT_EQ(r.status, 1) << r.output;

@@ -268,6 +268,19 @@ TEST(Sweep, ATrayGridGivesOneRowPerVariantTheSameWithOneAndTwoThreads) {
   ASSERT_EQ(run_command(cellplan("plan '" + dir + "/j1/best.yaml' --out '" + dir + "/replan' --quiet"), &out1), 0) << out1;
   const YAML::Node plan = YAML::LoadFile(dir + "/replan/plan.json");
   EXPECT_EQ(plan["duration"].as<double>(), fastest);
+  // The best variant keeps the cell's clearance (10 mm by default) from every object.
+  const auto cell_of = [&](const std::vector<std::string>& r, const char* c) { return r[static_cast<std::size_t>(t.column(c))]; };
+  for (const auto& r : t.rows) {
+    if (cell_of(r, "deployable") != "true" || std::stod(cell_of(r, "cycle_time")) != fastest) continue;
+    EXPECT_EQ(cell_of(r, "clearance_met"), "true");
+    EXPECT_EQ(std::stod(cell_of(r, "required_clearance")), 0.01);
+    EXPECT_GE(std::stod(cell_of(r, "min_clearance")), 0.01);
+  }
+  EXPECT_EQ(plan["collision"]["clearance"].as<double>(), 0.01);
+  ASSERT_GT(plan["collision"]["closest_approaches"].size(), 0u);
+  for (const auto& a : plan["collision"]["closest_approaches"]) {
+    EXPECT_GE(a["distance"].as<double>(), a["clearance"].as<double>()) << a["body_a"].as<std::string>();
+  }
   EXPECT_TRUE(fs::exists(dir + "/j1/best/report.html"));
   const std::string html = testing::read_file(dir + "/j1/sweep.html");
   EXPECT_NE(html.find("<svg"), std::string::npos);
@@ -280,6 +293,25 @@ TEST(Sweep, ATrayGridGivesOneRowPerVariantTheSameWithOneAndTwoThreads) {
   std::size_t lines = 0;
   while (std::getline(jl, line)) ++lines;
   EXPECT_EQ(lines, 9u);
+}
+
+TEST(Sweep, TheBestVariantIsTheFastestThatMetItsClearance) {
+  // A row called deployable that did not keep its clearance (a shard written by another
+  // build, say) is never recommended.
+  std::vector<SweepRow> rows(3);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i].variant = i;
+    rows[i].planned = rows[i].deployable = true;
+    rows[i].clearance_met = true;
+    rows[i].cycle_time = 3.0 - static_cast<double>(i);
+  }
+  EXPECT_EQ(best_row(rows), std::optional<std::size_t>(2));
+  rows[2].clearance_met = false;
+  EXPECT_EQ(best_row(rows), std::optional<std::size_t>(1));
+  rows[1].deployable = false;
+  EXPECT_EQ(best_row(rows), std::optional<std::size_t>(0));
+  rows[0].clearance_met = false;
+  EXPECT_EQ(best_row(rows), std::nullopt);
 }
 
 TEST(Sweep, AVariantTheCellRefusesIsARowWithItsReason) {

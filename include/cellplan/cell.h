@@ -92,7 +92,15 @@ struct ProposalOptions {
 /// out: the cell file's planner.clearance, self_collision, skip_never_touching and
 /// allowed_collisions (collision_scene.h builds the scene from them).
 struct CollisionOptions {
-  double clearance = 0.0;   ///< m: closer than this counts as a collision
+  /// m: an object or the carried part closer than this to the robot (or the part to
+  /// an object) counts as a collision. 10 mm by default: a safety distance for the
+  /// tolerances of a built cell; a cell that wants less says so (planner.clearance).
+  double clearance = 0.01;
+  /// m: the same between two links of the robot (planner.collision.self_clearance). 0 by
+  /// default: the makers' collision meshes already enclose their links.
+  double self_clearance = 0.0;
+  /// check warns of a pair closer than this many times its clearance (a near miss).
+  double near_miss_factor = 2.0;
   bool self_collision = true;
   /// Pairs never checked (link, object or part names), besides those the scene finds itself.
   std::vector<std::pair<std::string, std::string>> allowed;
@@ -127,6 +135,9 @@ struct PlannerOptions {
   // Collision-aware planning (used when a FeasibilityChecker is given).
   bool collision_checking = true;  ///< check robot and objects when there is geometry
   CollisionOptions collision;      ///< clearance, self collision, pairs left out
+  /// Record the final motion's closest approach per pair (check's list and near misses);
+  /// off for the stretches planned on the way, whose motions are not delivered.
+  bool report_approaches = true;
   bool lazy_edges = true;     ///< check only the edges of candidate paths (same optimum)
   /// Support-point insertion: the guided point's largest distance from C (m) and
   /// the hand's largest orientation error (rad) along an elementary motion.

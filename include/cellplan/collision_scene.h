@@ -85,7 +85,7 @@ class CollisionChecker : public FeasibilityChecker {
   using FeasibilityChecker::proximity;
   ContactReport check_configuration(const Eigen::VectorXd& q, const Holding& holding) override;
   MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s, const Eigen::VectorXd& speed_bound,
-                          const Holding& holding) override;
+                          const Holding& holding, double approach_resolution) override;
   ContactReport proximity(const Eigen::VectorXd& q, const Holding& holding) override;
   std::vector<std::string> part_contacts(const Eigen::VectorXd& q) override;
 

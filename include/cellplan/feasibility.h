@@ -30,6 +30,15 @@ struct ContactReport {
   bool collision = false;  ///< closer than the clearance margin (or touching)
   double distance = std::numeric_limits<double>::infinity();  ///< m; 0 when touching
   std::string body_a, body_b;  ///< the pair: link or object names
+  /// m the pair must keep: planner.clearance for a pair with an object or the carried
+  /// part, planner.collision.self_clearance for two links.
+  double clearance = 0.0;
+};
+
+/// A pair's closest approach measured along a motion, at path parameter s.
+struct Approach {
+  ContactReport contact;
+  double s = 0.0;
 };
 
 /// Result of checking a continuous motion.
@@ -39,6 +48,9 @@ struct MotionReport {
   ContactReport contact;    ///< at the blocked point, or the closest approach measured
   double s_closest = 0.0;   ///< where the closest approach was measured
   int queries = 0;          ///< distance queries made
+  /// Per pair measured exactly, its closest approach measured; with an approach
+  /// resolution, within that of the true one for the pairs inside their near-miss band.
+  std::vector<Approach> approaches;
   /// The check gave up (its iteration cap) before proving the motion free: reported as
   /// not feasible, never as free.
   bool undecided = false;
@@ -52,8 +64,16 @@ class FeasibilityChecker {
   ContactReport check_configuration(const Eigen::VectorXd& q) { return check_configuration(q, Holding{}); }
   /// Is the path q(s), s ∈ [0, 1], free? speed_bound[a] bounds |dq_a/ds| on it; the
   /// check is continuous (no tunnelling) under that bound.
+  /// With approach_resolution > 0 (m) it also records each pair's closest approach
+  /// (MotionReport::approaches) to within that distance wherever the pair is inside its
+  /// near-miss band: the check of the delivered motion, whose approaches check reports.
   virtual MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
-                                  const Eigen::VectorXd& speed_bound, const Holding& holding) = 0;
+                                  const Eigen::VectorXd& speed_bound, const Holding& holding,
+                                  double approach_resolution) = 0;
+  MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s, const Eigen::VectorXd& speed_bound,
+                          const Holding& holding) {
+    return check_path(q_of_s, speed_bound, holding, 0.0);
+  }
   MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s, const Eigen::VectorXd& speed_bound) {
     return check_path(q_of_s, speed_bound, Holding{});
   }

@@ -20,11 +20,18 @@ struct MotionCheckResult {
   DeviationReport deviation;     ///< largest over the stretches checked
   ContactReport closest;         ///< closest approach the collision check measured
   double closest_time = 0.0;
+  std::vector<ClosestApproach> approaches;  ///< per pair measured, least margin first
   long long collision_checks = 0;
 };
 
+/// m: the closest approaches of the delivered motion are recorded to within this.
+inline constexpr double kApproachResolution = 0.001;
+
+/// approach_resolution > 0: also record each pair's closest approach to within it
+/// (FeasibilityChecker::check_path), for the report of the final plan.
 MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<SupportPointResult>& points,
-                                         const TimingResult& timing, FeasibilityChecker* checker);
+                                         const TimingResult& timing, FeasibilityChecker* checker,
+                                         double approach_resolution = 0.0);
 
 /// "body / body (distance d m)".
 std::string describe_contact(const ContactReport& contact);

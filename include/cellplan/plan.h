@@ -59,6 +59,16 @@ struct DeviationReport {
   double orientation = 0.0;  ///< rad, largest orientation error
 };
 
+/// A pair's closest approach along the planned motion, at time t (s).
+struct ClosestApproach {
+  ContactReport contact;
+  double time = 0.0;
+};
+
+/// Keeps, per pair, the closest of `more` and `into`; then orders by the margin left
+/// (distance − the pair's clearance), smallest first.
+void merge_approaches(std::vector<ClosestApproach>& into, const std::vector<ClosestApproach>& more);
+
 struct CollisionSummary {
   bool checked = false;
   double clearance = 0.0;
@@ -71,7 +81,13 @@ struct CollisionSummary {
   std::vector<BlockedEdge> blocked_edges;  ///< of the last graph
   ContactReport min_clearance;     ///< closest approach along the planned motion
   double min_clearance_time = 0.0;
+  double self_clearance = 0.0;     ///< m, between links
+  /// The pairs closest to their clearance along the planned motion (at most
+  /// kReportedApproaches), least margin first: what check lists and warns of.
+  std::vector<ClosestApproach> closest_approaches;
 };
+
+inline constexpr std::size_t kReportedApproaches = 5;
 
 /// Where a candidate sequence comes from.
 enum class CandidateKind {

@@ -20,7 +20,7 @@ void trajectory_dynamics(const Cell& cell, const TimingResult& timing, Trajector
 
 /// The closest approach along the planned motion: what the motion check measured, and
 /// the exact distances at the support points' configurations.
-void minimum_clearance(const Cell& cell, const Plan& plan, const MotionCheckResult& check, FeasibilityChecker& checker,
+void minimum_clearance(const Plan& plan, const MotionCheckResult& check, FeasibilityChecker& checker,
                        CollisionSummary& collision);
 
 /// Warnings of a successful plan: the timing's notes, limits the delivered motion exceeds

@@ -85,6 +85,10 @@ struct SweepRow {
   double cycle_time = kNaN;       ///< s
   double min_clearance = kNaN;    ///< m, along the planned motion (NaN: not checked)
   std::string clearance_between;  ///< "body_a/body_b" of the closest approach
+  double required_clearance = kNaN;  ///< m, the variant's planner.clearance (objects)
+  /// No pair came within its clearance along the planned motion (true when the cell has
+  /// no collision geometry to keep clear; false when nothing was planned).
+  bool clearance_met = false;
   double peak_torque_ratio = kNaN;    ///< max over drives of peak |τ| / effort limit
   double peak_velocity_ratio = kNaN;  ///< max over drives of peak |q̇| / v_max
   double joint_margin = kNaN;     ///< smallest distance of the motion to a position limit
@@ -103,11 +107,11 @@ std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row);
 SweepRow row_from_json_line(const SweepSpec& spec, const std::string& line, const std::string& where);
 
 /// The table as CSV: the parameter names, then variant, deployable, cycle_time,
-/// min_clearance, clearance_between, peak_torque_ratio, peak_velocity_ratio,
+/// min_clearance, required_clearance, clearance_met, clearance_between, peak_torque_ratio, peak_velocity_ratio,
 /// joint_margin, inserted_points, reason, plan_ms.
 std::string results_csv(const SweepSpec& spec, const std::vector<SweepRow>& rows);
 
-/// The fastest deployable row (ties: the lowest variant), or none.
+/// The fastest deployable row that met its clearance (ties: the lowest variant), or none.
 std::optional<std::size_t> best_row(const std::vector<SweepRow>& rows);
 
 /// Rows that no other deployable row beats in both cycle time and clearance, by cycle time.

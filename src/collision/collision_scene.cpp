@@ -59,6 +59,12 @@ struct Body {
 struct Pair {
   int a, b;
   std::vector<double> reach;  ///< R_a of both bodies summed: bound on the relative motion
+  /// m the pair must keep: planner.clearance with an object or the carried part in it,
+  /// planner.collision.self_clearance between two links.
+  double clearance = 0.0;
+  /// m: within this the pair is a near miss (near_miss_factor times its clearance),
+  /// measured closely when approaches are recorded. 0 for a pair allowed to touch.
+  double band = 0.0;
 };
 
 struct SceneData {
@@ -72,7 +78,8 @@ struct SceneData {
   std::vector<Pair> part_pairs;
   int part_body = -1;
   std::vector<AllowedPair> allowed;
-  double clearance = 0.0;
+  double clearance = 0.0;       ///< objects and the carried part
+  double self_clearance = 0.0;  ///< link against link
   long long max_steps = 10000000;
   bool convex_distance = true;
 };
@@ -416,6 +423,7 @@ ContactReport contact(const SceneData& s, const Pair& p, double dist, bool colli
   r.distance = dist;
   r.body_a = s.bodies[static_cast<std::size_t>(p.a)].name;
   r.body_b = s.bodies[static_cast<std::size_t>(p.b)].name;
+  r.clearance = p.clearance;
   return r;
 }
 
@@ -437,6 +445,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
   data->model = &model;
   data->group = &group;
   data->clearance = options.clearance;
+  data->self_clearance = options.self_clearance;
   data->max_steps = options.max_advancement_steps;
   data->convex_distance = options.convex_distance;
   for (int j : group.chain_joints) {
@@ -503,7 +512,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     for (std::size_t o = 0; o < objects.size(); ++o) {
       if (object_allowed(data->part_body, objects[o].name)) continue;
       data->part_pairs.push_back({data->part_body, robot_bodies + static_cast<int>(o),
-                                  data->bodies[static_cast<std::size_t>(data->part_body)].reach});
+                                  data->bodies[static_cast<std::size_t>(data->part_body)].reach, options.clearance});
     }
   }
   // Robot against the environment.
@@ -511,7 +520,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     for (std::size_t o = 0; o < objects.size(); ++o) {
       const int j = robot_bodies + static_cast<int>(o);
       if (object_allowed(i, objects[o].name)) continue;
-      data->pairs.push_back({i, j, data->bodies[static_cast<std::size_t>(i)].reach});
+      data->pairs.push_back({i, j, data->bodies[static_cast<std::size_t>(i)].reach, options.clearance});
     }
   }
   // Self-collision: not adjacent (at most one movable joint between), not declared,
@@ -575,8 +584,17 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
       }
       std::vector<double> reach(A.reach.size());
       for (std::size_t a = 0; a < reach.size(); ++a) reach[a] = A.reach[a] + B.reach[a];
-      (p >= part_from ? data->part_pairs : data->pairs).push_back({self[p].first, self[p].second, reach});
+      // The carried part keeps the object clearance from the arm as well: it is not the
+      // robot's own geometry, and its size is the cell's estimate.
+      if (p >= part_from) {
+        data->part_pairs.push_back({self[p].first, self[p].second, reach, options.clearance});
+      } else {
+        data->pairs.push_back({self[p].first, self[p].second, reach, options.self_clearance});
+      }
     }
+  }
+  for (std::vector<Pair>* list : {&data->pairs, &data->part_pairs}) {
+    for (Pair& p : *list) p.band = options.near_miss_factor * p.clearance;
   }
   data_ = std::move(data);
 }
@@ -635,11 +653,10 @@ ContactReport CollisionChecker::check_configuration(const Eigen::VectorXd& q, co
   using namespace detail;
   ++data_->configuration_checks;
   update_poses(*scene_, *data_, q);
-  const double c = scene_->clearance;
   for (const Pair* p : active_pairs(*scene_, *data_, holding)) {
-    if (sphere_bound(*scene_, *data_, *p) > c + kContactTolerance) continue;
+    if (sphere_bound(*scene_, *data_, *p) > p->clearance + kContactTolerance) continue;
     const double d = pair_distance(*scene_, *data_, *p, true);
-    if (d <= c + kContactTolerance) return contact(*scene_, *p, d, true);
+    if (d <= p->clearance + kContactTolerance) return contact(*scene_, *p, d, true);
   }
   return ContactReport{};
 }
@@ -656,7 +673,7 @@ ContactReport CollisionChecker::proximity(const Eigen::VectorXd& q, const Holdin
   for (const auto& [lb, i] : order) {
     if (lb >= best.distance) break;
     const double d = pair_distance(*scene_, *data_, *pairs[i], true);
-    if (d < best.distance) best = contact(*scene_, *pairs[i], d, d <= scene_->clearance + kContactTolerance);
+    if (d < best.distance) best = contact(*scene_, *pairs[i], d, d <= pairs[i]->clearance + kContactTolerance);
   }
   return best;
 }
@@ -666,22 +683,21 @@ std::vector<std::string> CollisionChecker::part_contacts(const Eigen::VectorXd& 
   std::vector<std::string> out;
   if (scene_->part_body < 0) return out;
   update_poses(*scene_, *data_, q);
-  const double c = scene_->clearance;
   for (const Pair& p : scene_->part_pairs) {
     const Body& other = scene_->bodies[static_cast<std::size_t>(p.b)];
     if (other.link >= 0) continue;  // an arm link is never the part's support
-    if (sphere_bound(*scene_, *data_, p) > c + kContactTolerance) continue;
-    if (pair_distance(*scene_, *data_, p, true) <= c + kContactTolerance) out.push_back(other.name);
+    if (sphere_bound(*scene_, *data_, p) > p.clearance + kContactTolerance) continue;
+    if (pair_distance(*scene_, *data_, p, true) <= p.clearance + kContactTolerance) out.push_back(other.name);
   }
   return out;
 }
 
 MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(double)>& q_of_s,
-                                          const Eigen::VectorXd& speed_bound, const Holding& holding) {
+                                          const Eigen::VectorXd& speed_bound, const Holding& holding,
+                                          double approach_resolution) {
   using namespace detail;
   MotionReport report;
   const long long queries0 = data_->distance_queries;
-  const double c = scene_->clearance;
   // The start is a configuration check (containment included).
   const ContactReport start = check_configuration(q_of_s(0.0), holding);
   if (start.collision) {
@@ -697,13 +713,24 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
   const std::vector<const Pair*> pairs = active_pairs(*scene_, *data_, holding);  // a copy: the end check reuses the scratch
   const std::size_t P = pairs.size();
   std::vector<double> horizon(P, HUGE_VAL);
+  std::vector<Approach> nearest(P);
+  const auto finish = [&] {
+    report.queries = static_cast<int>(data_->distance_queries - queries0);
+    for (Approach& a : nearest) {
+      if (std::isfinite(a.contact.distance)) report.approaches.push_back(std::move(a));
+    }
+    return report;
+  };
   auto measure = [&](std::size_t i, double s) -> bool {
     const Pair& p = *pairs[i];
+    const double c = p.clearance;
     const double lb = sphere_bound(*scene_, *data_, p);
     double d = lb;
+    const bool close = approach_resolution > 0 && lb < p.band;  // its approach is recorded
     // The capsule bound alone is enough while it allows a step over the rest of the path.
-    if (lb - c <= kContactTolerance || s + safe_step(*scene_, *data_, p, speed_bound, lb - c) < 1.0) {
+    if (close || lb - c <= kContactTolerance || s + safe_step(*scene_, *data_, p, speed_bound, lb - c) < 1.0) {
       d = pair_distance(*scene_, *data_, p, false);
+      if (d < nearest[i].contact.distance) nearest[i] = {contact(*scene_, p, d, false), s};
       if (d < report.contact.distance) {
         report.contact = contact(*scene_, p, d, false);
         report.s_closest = s;
@@ -715,14 +742,16 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
         return false;
       }
     }
-    horizon[i] = s + safe_step(*scene_, *data_, p, speed_bound, d - c);
+    // A recorded pair moves at most approach_resolution between its measurements, so
+    // its closest approach is at most that closer than the closest measured.
+    const double gap = close ? std::min(d - c, approach_resolution) : d - c;
+    horizon[i] = s + safe_step(*scene_, *data_, p, speed_bound, gap);
     return true;
   };
   update_poses(*scene_, *data_, q_of_s(0.0));
   for (std::size_t i = 0; i < P; ++i) {
     if (!measure(i, 0.0)) {
-      report.queries = static_cast<int>(data_->distance_queries - queries0);
-      return report;
+      return finish();
     }
   }
   bool proven = false;
@@ -740,8 +769,7 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
     for (std::size_t i = 0; i < P; ++i) {
       if (horizon[i] <= s) {
         if (!measure(i, s)) {
-          report.queries = static_cast<int>(data_->distance_queries - queries0);
-          return report;
+          return finish();
         }
       }
     }
@@ -752,18 +780,24 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
     report.feasible = false;
     report.undecided = true;
     report.s_blocked = s_reached;
-    report.queries = static_cast<int>(data_->distance_queries - queries0);
-    return report;
+    return finish();
   }
   // The end point itself (horizons reach 1 without measuring at 1).
+  if (approach_resolution > 0) {
+    update_poses(*scene_, *data_, q_of_s(1.0));
+    for (std::size_t i = 0; i < P; ++i) {
+      if (sphere_bound(*scene_, *data_, *pairs[i]) >= pairs[i]->band) continue;
+      const double d = pair_distance(*scene_, *data_, *pairs[i], false);
+      if (d < nearest[i].contact.distance) nearest[i] = {contact(*scene_, *pairs[i], d, false), 1.0};
+    }
+  }
   const ContactReport end = check_configuration(q_of_s(1.0), holding);
   if (end.collision) {
     report.feasible = false;
     report.s_blocked = 1.0;
     report.contact = end;
   }
-  report.queries = static_cast<int>(data_->distance_queries - queries0);
-  return report;
+  return finish();
 }
 
 }  // namespace cellplan

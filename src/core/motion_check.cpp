@@ -10,6 +10,28 @@
 
 namespace cellplan {
 
+void merge_approaches(std::vector<ClosestApproach>& into, const std::vector<ClosestApproach>& more) {
+  for (const ClosestApproach& m : more) {
+    const auto same = std::find_if(into.begin(), into.end(), [&](const ClosestApproach& a) {
+      return (a.contact.body_a == m.contact.body_a && a.contact.body_b == m.contact.body_b) ||
+             (a.contact.body_a == m.contact.body_b && a.contact.body_b == m.contact.body_a);
+    });
+    if (same == into.end()) {
+      into.push_back(m);
+    } else if (m.contact.distance < same->contact.distance) {
+      *same = m;
+    }
+  }
+  // Least margin first; ties by name and time, so the order is the same on every run.
+  std::sort(into.begin(), into.end(), [](const ClosestApproach& a, const ClosestApproach& b) {
+    const double ma = a.contact.distance - a.contact.clearance, mb = b.contact.distance - b.contact.clearance;
+    if (ma != mb) return ma < mb;
+    if (a.contact.body_a != b.contact.body_a) return a.contact.body_a < b.contact.body_a;
+    if (a.contact.body_b != b.contact.body_b) return a.contact.body_b < b.contact.body_b;
+    return a.time < b.time;
+  });
+}
+
 std::string describe_contact(const ContactReport& c) {
   std::ostringstream o;
   o.precision(4);
@@ -29,7 +51,7 @@ struct Stretch {
 }  // namespace
 
 MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<SupportPointResult>& points,
-                                         const TimingResult& timing, FeasibilityChecker* checker) {
+                                         const TimingResult& timing, FeasibilityChecker* checker, double approach_resolution) {
   MotionCheckResult out;
   const int n = cell.group.dof();
   const std::size_t count = timing.knot_of_support_point.size();
@@ -83,12 +105,16 @@ MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<Sup
     }
     if (!checker) continue;
     const MotionReport r =
-        checker->check_path(st.q_of_s, st.speed, motion_holding(*checker, points[k].point, st.q_of_s(0.0), points[k + 1].point, st.q_of_s(1.0)));
+        checker->check_path(st.q_of_s, st.speed, motion_holding(*checker, points[k].point, st.q_of_s(0.0), points[k + 1].point, st.q_of_s(1.0)),
+                            approach_resolution);
     ++out.collision_checks;
     if (r.contact.distance < out.closest.distance) {
       out.closest = r.contact;
       out.closest_time = st.time_of_s(r.s_closest);
     }
+    std::vector<ClosestApproach> here;
+    for (const Approach& a : r.approaches) here.push_back({a.contact, st.time_of_s(a.s)});
+    merge_approaches(out.approaches, here);
     if (!r.feasible) {
       out.failed_stretch = static_cast<int>(k);
       out.why = r.undecided ? "not proven free of collisions: the continuous check reached its iteration cap"

@@ -89,12 +89,13 @@ void trajectory_dynamics(const Cell& cell, const TimingResult& timing, Trajector
   }
 }
 
-void minimum_clearance(const Cell& cell, const Plan& plan, const MotionCheckResult& check, FeasibilityChecker& checker,
+void minimum_clearance(const Plan& plan, const MotionCheckResult& check, FeasibilityChecker& checker,
                        CollisionSummary& collision) {
   // The closest approach the continuous check measured (it measures densely where bodies
   // are close), and the exact distances at the knots.
   collision.min_clearance = check.closest;
   collision.min_clearance_time = check.closest_time;
+  std::vector<ClosestApproach> approaches = check.approaches;
   for (std::size_t k = 0; k < plan.timing->knot_of_support_point.size(); ++k) {
     const ContactReport c = checker.proximity(
         Eigen::Map<const Eigen::VectorXd>(plan.graph.config(static_cast<int>(k), plan.path.sequence[k]), plan.graph.dof),
@@ -103,8 +104,12 @@ void minimum_clearance(const Cell& cell, const Plan& plan, const MotionCheckResu
       collision.min_clearance = c;
       collision.min_clearance_time = plan.timing->knot_of_support_point[k];
     }
+    if (std::isfinite(c.distance)) merge_approaches(approaches, {{c, plan.timing->knot_of_support_point[k]}});
   }
-  collision.min_clearance.collision = collision.min_clearance.distance <= cell.planner.collision.clearance + 1e-5;
+  collision.min_clearance.collision = collision.min_clearance.distance <= collision.min_clearance.clearance + 1e-5;
+  if (approaches.size() > kReportedApproaches) approaches.resize(kReportedApproaches);
+  for (ClosestApproach& a : approaches) a.contact.collision = a.contact.distance <= a.contact.clearance + 1e-5;
+  collision.closest_approaches = std::move(approaches);
 }
 
 std::vector<std::string> plan_warnings(const Cell& cell, const Plan& plan) {

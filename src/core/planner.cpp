@@ -105,6 +105,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   const bool deviation_insertion = deviation_insertion_enabled(cell);
   plan.collision.checked = checker != nullptr;
   plan.collision.clearance = opt.collision.clearance;
+  plan.collision.self_clearance = opt.collision.self_clearance;
 
   // ELMO and node feasibility.
   clock.time("elmo", [&] {
@@ -234,7 +235,12 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   plan.warnings = plan_warnings(cell, plan);
   clock.report(plan.timings, {"dynamics"});
   if (checker) {
-    clock.time("clearance", [&] { minimum_clearance(cell, plan, motion, *checker, plan.collision); });
+    clock.time("clearance", [&] {
+      // The final plan's closest approaches, each to within kApproachResolution: the
+      // delivered motion checked once more, measuring its close pairs densely.
+      if (opt.report_approaches) motion = check_delivered_motion(cell, plan.points, *plan.timing, checker, kApproachResolution);
+      minimum_clearance(plan, motion, *checker, plan.collision);
+    });
     clock.report(plan.timings, {"clearance"});
   }
   // The invariant of a delivered plan: finite numbers, every claimed limit met.

@@ -922,8 +922,13 @@ class CellReader {
 
   void read_collision(const YAML::Node& node, Cell& cell) const {
     const std::string f = "planner.collision";
-    check_keys(node, f, {"enabled", "self_collision", "allowed", "lazy_edges", "skip_never_touching"});
+    check_keys(node, f, {"enabled", "self_collision", "self_clearance", "near_miss_factor", "allowed", "lazy_edges",
+                         "skip_never_touching"});
     PlannerOptions& p = cell.planner;
+    if (node["self_clearance"]) p.collision.self_clearance = bounded(node["self_clearance"], join(f, "self_clearance"), 0.0, 1.0);
+    if (node["near_miss_factor"]) {
+      p.collision.near_miss_factor = bounded(node["near_miss_factor"], join(f, "near_miss_factor"), 1.0, 100.0);
+    }
     if (node["enabled"]) p.collision_checking = boolean(node["enabled"], join(f, "enabled"));
     if (node["self_collision"]) p.collision.self_collision = boolean(node["self_collision"], join(f, "self_collision"));
     if (node["lazy_edges"]) p.lazy_edges = boolean(node["lazy_edges"], join(f, "lazy_edges"));

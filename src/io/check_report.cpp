@@ -80,6 +80,36 @@ void torque_coverage(const Cell& cell, CheckVerdict& v) {
   }
 }
 
+/// What the clearance a pair keeps is called: the object one or the self one.
+std::string clearance_name(const ContactReport& c, const Cell& cell) {
+  const auto link = [&](const std::string& name) {
+    if (name == cell.part_name) return false;
+    for (const Link& l : cell.robot.links) {
+      if (l.name == name) return true;
+    }
+    return false;
+  };
+  return link(c.body_a) && link(c.body_b) ? "planner.collision.self_clearance" : "planner.clearance";
+}
+
+/// A pair within its clearance is a reason; one within near_miss_factor times it a
+/// warning, with the distance, the time and the clearance it was held to.
+void near_misses(const Cell& cell, const Plan& plan, CheckVerdict& v) {
+  const double factor = cell.planner.collision.near_miss_factor;
+  for (const ClosestApproach& a : plan.collision.closest_approaches) {
+    const ContactReport& c = a.contact;
+    const std::string what = c.body_a + " and " + c.body_b + " come within " + fixed(c.distance * 1e3, 1) + " mm at t = " +
+                             fixed(a.time, 3) + " s";
+    if (c.collision) {
+      v.reasons.push_back("the planned motion: " + what + ", closer than their clearance of " + fixed(c.clearance * 1e3, 1) +
+                          " mm (" + clearance_name(c, cell) + ")");
+    } else if (c.clearance > 0 && c.distance < factor * c.clearance) {
+      v.warnings.push_back("near miss: " + what + ", less than " + fixed(factor, 1) + " x their clearance of " +
+                           fixed(c.clearance * 1e3, 1) + " mm (" + clearance_name(c, cell) + ")");
+    }
+  }
+}
+
 }  // namespace
 
 CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
@@ -123,12 +153,7 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
                             fixed(*cell.rated_payload, 2) + " kg (robot.rated_payload)");
       }
     }
-    if (plan.collision.checked && plan.collision.min_clearance.collision) {
-      const ContactReport& c = plan.collision.min_clearance;
-      v.reasons.push_back("the planned motion brings " + c.body_a + " and " + c.body_b + " within " +
-                          fixed(c.distance * 1e3, 1) + " mm of each other, closer than the cell's clearance of " +
-                          fixed(cell.planner.collision.clearance * 1e3, 1) + " mm");
-    }
+    if (plan.collision.checked) near_misses(cell, plan, v);
   } else if (v.reasons.empty()) {
     v.reasons.push_back("not planned");
   }
@@ -197,12 +222,25 @@ std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& 
     out << "\ncycle time " << plan.timing->trajectory.duration() << " s";
     if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
       out << ", minimum clearance " << fixed(plan.collision.min_clearance.distance * 1e3, 1) << " mm between "
-          << plan.collision.min_clearance.body_a << " and " << plan.collision.min_clearance.body_b << " (the cell's clearance "
-          << fixed(cell.planner.collision.clearance * 1e3, 1) << " mm)";
+          << plan.collision.min_clearance.body_a << " and " << plan.collision.min_clearance.body_b;
     } else if (!plan.collision.checked) {
       out << ", collisions not checked";
     }
     out << ", " << plan.insertions << " support point(s) inserted\n";
+    if (plan.collision.checked) {
+      out << "clearance kept: " << fixed(cell.planner.collision.clearance * 1e3, 1)
+          << " mm from objects and the carried part (planner.clearance), "
+          << fixed(cell.planner.collision.self_clearance * 1e3, 1)
+          << " mm between links (planner.collision.self_clearance)\n";
+      if (!plan.collision.closest_approaches.empty()) {
+        out << "\nclosest approaches                          distance [mm]  clearance [mm]   t [s]\n";
+        for (const ClosestApproach& a : plan.collision.closest_approaches) {
+          out << std::left << std::setw(44) << (a.contact.body_a + " / " + a.contact.body_b) << std::right << std::setw(13)
+              << fixed(a.contact.distance * 1e3, 1) << std::setw(16) << fixed(a.contact.clearance * 1e3, 1) << std::setw(8)
+              << fixed(a.time, 3) << "\n";
+        }
+      }
+    }
   }
   out << "\nverdict: " << verdict_text(verdict) << "\n";
   for (const std::string& r : verdict.reasons) out << "  - " << r << "\n";
@@ -249,6 +287,11 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
   j["min_clearance"] = plan.collision.checked ? closest_approach_to_json(plan.collision.min_clearance, plan.collision.min_clearance_time)
                                               : Json();
   j["clearance_margin"] = cell.planner.collision.clearance;
+  j["self_clearance"] = cell.planner.collision.self_clearance;
+  j["near_miss_factor"] = cell.planner.collision.near_miss_factor;
+  Json approaches = Json::array();
+  for (const ClosestApproach& a : plan.collision.closest_approaches) approaches.push_back(closest_approach_to_json(a.contact, a.time));
+  j["closest_approaches"] = approaches;
   j["insertions"] = plan.insertions;
   return j;
 }

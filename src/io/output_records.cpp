@@ -9,6 +9,7 @@ void to_json(Json& j, const ContactReport& contact) {
   j["body_a"] = contact.body_a;
   j["body_b"] = contact.body_b;
   j["distance"] = contact.distance;
+  j["clearance"] = contact.clearance;
 }
 
 void to_json(Json& j, const TimedEvent& event) {

@@ -282,6 +282,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
   col["checked"] = cs.checked;
   if (cs.checked) {
     col["clearance"] = cs.clearance;
+    col["self_clearance"] = cs.self_clearance;
     col["lazy_edges"] = cell.planner.lazy_edges;
     col["node_checks"] = static_cast<long long>(cs.node_checks);
     col["edge_checks"] = static_cast<long long>(cs.edge_checks);
@@ -302,6 +303,9 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     }
     col["infeasible_edges"] = edges;
     col["min_clearance"] = closest_approach_to_json(cs.min_clearance, cs.min_clearance_time);
+    Json approaches = Json::array();
+    for (const ClosestApproach& a : cs.closest_approaches) approaches.push_back(closest_approach_to_json(a.contact, a.time));
+    col["closest_approaches"] = approaches;
   }
   j["collision"] = col;
   if (!plan.stretches.empty()) {

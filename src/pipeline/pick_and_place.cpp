@@ -56,6 +56,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     sub.support_points = {given[k], given[k + 1]};
     sub.start = current;
     sub.planner.selection = Selection::kProxy;  // only feasibility matters here: time one sequence
+    sub.planner.report_approaches = false;
     // A straight curve that needs many inserted points to get past an obstacle is not
     // the curve to follow: after a few, OMPL proposes one.
     sub.planner.max_insertions = std::min(sub.planner.max_insertions, 4);
@@ -208,6 +209,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
       // One timed sequence per proposal (ranks as the k-best do here, measured).
       stretch.planner.selection = Selection::kProxy;
       stretch.planner.threads = 1;  // the proposals are the parallel work
+      stretch.planner.report_approaches = false;
       const Plan timed = plan_cell(stretch, &mine);
       return timed.status == PlanStatus::kSuccess && timed.timing ? timed.timing->duration
                                                                   : std::numeric_limits<double>::quiet_NaN();

@@ -189,7 +189,9 @@ std::string sweep_html(const SweepSpec& spec, const std::vector<SweepRow>& rows,
     << "), " << deployable << " deployable.</p>";
   if (best) {
     const SweepRow& b = rows[*best];
-    h << "<p><b>Fastest deployable layout</b>: variant " << b.variant << ", cycle time " << fixed(b.cycle_time, 4) << " s (";
+    h << "<p><b>Fastest deployable layout</b>: variant " << b.variant << ", cycle time " << fixed(b.cycle_time, 4)
+      << " s, minimum clearance " << fixed(b.min_clearance * 1e3, 1) << " mm (" << escape(b.clearance_between)
+      << "; the cell keeps " << fixed(b.required_clearance * 1e3, 1) << " mm from objects) (";
     for (std::size_t d = 0; d < spec.parameters.size(); ++d) h << (d ? ", " : "") << escape(spec.parameters[d].name) << " = " << format_number(b.values[d]);
     h << "); cell file <a href='best.yaml'>best.yaml</a>";
     if (!report_link.empty()) h << ", <a href='" << escape(report_link) << "'>its full report</a>";

@@ -89,6 +89,9 @@ SweepRow evaluate_variant(const SweepSpec& spec, std::size_t variant, const std:
     row.min_clearance = plan.collision.min_clearance.distance;
     row.clearance_between = plan.collision.min_clearance.body_a + "/" + plan.collision.min_clearance.body_b;
   }
+  row.clearance_met = row.planned;
+  for (const ClosestApproach& a : plan.collision.closest_approaches) row.clearance_met = row.clearance_met && !a.contact.collision;
+  row.required_clearance = cell.planner.collision.clearance;
   for (const JointMargin& m : verdict.joints) {
     auto worst = [](double& acc, double x) {
       if (std::isfinite(x)) acc = std::isfinite(acc) ? std::max(acc, x) : x;
@@ -114,6 +117,8 @@ std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row) {
   j["deployable"] = row.deployable;
   j["cycle_time"] = number_or_null(row.cycle_time);
   j["min_clearance"] = number_or_null(row.min_clearance);
+  j["required_clearance"] = number_or_null(row.required_clearance);
+  j["clearance_met"] = row.clearance_met;
   j["clearance_between"] = row.clearance_between;
   j["peak_torque_ratio"] = number_or_null(row.peak_torque_ratio);
   j["peak_velocity_ratio"] = number_or_null(row.peak_velocity_ratio);
@@ -139,6 +144,7 @@ SweepRow row_from_json_line(const SweepSpec& spec, const std::string& line, cons
   };
   in_range(row.cycle_time, "cycle_time", 0, 1e6);
   in_range(row.min_clearance, "min_clearance", 0, 1e3);
+  in_range(row.required_clearance, "required_clearance", 0, 1);
   in_range(row.peak_torque_ratio, "peak_torque_ratio", 0, 1e9);
   in_range(row.peak_velocity_ratio, "peak_velocity_ratio", 0, 1e9);
   in_range(row.joint_margin, "joint_margin", -1e3, 1e3);
@@ -163,6 +169,8 @@ SweepRow parse_row(const SweepSpec& spec, const std::string& line, const std::st
     row.deployable = j.at("deployable").get<bool>();
     row.cycle_time = number_from(j, "cycle_time");
     row.min_clearance = number_from(j, "min_clearance");
+    row.required_clearance = number_from(j, "required_clearance");
+    row.clearance_met = j.at("clearance_met").get<bool>();
     row.clearance_between = j.at("clearance_between").get<std::string>();
     row.peak_torque_ratio = number_from(j, "peak_torque_ratio");
     row.peak_velocity_ratio = number_from(j, "peak_velocity_ratio");
@@ -180,12 +188,13 @@ SweepRow parse_row(const SweepSpec& spec, const std::string& line, const std::st
 std::string results_csv(const SweepSpec& spec, const std::vector<SweepRow>& rows) {
   std::string out;
   for (const SweepParameter& p : spec.parameters) out += p.name + ",";
-  out += "variant,deployable,cycle_time,min_clearance,clearance_between,peak_torque_ratio,peak_velocity_ratio,"
-         "joint_margin,inserted_points,reason,plan_ms\n";
+  out += "variant,deployable,cycle_time,min_clearance,required_clearance,clearance_met,clearance_between,peak_torque_ratio,"
+         "peak_velocity_ratio,joint_margin,inserted_points,reason,plan_ms\n";
   for (const SweepRow& r : rows) {
     for (double v : r.values) out += format_number(v) + ",";
     out += std::to_string(r.variant) + "," + (r.deployable ? "true" : "false") + "," + csv_number(r.cycle_time) + "," +
-           csv_number(r.min_clearance) + "," + csv_field(r.clearance_between) + "," + csv_number(r.peak_torque_ratio) + "," +
+           csv_number(r.min_clearance) + "," + csv_number(r.required_clearance) + "," + (r.clearance_met ? "true" : "false") +
+           "," + csv_field(r.clearance_between) + "," + csv_number(r.peak_torque_ratio) + "," +
            csv_number(r.peak_velocity_ratio) + "," + csv_number(r.joint_margin) + "," + std::to_string(r.inserted_points) + "," +
            csv_field(r.reason) + "," + format_number(std::round(r.plan_ms * 1000) / 1000) + "\n";
   }
@@ -195,7 +204,7 @@ std::string results_csv(const SweepSpec& spec, const std::vector<SweepRow>& rows
 std::optional<std::size_t> best_row(const std::vector<SweepRow>& rows) {
   std::optional<std::size_t> best;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (!rows[i].deployable || !std::isfinite(rows[i].cycle_time)) continue;
+    if (!rows[i].deployable || !rows[i].clearance_met || !std::isfinite(rows[i].cycle_time)) continue;
     if (!best || rows[i].cycle_time < rows[*best].cycle_time ||
         (rows[i].cycle_time == rows[*best].cycle_time && rows[i].variant < rows[*best].variant)) {
       best = i;
