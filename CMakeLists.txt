@@ -132,6 +132,7 @@ add_library(cellplan_io
   src/io/resource_limits.cpp
   src/io/mesh_loader.cpp
   src/io/check_report.cpp
+  src/io/fingerprint.cpp
   src/io/bench_report.cpp
   src/io/report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/report_page.cpp
@@ -145,6 +146,7 @@ target_include_directories(cellplan_io PUBLIC
 target_include_directories(cellplan_io PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(cellplan_io PUBLIC cellplan_core nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp)
+target_compile_definitions(cellplan_io PRIVATE CELLPLAN_VERSION="${PROJECT_VERSION}")
 cellplan_warnings(cellplan_io)
 cellplan_fuzz_coverage(cellplan_io)
 

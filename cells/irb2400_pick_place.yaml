@@ -7,6 +7,9 @@ cellplan: 1
 name: irb2400-pick-place
 robot:
   urdf: robots/abb_irb2400.urdf
+  # The URDF's efforts and the cell's acceleration limits are estimates (its header says
+  # how they were made): check says the torques are not verified against the drives.
+  limit_sources: {torque: estimate, acceleration: estimate}
   ik: {solver: opw}
   # The URDF's joint values are the IRC5's axis values (a serial model; a URDF that keeps
   # the parallel linkage's angle would set j23_coupled: true), in degrees on the controller.

@@ -9,6 +9,9 @@ cellplan: 1
 name: kr6-pick-place
 robot:
   urdf: robots/kuka_kr6_r700_sixx.urdf
+  # The URDF's efforts and the cell's acceleration limits are estimates (its header says
+  # how they were made): check says the torques are not verified against the drives.
+  limit_sources: {torque: estimate, acceleration: estimate}
   tool_link: tool0
   # OPW parameters of the KR 6 R700 sixx (checked against the URDF when the cell loads).
   ik: {solver: opw, a1: 0.025, a2: -0.035, b: 0.0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080,

@@ -8,6 +8,7 @@ cellplan: 1
 name: pick-around-obstacle
 robot:
   urdf: robots/paper_arm.urdf
+  limit_sources: {acceleration: estimate}   # the paper gives none (planner.acceleration_limits)
   tool_link: tip
 objects:
   - name: tray

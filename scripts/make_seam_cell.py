@@ -52,6 +52,9 @@ cellplan: 1
 name: kr6-seam-{N}
 robot:
   urdf: robots/kuka_kr6_r700_sixx.urdf
+  # The URDF's efforts and the cell's acceleration limits are estimates (its header says
+  # how they were made): check says the torques are not verified against the drives.
+  limit_sources: {{torque: estimate, acceleration: estimate}}
   tool_link: tool0
   ik: {{solver: opw, a1: 0.025, a2: -0.035, b: 0.0, c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080,
        offsets: [0, -1.5707963267948966, 0, 0, 0, 0], signs: [-1, 1, 1, -1, 1, -1]}}

@@ -493,6 +493,34 @@ TEST(Verdicts, TheTorqueRatioIsAgainstTheLimitsInForce) {
   std::filesystem::remove_all(ws);
 }
 
+TEST(Verdicts, EstimatedLimitsAreSaidWhereverTheLimitsAre) {
+  const std::string ws = testing::make_temp_dir();
+  const RosPackage pkg = make_ros_package(ws + "/src", true, true);
+  const Cell cell = load_text("estimates.yaml", package_cell(pkg.urdf, "  limit_sources: {torque: estimate, acceleration: "
+                                                                       "estimate, velocity: data sheet}\n"));
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const Json json = testing::parse_json(dump_json(plan_to_json(cell, plan)), "plan.json");
+  EXPECT_EQ(json["limit_sources"]["torque"], "estimate");
+  EXPECT_EQ(json["limit_sources"]["acceleration"], "estimate");
+  EXPECT_EQ(json["limit_sources"]["velocity"], "data sheet");
+  EXPECT_EQ(json["limit_sources"]["position"], "urdf");  // not declared: where it comes from
+  EXPECT_TRUE(json["limit_sources"]["jerk"].is_null());  // no such limit, whatever is declared
+  const CheckVerdict v = check_verdict(cell, plan);
+  ASSERT_TRUE(v.deployable) << check_table(cell, plan, v);
+  EXPECT_EQ(verdict_text(v), "DEPLOYABLE (torques not verified: the torque limits are estimates (robot.limit_sources.torque), "
+                             "not the drives' data)");
+  const std::string warning = "the acceleration limits are estimates (robot.limit_sources.acceleration): the cycle time "
+                              "holds as far as the robot meets them";
+  EXPECT_NE(std::find(v.warnings.begin(), v.warnings.end(), warning), v.warnings.end()) << check_table(cell, plan, v);
+  EXPECT_NE(std::find(json["warnings"].begin(), json["warnings"].end(), Json(warning)), json["warnings"].end());
+  // Only the two words, only the five kinds.
+  expect_input_error(package_cell(pkg.urdf, "  limit_sources: {torque: datasheet}\n"), "robot.limit_sources.torque",
+                     "must be \"data sheet\" or \"estimate\"");
+  expect_input_error(package_cell(pkg.urdf, "  limit_sources: {effort: estimate}\n"), "robot.limit_sources.effort", "unknown key");
+  std::filesystem::remove_all(ws);
+}
+
 TEST(RosPackages, AnUnknownEffortTurnsOffThatLimitOnly) {
   const std::string ws = testing::make_temp_dir();
   const RosPackage pkg = make_ros_package(ws + "/src", true, false);

@@ -47,6 +47,17 @@ CliRun plan(const std::string& cell, const std::string& out, const std::string& 
   return r;
 }
 
+/// A shipped cell's text with its robot and mesh paths made absolute, to be written anywhere.
+std::string shipped_cell(const std::string& name) {
+  std::string text = read_file(testing::source_path("cells/" + name + ".yaml"));
+  for (const std::string rel : {"robots/", "../meshes/"}) {
+    for (auto pos = text.find(": " + rel); pos != std::string::npos; pos = text.find(": " + rel, pos + 1)) {
+      text.replace(pos + 2, rel.size(), testing::source_path("cells/" + rel));
+    }
+  }
+  return text;
+}
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = testing::make_temp_dir(); }
@@ -128,7 +139,7 @@ TEST_F(Cli, PlansThePaperCell) {
   // Exactly the run's files and its manifest; no temporary file or folder is left behind.
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(out)) files.insert(e.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{".cellplan-output", "plan.json", "trajectory.csv", "trajectory.json", "report.html", "report_data.js",
+  EXPECT_EQ(files, (std::set<std::string>{".cellplan-output", "plan.json", "check.json", "trajectory.csv", "trajectory.json", "report.html", "report_data.js",
                                           "three.min.js", "OrbitControls.js"}));
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path())) {
     EXPECT_EQ(e.path().filename().string().find(".cellplan-tmp-"), std::string::npos) << e.path();
@@ -325,6 +336,96 @@ TEST_F(Cli, CheckGivesTheVerdict) {
   EXPECT_NE(out.find("drive q2 exceeds its effort limit"), std::string::npos) << out;
   // Bad input stays exit 2.
   EXPECT_EQ(testing::run_command(bin + " check /nonexistent.yaml", &out), 2);
+}
+
+TEST_F(Cli, CheckStatesItsClearancesListsTheClosestApproachesAndWarnsOfNearMisses) {
+  std::string out;
+  const std::string bin = CELLPLAN_BINARY;
+  const std::string cell = testing::source_path("cells/pick_around_obstacle.yaml");
+  ASSERT_EQ(testing::run_command(bin + " check " + cell, &out), 0) << out;
+  EXPECT_NE(out.find("clearance kept: 10.0 mm from objects and the carried part (planner.clearance), 0.0 mm between links "
+                     "(planner.collision.self_clearance)\n"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("closest approaches                          distance [mm]  clearance [mm]   t [s]\n"
+                     "forearm / obstacle                                   10.8            10.0   1.4"),
+            std::string::npos)
+      << out;
+  const std::regex near_miss("WARNING: near miss: forearm and obstacle come within 10\\.8 mm at t = 1\\.4\\d\\d s, less than "
+                              "2\\.0 x their clearance of 10\\.0 mm \\(planner\\.clearance\\)\n");
+  EXPECT_TRUE(std::regex_search(out, near_miss)) << out;
+  ASSERT_EQ(testing::run_command(bin + " check --json " + cell, &out), 0) << out;
+  const Json j = testing::parse_json(out, "check --json");
+  EXPECT_EQ(j["clearance_margin"], 0.01);
+  EXPECT_EQ(j["self_clearance"], 0.0);
+  ASSERT_EQ(j["closest_approaches"].size(), 5u);
+  double previous_margin = -1;
+  for (const Json& a : j["closest_approaches"]) {
+    const double margin = a["distance"].get<double>() - a["clearance"].get<double>();
+    EXPECT_GE(margin, 0.0) << a.dump();
+    EXPECT_GE(margin, previous_margin) << "least margin first";
+    previous_margin = margin;
+  }
+  // plan.json carries the same warning in its one list.
+  ASSERT_EQ(plan(cell, dir_ + "/p", "--quiet").status, 0);
+  const Json p = testing::read_json(dir_ + "/p/plan.json");
+  EXPECT_EQ(p["collision"]["closest_approaches"], j["closest_approaches"]);
+  bool warned = false;
+  for (const Json& w : p["warnings"]) warned |= w.get<std::string>().rfind("near miss: forearm and obstacle", 0) == 0;
+  EXPECT_TRUE(warned) << p["warnings"].dump();
+  // Less than the default is said explicitly: 1 mm gives the obstacle's near pass no warning.
+  const std::string text = shipped_cell("pick_around_obstacle");
+  const std::string tight = write("tight.yaml", replace(text, "planner:\n", "planner:\n  clearance: 0.001\n"));
+  testing::run_command(bin + " check " + tight, &out);
+  EXPECT_NE(out.find("clearance kept: 1.0 mm from objects"), std::string::npos) << out;
+  // planner.collision.self_clearance and near_miss_factor are range-checked like every number.
+  const std::string bad = write("bad.yaml", replace(text, "planner:\n", "planner:\n  collision: {self_clearance: -0.01}\n"));
+  EXPECT_EQ(testing::run_command(bin + " check " + bad, &out), 2) << out;
+  EXPECT_NE(out.find("planner.collision.self_clearance: must be between 0 and 1"), std::string::npos) << out;
+  const std::string band = write("band.yaml", replace(text, "planner:\n", "planner:\n  collision: {near_miss_factor: 0.5}\n"));
+  EXPECT_EQ(testing::run_command(bin + " check " + band, &out), 2) << out;
+  EXPECT_NE(out.find("planner.collision.near_miss_factor: must be between 1 and 100"), std::string::npos) << out;
+}
+
+TEST_F(Cli, CheckOfAPlanFolderGivesItsVerdictWithoutPlanningAgain) {
+  std::string fresh, from_plan, out;
+  const std::string bin = CELLPLAN_BINARY;
+  const std::string cell = write("cell.yaml", shipped_cell("pick_around_obstacle"));
+  ASSERT_EQ(plan(cell, dir_ + "/p", "--quiet").status, 0);
+  ASSERT_EQ(testing::run_command(bin + " check " + cell, &fresh), 0) << fresh;
+  ASSERT_EQ(testing::run_command(bin + " check " + cell + " --plan " + dir_ + "/p", &from_plan), 0) << from_plan;
+  // The same table, and the line that says it was not planned again.
+  EXPECT_EQ(from_plan, fresh + "(the verdict of the plan in " + dir_ + "/p, written when it was planned; not re-planned)\n");
+  ASSERT_EQ(testing::run_command(bin + " check --json " + cell, &fresh), 0);
+  ASSERT_EQ(testing::run_command(bin + " check --json " + cell + " --plan " + dir_ + "/p", &from_plan), 0);
+  Json a = testing::parse_json(fresh, "check --json"), b = testing::parse_json(from_plan, "check --json --plan");
+  EXPECT_EQ(b["from_plan"], dir_ + "/p");
+  EXPECT_EQ(b["cellplan_version"].get<std::string>().empty(), false);
+  for (const char* k : {"from_plan", "cell_fingerprint", "cellplan_version"}) b.erase(k);
+  EXPECT_EQ(a, b);
+  // A not deployable plan folder: exit 1 from its document too.
+  const std::string far = write("far.yaml", replace(paper_cell_text(), "{r: 0.28,  zeta: 0.40", "{r: 0.90,  zeta: 0.40"));
+  plan(far, dir_ + "/far", "--quiet");
+  EXPECT_EQ(testing::run_command(bin + " check " + far + " --plan " + dir_ + "/far", &out), 1) << out;
+  EXPECT_NE(out.find("verdict: NOT DEPLOYABLE"), std::string::npos) << out;
+  // The cell changed since it was planned: refused, nothing shown as its verdict.
+  std::ofstream(cell, std::ios::app) << "# edited\n";
+  EXPECT_EQ(testing::run_command(bin + " check " + cell + " --plan " + dir_ + "/p", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/p/check.json: cell_fingerprint: the plan in '" + dir_ + "/p' was made from other files than"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("verdict"), std::string::npos) << out;
+  // Another cell's folder, no folder, a seed: exit 2.
+  EXPECT_EQ(testing::run_command(bin + " check " + far + " --plan " + dir_ + "/p", &out), 2) << out;
+  EXPECT_EQ(testing::run_command(bin + " check " + far + " --plan " + dir_ + "/none", &out), 2) << out;
+  EXPECT_NE(out.find("--plan: no check.json in"), std::string::npos) << out;
+  EXPECT_EQ(testing::run_command(bin + " check " + far + " --plan " + dir_ + "/far --seed 4", &out), 2) << out;
+  EXPECT_NE(out.find("--seed: the plan in --plan's folder keeps the seed and metric it was planned with"), std::string::npos)
+      << out;
+  // A tampered document: refused naming the file.
+  std::ofstream(dir_ + "/far/check.json") << "{\"cellplan_check\": 1";
+  EXPECT_EQ(testing::run_command(bin + " check " + far + " --plan " + dir_ + "/far", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/far/check.json: not a check document"), std::string::npos) << out;
 }
 
 TEST_F(Cli, BenchReportsStagesAndCounts) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -217,6 +218,10 @@ struct Cell {
   /// Where the position and velocity limits come from: "urdf", or "cell" when
   /// robot.joint_limits / planner.velocity_limits give them (plan.json limit_sources).
   std::string position_limits_source = "urdf", velocity_limits_source = "urdf";
+  /// robot.limit_sources: what the numbers of a limit are, per kind (position, velocity,
+  /// acceleration, jerk, torque): "data sheet" or "estimate". An estimated torque limit
+  /// leaves the torques not verified; other estimates are warnings.
+  std::map<std::string, std::string> limit_provenance;
   PlannerOptions planner;
 };
 

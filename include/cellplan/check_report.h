@@ -43,10 +43,21 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan);
 /// "DEPLOYABLE", "DEPLOYABLE (torques not verified: ...)" or "NOT DEPLOYABLE".
 std::string verdict_text(const CheckVerdict& verdict);
 
-/// The verdict as a readable table.
-std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& verdict);
-
-/// The same as JSON.
+/// The verdict as JSON: `cellplan check --json`, and check.json in a plan folder (what
+/// `check --plan DIR` shows without planning again).
 Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict);
+
+/// The readable table of a check document (check_to_json's): one renderer for a fresh
+/// check and for a plan folder's check.json.
+std::string check_text(const Json& document);
+
+/// The check document a plan folder holds (DIR/check.json, written by `cellplan plan`),
+/// for `check CELL --plan DIR`: refused (InputError naming the file and field) when it is
+/// missing, not a check document, or planned from other files than the cell's as they
+/// are now (cell_fingerprint). Its `from_plan` names DIR.
+Json read_check_document(const std::string& dir, const Cell& cell);
+
+/// check_text of check_to_json.
+std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& verdict);
 
 }  // namespace cellplan

@@ -1,7 +1,7 @@
 // cellplan command line (CLI11: one subcommand, its own options and --help): a thin layer
 // over the library.
 //   cellplan plan CELL --out DIR [--metric time|energy] [--seed N] [--quiet]
-//   cellplan check CELL [--json] [--metric ...] [--seed N]
+//   cellplan check CELL [--json] [--metric ...] [--seed N] [--plan DIR]
 //   cellplan export PLAN_DIR --format urscript|rapid|krl|csv [--period S] [--program servoj|movej] --out FILE
 //   cellplan sweep SWEEP --out DIR [--jobs N] [--engine local|slurm] [--no-wait] [--shard I/N]
 //   cellplan sweep --merge DIR
@@ -72,6 +72,7 @@ struct Args {
   std::string engine = "local";
   bool no_wait = false;
   std::string shard, merge;
+  std::string plan_dir;  ///< check --plan DIR
 };
 
 long count_value(const std::string& flag, const std::string& v, long lo, long hi, const std::string& what) {
@@ -119,6 +120,7 @@ Args parse_args(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "deployment verdict: reachability, collisions, margins, cycle time");
   cell_arg(check, "the cell file");
   check->add_flag("--json", a.json, "print the verdict as JSON");
+  check->add_option("--plan", a.plan_dir, "the verdict of the plan in DIR (a cellplan plan --out folder) without planning again");
   planning(check);
   quiet(check);
   CLI::App* bench = app.add_subcommand("bench", "the whole plan N times: median/min/max wall and CPU time per stage");
@@ -498,6 +500,18 @@ int main(int argc, char** argv) {
         if (!args.quiet && !args.json) std::cout << "OMPL benchmark log written to " << args.ompl_log << "\n";
       }
       return plans.back().status == cellplan::PlanStatus::kSuccess ? kOk : kNotPlanned;
+    }
+    if (args.command == "check" && !args.plan_dir.empty()) {
+      // The folder's verdict, written when it was planned from these very files.
+      if (args.seed || args.metric) {
+        throw cellplan::InputError("", 0, args.seed ? "--seed" : "--metric",
+                                   "the plan in --plan's folder keeps the seed and metric it was planned with; "
+                                   "check without --plan to plan again with others");
+      }
+      const cellplan::Json doc = cellplan::read_check_document(args.plan_dir, cell);
+      if (args.json) std::cout << cellplan::dump_json(doc);
+      else if (!args.quiet) std::cout << cellplan::check_text(doc);
+      return doc.at("deployable").get<bool>() ? kOk : kNotPlanned;
     }
     const cellplan::Plan plan = cellplan::plan_with_checks(cell);
 

@@ -463,8 +463,20 @@ class CellReader {
 
     // robot
     const YAML::Node robot = require(root, "", "robot");
-    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller", "rated_payload"});
+    check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller", "rated_payload",
+                                "limit_sources"});
     if (robot["rated_payload"]) cell.rated_payload = bounded(robot["rated_payload"], "robot.rated_payload", 0.0, kMaxMass);
+    if (const YAML::Node ls = robot["limit_sources"]) {
+      const std::string f = "robot.limit_sources";
+      if (!ls.IsMap()) fail(ls, f, "expected a map of limit kinds to \"data sheet\" or \"estimate\", got " + describe(ls));
+      check_keys(ls, f, {"position", "velocity", "acceleration", "jerk", "torque"});
+      for (const auto& kv : ls) {
+        const std::string kind = kv.first.as<std::string>(), field = join(f, kind);
+        const std::string v = text(kv.second, field);
+        if (v != "data sheet" && v != "estimate") fail(kv.second, field, "must be \"data sheet\" or \"estimate\", got " + excerpt(v));
+        cell.limit_provenance[kind] = v;
+      }
+    }
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
     PackagePaths packages;
     if (robot["packages"]) {

@@ -1,11 +1,15 @@
 #include "cellplan/check_report.h"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 
+#include "cellplan/error.h"
+#include "cellplan/fingerprint.h"
 #include "cellplan/output_records.h"
+#include "cellplan/resource_limits.h"
 
 namespace cellplan {
 
@@ -23,10 +27,6 @@ bool rotary_coordinate(const Cell& cell, std::size_t a) {
          JointType::kPrismatic;
 }
 
-/// A margin in the joint's own unit: degrees, or millimetres for a prismatic joint.
-std::string margin_text(const Cell& cell, std::size_t a, double margin) {
-  return rotary_coordinate(cell, a) ? fixed(margin * 180 / M_PI, 2) + " deg" : fixed(margin * 1e3, 1) + " mm";
-}
 
 }  // namespace
 
@@ -62,6 +62,17 @@ void torque_coverage(const Cell& cell, CheckVerdict& v) {
   const int n = cell.group.dof();
   const DynamicsOptions& d = cell.planner.dynamics;
   if (!cell.robot.dynamics_known) v.torques_not_verified.push_back("the URDF gives no <inertial> for a moving link");
+  // Limits the cell says are estimates (robot.limit_sources): torques then are not
+  // verified, and the other limits hold the cycle time only as far as the robot meets them.
+  for (const auto& [kind, what] : cell.limit_provenance) {
+    if (what != "estimate") continue;
+    if (kind == "torque") {
+      v.torques_not_verified.push_back("the torque limits are estimates (robot.limit_sources.torque), not the drives' data");
+    } else {
+      v.warnings.push_back("the " + kind + " limits are estimates (robot.limit_sources." + kind +
+                           "): the cycle time holds as far as the robot meets them");
+    }
+  }
   // planner.torque_limits: none still has the peaks checked against the URDF's efforts
   // (check_verdict's torque ratios): verified, only not a limit of the timing.
   if (d.limit_source == TorqueLimitSource::kCell) return;  // the cell's own limits
@@ -161,101 +172,178 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
   return v;
 }
 
-std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
+namespace {
+
+/// The solver ELMO ran with, as check prints it (derived parameters are worth seeing).
+std::string ik_description(const Cell& cell) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(4);
-  out << "cell " << cell.name << " (" << cell.file << ")\n";
-  if (const auto* opw = dynamic_cast<const OpwIkSolver*>(cell.ik_solver.get())) {  // what ELMO solves with; derived ones are worth seeing
+  if (const auto* opw = dynamic_cast<const OpwIkSolver*>(cell.ik_solver.get())) {
     const OpwParameters& o = opw->parameters();
-    out << "inverse kinematics: analytic OPW, a1 " << o.a1 << ", a2 " << o.a2 << ", b " << o.b << ", c1 " << o.c1 << ", c2 "
-        << o.c2 << ", c3 " << o.c3 << ", c4 " << o.c4 << " m; offsets [";
+    out << "analytic OPW, a1 " << o.a1 << ", a2 " << o.a2 << ", b " << o.b << ", c1 " << o.c1 << ", c2 " << o.c2 << ", c3 "
+        << o.c3 << ", c4 " << o.c4 << " m; offsets [";
     for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << o.offsets[i];
     out << "] rad; signs [";
     for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << static_cast<int>(o.signs[i]);
-    out << "]\n";
+    out << "]";
   } else if (const auto* ur = dynamic_cast<const UrIkSolver*>(cell.ik_solver.get())) {
     const UrParameters& u = ur->parameters();
-    out << "inverse kinematics: analytic UR, d1 " << u.d1 << ", a2 " << u.a2 << ", a3 " << u.a3 << ", d4 " << u.d4 << ", d5 "
-        << u.d5 << ", d6 " << u.d6 << " m\n";
+    out << "analytic UR, d1 " << u.d1 << ", a2 " << u.a2 << ", a3 " << u.a3 << ", d4 " << u.d4 << ", d5 " << u.d5 << ", d6 "
+        << u.d6 << " m";
   } else {
-    out << "inverse kinematics: numeric (all solutions)\n";
+    out << "numeric (all solutions)";
   }
-  out << "\n";
+  return out.str();
+}
+
+double number(const Json& j) { return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN(); }
+
+std::string reach_text(const Json& p) {
+  if (p.at("reachable").get<bool>()) return "yes";
+  const std::string r = p.at("unreachable").at("reason").get<std::string>();
+  return r == "outside_workspace" ? "no: outside workspace" : r == "outside_joint_limits" ? "no: joint limits" : "no: orientation (limits)";
+}
+
+/// A margin in the joint's own unit: degrees, or millimetres for a prismatic joint.
+std::string margin_text(bool prismatic, double margin) {
+  return prismatic ? fixed(margin * 1e3, 1) + " mm" : fixed(margin * 180 / M_PI, 2) + " deg";
+}
+
+}  // namespace
+
+std::string check_table(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
+  return check_text(check_to_json(cell, plan, verdict));
+}
+
+std::string check_text(const Json& doc) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(4);
+  out << "cell " << doc.at("cell").get<std::string>() << " (" << doc.at("file").get<std::string>() << ")\n";
+  out << "inverse kinematics: " << doc.at("inverse_kinematics").get<std::string>() << "\n\n";
   out << "given pose      x [m]     y [m]     z [m]   roll [deg] pitch [deg]  yaw [deg]\n";
-  for (const SupportPointResult& p : plan.points) {
-    if (p.point.inserted || p.point.curve == CurveKind::kTraced) continue;
-    const Eigen::Vector3d& x = p.point.target.p_WT;
-    out << std::left << std::setw(12) << p.point.label << std::right << std::setw(10) << x.x() << std::setw(10) << x.y()
-        << std::setw(10) << x.z();
-    if (p.point.target.R_WT) {
-      Eigen::Vector3d e = rpy_from_rotation(*p.point.target.R_WT) * (180 / M_PI);
-      for (int i = 0; i < 3; ++i) e[i] = std::abs(e[i]) < 5e-3 ? 0.0 : e[i];  // no "-0.00"
-      out << std::setprecision(2) << std::setw(13) << e.x() << std::setw(12) << e.y() << std::setw(11) << e.z()
-          << std::setprecision(4);
+  for (const Json& g : doc.at("given_poses")) {
+    const Json& x = g.at("position");
+    out << std::left << std::setw(12) << g.at("label").get<std::string>() << std::right << std::setw(10) << number(x[0])
+        << std::setw(10) << number(x[1]) << std::setw(10) << number(x[2]);
+    if (g.at("rpy_deg").is_array()) {
+      const Json& e = g.at("rpy_deg");
+      out << std::setprecision(2) << std::setw(13) << number(e[0]) << std::setw(12) << number(e[1]) << std::setw(11)
+          << number(e[2]) << std::setprecision(4);
     } else {
       out << "   (position only)";
     }
     out << "\n";
   }
+  const bool checked = doc.at("collision_checked").get<bool>();
   out << "\nsupport point   lambda   reachable                 configurations  collision-free\n";
-  for (const SupportPointResult& p : plan.points) {
-    const int free = collision_free_count(p);
-    std::string reach = "yes";
-    if (p.diagnosis) {
-      reach = p.diagnosis->reason == Unreachability::kOutsideWorkspace     ? "no: outside workspace"
-              : p.diagnosis->reason == Unreachability::kOutsideJointLimits ? "no: joint limits"
-                                                                           : "no: orientation (limits)";
-    }
-    out << std::left << std::setw(16) << (p.point.label + (p.point.inserted ? " (ins)" : "")) << std::right << std::setw(6)
-        << p.point.lambda << "   " << std::left << std::setw(26) << reach << std::right << std::setw(14)
-        << p.ik.configurations.size() << std::setw(16)
-        << (plan.collision.checked ? std::to_string(free) : std::string("not checked")) << "\n";
+  for (const Json& p : doc.at("support_points")) {
+    out << std::left << std::setw(16) << (p.at("label").get<std::string>() + (p.at("inserted").get<bool>() ? " (ins)" : ""))
+        << std::right << std::setw(6) << number(p.at("lambda")) << "   " << std::left << std::setw(26) << reach_text(p)
+        << std::right << std::setw(14) << p.at("configurations").get<int>() << std::setw(16)
+        << (checked ? std::to_string(p.at("collision_free").get<int>()) : std::string("not checked")) << "\n";
   }
-  if (!verdict.joints.empty()) {
+  const Json& joints = doc.at("joints");
+  if (!joints.empty()) {
     out << "\njoint          margin to lower  margin to upper  peak |qd|/v_max  peak |tau|/limit\n";
-    for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
-      const JointMargin& m = verdict.joints[a];
-      out << std::left << std::setw(12) << cell.group.joint_names[a] << std::right << std::setw(18) << margin_text(cell, a, m.to_lower)
-          << std::setw(17) << margin_text(cell, a, m.to_upper) << std::setw(17) << m.velocity_ratio << std::setw(18)
-          << (std::isnan(m.torque_ratio) ? std::string("unknown") : fixed(m.torque_ratio, 4)) << "\n";
+    for (const Json& m : joints) {
+      const bool prismatic = m.at("prismatic").get<bool>();
+      const double torque = number(m.at("torque_ratio"));
+      out << std::left << std::setw(12) << m.at("joint").get<std::string>() << std::right << std::setw(18)
+          << margin_text(prismatic, number(m.at("margin_to_lower"))) << std::setw(17)
+          << margin_text(prismatic, number(m.at("margin_to_upper"))) << std::setw(17) << number(m.at("velocity_ratio"))
+          << std::setw(18) << (std::isnan(torque) ? std::string("unknown") : fixed(torque, 4)) << "\n";
     }
-    out << "\ncycle time " << plan.timing->trajectory.duration() << " s";
-    if (plan.collision.checked && std::isfinite(plan.collision.min_clearance.distance)) {
-      out << ", minimum clearance " << fixed(plan.collision.min_clearance.distance * 1e3, 1) << " mm between "
-          << plan.collision.min_clearance.body_a << " and " << plan.collision.min_clearance.body_b;
-    } else if (!plan.collision.checked) {
+    out << "\ncycle time " << number(doc.at("cycle_time")) << " s";
+    const Json& closest = doc.at("min_clearance");
+    if (checked && closest.is_object()) {
+      out << ", minimum clearance " << fixed(number(closest.at("distance")) * 1e3, 1) << " mm between "
+          << closest.at("body_a").get<std::string>() << " and " << closest.at("body_b").get<std::string>();
+    } else if (!checked) {
       out << ", collisions not checked";
     }
-    out << ", " << plan.insertions << " support point(s) inserted\n";
-    if (plan.collision.checked) {
-      out << "clearance kept: " << fixed(cell.planner.collision.clearance * 1e3, 1)
-          << " mm from objects and the carried part (planner.clearance), "
-          << fixed(cell.planner.collision.self_clearance * 1e3, 1)
+    out << ", " << doc.at("insertions").get<int>() << " support point(s) inserted\n";
+    if (checked) {
+      out << "clearance kept: " << fixed(number(doc.at("clearance_margin")) * 1e3, 1)
+          << " mm from objects and the carried part (planner.clearance), " << fixed(number(doc.at("self_clearance")) * 1e3, 1)
           << " mm between links (planner.collision.self_clearance)\n";
-      if (!plan.collision.closest_approaches.empty()) {
+      if (!doc.at("closest_approaches").empty()) {
         out << "\nclosest approaches                          distance [mm]  clearance [mm]   t [s]\n";
-        for (const ClosestApproach& a : plan.collision.closest_approaches) {
-          out << std::left << std::setw(44) << (a.contact.body_a + " / " + a.contact.body_b) << std::right << std::setw(13)
-              << fixed(a.contact.distance * 1e3, 1) << std::setw(16) << fixed(a.contact.clearance * 1e3, 1) << std::setw(8)
-              << fixed(a.time, 3) << "\n";
+        for (const Json& a : doc.at("closest_approaches")) {
+          out << std::left << std::setw(44) << (a.at("body_a").get<std::string>() + " / " + a.at("body_b").get<std::string>())
+              << std::right << std::setw(13) << fixed(number(a.at("distance")) * 1e3, 1) << std::setw(16)
+              << fixed(number(a.at("clearance")) * 1e3, 1) << std::setw(8) << fixed(number(a.at("time")), 3) << "\n";
         }
       }
     }
   }
-  out << "\nverdict: " << verdict_text(verdict) << "\n";
-  for (const std::string& r : verdict.reasons) out << "  - " << r << "\n";
-  for (const std::string& w : verdict.warnings) out << "WARNING: " << w << "\n";
+  out << "\nverdict: " << doc.at("verdict").get<std::string>() << "\n";
+  for (const Json& r : doc.at("reasons")) out << "  - " << r.get<std::string>() << "\n";
+  for (const Json& w : doc.at("warnings")) out << "WARNING: " << w.get<std::string>() << "\n";
+  if (doc.contains("from_plan")) {
+    out << "(the verdict of the plan in " << doc.at("from_plan").get<std::string>()
+        << ", written when it was planned; not re-planned)\n";
+  }
   return out.str();
+}
+
+Json read_check_document(const std::string& dir, const Cell& cell) {
+  const std::string path = (std::filesystem::path(dir) / "check.json").string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path, 0, "--plan", "no check.json in '" + dir + "': not a folder written by cellplan plan (or by a " +
+                                            "cellplan before check.json was written); plan again, or check without --plan");
+  }
+  Json doc;
+  try {
+    doc = Json::parse(read_input_file(path, std::size_t{64} << 20, "check document"));
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path, 0, "", "not a check document (the JSON does not parse)");
+  }
+  if (!doc.is_object() || doc.value("cellplan_check", 0) != 1) throw InputError(path, 0, "cellplan_check", "not a check document");
+  const Json fingerprint = doc.value("cell_fingerprint", Json());
+  if (!fingerprint.is_string() || fingerprint.get<std::string>() != cell_fingerprint(cell)) {
+    throw InputError(path, 0, "cell_fingerprint", "the plan in '" + dir + "' was made from other files than " + cell.file +
+                                                      " and its URDF and meshes as they are now; plan again, or check without --plan");
+  }
+  // Rendered once here, so a document that lacks a field the table needs is refused now.
+  try {
+    doc["from_plan"] = dir;
+    (void)check_text(doc);
+    if (!doc.at("deployable").is_boolean()) throw InputError(path, 0, "deployable", "must be true or false");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, "", std::string("not a complete check document: ") + e.what());
+  }
+  return doc;
 }
 
 Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
   Json j = Json::object();
+  j["cellplan_check"] = 1;
   j["cell"] = cell.name;
+  j["file"] = cell.file;
   j["deployable"] = verdict.deployable;
   j["reasons"] = Json(verdict.reasons);
   j["warnings"] = Json(verdict.warnings);
   j["verdict"] = verdict_text(verdict);
   j["torques_not_verified"] = Json(verdict.torques_not_verified);
+  j["inverse_kinematics"] = ik_description(cell);
+  Json given = Json::array();
+  for (const SupportPointResult& p : plan.points) {
+    if (p.point.inserted || p.point.curve == CurveKind::kTraced) continue;
+    Json o = Json::object();
+    o["label"] = p.point.label;
+    const Eigen::Vector3d& x = p.point.target.p_WT;
+    o["position"] = Json(std::vector<double>{x.x(), x.y(), x.z()});
+    if (p.point.target.R_WT) {
+      Eigen::Vector3d e = rpy_from_rotation(*p.point.target.R_WT) * (180 / M_PI);
+      for (int i = 0; i < 3; ++i) e[i] = std::abs(e[i]) < 5e-3 ? 0.0 : e[i];  // no "-0.00"
+      o["rpy_deg"] = Json(std::vector<double>{e.x(), e.y(), e.z()});
+    } else {
+      o["rpy_deg"] = Json();
+    }
+    given.push_back(o);
+  }
+  j["given_poses"] = given;
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
     Json o = Json::object();
@@ -275,6 +363,7 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
     const JointMargin& m = verdict.joints[a];
     Json o = Json::object();
     o["joint"] = cell.group.joint_names[a];
+    o["prismatic"] = !rotary_coordinate(cell, a);
     o["margin_to_lower"] = m.to_lower;
     o["margin_to_upper"] = m.to_upper;
     o["velocity_ratio"] = m.velocity_ratio;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cellplan/fingerprint.h"
 #include "cellplan/output_folder.h"
 #include "cellplan/output_records.h"
 #include "cellplan/forward_kinematics.h"
@@ -133,6 +134,10 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     src["jerk"] = cell.planner.timing.jerk_limits ? Json("cell") : Json();
     const TorqueLimitSource t = cell.planner.dynamics.limit_source;
     src["torque"] = t == TorqueLimitSource::kUrdf ? Json("urdf") : t == TorqueLimitSource::kCell ? Json("cell") : Json();
+    // What the numbers are, where the cell says so (robot.limit_sources).
+    for (const auto& [kind, what] : cell.limit_provenance) {
+      if (!src[kind].is_null()) src[kind] = what;
+    }
     j["limit_sources"] = src;
   }
   j["max_deviation"] = cell.planner.max_deviation;  // null: unbounded
@@ -397,6 +402,12 @@ Json trajectory_to_json(const Cell& cell, const Trajectory& trajectory) {
 
 void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan) {
   out.add("plan.json", dump_json(plan_to_json(cell, plan)));
+  // The verdict as `check --json` gives it, with what it was planned from: `check CELL
+  // --plan DIR` shows it without planning again.
+  Json check = check_to_json(cell, plan, check_verdict(cell, plan));
+  check["cell_fingerprint"] = cell_fingerprint(cell);
+  check["cellplan_version"] = CELLPLAN_VERSION;
+  out.add("check.json", dump_json(check));
   // The trajectory only when it is delivered: a failed plan (exit 1) leaves none.
   if (plan.status == PlanStatus::kSuccess && plan.timing) {
     out.add("trajectory.csv", trajectory_csv(cell, plan));

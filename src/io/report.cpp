@@ -131,17 +131,7 @@ Json report_data(const Cell& cell, const Plan& plan) {
   v["deployable"] = verdict.deployable;
   v["reasons"] = Json(verdict.reasons);
   v["text"] = verdict_text(verdict);
-  Json joints = Json::array();
-  for (std::size_t a = 0; a < verdict.joints.size(); ++a) {
-    Json o = Json::object();
-    o["joint"] = cell.group.joint_names[a];
-    o["margin_to_lower"] = verdict.joints[a].to_lower;
-    o["margin_to_upper"] = verdict.joints[a].to_upper;
-    o["velocity_ratio"] = verdict.joints[a].velocity_ratio;
-    o["torque_ratio"] = verdict.joints[a].torque_ratio;
-    joints.push_back(o);
-  }
-  v["joints"] = joints;
+  v["joints"] = check_to_json(cell, plan, verdict)["joints"];  // check's records: margins in rad or m, `prismatic`
   j["verdict"] = v;
   j["diagnosis"] = Json(plan.diagnosis);
   j["warnings"] = Json(verdict.warnings);  // the one list: the plan's, the loader's and the verdict's

@@ -17,8 +17,10 @@ var vd = document.getElementById('verdict');
 vd.appendChild(el('div', {'class': R.verdict.deployable ? 'ok' : 'bad', id: 'verdict-text'}, R.verdict.text));
 var ul = el('ul'); R.verdict.reasons.concat(R.warnings).forEach(function (r) { ul.appendChild(el('li', {}, r)); }); vd.appendChild(ul);
 if (R.verdict.joints.length) {
+  // Margins as check prints them: degrees, millimetres for a prismatic joint.
+  var margin = function (j, x) { return x === null || x === undefined ? '—' : j.prismatic ? fmt(1e3 * x, 1) + ' mm' : fmt(x * 180 / Math.PI, 2) + ' deg'; };
   var jt = el('table'); row(jt, ['joint', 'margin to lower', 'margin to upper', 'peak |q̇|/v_max', 'peak |τ|/limit'], true);
-  R.verdict.joints.forEach(function (j) { row(jt, [j.joint, fmt(j.margin_to_lower), fmt(j.margin_to_upper), fmt(j.velocity_ratio), fmt(j.torque_ratio)]); });
+  R.verdict.joints.forEach(function (j) { row(jt, [j.joint, margin(j, j.margin_to_lower), margin(j, j.margin_to_upper), fmt(j.velocity_ratio), fmt(j.torque_ratio)]); });
   vd.appendChild(jt);
 }
 var f = R.figures, ft = document.getElementById('figures');
@@ -180,7 +182,7 @@ if (R.graph) {
     t.textContent = R.support_points[k].label; gs.appendChild(t);
   });
   document.getElementById('graph').appendChild(gs);
-  document.getElementById('graph').appendChild(el('div', {'class': 'note'}, 'Nodes: configuration j at each support point (red: in collision). Edges: free grey, blocked red, unchecked dotted (lazy checking). Blue: MINPATH; green: the planned (fastest) sequence.' +
+  document.getElementById('graph').appendChild(el('div', {'class': 'note'}, 'Nodes: configuration j = 1, 2, … from the top at each support point (red: in collision). Edges: free grey, blocked red, unchecked dotted (lazy checking). Blue: MINPATH; green: the planned (fastest) sequence.' +
     (g.edges_listed < g.edges_total ? ' Γ_L has ' + g.edges_total + ' edges; the ' + g.edges_listed + ' checked ones are drawn (blocked first).' : '')));
 }
 

@@ -16,6 +16,7 @@
 
 #include "cellplan/cell_loader.h"
 #include "cellplan/error.h"
+#include "cellplan/fingerprint.h"
 #include "cellplan/json.h"
 #include "cellplan/random.h"
 #include "cellplan/resource_limits.h"
@@ -188,16 +189,6 @@ void rebase_files(YAML::Node node, const fs::path& from, const std::string& fold
   }
 }
 
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 // ---- the sweep file ------------------------------------------------------------------
 
