@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "cellplan/check_report.h"
 #include "cellplan/json.h"
 #include "cellplan/output_folder.h"
 #include "cellplan/planner.h"
@@ -13,6 +14,8 @@ namespace cellplan {
 /// plan.json as a document. "timings_ms" is the last member, the only one that
 /// differs between two runs of the same cell and seed.
 Json plan_to_json(const Cell& cell, const Plan& plan);
+/// The same with the plan's verdict (check_verdict) given: its warnings are plan.json's.
+Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict);
 
 /// The gripper actions of a timed motion: [{time, event, point, duration}].
 Json events_to_json(const TimingResult& timing);
@@ -29,15 +32,16 @@ std::string trajectory_csv(const Cell& cell, const Plan& plan);
 /// events.csv: the gripper actions (t, event close|open, point, duration), when the task has them.
 std::string events_csv(const Cell& cell, const Plan& plan);
 
-/// Writes DIR/trajectory.csv and DIR/plan.json, each atomically, creating DIR.
-/// The files of a plan into an output folder: plan.json always, trajectory.csv when the
-/// plan succeeded, and the report.
-void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan);
+/// The files of a plan into an output folder: plan.json and check.json always,
+/// trajectory.csv and .json when the plan succeeded, and the report. Returns the plan's
+/// verdict, computed once for all of them (and for plan_summary).
+CheckVerdict add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan);
 
 /// add_plan_outputs into a new OutputFolder(dir), committed.
 void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& plan);
 
-/// Per support point the configurations found, the chosen sequence and the cost.
-std::string plan_summary(const Cell& cell, const Plan& plan);
+/// Per support point the configurations found, the chosen sequence and the cost; the
+/// verdict's warnings last.
+std::string plan_summary(const Cell& cell, const Plan& plan, const CheckVerdict& verdict);
 
 }  // namespace cellplan

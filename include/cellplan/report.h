@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "cellplan/check_report.h"
 #include "cellplan/output_folder.h"
 #include "cellplan/planner.h"
 
@@ -19,6 +20,6 @@ std::string three_js_dir();
 /// Writes report.html, report_data.js and the three.js files into dir (atomically
 /// each). A failed plan still gets a report showing what blocked. Returns false (and
 /// writes the report without the 3-D view) when three.js is not installed.
-bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan);
+bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan, const CheckVerdict& verdict);
 
 }  // namespace cellplan

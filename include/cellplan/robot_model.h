@@ -142,6 +142,10 @@ constexpr int kMaxGroupDof = 12;
 
 /// Builds the planning group of tool_link. Returns std::nullopt if the link does
 /// not exist. Throws InputError if the chain has more than kMaxGroupDof joints.
+/// Group coordinate a turns (a revolute or continuous joint): q and q + 2π place its
+/// links alike, and its unit is the radian (a prismatic one's the metre).
+bool rotary_coordinate(const RobotModel& model, const PlanningGroup& group, int a);
+
 std::optional<PlanningGroup> make_planning_group(const RobotModel& model,
                                                  const std::string& tool_link);
 

@@ -521,7 +521,7 @@ int main(int argc, char** argv) {
       else if (!args.quiet) std::cout << cellplan::check_table(cell, plan, verdict);
       return verdict.deployable ? kOk : kNotPlanned;
     }
-    cellplan::add_plan_outputs(*out, cell, plan);
+    const cellplan::CheckVerdict verdict = cellplan::add_plan_outputs(*out, cell, plan);
     std::string refused;
     if (args.export_format && plan.status == cellplan::PlanStatus::kSuccess) {
       // The program from the documents just written, exactly as `cellplan export DIR` reads them.
@@ -535,7 +535,7 @@ int main(int argc, char** argv) {
       }
     }
     out->commit();
-    if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan);
+    if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan, verdict);
     if (plan.status != cellplan::PlanStatus::kSuccess) {
       for (const std::string& d : plan.diagnosis) std::cerr << "cellplan: not planned: " << d << "\n";
       return kNotPlanned;

@@ -103,10 +103,7 @@ namespace {
 /// links in the same place.
 std::vector<bool> rotary_coordinates(const Cell& cell) {
   std::vector<bool> rotary;
-  for (int j : cell.group.chain_joints) {
-    const Joint& joint = cell.robot.joints[static_cast<std::size_t>(j)];
-    if (joint.q_index >= 0) rotary.push_back(joint.type != JointType::kPrismatic);
-  }
+  for (int a = 0; a < cell.group.dof(); ++a) rotary.push_back(rotary_coordinate(cell.robot, cell.group, a));
   return rotary;
 }
 

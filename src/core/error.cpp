@@ -3,24 +3,29 @@
 namespace cellplan {
 namespace {
 
-/// Control characters as escapes, so that a message stays one line whatever it quotes.
+/// c as the messages write it: \n, \r and \t, other control bytes (and, with
+/// `non_ascii`, every byte of 0x7f and above) as \xHH, the rest as it is.
+void append_escaped(std::string& out, char c, bool non_ascii) {
+  static const char* kHex = "0123456789abcdef";
+  const auto u = static_cast<unsigned char>(c);
+  if (c == '\n') out += "\\n";
+  else if (c == '\r') out += "\\r";
+  else if (c == '\t') out += "\\t";
+  else if (u < 0x20 || u == 0x7f || (non_ascii && u > 0x7f)) {
+    out += "\\x";
+    out += kHex[u >> 4];
+    out += kHex[u & 15];
+  } else {
+    out += c;
+  }
+}
+
+/// Control characters as escapes, so that a message stays one line whatever it quotes
+/// (its own UTF-8, "N·m", stays).
 std::string one_line(const std::string& text) {
   std::string out;
   out.reserve(text.size());
-  for (char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (u < 0x20 || u == 0x7f) {
-      static const char* kHex = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    } else {
-      out += c;
-    }
-  }
+  for (char c : text) append_escaped(out, c, false);
   return out;
 }
 
@@ -41,22 +46,11 @@ std::string excerpt(const std::string& token, std::size_t max_length) {
   std::string out = "'";
   std::size_t shown = 0;
   for (char c : token) {
-    if (shown == max_length) {
+    if (shown++ == max_length) {
       out += "...";
       break;
     }
-    const auto u = static_cast<unsigned char>(c);
-    static const char* kHex = "0123456789abcdef";
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (u < 0x20 || u >= 0x7f) {
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    } else {
-      out += c;
-    }
-    ++shown;
+    append_escaped(out, c, true);  // the input's bytes, whatever they are, as ASCII
   }
   return out + "'";
 }

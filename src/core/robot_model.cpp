@@ -29,6 +29,11 @@ Eigen::VectorXd PlanningGroup::to_full(const Eigen::VectorXd& q_group) const {
   return q;
 }
 
+bool rotary_coordinate(const RobotModel& model, const PlanningGroup& group, int a) {
+  const int q = group.q_indices[static_cast<std::size_t>(a)];
+  return model.joints[static_cast<std::size_t>(model.joint_of_q[static_cast<std::size_t>(q)])].type != JointType::kPrismatic;
+}
+
 std::optional<PlanningGroup> make_planning_group(const RobotModel& model,
                                                  const std::string& tool_link) {
   const int tool = model.link_index(tool_link);

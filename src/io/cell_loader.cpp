@@ -130,8 +130,7 @@ class CellReader {
     for (int a = 0; a < n; ++a) {
       const double lo = cell.group.limits.lower()[a], hi = cell.group.limits.upper()[a];
       if (v[a] >= lo && v[a] <= hi) continue;
-      const int joint = cell.robot.joint_of_q[static_cast<std::size_t>(cell.group.q_indices[static_cast<std::size_t>(a)])];
-      const bool rotary = cell.robot.joints[static_cast<std::size_t>(joint)].type != JointType::kPrismatic;
+      const bool rotary = rotary_coordinate(cell.robot, cell.group, a);
       fail(node[static_cast<std::size_t>(a)], field + "[" + std::to_string(a) + "]",
            "joint " + cell.group.joint_names[static_cast<std::size_t>(a)] + " at " + format(v[a]) + " is outside its limits [" + format(lo) +
                ", " + format(hi) + "]" + (rotary && std::abs(v[a]) > kMaxPlainAngle ? " (degrees? this field is in radians)" : ""));
@@ -1007,10 +1006,9 @@ class CellReader {
     double copies = 1;
     std::string turns;
     for (int a = 0; a < cell.group.dof(); ++a) {
-      const int joint = cell.robot.joint_of_q[static_cast<std::size_t>(cell.group.q_indices[static_cast<std::size_t>(a)])];
-      if (cell.robot.joints[static_cast<std::size_t>(joint)].type != JointType::kRevolute) continue;
+      if (!rotary_coordinate(cell.robot, cell.group, a)) continue;
       const double range = L.upper()[a] - L.lower()[a];
-      if (!(range > 2 * M_PI + 1e-12)) continue;
+      if (!std::isfinite(range) || !(range > 2 * M_PI + 1e-12)) continue;  // an unlimited (continuous) joint: nothing to count
       const double k = std::floor(range / (2 * M_PI)) + 1;  // copies of one value in the range, at most
       copies *= k;
       turns += (turns.empty() ? "" : ", ") + cell.group.joint_names[static_cast<std::size_t>(a)] + " " + format(range / (2 * M_PI)) + " turns";

@@ -21,11 +21,6 @@ std::string fixed(double x, int digits) {
   return s.str();
 }
 
-bool rotary_coordinate(const Cell& cell, std::size_t a) {
-  const int q = cell.group.q_indices[a];
-  return cell.robot.joints[static_cast<std::size_t>(cell.robot.joint_of_q[static_cast<std::size_t>(q)])].type !=
-         JointType::kPrismatic;
-}
 
 
 }  // namespace
@@ -148,7 +143,7 @@ CheckVerdict check_verdict(const Cell& cell, const Plan& plan) {
       if (m.to_lower < -1e-9 || m.to_upper < -1e-9) v.reasons.push_back("joint " + name + " leaves its position limits");
       if (m.velocity_ratio > 1 + 1e-9) v.reasons.push_back("joint " + name + " exceeds its velocity limit");
       if (m.torque_ratio > 1) v.reasons.push_back("drive " + name + " exceeds its " + (opt.dynamics.limit_source == TorqueLimitSource::kCell ? "torque limit (planner.torque_limits)" : "effort limit"));
-      const bool rotary = rotary_coordinate(cell, static_cast<std::size_t>(a));
+      const bool rotary = rotary_coordinate(cell.robot, cell.group, a);
       const double margin = std::min(m.to_lower, m.to_upper);
       if (rotary && margin >= -1e-9 && margin < opt.joint_margin) {
         v.warnings.push_back("joint " + name + " comes within " + fixed(margin * 180 / M_PI, 1) + " deg of its " +
@@ -363,7 +358,7 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
     const JointMargin& m = verdict.joints[a];
     Json o = Json::object();
     o["joint"] = cell.group.joint_names[a];
-    o["prismatic"] = !rotary_coordinate(cell, a);
+    o["prismatic"] = !rotary_coordinate(cell.robot, cell.group, static_cast<int>(a));
     o["margin_to_lower"] = m.to_lower;
     o["margin_to_upper"] = m.to_upper;
     o["velocity_ratio"] = m.velocity_ratio;

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 constexpr const char* kMarker = ".cellplan-output";
 
 /// Files any cellplan command writes into an output folder (older folders carry no marker).
-const std::set<std::string> kKnownFiles = {"plan.json",       "trajectory.csv", "events.csv",    "report.html",   "report_data.js",
+const std::set<std::string> kKnownFiles = {"plan.json",       "check.json",     "trajectory.csv", "events.csv",    "report.html",   "report_data.js",
                                            "three.min.js",    "OrbitControls.js", "workspace.csv", "workspace.json",
                                            kMarker};
 

@@ -22,7 +22,9 @@ Json events_to_json(const TimingResult& timing) {
   return events;
 }
 
-Json plan_to_json(const Cell& cell, const Plan& plan) {
+Json plan_to_json(const Cell& cell, const Plan& plan) { return plan_to_json(cell, plan, check_verdict(cell, plan)); }
+
+Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
   Json j = Json::object();
   j["cellplan"] = 1;
   j["cell"] = cell.name;
@@ -348,7 +350,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan) {
     d["trajectory_orientation"] = plan.trajectory_deviation.orientation;
     j["deviation"] = d;
   }
-  j["warnings"] = Json(check_verdict(cell, plan).warnings);  // the one list (check_report.h)
+  j["warnings"] = Json(verdict.warnings);  // the one list (check_report.h)
   j["diagnosis"] = Json(plan.diagnosis);
 
   Json t = Json::object();
@@ -400,11 +402,12 @@ Json trajectory_to_json(const Cell& cell, const Trajectory& trajectory) {
   return j;
 }
 
-void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan) {
-  out.add("plan.json", dump_json(plan_to_json(cell, plan)));
+CheckVerdict add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan) {
+  const CheckVerdict verdict = check_verdict(cell, plan);
+  out.add("plan.json", dump_json(plan_to_json(cell, plan, verdict)));
   // The verdict as `check --json` gives it, with what it was planned from: `check CELL
   // --plan DIR` shows it without planning again.
-  Json check = check_to_json(cell, plan, check_verdict(cell, plan));
+  Json check = check_to_json(cell, plan, verdict);
   check["cell_fingerprint"] = cell_fingerprint(cell);
   check["cellplan_version"] = CELLPLAN_VERSION;
   out.add("check.json", dump_json(check));
@@ -416,7 +419,8 @@ void add_plan_outputs(OutputFolder& out, const Cell& cell, const Plan& plan) {
   if (plan.status == PlanStatus::kSuccess && plan.timing && !plan.timing->events.empty()) {
     out.add("events.csv", events_csv(cell, plan));  // the gripper actions, beside the trajectory
   }
-  add_report(out, cell, plan);
+  add_report(out, cell, plan, verdict);
+  return verdict;
 }
 
 void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& plan) {
@@ -425,7 +429,7 @@ void write_plan_outputs(const std::string& dir, const Cell& cell, const Plan& pl
   out.commit();
 }
 
-std::string plan_summary(const Cell& cell, const Plan& plan) {
+std::string plan_summary(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(4);
   const int n = cell.group.dof();
@@ -518,7 +522,7 @@ std::string plan_summary(const Cell& cell, const Plan& plan) {
     if (r.proposed) out << ", " << r.support_points << " support points, planned in " << r.planning_ms << " ms";
     out << "\n";
   }
-  for (const std::string& w : check_verdict(cell, plan).warnings) out << "WARNING: " << w << "\n";
+  for (const std::string& w : verdict.warnings) out << "WARNING: " << w << "\n";
   for (const std::string& d : plan.diagnosis) out << "NOT PLANNED: " << d << "\n";
   return out.str();
 }

@@ -119,14 +119,13 @@ std::vector<std::size_t> report_samples(const TrajectorySamples& s) {
   return at;
 }
 
-Json report_data(const Cell& cell, const Plan& plan) {
+Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
   const int n = cell.group.dof();
   Json j = Json::object();
   j["cell"] = cell.name;
   j["file"] = cell.file;
   j["status"] = to_string(plan.status);
   j["joint_names"] = Json(cell.group.joint_names);
-  const CheckVerdict verdict = check_verdict(cell, plan);
   Json v = Json::object();
   v["deployable"] = verdict.deployable;
   v["reasons"] = Json(verdict.reasons);
@@ -412,13 +411,13 @@ std::string three_js_dir() {
   return fs::exists(fs::path(debian) / "three.min.js", ec) ? debian : std::string();
 }
 
-bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan) {
+bool add_report(OutputFolder& out, const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
   const std::string three = three_js_dir();
   if (!three.empty()) {
     out.copy("three.min.js", (fs::path(three) / "three.min.js").string());
     out.copy("OrbitControls.js", (fs::path(three) / "examples/js/controls/OrbitControls.js").string());
   }
-  out.add("report_data.js", "window.CELLPLAN_REPORT = " + dump_json(report_data(cell, plan), 0) + ";\n");
+  out.add("report_data.js", "window.CELLPLAN_REPORT = " + dump_json(report_data(cell, plan, verdict), 0) + ";\n");
   out.add("report.html", detail::kReportHtml);
   return !three.empty();
 }
