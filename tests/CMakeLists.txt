@@ -95,6 +95,11 @@ if(NOT CELLPLAN_SANITIZE AND NOT CELLPLAN_FUZZ)
   set_tests_properties(Package.AConsumerBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
   # Docs that cannot drift: the figures README.md and docs/*.md quote, re-run (Release
   # only: the sanitizers would only make the same plans slower).
+  # The shipped cells' plans byte for byte as stored (tests/data/golden_plans.json): a
+  # refactoring changes none; a change meant to alter plans updates the file.
+  add_test(NAME Golden.ShippedCellsPlanAsStored
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/golden_plans.py --cellplan $<TARGET_FILE:cellplan>)
+  set_tests_properties(Golden.ShippedCellsPlanAsStored PROPERTIES TIMEOUT 600)
   if(CELLPLAN_BUILD_BENCHMARKS)
     add_test(NAME Docs.QuotedFiguresMatchARun
              COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/docs_figures.py --quick

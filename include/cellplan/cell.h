@@ -65,25 +65,20 @@ struct ProposalOptions {
   int max_iterations = 20000;          ///< planner iterations: the deterministic bound
   double support_spacing = 0.05;       ///< m along the guided point's trace
   /// Proposals per blocked stretch, each from its own seed; the fastest timed one is kept.
-  /// 4 by measurement (docs/proposals.md): the cycle-time spread over seeds 2.48 → 1.37,
-  /// planning time 86 → 225 ms on pick_around_obstacle.
+  /// The defaults below were chosen by measurement: the figures are in docs/proposals.md.
   int count = 4;
   /// Shortcut attempts on each proposed joint path with its traversal time under the
   /// velocity limits (the paper's τ, max_a |Δq_a| / v_a per segment) as the cost, after
-  /// OMPL's shortcutting for length; 0: OMPL's simplifier alone. 50 by measurement
-  /// (docs/proposals.md): the pick_around_obstacle cycle 4.91 → 3.81 s median.
+  /// OMPL's shortcutting for length; 0: OMPL's simplifier alone.
   int timed_shortcuts = 50;
   /// Passes pulling each proposed joint path taut for τ (relax_joint_path: every point
   /// towards its neighbours' middle, where the continuous check allows), after the
-  /// shortcuts; 0: off. 8 by measurement (docs/proposals.md): with the neighbour timing,
-  /// the pick_around_obstacle cycle 3.81 → 3.41 s median, spread 1.33 → 1.14.
+  /// shortcuts; 0: off.
   int relax_sweeps = 8;
   /// τ (s) of the pieces the relaxed path is cut into.
   double relax_piece = 0.1;
   /// Halton points of the deterministic joint-space roadmap (joint_roadmap.h) whose
-  /// paths join the proposals when count > 1; 0: off. 300 by measurement
-  /// (docs/proposals.md): pick_around_obstacle's spread over 30 seeds 1.14 → 1.013
-  /// (400–800 points: 1.049), irb2400_pick_place 2.33 → 2.01 s.
+  /// paths join the proposals when count > 1; 0: off.
   int roadmap_points = 300;
   /// Roadmap paths per goal configuration, each avoiding the points of those before.
   int roadmap_alternatives = 3;

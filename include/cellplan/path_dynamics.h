@@ -4,7 +4,7 @@
 //   a = M(q) q',   b = M(q) q'' + c(q, q'),   g = the gravity torques,
 // with c(q, q̇) the Coriolis and centrifugal torques (Γ_abc q̇^b q̇^c of (4.2)). That is the
 // form a time-optimal parameterisation needs: at fixed s a torque limit is a linear
-// constraint on (s̈, ṡ²). The terms come from the project's RNEA (three passes).
+// constraint on (s̈, ṡ²).
 //
 // For limits that hold between grid points, not only at them, path_dynamics_bounds
 // encloses a, b and g over a whole stretch of the path: RNEA in midpoint-radius interval
@@ -28,17 +28,6 @@ struct Interval {
   double radius() const { return 0.5 * (hi - lo); }
   bool contains(double x) const { return lo <= x && x <= hi; }
 };
-
-/// a, b, g at one point of the path, in group coordinates.
-struct PathDynamicsTerms {
-  Eigen::VectorXd a, b, g;
-};
-
-/// a(s), b(s), g(s) at q, q', q'' (group coordinates; joints off the group at q_home, at
-/// rest). `data` is scratch sized from the model.
-void path_dynamics_terms(const RobotModel& model, const PlanningGroup& group, const Eigen::VectorXd& q,
-                         const Eigen::VectorXd& dq, const Eigen::VectorXd& ddq, const Eigen::Vector3d& gravity,
-                         RneaData& data, PathDynamicsTerms& out);
 
 /// Enclosures of a, b, g per group joint, valid for every q ∈ q_box, q' ∈ dq_box,
 /// q'' ∈ ddq_box (group coordinates; each box one Interval per joint).

@@ -30,4 +30,28 @@ inline std::uint64_t derive_seed(std::uint64_t base, std::uint64_t index) {
   return z ^ (z >> 31);
 }
 
+/// The streams derived from planner.seed (and a sweep's seed), named: each consumer of
+/// random numbers has its own, so that adding draws to one never moves another's.
+namespace seed_stream {
+/// ELMO's Monte-Carlo starts at support point k.
+inline std::uint64_t support_point(std::size_t k) { return k; }
+/// ELMO at the n-th inserted support point (above every given point's index).
+inline std::uint64_t inserted_point(int n) { return 1000000u + static_cast<std::uint64_t>(n); }
+/// OMPL's proposal i ≥ 1 for blocked stretch k (proposal 0 takes planner.seed itself).
+inline std::uint64_t proposal(std::size_t k, int i) { return 0x50520000u + 1024u * k + static_cast<unsigned>(i); }
+/// The collision scene's random configurations for always/never-touching pairs.
+inline constexpr std::uint64_t kPairSampling = 0xC0111DE;
+/// The digital shift of a sweep's Sobol points.
+inline constexpr std::uint64_t kSobolShift = 0x50b01;
+/// A sweep's Latin hypercube, dimension d.
+inline std::uint64_t hypercube_dimension(int d) { return static_cast<std::uint64_t>(d); }
+/// Fixed seeds of the loader's self-checks (not planner.seed: a cell's checks must not
+/// depend on the seed it plans with): the compiled kinematics against the generic code,
+/// and OPW's parameters derived from the URDF.
+inline constexpr std::uint64_t kGeneratedKinematicsCheck = 12345;
+/// The analytic solvers' parameters against the URDF's forward kinematics.
+inline constexpr std::uint64_t kOpwParameterCheck = 4242, kUrParameterCheck = 4243;
+inline constexpr std::uint64_t kOpwDerivation = 9173;
+}  // namespace seed_stream
+
 }  // namespace cellplan

@@ -556,7 +556,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
       CheckerData scratch(model);
       scratch.X_WG.resize(data->bodies.size());
       for (std::size_t b = 0; b < data->bodies.size(); ++b) scratch.X_WG[b].resize(data->bodies[b].geoms.size());
-      Rng rng(derive_seed(seed, 0xC0111DE));
+      Rng rng(derive_seed(seed, seed_stream::kPairSampling));
       Eigen::VectorXd q(group.dof());
       for (int s = 0; s < options.sampling; ++s) {
         for (int a = 0; a < group.dof(); ++a) {

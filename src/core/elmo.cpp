@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "cellplan/parallel.h"
+#include "cellplan/random.h"
 
 namespace cellplan {
 
@@ -78,7 +79,7 @@ std::vector<SupportPointResult> elmo(const Cell& cell) {
     parallel_for(m, worker_threads(cell.planner.threads), [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t k = begin; k < end; ++k) {
         check_time_budget(cell.planner, "elmo");
-        out[k] = solve_support_point(cell, cell.support_points[k], {}, k);
+        out[k] = solve_support_point(cell, cell.support_points[k], {}, seed_stream::support_point(k));
       }
     });
     return out;
@@ -88,7 +89,7 @@ std::vector<SupportPointResult> elmo(const Cell& cell) {
   std::vector<Eigen::VectorXd> seeds;
   for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
     check_time_budget(cell.planner, "elmo");
-    out.push_back(solve_support_point(cell, cell.support_points[k], seeds, k));
+    out.push_back(solve_support_point(cell, cell.support_points[k], seeds, seed_stream::support_point(k)));
     if (cell.planner.continuation) {
       seeds.clear();
       for (const Configuration& c : out.back().ik.configurations) seeds.push_back(c.q);

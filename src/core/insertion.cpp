@@ -4,6 +4,7 @@
 
 #include "cellplan/curve_deviation.h"
 #include "cellplan/elmo.h"
+#include "cellplan/random.h"
 
 namespace cellplan {
 
@@ -34,7 +35,7 @@ void insert_support_point(const Cell& cell, Plan& plan, int k, FeasibilityChecke
   for (int n : {k, k + 1}) {
     for (const Configuration& c : plan.points[static_cast<std::size_t>(n)].ik.configurations) seeds.push_back(c.q);
   }
-  SupportPointResult r = solve_support_point(cell, mid, seeds, 1000000u + static_cast<std::uint64_t>(plan.insertions));
+  SupportPointResult r = solve_support_point(cell, mid, seeds, seed_stream::inserted_point(plan.insertions));
   plan.collision.node_checks += check_nodes(cell, r, checker);
   plan.points.insert(plan.points.begin() + k + 1, std::move(r));
 }

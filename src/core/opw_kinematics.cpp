@@ -175,7 +175,7 @@ std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, cons
   };
   if (group.dof() != 6) return refuse("OPW needs a six-axis chain, this one has " + std::to_string(group.dof()));
   // Seeded sample configurations inside the limits (wide ranges clamped to one turn).
-  Rng rng(9173);
+  Rng rng(seed_stream::kOpwDerivation);
   std::vector<Eigen::VectorXd> qs;
   std::vector<Pose> poses;
   for (int t = 0; t < 24; ++t) {

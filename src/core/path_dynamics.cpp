@@ -7,27 +7,6 @@
 
 namespace cellplan {
 
-void path_dynamics_terms(const RobotModel& model, const PlanningGroup& group, const Eigen::VectorXd& q,
-                         const Eigen::VectorXd& dq, const Eigen::VectorXd& ddq, const Eigen::Vector3d& gravity,
-                         RneaData& data, PathDynamicsTerms& out) {
-  const int n = group.dof();
-  Eigen::VectorXd Q = group.q_home, V = Eigen::VectorXd::Zero(model.dof), A = Eigen::VectorXd::Zero(model.dof);
-  for (int i = 0; i < n; ++i) Q[group.q_indices[static_cast<std::size_t>(i)]] = q[i];
-  auto pick = [&](const Eigen::VectorXd& full, Eigen::VectorXd& to) {
-    to.resize(n);
-    for (int i = 0; i < n; ++i) to[i] = full[group.q_indices[static_cast<std::size_t>(i)]];
-  };
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  pick(inverse_dynamics_rnea(model, Q, V, A, gravity, data), out.g);  // g = τ(q, 0, 0)
-  for (int i = 0; i < n; ++i) A[group.q_indices[static_cast<std::size_t>(i)]] = dq[i];
-  pick(inverse_dynamics_rnea(model, Q, V, A, zero, data), out.a);  // a = M q'
-  for (int i = 0; i < n; ++i) {
-    V[group.q_indices[static_cast<std::size_t>(i)]] = dq[i];
-    A[group.q_indices[static_cast<std::size_t>(i)]] = ddq[i];
-  }
-  pick(inverse_dynamics_rnea(model, Q, V, A, zero, data), out.b);  // b = M q'' + c(q, q')
-}
-
 namespace {
 
 // Midpoint-radius ("ball") arithmetic: a value m ± r, r ≥ 0 componentwise. Products

@@ -1099,7 +1099,7 @@ class CellReader {
     p.d6 = bounded(require(node, f, "d6"), join(f, "d6"), -10.0, 10.0);
     if (p.a2 == 0 || p.a3 == 0 || p.d6 == 0) fail(node, f, "a2, a3 and d6 must not be zero");
     // Within one turn: the limits of a UR joint span two.
-    check_against_urdf(node, cell, "UR", 4243, true, [&](const Eigen::VectorXd& q) { return ur_forward(p, q.data()); });
+    check_against_urdf(node, cell, "UR", seed_stream::kUrParameterCheck, true, [&](const Eigen::VectorXd& q) { return ur_forward(p, q.data()); });
     cell.ik_solver = std::make_shared<UrIkSolver>(p);
   }
 
@@ -1143,7 +1143,7 @@ class CellReader {
         p.signs[static_cast<std::size_t>(i)] = sg[i];
       }
     }
-    check_against_urdf(node, cell, "OPW", 4242, false, [&](const Eigen::VectorXd& q) { return opw_forward(p, q.data()); });
+    check_against_urdf(node, cell, "OPW", seed_stream::kOpwParameterCheck, false, [&](const Eigen::VectorXd& q) { return opw_forward(p, q.data()); });
     cell.ik_solver = std::make_shared<OpwIkSolver>(p);
   }
 
@@ -1161,7 +1161,7 @@ class CellReader {
     }
     PlanningGroup with = cell.group;
     with.generated = g;
-    Rng rng(12345);
+    Rng rng(seed_stream::kGeneratedKinematicsCheck);
     Eigen::Matrix<double, 6, Eigen::Dynamic> Ja(6, cell.group.dof()), Jb(6, cell.group.dof());
     double worst = 0;
     for (int trial = 0; trial < 50; ++trial) {

@@ -137,7 +137,7 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     std::vector<JointPathProposal> candidates(static_cast<std::size_t>(count));
     std::vector<std::vector<SupportPoint>> candidate_pts(static_cast<std::size_t>(count));
     for (int i = 0; i < ompl_count; ++i) {
-      const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, 0x50520000u + 1024u * k + static_cast<unsigned>(i));
+      const std::uint64_t seed = i == 0 ? cell.planner.seed : derive_seed(cell.planner.seed, seed_stream::proposal(k, i));
       check_time_budget(cell.planner, "proposals");
       JointPathProposal& c = candidates[static_cast<std::size_t>(i)];
       const double cpu_before = detail::process_cpu_ms();  // OMPL runs alone here: the process's CPU is its

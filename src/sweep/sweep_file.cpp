@@ -515,7 +515,7 @@ std::vector<std::vector<double>> sobol_points(int count, int dims, std::uint64_t
   }
   // A digital shift per dimension from the seed: still a (t, s)-sequence, no longer
   // starting at the corner 0.
-  Rng rng(derive_seed(seed, 0x50b01));
+  Rng rng(derive_seed(seed, seed_stream::kSobolShift));
   std::vector<std::uint32_t> shift(static_cast<std::size_t>(dims));
   for (std::uint32_t& s : shift) s = static_cast<std::uint32_t>(rng.next() >> 32);
   std::vector<std::vector<double>> out(static_cast<std::size_t>(count), std::vector<double>(static_cast<std::size_t>(dims)));
@@ -534,7 +534,7 @@ std::vector<std::vector<double>> sobol_points(int count, int dims, std::uint64_t
 std::vector<std::vector<double>> latin_hypercube(int count, int dims, std::uint64_t seed) {
   std::vector<std::vector<double>> out(static_cast<std::size_t>(count), std::vector<double>(static_cast<std::size_t>(dims)));
   for (int d = 0; d < dims; ++d) {
-    Rng rng(derive_seed(seed, static_cast<std::uint64_t>(d)));
+    Rng rng(derive_seed(seed, seed_stream::hypercube_dimension(d)));
     std::vector<int> strata(static_cast<std::size_t>(count));
     for (int i = 0; i < count; ++i) strata[static_cast<std::size_t>(i)] = i;
     for (int i = count - 1; i > 0; --i) {  // Fisher-Yates with our own draws (std::shuffle is not portable)
