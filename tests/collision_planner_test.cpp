@@ -7,6 +7,7 @@
 #include "cellplan/cell_loader.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/motion_check.h"
 #include "cellplan/random.h"
 #include "test_support.h"
 
@@ -61,6 +62,45 @@ TEST(CollisionPlanning, PaperCellIsFeasibleAndCollisionFreeAtFineResolution) {
   }
   EXPECT_GT(dense_min, 0.01);
   EXPECT_LE(dense_min, plan.collision.min_clearance.distance + 1e-12);
+}
+
+// The motion check as a stage: a planned motion, then the same motion held to a tighter
+// curve and placed beside a new object; each failure is a reason with its stretch.
+TEST(MotionCheckStage, ReportsTheFirstFailingStretchAndWhy) {
+  const Cell& cell = testing::paper_cell();
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  const TimingResult& timing = *plan.timing;
+  const MotionCheckResult free = check_delivered_motion(cell, plan.points, timing, nullptr);
+  EXPECT_EQ(free.failure, MotionFailure::kNone);
+  EXPECT_EQ(free.failed_stretch, -1);
+  EXPECT_GT(free.deviation.position, 0.0);
+  // Held to 1 µm from C: the first stretch that departs more fails, as a deviation.
+  Cell tight = cell;
+  tight.planner.max_deviation = 1e-6;
+  const MotionCheckResult dev = check_delivered_motion(tight, plan.points, timing, nullptr);
+  EXPECT_EQ(dev.failure, MotionFailure::kDeviation);
+  EXPECT_GE(dev.failed_stretch, 0);
+  EXPECT_EQ(describe_failure(dev), "deviation");
+  // A 4 cm box where the hand passes in the middle of stretch 6: a collision there, named.
+  const int k = 6;
+  Eigen::VectorXd q, qd, qdd;
+  timing.trajectory.evaluate(0.5 * (timing.knot_of_support_point[k] + timing.knot_of_support_point[k + 1]), q, qd, qdd);
+  Cell blocked = cell;
+  WorldObject box;
+  box.name = "intruder";
+  box.geometry.shape = Geometry::Shape::kBox;
+  box.geometry.box_size = Eigen::Vector3d::Constant(0.04);
+  box.X_WO.translation() = tool_pose(cell.robot, cell.group, q).translation();
+  blocked.objects.push_back(box);
+  const CollisionScene scene(blocked);
+  CollisionChecker checker(scene);
+  const MotionCheckResult hit = check_delivered_motion(blocked, plan.points, timing, &checker);
+  EXPECT_EQ(hit.failure, MotionFailure::kCollision);
+  EXPECT_LE(hit.failed_stretch, k);
+  EXPECT_EQ(hit.contact.body_b, "intruder");
+  EXPECT_EQ(describe_failure(hit).rfind("collision: ", 0), 0u) << describe_failure(hit);
+  EXPECT_NE(describe_failure(hit).find("intruder"), std::string::npos) << describe_failure(hit);
 }
 
 TEST(CollisionPlanning, DirectMoveFromP2ToP10CollidesWithTheObstacle) {

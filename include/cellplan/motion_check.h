@@ -14,9 +14,18 @@
 
 namespace cellplan {
 
+/// Why a stretch of the delivered motion fails its check.
+enum class MotionFailure {
+  kNone,
+  kDeviation,   ///< the guided point or the hand leaves C by more than planner.max_*deviation
+  kCollision,   ///< a pair comes within its clearance (contact names it)
+  kUndecided,   ///< the continuous check reached its iteration cap before proving it free
+};
+
 struct MotionCheckResult {
   int failed_stretch = -1;       ///< the first stretch (points k → k+1) that fails, or −1
-  std::string why;               ///< "deviation" or "collision: bodies (distance)"
+  MotionFailure failure = MotionFailure::kNone;
+  ContactReport contact;         ///< kCollision: the pair and its distance
   DeviationReport deviation;     ///< largest over the stretches checked
   ContactReport closest;         ///< closest approach the collision check measured
   double closest_time = 0.0;
@@ -35,5 +44,8 @@ MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<Sup
 
 /// "body / body (distance d m)".
 std::string describe_contact(const ContactReport& contact);
+
+/// The failure in words: "deviation", "collision: body / body (distance d m)", ...
+std::string describe_failure(const MotionCheckResult& result);
 
 }  // namespace cellplan

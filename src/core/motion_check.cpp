@@ -32,6 +32,16 @@ void merge_approaches(std::vector<ClosestApproach>& into, const std::vector<Clos
   });
 }
 
+std::string describe_failure(const MotionCheckResult& r) {
+  switch (r.failure) {
+    case MotionFailure::kNone: return "none";
+    case MotionFailure::kDeviation: return "deviation";
+    case MotionFailure::kCollision: return "collision: " + describe_contact(r.contact);
+    case MotionFailure::kUndecided: return "not proven free of collisions: the continuous check reached its iteration cap";
+  }
+  return "none";
+}
+
 std::string describe_contact(const ContactReport& c) {
   std::ostringstream o;
   o.precision(4);
@@ -100,7 +110,7 @@ MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<Sup
     out.deviation.orientation = std::max(out.deviation.orientation, d.orientation);
     if (d.position > cell.planner.max_deviation || d.orientation > cell.planner.max_orientation_deviation) {
       out.failed_stretch = static_cast<int>(k);
-      out.why = "deviation";
+      out.failure = MotionFailure::kDeviation;
       return out;
     }
     if (!checker) continue;
@@ -117,8 +127,8 @@ MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<Sup
     merge_approaches(out.approaches, here);
     if (!r.feasible) {
       out.failed_stretch = static_cast<int>(k);
-      out.why = r.undecided ? "not proven free of collisions: the continuous check reached its iteration cap"
-                            : "collision: " + describe_contact(r.contact);
+      out.failure = r.undecided ? MotionFailure::kUndecided : MotionFailure::kCollision;
+      out.contact = r.contact;
       return out;
     }
   }

@@ -211,7 +211,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
         insert(motion.failed_stretch);
         continue;
       }
-      fail(PlanStatus::kNoSequence, {motion_check_failed(plan, motion.failed_stretch, motion.why)});
+      fail(PlanStatus::kNoSequence, {motion_check_failed(plan, motion.failed_stretch, describe_failure(motion))});
       break;
     }
     break;
