@@ -20,6 +20,11 @@ void to_json(Json& j, const TimedEvent& event);
 /// outside_workspace, outside_joint_limits, orientation_outside_joint_limits.
 void to_json(Json& j, const ReachabilityDiagnosis& diagnosis);
 
+/// Where a support point comes from, in every document that lists points (plan.json,
+/// check --json, the report): "given" (the cell's), "inserted" (where the motion left C
+/// or collided) or "proposed" (on a curve OMPL proposed around an obstacle).
+const char* support_point_kind(const SupportPoint& point);
+
 /// The closest approach along the planned motion: the contact record and the time (s)
 /// where it is met; null when nothing was measured.
 Json closest_approach_to_json(const ContactReport& contact, double time);

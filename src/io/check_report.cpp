@@ -344,6 +344,7 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
     Json o = Json::object();
     o["label"] = p.point.label;
     o["lambda"] = p.point.lambda;
+    o["kind"] = support_point_kind(p.point);
     o["inserted"] = p.point.inserted;
     o["reachable"] = !p.diagnosis.has_value();
     if (p.diagnosis) o["unreachable"] = *p.diagnosis;

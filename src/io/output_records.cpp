@@ -28,6 +28,10 @@ void to_json(Json& j, const ReachabilityDiagnosis& diagnosis) {
   j["message"] = diagnosis.message;
 }
 
+const char* support_point_kind(const SupportPoint& point) {
+  return point.inserted ? "inserted" : point.curve == CurveKind::kTraced ? "proposed" : "given";
+}
+
 Json closest_approach_to_json(const ContactReport& contact, double time) {
   if (!std::isfinite(contact.distance)) return Json();
   Json j = contact;

@@ -96,7 +96,8 @@ Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdic
       for (int row = 0; row < 3; ++row) R.push_back(Json(Eigen::VectorXd((*r.point.target.R_WT).row(row).transpose())));
       p["rotation"] = R;
     }
-    p["inserted"] = r.point.inserted;
+    p["kind"] = support_point_kind(r.point);
+    p["inserted"] = r.point.inserted;  // kind's two cases as flags, as before it
     p["proposed"] = r.point.curve == CurveKind::kTraced;
     Json configs = Json::array();
     Json singular = Json::array();

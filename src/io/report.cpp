@@ -141,7 +141,7 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
     Json o = Json::object();
     o["label"] = p.point.label;
     o["lambda"] = p.point.lambda;
-    o["kind"] = p.point.inserted ? "inserted" : p.point.curve == CurveKind::kTraced ? "proposed" : "given";
+    o["kind"] = support_point_kind(p.point);
     o["position"] = Json(Eigen::VectorXd(p.point.target.p_WT));
     o["reachable"] = !p.diagnosis.has_value();
     o["unreachable"] = p.diagnosis ? Json(*p.diagnosis) : Json();

@@ -7,7 +7,6 @@
 #include <sstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 
 #include "cellplan/atomic_file.h"
 #include "cellplan/cell_loader.h"
@@ -24,7 +23,6 @@ namespace cellplan {
 namespace {
 
 namespace fs = std::filesystem;
-using ojson = nlohmann::ordered_json;
 
 /// The name a variant goes by in messages; its folder is the base cell's, so nothing
 /// about it differs from the base cell but the changed numbers.
@@ -32,9 +30,9 @@ std::string variant_name(const SweepSpec& spec, std::size_t variant) {
   return spec.cell_file + " (variant " + std::to_string(variant) + ")";
 }
 
-ojson number_or_null(double x) { return std::isfinite(x) ? ojson(x) : ojson(nullptr); }
+Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
-double number_from(const ojson& j, const char* key) {
+double number_from(const Json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end() || it->is_null()) return SweepRow::kNaN;
   return it->get<double>();
@@ -108,9 +106,9 @@ SweepRow evaluate_variant(const SweepSpec& spec, std::size_t variant, const std:
 }
 
 std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row) {
-  ojson j;
+  Json j;
   j["variant"] = row.variant;
-  ojson params = ojson::object();
+  Json params = Json::object();
   for (std::size_t d = 0; d < spec.parameters.size(); ++d) params[spec.parameters[d].name] = row.values[d];
   j["parameters"] = params;
   j["planned"] = row.planned;
@@ -161,7 +159,7 @@ SweepRow row_from_json_line(const SweepSpec& spec, const std::string& line, cons
 namespace {
 SweepRow parse_row(const SweepSpec& spec, const std::string& line, const std::string& where) {
   try {
-    const ojson j = ojson::parse(line);
+    const Json j = Json::parse(line);
     SweepRow row;
     row.variant = j.at("variant").get<std::size_t>();
     for (const SweepParameter& p : spec.parameters) row.values.push_back(j.at("parameters").at(p.name).get<double>());
@@ -251,7 +249,7 @@ void prepare_sweep_folder(const SweepSpec& spec, std::size_t variants, const std
     throw InputError("", 0, "--out", "'" + dir + "' is not a folder a sweep can write to");
   }
   const fs::path state = d / "sweep.json";
-  ojson j;
+  Json j;
   j["cellplan_sweep_folder"] = 1;
   j["sweep"] = spec.file;
   j["fingerprint"] = spec.fingerprint;
@@ -261,9 +259,9 @@ void prepare_sweep_folder(const SweepSpec& spec, std::size_t variants, const std
   if (fs::exists(d, ec)) {
     if (!fs::is_directory(d, ec)) throw InputError("", 0, "--out", "'" + dir + "' is a file, not a folder");
     if (fs::exists(state, ec)) {
-      ojson old;
+      Json old;
       try {
-        old = ojson::parse(read_input_file(state.string(), 1 << 20, "sweep state"));
+        old = Json::parse(read_input_file(state.string(), 1 << 20, "sweep state"));
       } catch (const nlohmann::json::exception&) {
         throw InputError(state.string(), 0, "", "not a sweep folder's state file");
       }
@@ -286,7 +284,7 @@ std::string recorded_sweep_file(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_regular_file(state, ec)) throw InputError("", 0, "--merge", "'" + dir + "' is not a sweep folder (no sweep.json)");
   try {
-    return ojson::parse(read_input_file(state.string(), 1 << 20, "sweep state")).at("sweep").get<std::string>();
+    return Json::parse(read_input_file(state.string(), 1 << 20, "sweep state")).at("sweep").get<std::string>();
   } catch (const nlohmann::json::exception&) {
     throw InputError(state.string(), 0, "", "not a sweep folder's state file");
   }
