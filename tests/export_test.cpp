@@ -71,7 +71,9 @@ std::vector<ExportedFile> export_from(const Planned& p, ExportFormat f, bool mov
   o.urscript_movej = movej;
   o.period = period;
   o.name = "test_program";
-  return export_motion(read_plan_folder(p.dir), o);
+  ExportResult r = export_motion(read_plan_folder(p.dir), o);
+  EXPECT_TRUE(r.exported()) << r.refused;
+  return r.files;
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -425,7 +427,16 @@ TEST(ExportRefusals, AFailedPlanANonFittingFormatAndABrokenLimit) {
     const std::string text = replace(kr6_gripper_cell("{vendor: kuka}"), "z: 0.25,", "z: 1.5,");  // out of reach
     const Planned p = plan_into_folder(text);
     ASSERT_NE(p.plan.status, PlanStatus::kSuccess);
-    EXPECT_THROW(read_plan_folder(p.dir), ExportRefused);
+    const PlannedMotion failed = read_plan_folder(p.dir);
+    EXPECT_EQ(failed.status, to_string(p.plan.status));
+    ExportOptions o;
+    o.format = ExportFormat::kKrl;
+    o.name = "test_program";
+    const ExportResult r = export_motion(failed, o);
+    EXPECT_FALSE(r.exported());
+    EXPECT_TRUE(r.files.empty());
+    EXPECT_NE(r.refused.find("did not succeed (status " + std::string(to_string(p.plan.status)) + ")"), std::string::npos)
+        << r.refused;
   }
   const Planned p = plan_into_folder(kr6_gripper_cell("{vendor: kuka}"));
   ASSERT_EQ(p.plan.status, PlanStatus::kSuccess);
@@ -452,16 +463,17 @@ TEST(ExportRefusals, AFailedPlanANonFittingFormatAndABrokenLimit) {
   m.upper[1] = m.points[2].q[1] - 0.01;
   ExportOptions o;
   o.format = ExportFormat::kKrl;
-  EXPECT_THROW((void)export_motion(m, o), ExportRefused);
+  o.name = "test_program";
+  const ExportResult outside = export_motion(m, o);
+  EXPECT_FALSE(outside.exported());
+  EXPECT_TRUE(outside.files.empty());
+  EXPECT_NE(outside.refused.find("is outside its limits"), std::string::npos) << outside.refused;
   m = read_plan_folder(p.dir);
   m.velocity_limits *= 0.5;
   o.format = ExportFormat::kCsv;
-  try {
-    (void)export_motion(m, o);
-    ADD_FAILURE() << "too fast";
-  } catch (const ExportRefused& e) {
-    EXPECT_NE(std::string(e.what()).find("above its limit"), std::string::npos) << e.what();
-  }
+  const ExportResult fast = export_motion(m, o);
+  EXPECT_FALSE(fast.exported());
+  EXPECT_NE(fast.refused.find("above its limit"), std::string::npos) << fast.refused;
 }
 
 // ---------------------------------------------------------------- the command line

@@ -29,17 +29,13 @@
 
 namespace cellplan {
 
-/// The plan cannot be exported (it failed, or it breaks a limit when re-checked):
-/// an ordinary outcome, exit status 1.
-class ExportRefused : public std::runtime_error {
- public:
-  explicit ExportRefused(const std::string& message) : std::runtime_error(message) {}
-};
-
 /// What the exporters need of a plan, as read back from its folder.
 struct PlannedMotion {
   std::string cell;
   std::string source;  ///< the plan.json it was read from, for messages
+  /// plan.json's status: a plan that did not succeed is read as far as this, and
+  /// export_motion refuses it.
+  std::string status = "success";
   double duration = 0;  ///< the planned cycle time T
   std::vector<std::string> joint_names;
   Trajectory trajectory;  ///< q(t), exact
@@ -69,7 +65,8 @@ struct PlannedMotion {
 };
 
 /// Reads DIR/plan.json and DIR/trajectory.json. InputError (naming the file and the
-/// field) when they are missing or malformed; ExportRefused when the plan did not succeed.
+/// field) when they are missing or malformed; a plan that did not succeed has only its
+/// cell, source and status.
 PlannedMotion read_plan_folder(const std::string& dir);
 /// The same from the two documents' text (`dir` names them in messages).
 PlannedMotion read_plan_documents(const std::string& plan_json, const std::string& trajectory_json, const std::string& dir);
@@ -132,9 +129,17 @@ double export_period(const PlannedMotion& motion, const ExportOptions& options);
 /// values q.
 Eigen::VectorXd controller_axes(const ControllerConvention& c, const Eigen::VectorXd& q);
 
-/// The program (KRL: the .src, then the .dat). InputError when the format does not fit
-/// the robot's controller or the robot has no convention; ExportRefused when a target or
-/// a sample breaks a limit.
-std::vector<ExportedFile> export_motion(const PlannedMotion& motion, const ExportOptions& options);
+/// An export's outcome: the program's files, or why the plan is not exported (it did not
+/// succeed, or a target or a sample breaks a limit when checked again): an ordinary
+/// outcome, exit status 1.
+struct ExportResult {
+  std::vector<ExportedFile> files;  ///< KRL: the .src, then the .dat
+  std::string refused;              ///< empty when exported
+  bool exported() const { return refused.empty(); }
+};
+
+/// The program. InputError (bad input, exit 2) when the format does not fit the robot's
+/// controller, the robot has no convention or an option is out of range.
+ExportResult export_motion(const PlannedMotion& motion, const ExportOptions& options);
 
 }  // namespace cellplan

@@ -257,7 +257,12 @@ int run_export(const Args& args) {
                                                    "' is not one (lower-case letters, digits and _, a letter first, at most 24)");
   }
   const cellplan::PlannedMotion motion = cellplan::read_plan_folder(args.cell);
-  const std::vector<cellplan::ExportedFile> files = cellplan::export_motion(motion, export_options(args, args.format, name));
+  const cellplan::ExportResult exported = cellplan::export_motion(motion, export_options(args, args.format, name));
+  if (!exported.exported()) {
+    std::cerr << "cellplan: not exported: " << exported.refused << "\n";
+    return kNotPlanned;
+  }
+  const std::vector<cellplan::ExportedFile>& files = exported.files;
   auto target = [&](const cellplan::ExportedFile& f) {
     fs::path path = out;
     if (files.size() > 1) path.replace_extension(f.extension);
@@ -525,14 +530,12 @@ int main(int argc, char** argv) {
     std::string refused;
     if (args.export_format && plan.status == cellplan::PlanStatus::kSuccess) {
       // The program from the documents just written, exactly as `cellplan export DIR` reads them.
-      try {
-        const cellplan::PlannedMotion motion =
-            cellplan::read_plan_documents(*out->content("plan.json"), *out->content("trajectory.json"), args.out);
-        cellplan::ExportOptions eo = export_options(args, *args.export_format, cellplan::program_name(cell.name));
-        for (const cellplan::ExportedFile& f : cellplan::export_motion(motion, eo)) out->add(eo.name + f.extension, f.content);
-      } catch (const cellplan::ExportRefused& e) {
-        refused = e.what();
-      }
+      const cellplan::PlannedMotion motion =
+          cellplan::read_plan_documents(*out->content("plan.json"), *out->content("trajectory.json"), args.out);
+      cellplan::ExportOptions eo = export_options(args, *args.export_format, cellplan::program_name(cell.name));
+      const cellplan::ExportResult exported = cellplan::export_motion(motion, eo);
+      for (const cellplan::ExportedFile& f : exported.files) out->add(eo.name + f.extension, f.content);
+      refused = exported.refused;
     }
     out->commit();
     if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan, verdict);
@@ -548,9 +551,6 @@ int main(int argc, char** argv) {
   } catch (const cellplan::InputError& e) {
     std::cerr << "cellplan: error: " << e.what() << "\n";
     return kBadInput;
-  } catch (const cellplan::ExportRefused& e) {
-    std::cerr << "cellplan: not exported: " << e.what() << "\n";
-    return kNotPlanned;
   } catch (const std::bad_alloc&) {
     std::cerr << "cellplan: internal error: out of memory (the job is too large for this machine; the input may be "
                  "fine)\n";

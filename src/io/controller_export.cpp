@@ -23,6 +23,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// Inside the exporters only: a limit broken on the way, turned into
+/// ExportResult::refused by export_motion (the API has one exception type, InputError).
+struct Refused {
+  explicit Refused(std::string m) : message(std::move(m)) {}
+  std::string message;
+};
+
+}  // namespace
+
+namespace {
+
 /// One JSON file of the plan folder, with messages that name it and the field.
 class PlanFile {
  public:
@@ -147,10 +158,8 @@ PlannedMotion read_plan_documents(const std::string& plan_json, const std::strin
   PlannedMotion m;
   m.source = plan.path();
   m.cell = plan.text(plan.at(j, "cell", "cell"), "cell");
-  const std::string status = plan.text(plan.at(j, "status", "status"), "status");
-  if (status != "success") {
-    throw ExportRefused("the plan in " + dir + " did not succeed (status " + status + "): there is no motion to export");
-  }
+  m.status = plan.text(plan.at(j, "status", "status"), "status");
+  if (m.status != "success") return m;  // export_motion refuses it
   if (trajectory_json.empty()) {
     throw InputError((fs::path(dir) / "trajectory.json").string(), 0, "", "missing (the folder holds an incomplete plan)");
   }
@@ -420,7 +429,7 @@ void check_targets(const PlannedMotion& m) {
     const PlannedMotion::Point& p = m.points[k];
     for (Eigen::Index a = 0; a < p.q.size(); ++a) {
       if (p.q[a] < m.lower[a] - 1e-9 || p.q[a] > m.upper[a] + 1e-9) {
-        throw ExportRefused("support point " + p.label + ": joint '" + m.joint_names[static_cast<std::size_t>(a)] + "' at " +
+        throw Refused("support point " + p.label + ": joint '" + m.joint_names[static_cast<std::size_t>(a)] + "' at " +
                             fixed(p.q[a], 6) + " rad is outside its limits [" + fixed(m.lower[a], 6) + ", " + fixed(m.upper[a], 6) +
                             "]: not exported");
       }
@@ -430,7 +439,7 @@ void check_targets(const PlannedMotion& m) {
     for (Eigen::Index a = 0; a < p.q.size(); ++a) {
       const double dq = std::abs(p.q[a] - m.points[k - 1].q[a]);
       if (dq > m.velocity_limits[a] * dt * (1 + 1e-9) + 1e-12) {
-        throw ExportRefused("segment " + m.points[k - 1].label + " -> " + p.label + ": joint '" +
+        throw Refused("segment " + m.points[k - 1].label + " -> " + p.label + ": joint '" +
                             m.joint_names[static_cast<std::size_t>(a)] + "' would need " + fixed(dq / std::max(dt, 1e-300), 4) +
                             " rad/s on average, above its limit " + fixed(m.velocity_limits[a], 4) + ": not exported");
       }
@@ -449,13 +458,13 @@ std::vector<Eigen::VectorXd> stream_samples(const PlannedMotion& m, const std::v
     for (Eigen::Index a = 0; a < q.size(); ++a) {
       const std::string joint = m.joint_names[static_cast<std::size_t>(a)];
       if (q[a] < m.lower[a] - 1e-9 || q[a] > m.upper[a] + 1e-9) {
-        throw ExportRefused("stream sample " + std::to_string(i) + " (t = " + fixed(times[i], 4) + " s): joint '" + joint +
+        throw Refused("stream sample " + std::to_string(i) + " (t = " + fixed(times[i], 4) + " s): joint '" + joint +
                             "' outside its limits: not exported");
       }
       if (i > 0) {
         const double v = std::abs(q[a] - qs[i - 1][a]) / (times[i] - times[i - 1]);
         if (v > m.velocity_limits[a] * (1 + 1e-9) + 1e-12) {
-          throw ExportRefused("stream sample " + std::to_string(i) + " (t = " + fixed(times[i], 4) + " s): joint '" + joint +
+          throw Refused("stream sample " + std::to_string(i) + " (t = " + fixed(times[i], 4) + " s): joint '" + joint +
                               "' moves at " + fixed(v, 4) + " rad/s, above its limit " + fixed(m.velocity_limits[a], 4) +
                               ": not exported");
         }
@@ -880,7 +889,11 @@ void check_exportable(const std::optional<ControllerConvention>& controller, int
   if (dof != 6) throw InputError("", 0, "robot.controller", "controller programs are written for six-axis arms");
 }
 
-std::vector<ExportedFile> export_motion(const PlannedMotion& motion, const ExportOptions& options) {
+ExportResult export_motion(const PlannedMotion& motion, const ExportOptions& options) {
+  if (motion.status != "success") {
+    return {{}, "the plan in " + std::filesystem::path(motion.source).parent_path().string() + " did not succeed (status " +
+                    motion.status + "): there is no motion to export"};
+  }
   require_controller(motion, options.format);
   if (const auto problem = controller_problem(*motion.controller, static_cast<int>(motion.joint_names.size()))) {
     throw InputError(motion.source, 0, "controller." + problem->field, problem->message);
@@ -896,13 +909,19 @@ std::vector<ExportedFile> export_motion(const PlannedMotion& motion, const Expor
       samples > 10000000) {
     throw InputError("", 0, "--period", "the stream would have " + std::to_string(samples) + " samples, more than the cap of 10000000");
   }
-  switch (options.format) {
-    case ExportFormat::kUrscript: return {{".script", urscript(motion, options)}};
-    case ExportFormat::kRapid: return {{".mod", rapid(motion, options)}};
-    case ExportFormat::kKrl: return krl(motion, options);
-    case ExportFormat::kCsv: return {{".csv", csv_stream(motion, options)}};
+  ExportResult r;
+  try {
+    switch (options.format) {
+      case ExportFormat::kUrscript: r.files = {{".script", urscript(motion, options)}}; break;
+      case ExportFormat::kRapid: r.files = {{".mod", rapid(motion, options)}}; break;
+      case ExportFormat::kKrl: r.files = krl(motion, options); break;
+      case ExportFormat::kCsv: r.files = {{".csv", csv_stream(motion, options)}}; break;
+    }
+  } catch (const Refused& e) {
+    r.files.clear();
+    r.refused = e.message;
   }
-  return {};
+  return r;
 }
 
 }  // namespace cellplan

@@ -6,7 +6,7 @@
 //           off at the language's comment character; the identifiers a label shapes
 //           normalised): a name can change comments, never add or alter a statement.
 //   mode 1: a plan.json document, read back with a fixed trajectory.json and exported
-//           when it is accepted: bad input ends as InputError or ExportRefused, never
+//           when it is accepted: bad input ends as InputError or a refused export, never
 //           anything else, and an accepted one writes only finite numbers.
 // The first byte picks the mode.
 #include <cmath>
@@ -98,13 +98,19 @@ std::vector<std::string> statements(const std::vector<cellplan::ExportedFile>& f
   return out;
 }
 
-std::vector<cellplan::ExportedFile> run(const PlannedMotion& m, const Case& c) {
+cellplan::ExportResult run(const PlannedMotion& m, const Case& c) {
   cellplan::ExportOptions o;
   o.format = c.format;
   o.urscript_movej = c.movej;
   o.name = "prog";
   o.period = 0.05;  // a short stream: the statements, not their count, are under test
   return cellplan::export_motion(m, o);
+}
+
+/// The fixed motion exports whatever its names: a refusal there is a finding.
+std::vector<cellplan::ExportedFile> exported(const cellplan::ExportResult& r) {
+  if (!r.exported()) std::abort();
+  return r.files;
 }
 
 void hostile_names(const std::string& text) {
@@ -119,13 +125,13 @@ void hostile_names(const std::string& text) {
   parts.resize(5);
   for (const Case& c : kCases) {
     PlannedMotion m = fixed_motion(c.vendor);
-    const std::vector<std::string> plain = statements(run(m, c), c.comment);
+    const std::vector<std::string> plain = statements(exported(run(m, c)), c.comment);
     m.cell = parts[0];
     m.tool->name = parts[1];
     for (int k = 0; k < 3; ++k) m.points[static_cast<std::size_t>(k)].label = parts[static_cast<std::size_t>(2 + k)];
     m.events[0].point = m.points[1].label;
     // Two points with one label: the grasp still belongs to the one at its time.
-    if (statements(run(m, c), c.comment) != plain) std::abort();
+    if (statements(exported(run(m, c)), c.comment) != plain) std::abort();
   }
 }
 
@@ -145,17 +151,14 @@ void plan_document(const std::string& text) {
     m = cellplan::read_plan_documents(text, trajectory, "fuzz");
   } catch (const cellplan::InputError&) {
     return;
-  } catch (const cellplan::ExportRefused&) {
-    return;
   }
   for (const Case& c : kCases) {
     try {
       static const std::regex not_finite(R"(\b(inf|nan|null)\b)", std::regex::icase);
-      for (const std::string& s : statements(run(m, c), c.comment)) {
+      for (const std::string& s : statements(run(m, c).files, c.comment)) {  // refused: no statements
         if (std::regex_search(s, not_finite)) std::abort();
       }
     } catch (const cellplan::InputError&) {
-    } catch (const cellplan::ExportRefused&) {
     }
   }
 }
