@@ -421,6 +421,17 @@ TEST(CsvExport, RsiStreamInDegreesAtFourMillisecondsWithTheGripperState) {
 
 // ---------------------------------------------------------------- refusals
 
+/// KRL of the motion: refused (an ordinary outcome, no files), saying `words`.
+void expect_refused(const PlannedMotion& m, const std::string& words) {
+  ExportOptions o;
+  o.format = ExportFormat::kKrl;
+  o.name = "test_program";
+  const ExportResult r = export_motion(m, o);
+  EXPECT_FALSE(r.exported());
+  EXPECT_TRUE(r.files.empty());
+  EXPECT_NE(r.refused.find(words), std::string::npos) << r.refused;
+}
+
 TEST(ExportRefusals, AFailedPlanANonFittingFormatAndABrokenLimit) {
   // A plan that failed: no motion to export (exit 1).
   {
@@ -429,14 +440,7 @@ TEST(ExportRefusals, AFailedPlanANonFittingFormatAndABrokenLimit) {
     ASSERT_NE(p.plan.status, PlanStatus::kSuccess);
     const PlannedMotion failed = read_plan_folder(p.dir);
     EXPECT_EQ(failed.status, to_string(p.plan.status));
-    ExportOptions o;
-    o.format = ExportFormat::kKrl;
-    o.name = "test_program";
-    const ExportResult r = export_motion(failed, o);
-    EXPECT_FALSE(r.exported());
-    EXPECT_TRUE(r.files.empty());
-    EXPECT_NE(r.refused.find("did not succeed (status " + std::string(to_string(p.plan.status)) + ")"), std::string::npos)
-        << r.refused;
+    expect_refused(failed, "did not succeed (status " + std::string(to_string(p.plan.status)) + ")");
   }
   const Planned p = plan_into_folder(kr6_gripper_cell("{vendor: kuka}"));
   ASSERT_EQ(p.plan.status, PlanStatus::kSuccess);
@@ -461,13 +465,9 @@ TEST(ExportRefusals, AFailedPlanANonFittingFormatAndABrokenLimit) {
   // Limits checked again before writing: a target outside them, a stream too fast.
   m = read_plan_folder(p.dir);
   m.upper[1] = m.points[2].q[1] - 0.01;
+  expect_refused(m, "is outside its limits");
   ExportOptions o;
-  o.format = ExportFormat::kKrl;
   o.name = "test_program";
-  const ExportResult outside = export_motion(m, o);
-  EXPECT_FALSE(outside.exported());
-  EXPECT_TRUE(outside.files.empty());
-  EXPECT_NE(outside.refused.find("is outside its limits"), std::string::npos) << outside.refused;
   m = read_plan_folder(p.dir);
   m.velocity_limits *= 0.5;
   o.format = ExportFormat::kCsv;
