@@ -78,8 +78,7 @@ struct SceneData {
   std::vector<Pair> part_pairs;
   int part_body = -1;
   std::vector<AllowedPair> allowed;
-  double clearance = 0.0;       ///< objects and the carried part
-  double self_clearance = 0.0;  ///< link against link
+  double clearance = 0.0;  ///< objects and the carried part (each pair holds its own)
   long long max_steps = 10000000;
   bool convex_distance = true;
 };
@@ -445,7 +444,6 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
   data->model = &model;
   data->group = &group;
   data->clearance = options.clearance;
-  data->self_clearance = options.self_clearance;
   data->max_steps = options.max_advancement_steps;
   data->convex_distance = options.convex_distance;
   for (int j : group.chain_joints) {
