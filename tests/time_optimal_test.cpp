@@ -406,6 +406,7 @@ TEST(TimeOptimal, GravityBeyondADriveIsDiagnosed) {
   const JointPath path = path_through({a, b}, lim.velocity, g.limits.lower(), g.limits.upper());
   const ToppResult r = time_optimal_parameterization(path, lim);
   EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.failure, ToppFailure::kHoldingTorque);
   EXPECT_NE(r.message.find("joint 2"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("against gravity"), std::string::npos) << r.message;
 }

@@ -11,6 +11,12 @@
 
 namespace cellplan {
 
+/// A support point of plan.json: label, λ, pose, kind, its configurations (with their
+/// singularity and collision records) and, when unreachable, why.
+void to_json(Json& j, const SupportPointResult& point);
+/// A stretch between two given points of a pick-and-place: its curve, proposals and times.
+void to_json(Json& j, const StretchReport& stretch);
+
 /// plan.json as a document. "timings_ms" is the last member, the only one that
 /// differs between two runs of the same cell and seed.
 Json plan_to_json(const Cell& cell, const Plan& plan);

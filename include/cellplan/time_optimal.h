@@ -79,8 +79,19 @@ struct PhasePlane {
   std::vector<double> smoothed_s, smoothed_sd;
 };
 
+/// Why a parameterisation failed (the message says where and which drive).
+enum class ToppFailure {
+  kNone,
+  kHoldingTorque,       ///< a drive cannot hold the arm against gravity on the path
+  kNoAdmissibleMotion,  ///< the limits leave no admissible motion somewhere
+  kTorqueUncertified,   ///< the drive moments could not be certified, not even slowed down
+  kJerkUncertified,     ///< the jerk-limited motion could not be certified
+  kPeriodRounding,      ///< rounding up to whole output periods breaks a drive moment
+};
+const char* to_string(ToppFailure failure);
 struct ToppResult {
   bool ok = false;
+  ToppFailure failure = ToppFailure::kNone;
   std::string message;        ///< why not, when !ok (which limit, which joint, where)
   int failed_knot = -1;       ///< the path piece (between knots k and k+1) where it failed
   double duration = 0.0;      ///< T

@@ -386,6 +386,154 @@ int run_sweep(const Args& args) {
   return result.best ? kOk : kNotPlanned;
 }
 
+/// The cell of a command, with the command line's overrides (--metric, --seed).
+cellplan::Cell load_command_cell(const Args& args, double& load_ms) {
+  const auto t_load = std::chrono::steady_clock::now();
+  cellplan::Cell cell = cellplan::load_cell(args.cell);
+  load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
+  if (args.metric) {
+    try {
+      cell.planner.metric = cellplan::parse_metric(*args.metric);
+    } catch (const cellplan::InputError& e) {
+      throw cellplan::InputError("", 0, "--metric", e.message());
+    }
+  }
+  if (args.seed) cell.planner.seed = *args.seed;
+  if (args.export_format) {  // a robot with no known convention is refused before planning
+    cellplan::check_exportable(cell.controller, cell.group.dof(), cellplan::parse_export_format(*args.export_format), cell.name,
+                                cell.file);
+  }
+  return cell;
+}
+
+int run_workspace(const Args& args, const cellplan::Cell& cell, cellplan::OutputFolder& out) {
+  cellplan::WorkspaceOptions options;
+  options.samples = args.samples;
+  options.seed = cell.planner.seed;
+  if (!args.link.empty()) {
+    options.link = cell.robot.link_index(args.link);
+    if (options.link < 0) throw cellplan::InputError("", 0, "--link", "link '" + args.link + "' is not in the URDF");
+  }
+  const cellplan::Workspace w = cellplan::sample_workspace(cell.robot, cell.group, options);
+  std::string csv = "x,y,z\n";
+  for (const Eigen::Vector3d& p : w.points) {
+    csv += cellplan::format_number(p.x()) + "," + cellplan::format_number(p.y()) + "," + cellplan::format_number(p.z()) + "\n";
+  }
+  cellplan::Json j = cellplan::Json::object();
+  j["cell"] = cell.name;
+  j["link"] = cell.robot.links[static_cast<std::size_t>(options.link >= 0 ? options.link : cell.group.tool_link)].name;
+  j["samples"] = args.samples;
+  j["r_min"] = w.r_min;
+  j["zeta_min"] = w.zeta_min;
+  j["resolution"] = w.resolution;
+  cellplan::Json cells = cellplan::Json::array();
+  for (const auto& col : w.occupied) {
+    std::vector<int> v(col.begin(), col.end());
+    cells.push_back(cellplan::Json(v));
+  }
+  j["section"] = cells;
+  out.add("workspace.csv", csv);
+  out.add("workspace.json", cellplan::dump_json(j));
+  out.commit();
+  if (!args.quiet) std::cout << "workspace of " << cell.name << ": " << w.points.size() << " samples, section "
+                             << w.occupied.size() << " x " << (w.occupied.empty() ? 0 : w.occupied[0].size())
+                             << " cells of " << w.resolution << " m, written to " << args.out << "\n";
+  return kOk;
+}
+
+int run_equations(const Args& args, const cellplan::Cell& cell) {
+  cellplan::SymbolicOptions options;
+  options.symbols = args.symbols;
+  const cellplan::SymbolicModel m = cellplan::symbolic_model(cell.robot, cell.group, options);
+  if (args.format == "latex") std::cout << cellplan::equations_latex(m);
+  else if (args.format == "cpp") std::cout << cellplan::equations_cpp(m, args.name.empty() ? cell.robot.name : args.name);
+  else std::cout << cellplan::equations_text(m);
+  return kOk;
+}
+
+/// Plans the cell --repeat times (the collision scene built once and timed, each plan
+/// with a fresh checker) and reports the stage times; --ompl-log benchmarks OMPL alone.
+int run_bench(const Args& args, const cellplan::Cell& cell, double load_ms) {
+  if (!args.ompl_log.empty()) cellplan::check_output_file(args.ompl_log, "--ompl-log");
+  // Collision checking whenever the robot or the cell has geometry.
+  std::optional<cellplan::CollisionScene> scene;
+  std::optional<cellplan::CollisionChecker> checker;
+  const auto t_scene = std::chrono::steady_clock::now();
+  if (cell.planner.collision_checking && cellplan::has_collision_geometry(cell)) {
+    scene.emplace(cell);
+    checker.emplace(*scene);
+  }
+  const double scene_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_scene).count();
+  std::vector<cellplan::Plan> plans;
+  for (int r = 0; r < args.repeat; ++r) {
+    std::optional<cellplan::CollisionChecker> fresh;  // a fresh context: counters per plan
+    if (scene) fresh.emplace(*scene);
+    plans.push_back(cellplan::plan_task(cell, fresh ? &*fresh : nullptr));
+    if (fresh) plans.back().collision.distance_queries = fresh->distance_queries();
+  }
+  const cellplan::BenchReport report = cellplan::bench_report(cell.name, plans, load_ms, scene_ms);
+  if (args.json) std::cout << cellplan::dump_json(cellplan::bench_to_json(report));
+  else if (!args.quiet) std::cout << cellplan::bench_table(report);
+  if (!args.ompl_log.empty()) {
+    if (!checker) throw cellplan::InputError(args.cell, 0, "", "--ompl-log needs a cell with collision geometry");
+    const cellplan::Plan& p = plans.back();
+    if (!p.path.found) throw cellplan::InputError(args.cell, 0, "", "--ompl-log needs a cell that plans (status " + std::string(cellplan::to_string(p.status)) + ")");
+    // The query: the planned configurations at the first and the last support point.
+    const int last = p.graph.num_layers() - 1;
+    const Eigen::VectorXd qa = Eigen::Map<const Eigen::VectorXd>(p.graph.config(0, p.path.sequence.front()), p.graph.dof);
+    const Eigen::VectorXd qb = Eigen::Map<const Eigen::VectorXd>(p.graph.config(last, p.path.sequence.back()), p.graph.dof);
+    cellplan::write_ompl_benchmark_log(cell, *checker, {qa}, {qb}, args.ompl_log, args.ompl_runs, args.ompl_time, cell.planner.seed);
+    if (!args.quiet && !args.json) std::cout << "OMPL benchmark log written to " << args.ompl_log << "\n";
+  }
+  return plans.back().status == cellplan::PlanStatus::kSuccess ? kOk : kNotPlanned;
+}
+
+int run_check(const Args& args, const cellplan::Cell& cell) {
+  if (!args.plan_dir.empty()) {
+    // The folder's verdict, written when it was planned from these very files.
+    if (args.seed || args.metric) {
+      throw cellplan::InputError("", 0, args.seed ? "--seed" : "--metric",
+                                 "the plan in --plan's folder keeps the seed and metric it was planned with; "
+                                 "check without --plan to plan again with others");
+    }
+    const cellplan::Json doc = cellplan::read_check_document(args.plan_dir, cell);
+    if (args.json) std::cout << cellplan::dump_json(doc);
+    else if (!args.quiet) std::cout << cellplan::check_text(doc);
+    return doc.at("deployable").get<bool>() ? kOk : kNotPlanned;
+  }
+  const cellplan::Plan plan = cellplan::plan_with_checks(cell);
+  const cellplan::CheckVerdict verdict = cellplan::check_verdict(cell, plan);
+  if (args.json) std::cout << cellplan::dump_json(cellplan::check_to_json(cell, plan, verdict));
+  else if (!args.quiet) std::cout << cellplan::check_table(cell, plan, verdict);
+  return verdict.deployable ? kOk : kNotPlanned;
+}
+
+int run_plan(const Args& args, const cellplan::Cell& cell, cellplan::OutputFolder& out) {
+  const cellplan::Plan plan = cellplan::plan_with_checks(cell);
+  const cellplan::CheckVerdict verdict = cellplan::add_plan_outputs(out, cell, plan);
+  std::string refused;
+  if (args.export_format && plan.status == cellplan::PlanStatus::kSuccess) {
+    // The program from the documents just written, exactly as `cellplan export DIR` reads them.
+    const cellplan::PlannedMotion motion =
+        cellplan::read_plan_documents(*out.content("plan.json"), *out.content("trajectory.json"), args.out);
+    cellplan::ExportOptions eo = export_options(args, *args.export_format, cellplan::program_name(cell.name));
+    const cellplan::ExportResult exported = cellplan::export_motion(motion, eo);
+    for (const cellplan::ExportedFile& f : exported.files) out.add(eo.name + f.extension, f.content);
+    refused = exported.refused;
+  }
+  out.commit();
+  if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan, verdict);
+  if (plan.status != cellplan::PlanStatus::kSuccess) {
+    for (const std::string& d : plan.diagnosis) std::cerr << "cellplan: not planned: " << d << "\n";
+    return kNotPlanned;
+  }
+  if (!refused.empty()) {
+    std::cerr << "cellplan: not exported: " << refused << "\n";
+    return kNotPlanned;
+  }
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -412,142 +560,13 @@ int main(int argc, char** argv) {
     // The output folder is checked before any work: a bad --out is bad input.
     std::optional<cellplan::OutputFolder> out;
     if (args.command == "plan" || args.command == "workspace") out.emplace(args.out);
-    const auto t_load = std::chrono::steady_clock::now();
-    cellplan::Cell cell = cellplan::load_cell(args.cell);
-    const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
-    if (args.metric) {
-      try {
-        cell.planner.metric = cellplan::parse_metric(*args.metric);
-      } catch (const cellplan::InputError& e) {
-        throw cellplan::InputError("", 0, "--metric", e.message());
-      }
-    }
-    if (args.seed) cell.planner.seed = *args.seed;
-    if (args.export_format) {  // a robot with no known convention is refused before planning
-      cellplan::check_exportable(cell.controller, cell.group.dof(), cellplan::parse_export_format(*args.export_format), cell.name,
-                                  cell.file);
-    }
-    if (args.command == "workspace") {
-      cellplan::WorkspaceOptions options;
-      options.samples = args.samples;
-      options.seed = cell.planner.seed;
-      if (!args.link.empty()) {
-        options.link = cell.robot.link_index(args.link);
-        if (options.link < 0) throw cellplan::InputError("", 0, "--link", "link '" + args.link + "' is not in the URDF");
-      }
-      const cellplan::Workspace w = cellplan::sample_workspace(cell.robot, cell.group, options);
-      std::string csv = "x,y,z\n";
-      for (const Eigen::Vector3d& p : w.points) {
-        csv += cellplan::format_number(p.x()) + "," + cellplan::format_number(p.y()) + "," + cellplan::format_number(p.z()) + "\n";
-      }
-      cellplan::Json j = cellplan::Json::object();
-      j["cell"] = cell.name;
-      j["link"] = cell.robot.links[static_cast<std::size_t>(options.link >= 0 ? options.link : cell.group.tool_link)].name;
-      j["samples"] = args.samples;
-      j["r_min"] = w.r_min;
-      j["zeta_min"] = w.zeta_min;
-      j["resolution"] = w.resolution;
-      cellplan::Json cells = cellplan::Json::array();
-      for (const auto& col : w.occupied) {
-        std::vector<int> v(col.begin(), col.end());
-        cells.push_back(cellplan::Json(v));
-      }
-      j["section"] = cells;
-      out->add("workspace.csv", csv);
-      out->add("workspace.json", cellplan::dump_json(j));
-      out->commit();
-      if (!args.quiet) std::cout << "workspace of " << cell.name << ": " << w.points.size() << " samples, section "
-                                 << w.occupied.size() << " x " << (w.occupied.empty() ? 0 : w.occupied[0].size())
-                                 << " cells of " << w.resolution << " m, written to " << args.out << "\n";
-      return kOk;
-    }
-    if (args.command == "equations") {
-      cellplan::SymbolicOptions options;
-      options.symbols = args.symbols;
-      const cellplan::SymbolicModel m = cellplan::symbolic_model(cell.robot, cell.group, options);
-      if (args.format == "latex") std::cout << cellplan::equations_latex(m);
-      else if (args.format == "cpp") std::cout << cellplan::equations_cpp(m, args.name.empty() ? cell.robot.name : args.name);
-      else std::cout << cellplan::equations_text(m);
-      return kOk;
-    }
-
-    if (args.command == "bench") {
-      if (!args.ompl_log.empty()) cellplan::check_output_file(args.ompl_log, "--ompl-log");
-      // Collision checking whenever the robot or the cell has geometry; the scene is built
-      // once and timed, each plan gets a fresh checker.
-      std::optional<cellplan::CollisionScene> scene;
-      std::optional<cellplan::CollisionChecker> checker;
-      const auto t_scene = std::chrono::steady_clock::now();
-      if (cell.planner.collision_checking && cellplan::has_collision_geometry(cell)) {
-        scene.emplace(cell);
-        checker.emplace(*scene);
-      }
-      const double scene_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_scene).count();
-      std::vector<cellplan::Plan> plans;
-      for (int r = 0; r < args.repeat; ++r) {
-        std::optional<cellplan::CollisionChecker> fresh;  // a fresh context: counters per plan
-        if (scene) fresh.emplace(*scene);
-        plans.push_back(cellplan::plan_task(cell, fresh ? &*fresh : nullptr));
-        if (fresh) plans.back().collision.distance_queries = fresh->distance_queries();
-      }
-      const cellplan::BenchReport report = cellplan::bench_report(cell.name, plans, load_ms, scene_ms);
-      if (args.json) std::cout << cellplan::dump_json(cellplan::bench_to_json(report));
-      else if (!args.quiet) std::cout << cellplan::bench_table(report);
-      if (!args.ompl_log.empty()) {
-        if (!checker) throw cellplan::InputError(args.cell, 0, "", "--ompl-log needs a cell with collision geometry");
-        const cellplan::Plan& p = plans.back();
-        if (!p.path.found) throw cellplan::InputError(args.cell, 0, "", "--ompl-log needs a cell that plans (status " + std::string(cellplan::to_string(p.status)) + ")");
-        // The query: the planned configurations at the first and the last support point.
-        const int last = p.graph.num_layers() - 1;
-        const Eigen::VectorXd qa = Eigen::Map<const Eigen::VectorXd>(p.graph.config(0, p.path.sequence.front()), p.graph.dof);
-        const Eigen::VectorXd qb = Eigen::Map<const Eigen::VectorXd>(p.graph.config(last, p.path.sequence.back()), p.graph.dof);
-        cellplan::write_ompl_benchmark_log(cell, *checker, {qa}, {qb}, args.ompl_log, args.ompl_runs, args.ompl_time, cell.planner.seed);
-        if (!args.quiet && !args.json) std::cout << "OMPL benchmark log written to " << args.ompl_log << "\n";
-      }
-      return plans.back().status == cellplan::PlanStatus::kSuccess ? kOk : kNotPlanned;
-    }
-    if (args.command == "check" && !args.plan_dir.empty()) {
-      // The folder's verdict, written when it was planned from these very files.
-      if (args.seed || args.metric) {
-        throw cellplan::InputError("", 0, args.seed ? "--seed" : "--metric",
-                                   "the plan in --plan's folder keeps the seed and metric it was planned with; "
-                                   "check without --plan to plan again with others");
-      }
-      const cellplan::Json doc = cellplan::read_check_document(args.plan_dir, cell);
-      if (args.json) std::cout << cellplan::dump_json(doc);
-      else if (!args.quiet) std::cout << cellplan::check_text(doc);
-      return doc.at("deployable").get<bool>() ? kOk : kNotPlanned;
-    }
-    const cellplan::Plan plan = cellplan::plan_with_checks(cell);
-
-    if (args.command == "check") {
-      const cellplan::CheckVerdict verdict = cellplan::check_verdict(cell, plan);
-      if (args.json) std::cout << cellplan::dump_json(cellplan::check_to_json(cell, plan, verdict));
-      else if (!args.quiet) std::cout << cellplan::check_table(cell, plan, verdict);
-      return verdict.deployable ? kOk : kNotPlanned;
-    }
-    const cellplan::CheckVerdict verdict = cellplan::add_plan_outputs(*out, cell, plan);
-    std::string refused;
-    if (args.export_format && plan.status == cellplan::PlanStatus::kSuccess) {
-      // The program from the documents just written, exactly as `cellplan export DIR` reads them.
-      const cellplan::PlannedMotion motion =
-          cellplan::read_plan_documents(*out->content("plan.json"), *out->content("trajectory.json"), args.out);
-      cellplan::ExportOptions eo = export_options(args, *args.export_format, cellplan::program_name(cell.name));
-      const cellplan::ExportResult exported = cellplan::export_motion(motion, eo);
-      for (const cellplan::ExportedFile& f : exported.files) out->add(eo.name + f.extension, f.content);
-      refused = exported.refused;
-    }
-    out->commit();
-    if (!args.quiet) std::cout << cellplan::plan_summary(cell, plan, verdict);
-    if (plan.status != cellplan::PlanStatus::kSuccess) {
-      for (const std::string& d : plan.diagnosis) std::cerr << "cellplan: not planned: " << d << "\n";
-      return kNotPlanned;
-    }
-    if (!refused.empty()) {
-      std::cerr << "cellplan: not exported: " << refused << "\n";
-      return kNotPlanned;
-    }
-    return kOk;
+    double load_ms = 0;
+    const cellplan::Cell cell = load_command_cell(args, load_ms);
+    if (args.command == "workspace") return run_workspace(args, cell, *out);
+    if (args.command == "equations") return run_equations(args, cell);
+    if (args.command == "bench") return run_bench(args, cell, load_ms);
+    if (args.command == "check") return run_check(args, cell);
+    return run_plan(args, cell, *out);
   } catch (const cellplan::InputError& e) {
     std::cerr << "cellplan: error: " << e.what() << "\n";
     return kBadInput;

@@ -426,6 +426,35 @@ ContactReport contact(const SceneData& s, const Pair& p, double dist, bool colli
   return r;
 }
 
+/// In how many of `sampling` random configurations (within the joint limits) each pair
+/// of bodies is in contact.
+std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std::pair<int, int>>& self, int sampling,
+                                  std::uint64_t seed) {
+  std::vector<int> hits(self.size(), 0);
+  if (self.empty() || sampling <= 0) return hits;
+  const RobotModel& model = *scene.model;
+  const PlanningGroup& group = *scene.group;
+  CheckerData scratch(model);
+  scratch.X_WG.resize(scene.bodies.size());
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) scratch.X_WG[b].resize(scene.bodies[b].geoms.size());
+  Rng rng(derive_seed(seed, seed_stream::kPairSampling));
+  Eigen::VectorXd q(group.dof());
+  for (int s = 0; s < sampling; ++s) {
+    for (int a = 0; a < group.dof(); ++a) {
+      const double lo = std::isfinite(group.limits.lower()[a]) ? group.limits.lower()[a] : -M_PI;
+      const double hi = std::isfinite(group.limits.upper()[a]) ? group.limits.upper()[a] : M_PI;
+      q[a] = rng.uniform(lo, hi);
+    }
+    update_poses(scene, scratch, q);
+    for (std::size_t p = 0; p < self.size(); ++p) {
+      Pair pair{self[p].first, self[p].second, {}};
+      if (sphere_bound(scene, scratch, pair) > 0) continue;
+      if (pair_distance(scene, scratch, pair, false) <= 0) ++hits[p];
+    }
+  }
+  return hits;
+}
+
 constexpr double kContactTolerance = 1e-5;  // m: within 10 µm of the clearance is contact
 
 }  // namespace
@@ -549,27 +578,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
         self.emplace_back(i, data->part_body);
       }
     }
-    std::vector<int> hits(self.size(), 0);
-    if (!self.empty() && options.sampling > 0) {
-      CheckerData scratch(model);
-      scratch.X_WG.resize(data->bodies.size());
-      for (std::size_t b = 0; b < data->bodies.size(); ++b) scratch.X_WG[b].resize(data->bodies[b].geoms.size());
-      Rng rng(derive_seed(seed, seed_stream::kPairSampling));
-      Eigen::VectorXd q(group.dof());
-      for (int s = 0; s < options.sampling; ++s) {
-        for (int a = 0; a < group.dof(); ++a) {
-          const double lo = std::isfinite(group.limits.lower()[a]) ? group.limits.lower()[a] : -M_PI;
-          const double hi = std::isfinite(group.limits.upper()[a]) ? group.limits.upper()[a] : M_PI;
-          q[a] = rng.uniform(lo, hi);
-        }
-        update_poses(*data, scratch, q);
-        for (std::size_t p = 0; p < self.size(); ++p) {
-          Pair pair{self[p].first, self[p].second, {}};
-          if (sphere_bound(*data, scratch, pair) > 0) continue;
-          if (pair_distance(*data, scratch, pair, false) <= 0) ++hits[p];
-        }
-      }
-    }
+    const std::vector<int> hits = sampled_contacts(*data, self, options.sampling, seed);
     for (std::size_t p = 0; p < self.size(); ++p) {
       const Body &A = data->bodies[static_cast<std::size_t>(self[p].first)], &B = data->bodies[static_cast<std::size_t>(self[p].second)];
       if (options.sampling > 0 && hits[p] == options.sampling) {

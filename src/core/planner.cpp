@@ -96,6 +96,44 @@ std::size_t max_configurations(const std::vector<SupportPointResult>& points) {
   return m;
 }
 
+/// Why Γ_L would be too large to build (its edge count is known before), if it is.
+std::optional<std::string> graph_too_large(const std::vector<SupportPointResult>& points) {
+  double edges = 0;
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    edges += static_cast<double>(points[k].ik.configurations.size()) * static_cast<double>(points[k + 1].ik.configurations.size());
+  }
+  if (edges <= kMaxGraphEdges) return std::nullopt;
+  std::ostringstream msg;
+  msg << "the graph of configuration sequences would have " << edges << " edges, more than the cap of " << kMaxGraphEdges
+      << " (configurations per support point up to " << max_configurations(points)
+      << "): narrow robot.joint_limits, sample task.free_axis more coarsely or give fewer support points";
+  return msg.str();
+}
+
+/// The delivered plan's last stages: its drive torques, its warnings, its closest
+/// approaches measured densely, and the delivery invariant.
+void finish_delivered(const Cell& cell, Plan& plan, MotionCheckResult& motion, FeasibilityChecker* checker, StageClock& clock) {
+  const PlannerOptions& opt = cell.planner;
+  check_time_budget(opt, "dynamics");
+  clock.time("dynamics", [&] { trajectory_dynamics(cell, *plan.timing, plan.samples, plan.dynamics); });
+  plan.warnings = plan_warnings(cell, plan);
+  clock.report(plan.timings, {"dynamics"});
+  if (checker) {
+    clock.time("clearance", [&] {
+      // The final plan's closest approaches, each to within kApproachResolution: the
+      // delivered motion checked once more, measuring its close pairs densely.
+      if (opt.report_approaches) motion = check_delivered_motion(cell, plan.points, *plan.timing, checker, kApproachResolution);
+      minimum_clearance(plan, motion, *checker, plan.collision);
+    });
+    clock.report(plan.timings, {"clearance"});
+  }
+  // The invariant of a delivered plan: finite numbers, every claimed limit met.
+  if (std::vector<std::string> v = delivery_violations(cell, plan); !v.empty()) {
+    plan.status = PlanStatus::kLimitsExceeded;
+    plan.diagnosis = std::move(v);
+  }
+}
+
 }  // namespace
 
 Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
@@ -138,19 +176,9 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
       break;
     }
     // Γ_L's size is known before it is built: beyond the cap it is a diagnosis, not hours.
-    {
-      double edges = 0;
-      for (std::size_t k = 0; k + 1 < plan.points.size(); ++k) {
-        edges += static_cast<double>(plan.points[k].ik.configurations.size()) * static_cast<double>(plan.points[k + 1].ik.configurations.size());
-      }
-      if (edges > kMaxGraphEdges) {
-        std::ostringstream msg;
-        msg << "the graph of configuration sequences would have " << edges << " edges, more than the cap of " << kMaxGraphEdges
-            << " (configurations per support point up to " << max_configurations(plan.points)
-            << "): narrow robot.joint_limits, sample task.free_axis more coarsely or give fewer support points";
-        fail(PlanStatus::kNoSequence, {msg.str()});
-        break;
-      }
+    if (std::optional<std::string> big = graph_too_large(plan.points)) {
+      fail(PlanStatus::kNoSequence, {*big});
+      break;
     }
     // Γ_L and MINPATH over its feasible subgraph.
     plan.collision.edge_checks += fg.edge_checks;  // of the previous round's graph
@@ -230,24 +258,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
     return plan;
   }
 
-  check_time_budget(opt, "dynamics");
-  clock.time("dynamics", [&] { trajectory_dynamics(cell, *plan.timing, plan.samples, plan.dynamics); });
-  plan.warnings = plan_warnings(cell, plan);
-  clock.report(plan.timings, {"dynamics"});
-  if (checker) {
-    clock.time("clearance", [&] {
-      // The final plan's closest approaches, each to within kApproachResolution: the
-      // delivered motion checked once more, measuring its close pairs densely.
-      if (opt.report_approaches) motion = check_delivered_motion(cell, plan.points, *plan.timing, checker, kApproachResolution);
-      minimum_clearance(plan, motion, *checker, plan.collision);
-    });
-    clock.report(plan.timings, {"clearance"});
-  }
-  // The invariant of a delivered plan: finite numbers, every claimed limit met.
-  if (std::vector<std::string> v = delivery_violations(cell, plan); !v.empty()) {
-    plan.status = PlanStatus::kLimitsExceeded;
-    plan.diagnosis = std::move(v);
-  }
+  finish_delivered(cell, plan, motion, checker, clock);
   plan.timings.push_back(clock.total());
   return plan;
 }

@@ -22,6 +22,18 @@ const char* to_string(LimitKind kind) {
   return "?";
 }
 
+const char* to_string(ToppFailure failure) {
+  switch (failure) {
+    case ToppFailure::kNone: return "none";
+    case ToppFailure::kHoldingTorque: return "holding_torque";
+    case ToppFailure::kNoAdmissibleMotion: return "no_admissible_motion";
+    case ToppFailure::kTorqueUncertified: return "torque_uncertified";
+    case ToppFailure::kJerkUncertified: return "jerk_uncertified";
+    case ToppFailure::kPeriodRounding: return "period_rounding";
+  }
+  return "?";
+}
+
 double kinematic_lower_bound(const std::vector<Eigen::VectorXd>& q, const PathLimits& limits) {
   if (q.size() < 2) return 0.0;
   const Eigen::VectorXd& v = limits.velocity;
@@ -897,13 +909,489 @@ MotionCertificate certify_motion(const JointPath& path, const Grid& g, const Pat
 
 double gear(const PathLimits& lim, int a) { return lim.gear_ratios.size() > a ? lim.gear_ratios[a] : 1.0; }
 
+/// One parameterisation, run as named phases on shared scratch data (the grid, the
+/// scales, the profile): solve with lazy drive moments and local repairs, settle the drive
+/// moments, record the jerk-free profile, smooth for jerk limits, round to whole periods.
+/// Each phase returns false with `res` describing the failure.
+class ToppRun {
+ public:
+  ToppRun(const JointPath& path, const PathLimits& lim, const ToppOptions& opt, int intervals, bool rest)
+      : path_(path), lim_(lim), opt_(opt), n_(path.dof), g_(make_grid(path, lim, intervals)), solver_(g_, lim, rest) {
+    res.rest_to_rest = rest;
+    res.grid_intervals = g_.N;
+    res.max_velocity = res.max_acceleration = res.max_jerk = res.max_drive_moment = Eigen::VectorXd::Zero(n_);
+    sc_.velocity.assign(static_cast<std::size_t>(g_.N + 1), 1.0);
+    sc_.acceleration.assign(static_cast<std::size_t>(g_.N), 1.0);
+    sc_.torque.assign(static_cast<std::size_t>(g_.N), 1.0);
+  }
+
+  bool solve_jerk_free();
+  bool certify_drive_moments();
+  void record_profile();
+  bool smooth_for_jerk();
+  void compose_jerk_free();
+  bool round_to_periods();
+  void finish() {
+    res.knot_times = std::move(knot_t_);
+    res.ok = true;
+  }
+
+  ToppResult res;
+
+ private:
+  // Up to 4 sub-boxes where a drive moment binds; up to 32 around an infeasible stage,
+  // before the limits are believed to allow no motion there.
+  static constexpr int kMaxDepth = 2, kFailDepth = 5;
+
+  bool fail(ToppFailure why, std::string message) {
+    res.ok = false;
+    res.failure = why;
+    res.message = std::move(message);
+    return false;
+  }
+  bool fail_profile(const Profile& p);
+  bool refine(int i, int depth);
+  bool activate(int i, std::uint32_t joints);
+  bool settle_torques(bool& any_over);
+  bool repair_kinematic(double& worst_v, double& worst_a);
+  bool repair_smoothed(const MotionCertificate& cert, double& w);
+  bool profile_torque(double f, Eigen::VectorXd& bound) const;
+  void scale_maxima(double c) {
+    res.max_velocity /= c;
+    res.max_acceleration /= c * c;
+    res.max_jerk /= c * c * c;
+    res.slowdown *= c;
+  }
+  /// The uniform slow-down by c of the jerk-free profile: x and u scale by 1/c².
+  void slow_down_profile(double c) {
+    for (double& x : p_.x) x /= c * c;
+    for (double& u : p_.u) u /= c * c;
+    for (double& dt : p_.dt) dt *= c;
+    scale_maxima(c);
+  }
+
+  const JointPath& path_;
+  const PathLimits& lim_;
+  const ToppOptions& opt_;
+  const int n_;
+  Grid g_;
+  const Solver solver_;
+  Scales sc_;
+  Profile p_;
+  // The neighbours constrained with a stage: the constrained stretch slows the motion
+  // there, which moves the hard acceleration to the next unconstrained stage, so a fixed
+  // window would walk a long acceleration phase a few stages per solve. The window
+  // doubles with every solve that still finds a drive moment above its limit: log₂ N
+  // solves at most.
+  int activation_window_ = 2;
+  std::vector<LawPiece> law_;
+  std::vector<double> knot_t_;
+};
+
+bool ToppRun::fail_profile(const Profile& p) {
+  const int i = std::max(0, p.failed_interval);
+  const int k = g_.piece[static_cast<std::size_t>(i)];
+  std::string why;
+  ToppFailure reason = ToppFailure::kNoAdmissibleMotion;
+  if (g_.torque) {
+    // A drive that cannot hold the arm even at rest there.
+    for (int a = 0; a < n_ && why.empty(); ++a) {
+      const double T = g_.torque_limit[static_cast<std::size_t>(a)];
+      const Interval G = g_.tg[static_cast<std::size_t>(i * n_ + a)];
+      if (std::max(G.hi, -G.lo) > T) {
+        std::ostringstream w;
+        w.precision(4);
+        w << "the drive moment of joint " << a + 1 << " needed to hold the arm against gravity (up to "
+          << std::max(G.hi, -G.lo) / gear(lim_, a) << " N·m) exceeds its limit " << T / gear(lim_, a) << " N·m";
+        why = w.str();
+        reason = ToppFailure::kHoldingTorque;
+      }
+    }
+  }
+  if (why.empty()) why = "the limits leave no admissible motion along the path";
+  std::ostringstream m;
+  m.precision(4);
+  m << why << " at s = " << g_.s[static_cast<std::size_t>(i)] << " (between path knots " << k + 1 << " and " << k + 2 << ")";
+  res.failed_knot = k;
+  return fail(reason, m.str());
+}
+
+bool ToppRun::refine(int i, int depth) {
+  depth = std::min(depth, kFailDepth);
+  if (!g_.torque || i < 0 || i >= g_.N || g_.depth[static_cast<std::size_t>(i)] >= depth) return false;
+  enclose_interval(path_, lim_, g_, i, depth);
+  return true;
+}
+
+bool ToppRun::activate(int i, std::uint32_t joints) {
+  bool changed = false;
+  for (int d = -activation_window_; d <= activation_window_; ++d) {
+    const int j = i + d;
+    if (j < 0 || j >= g_.N) continue;
+    std::uint32_t& bits = g_.torque_active[static_cast<std::size_t>(j)];
+    if ((bits | joints) == bits) continue;
+    bits |= joints;
+    refine(j, 0);
+    changed = true;
+  }
+  return changed;
+}
+
+/// Drive moments are lazy constraints: after each solve every stage's torque is bounded
+/// rigorously; a stage above its limit gets its own (then finer) enclosure and, if still
+/// above, its torque constraints (and its neighbours'); a constrained stage near its limit
+/// gets finer enclosures, which allow more. True when something changed (solve again).
+bool ToppRun::settle_torques(bool& any_over) {
+  const double tol = opt_.tolerance;
+  bool changed = false;
+  any_over = false;
+  for (int i = 0; i < g_.N; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    double worst = 0;
+    std::uint32_t over = 0, near = 0;  // joints above the limit, and close to it
+    for (int a = 0; a < n_; ++a) {
+      const double T = g_.torque_limit[static_cast<std::size_t>(a)];
+      if (!std::isfinite(T)) continue;
+      const Interval t = interval_torque(g_, p_.u[ii], p_.x[ii], p_.x[ii + 1], i, a);
+      const double r = std::max(t.hi, -t.lo) / T;
+      worst = std::max(worst, r);
+      if (r > 1 + tol) over |= 1u << a;
+      if (r > 0.9) near |= 1u << a;
+    }
+    if (over) {
+      any_over = true;
+      // Constrain it (its own enclosure first: the block's may be the reason) and,
+      // where already constrained, tighten the bound.
+      const bool was = (g_.torque_active[ii] | near) == g_.torque_active[ii];
+      const bool own = refine(i, 0), constrained = activate(i, near);  // both, always
+      changed |= own || constrained;
+      if (was) changed |= refine(i, std::min(kMaxDepth, g_.depth[ii] + 1));
+    } else if (near && g_.depth[ii] >= 0 && (g_.torque_active[ii] | near) != g_.torque_active[ii]) {
+      changed |= activate(i, near);  // about to bind: constrain it now rather than next round
+    } else if (worst > 0.97 && p_.binding[ii].kind == LimitKind::kDriveMoment) {
+      if (g_.depth[ii] < kMaxDepth) changed |= refine(i, g_.depth[ii] + 1);  // tighter bounds allow more
+    }
+  }
+  return changed;
+}
+
+/// The exact closed-form peaks of the profile (they give the maxima); an interval whose
+/// velocity or acceleration exceeds gets its limits tightened by its exceedance. True
+/// when one did (solve again).
+bool ToppRun::repair_kinematic(double& worst_v, double& worst_a) {
+  const double tol = opt_.tolerance;
+  bool exceeded = false;
+  worst_v = worst_a = 0;
+  res.max_velocity.setZero();
+  res.max_acceleration.setZero();
+  res.max_jerk.setZero();
+  for (int i = 0; i < g_.N; ++i) {
+    double rv = 0, ra = 0;
+    for (int a = 0; a < n_; ++a) {
+      const IntervalPeaks pk = interval_peaks(g_, p_, i, a);
+      res.max_velocity[a] = std::max(res.max_velocity[a], pk.velocity);
+      res.max_acceleration[a] = std::max(res.max_acceleration[a], pk.acceleration);
+      res.max_jerk[a] = std::max(res.max_jerk[a], pk.jerk);
+      rv = std::max(rv, pk.velocity / lim_.velocity[a]);
+      if (lim_.acceleration) ra = std::max(ra, pk.acceleration / (*lim_.acceleration)[a]);
+    }
+    worst_v = std::max(worst_v, rv);
+    worst_a = std::max(worst_a, ra);
+    const auto ii = static_cast<std::size_t>(i);
+    if (rv > 1 + tol) {
+      sc_.velocity[ii] *= (1 - 1e-7) / rv;
+      sc_.velocity[ii + 1] *= (1 - 1e-7) / rv;
+      exceeded = true;
+    }
+    if (ra > 1 + tol) {
+      sc_.acceleration[ii] *= (1 - 1e-7) / ra;
+      exceeded = true;
+    }
+  }
+  return exceeded;
+}
+
+/// Phase 1, the jerk-free optimum. Its constraints hold on every interval by
+/// construction; the exact peaks confirm it. Should rounding ever leave an exceedance,
+/// that interval's limits are tightened and the profile solved again; after max_repairs
+/// a uniform slow-down ends it.
+bool ToppRun::solve_jerk_free() {
+  for (int round = 0;; ++round) {
+    p_ = solver_.solve(sc_);
+    ++res.solves;
+    if (!p_.ok) {
+      // Refine around the failure before believing it.
+      bool refined = false;
+      for (int d = -2; d <= 2; ++d) {
+        const int j = std::clamp(p_.failed_interval + d, 0, g_.N - 1);
+        refined |= refine(j, std::max(kMaxDepth, g_.depth[static_cast<std::size_t>(j)] + 1));
+      }
+      if (refined) continue;
+      return fail_profile(p_);
+    }
+    if (g_.torque && round < 60) {
+      bool any_over = false;
+      if (settle_torques(any_over)) {
+        if (any_over) activation_window_ = std::min(2 * activation_window_, g_.N);
+        continue;
+      }
+    }
+    double worst_v = 0, worst_a = 0;
+    if (!repair_kinematic(worst_v, worst_a)) break;
+    if (res.repairs >= opt_.max_repairs) {
+      slow_down_profile(std::max({1.0, worst_v, std::sqrt(worst_a)}) * (1 + 1e-12));
+      break;
+    }
+    ++res.repairs;
+  }
+  res.acceleration_continuous = false;  // q̈ jumps where s̈ does, at the grid points
+  return true;
+}
+
+/// The certified drive-moment bound of the profile, its dynamic part scaled by `f`
+/// (a later uniform slow-down by c: f = 1/c²). True when every drive holds its limit.
+bool ToppRun::profile_torque(double f, Eigen::VectorXd& bound) const {
+  bool ok = true;
+  bound = Eigen::VectorXd::Zero(n_);
+  for (int i = 0; i < g_.N; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    for (int a = 0; a < n_; ++a) {
+      const Interval t = interval_torque(g_, p_.u[ii], p_.x[ii], p_.x[ii + 1], i, a, f);
+      const double m = std::max(t.hi, -t.lo);
+      bound[a] = std::max(bound[a], m / gear(lim_, a));
+      const double T = g_.torque_limit[static_cast<std::size_t>(a)];
+      if (std::isfinite(T) && m > T * (1 + opt_.tolerance)) ok = false;
+    }
+  }
+  return ok;
+}
+
+/// Phase 1b: the drive moments of the settled profile, certified; if the lazy constraints
+/// did not settle, the smallest uniform slow-down that certifies them.
+bool ToppRun::certify_drive_moments() {
+  if (!g_.torque || profile_torque(1.0, res.max_drive_moment)) return true;
+  // Not settled (should not happen: the window reaches every stage in log₂ N solves).
+  // A uniform slow-down by c scales the dynamic part of every drive moment by 1/c²:
+  // the smallest c that certifies them, by bisection, if the static part allows one.
+  Eigen::VectorXd bound;
+  if (profile_torque(0.0, bound)) {
+    double lo = 0.0, hi = 1.0;  // f = 1/c²: lo certified, hi not
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (profile_torque(mid, bound) ? lo : hi) = mid;
+    }
+    if (lo > 0) slow_down_profile(1 / std::sqrt(lo));
+  }
+  if (profile_torque(1.0, res.max_drive_moment)) return true;
+  return fail(ToppFailure::kTorqueUncertified,
+              "the drive moments cannot be certified along the path, not even by a uniform slow-down (the "
+              "moments needed to hold the arm there exceed a limit)");
+}
+
+/// The times of the jerk-free profile, its phase plane and its active limits.
+void ToppRun::record_profile() {
+  std::vector<double> grid_t(static_cast<std::size_t>(g_.N + 1), 0.0);
+  for (int i = 0; i < g_.N; ++i) grid_t[static_cast<std::size_t>(i + 1)] = grid_t[static_cast<std::size_t>(i)] + p_.dt[static_cast<std::size_t>(i)];
+  for (int idx : g_.knot_index) knot_t_.push_back(grid_t[static_cast<std::size_t>(idx)]);
+  res.duration = grid_t.back();
+  res.profile_s = g_.s;
+  res.profile_t = grid_t;
+  if (!opt_.phase_plane) return;
+  res.phase.s = g_.s;
+  const std::vector<double> mvc = solver_.maximum_velocity_curve(sc_);
+  for (int j = 0; j <= g_.N; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    res.phase.sd.push_back(std::sqrt(p_.x[jj]));
+    res.phase.sd_max.push_back(std::sqrt(mvc[jj]) / res.slowdown);
+  }
+  for (int i = 0; i < g_.N; ++i) {
+    ActiveLimit a = p_.binding[static_cast<std::size_t>(i)];
+    if (a.kind == LimitKind::kNone) continue;
+    a.s0 = g_.s[static_cast<std::size_t>(i)];
+    a.s1 = g_.s[static_cast<std::size_t>(i + 1)];
+    a.t0 = grid_t[static_cast<std::size_t>(i)];
+    a.t1 = grid_t[static_cast<std::size_t>(i + 1)];
+    if (!res.active.empty() && res.active.back().kind == a.kind && res.active.back().joint == a.joint &&
+        res.active.back().s1 == a.s0) {
+      res.active.back().s1 = a.s1;
+      res.active.back().t1 = a.t1;
+    } else {
+      res.active.push_back(a);
+    }
+  }
+}
+
+/// One repair of the smoothed motion from its certificate: a wider window where the
+/// jerk comes from s⃛, tighter local limits where it comes from speed or where velocity,
+/// acceleration or a drive moment exceed; the profile is solved again. False: the
+/// re-solve failed (res says why).
+bool ToppRun::repair_smoothed(const MotionCertificate& cert, double& w) {
+  const double tol = opt_.tolerance;
+  double window = 1.0;
+  std::vector<double> fv(static_cast<std::size_t>(g_.N + 1), 1.0), fa(static_cast<std::size_t>(g_.N), 1.0),
+      ft(static_cast<std::size_t>(g_.N), 1.0);
+  bool local = false;
+  for (std::size_t k = 0; k < cert.pieces.size(); ++k) {
+    const PieceRatios& r = cert.pieces[k];
+    double v = r.velocity, a = r.acceleration, t = r.torque;
+    if (r.jerk > 1 + tol) {
+      if (r.jerk_from_sddd) {
+        window = std::max(window, r.jerk);
+      } else {
+        // Jerk from speed (the q''' and q'' terms): slow down there.
+        v = std::max(v, std::cbrt(r.jerk));
+        a = std::max(a, std::pow(r.jerk, 2.0 / 3.0));
+      }
+    }
+    if (v <= 1 + tol && a <= 1 + tol && t <= 1 + tol) continue;
+    local = true;
+    const int i0 = std::clamp(static_cast<int>(std::upper_bound(g_.s.begin(), g_.s.end(), law_[k].s0) - g_.s.begin()) - 1, 0, g_.N - 1);
+    const int i1 = std::clamp(static_cast<int>(std::lower_bound(g_.s.begin(), g_.s.end(), law_[k].s1) - g_.s.begin()) - 1, i0, g_.N - 1);
+    for (int i = i0; i <= i1; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      fv[ii] = std::max(fv[ii], v);
+      fv[ii + 1] = std::max(fv[ii + 1], v);
+      fa[ii] = std::max(fa[ii], a);
+      ft[ii] = std::max(ft[ii], t);
+    }
+  }
+  if (window > 1 + tol) w *= std::min(4.0, window * 1.01);
+  if (!local) return true;
+  for (std::size_t i = 0; i < fv.size(); ++i) {
+    if (fv[i] > 1 + tol) sc_.velocity[i] *= (1 - 1e-3) / fv[i];
+  }
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    if (fa[i] > 1 + tol) sc_.acceleration[i] *= (1 - 1e-3) / fa[i];
+    if (ft[i] > 1 + tol) {
+      sc_.torque[i] *= (1 - 1e-3) / ft[i];
+      if (g_.torque_active[i] != (1u << n_) - 1) {
+        g_.torque_active[i] = (1u << n_) - 1;
+        refine(static_cast<int>(i), 0);
+      }
+    }
+  }
+  ++res.repairs;
+  p_ = solver_.solve(sc_);
+  return p_.ok || fail_profile(p_);
+}
+
+/// Phase 2, jerk limits: smooth the time law (FIR window w), compose, certify every piece,
+/// repair the window and the local limits, solve again; a uniform slow-down last.
+bool ToppRun::smooth_for_jerk() {
+  const double tol = opt_.tolerance;
+  res.jerk_free_duration = res.duration;
+  const Eigen::VectorXd& J = *lim_.jerk;
+  double w = 1e-6;
+  for (int a = 0; a < n_; ++a) w = std::max(w, res.max_acceleration[a] / J[a]);
+  constexpr int kAttempts = 24;
+  MotionCertificate cert;
+  Trajectory tr;
+  for (int attempt = 0;; ++attempt) {
+    tr = compose_time_law(path_, smooth_time_law(g_, p_, w), law_);
+    cert = certify_motion(path_, g_, lim_, tr, law_, 1.0);
+    if (cert.holds(tol) || attempt + 1 >= kAttempts) break;
+    if (!repair_smoothed(cert, w)) return false;
+  }
+  double c = 1.0;
+  if (!cert.holds(tol)) {
+    // Last resort: the whole motion slower (v/c, a/c², j/c³; torques re-certified).
+    c = std::max({1.0, cert.velocity, std::sqrt(cert.acceleration), std::cbrt(cert.jerk), std::sqrt(cert.torque)}) *
+        (1 + 1e-12);
+    for (int k = 0; k < 200 && c < 1e3; ++k, c *= 1.05) {
+      cert = certify_motion(path_, g_, lim_, slowed_down(tr, c), law_, c);
+      if (cert.holds(tol)) break;
+    }
+    if (!cert.holds(tol)) return fail(ToppFailure::kJerkUncertified, "the jerk-limited motion could not be certified within the limits");
+    tr = slowed_down(tr, c);
+  }
+  res.slowdown *= c;
+  res.law_slowdown = c;
+  res.trajectory = std::move(tr);
+  res.duration = res.trajectory.duration();
+  res.jerk_window = w;
+  res.acceleration_continuous = true;
+  res.max_velocity = cert.max_velocity;
+  res.max_acceleration = cert.max_acceleration;
+  res.max_jerk = cert.max_jerk;
+  res.max_drive_moment = cert.max_drive_moment;
+  if (opt_.phase_plane) {
+    for (const LawPiece& lp : law_) {
+      res.phase.smoothed_s.push_back(lp.s0);
+      res.phase.smoothed_sd.push_back(lp.c[1] / c);
+    }
+    res.phase.smoothed_s.push_back(path_.length());
+    res.phase.smoothed_sd.push_back(0.0);
+  }
+  res.profile_s.clear();
+  res.profile_t.clear();
+  for (std::size_t k = 0; k < law_.size(); ++k) {
+    res.profile_s.push_back(law_[k].s0);
+    res.profile_t.push_back(res.trajectory.t[k]);
+  }
+  res.profile_s.push_back(path_.length());
+  res.profile_t.push_back(res.duration);
+  // The time of each path knot: the composed pieces end at the knots.
+  knot_t_.assign(1, 0.0);
+  for (int k = 1; k < path_.num_pieces(); ++k) {
+    const double sk = path_.s[static_cast<std::size_t>(k)];
+    double tk = res.duration;
+    for (std::size_t j = 0; j < law_.size(); ++j) {
+      if (law_[j].s1 >= sk) {
+        tk = res.trajectory.t[j + 1];
+        break;
+      }
+    }
+    knot_t_.push_back(tk);
+  }
+  knot_t_.push_back(res.duration);
+  return true;
+}
+
+void ToppRun::compose_jerk_free() {
+  res.trajectory = compose_constant_acceleration(path_, g_, p_);
+  res.trajectory.t.back() = res.duration;
+}
+
+/// Phase 3, a whole number of controller periods: slow down to the next multiple, the
+/// drive moments certified again.
+bool ToppRun::round_to_periods() {
+  if (opt_.period <= 0 || res.duration <= 0) return true;
+  const double periods = std::ceil(res.duration / opt_.period - 1e-9);
+  const double c = periods * opt_.period / res.duration;
+  if (c <= 1 + 1e-15) return true;
+  if (g_.torque) {
+    Eigen::VectorXd bound;
+    bool ok;
+    if (lim_.jerk) {
+      const MotionCertificate cc = certify_motion(path_, g_, lim_, slowed_down(res.trajectory, c), law_, c * res.law_slowdown);
+      ok = cc.holds(opt_.tolerance);
+      bound = cc.max_drive_moment;
+    } else {
+      ok = profile_torque(1.0 / (c * c), bound);
+    }
+    if (!ok) return fail(ToppFailure::kPeriodRounding, "the drive moments exceed a limit after rounding the duration up to whole output periods");
+    res.max_drive_moment = bound;
+  }
+  if (!res.trajectory.t.empty()) {
+    res.trajectory = slowed_down(res.trajectory, c);
+    res.trajectory.t.back() = periods * opt_.period;
+  }
+  res.duration = periods * opt_.period;
+  for (double& t : knot_t_) t *= c;
+  knot_t_.back() = res.duration;
+  for (double& t : res.profile_t) t *= c;
+  res.profile_t.back() = res.duration;
+  scale_maxima(c);
+  return true;
+}
+
 }  // namespace
 
 ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits& lim, const ToppOptions& opt) {
-  ToppResult res;
   const int n = path.dof;
-  res.max_velocity = res.max_acceleration = res.max_jerk = res.max_drive_moment = Eigen::VectorXd::Zero(n);
   if (path.num_pieces() == 0) {
+    ToppResult res;
+    res.max_velocity = res.max_acceleration = res.max_jerk = res.max_drive_moment = Eigen::VectorXd::Zero(n);
     res.ok = true;
     res.trajectory.dof = n;
     res.trajectory.order = 4;
@@ -914,420 +1402,18 @@ ToppResult time_optimal_parameterization(const JointPath& path, const PathLimits
     return res;
   }
   const bool rest = lim.acceleration || lim.jerk || (lim.drive_moment && lim.model);
-  res.rest_to_rest = rest;
   const int intervals = opt.grid_intervals > 0 ? opt.grid_intervals : std::clamp(40 * path.num_pieces(), 200, 4000);
-  Grid g = make_grid(path, lim, intervals);
-  res.grid_intervals = g.N;
-  const Solver solver(g, lim, rest);
-  Scales sc;
-  sc.velocity.assign(static_cast<std::size_t>(g.N + 1), 1.0);
-  sc.acceleration.assign(static_cast<std::size_t>(g.N), 1.0);
-  sc.torque.assign(static_cast<std::size_t>(g.N), 1.0);
-  const double tol = opt.tolerance;
-
-  auto fail = [&](const Profile& p) {
-    res.ok = false;
-    const int i = std::max(0, p.failed_interval);
-    const int k = g.piece[static_cast<std::size_t>(i)];
-    std::ostringstream m;
-    m.precision(4);
-    std::string why;
-    if (g.torque) {
-      // A drive that cannot hold the arm even at rest there.
-      for (int a = 0; a < n && why.empty(); ++a) {
-        const double T = g.torque_limit[static_cast<std::size_t>(a)];
-        const Interval G = g.tg[static_cast<std::size_t>(i * n + a)];
-        if (std::max(G.hi, -G.lo) > T) {
-          std::ostringstream w;
-          w.precision(4);
-          w << "the drive moment of joint " << a + 1 << " needed to hold the arm against gravity (up to "
-            << std::max(G.hi, -G.lo) / gear(lim, a) << " N·m) exceeds its limit " << T / gear(lim, a) << " N·m";
-          why = w.str();
-        }
-      }
-    }
-    if (why.empty()) why = "the limits leave no admissible motion along the path";
-    m << why << " at s = " << g.s[static_cast<std::size_t>(i)] << " (between path knots " << k + 1 << " and " << k + 2 << ")";
-    res.message = m.str();
-    res.failed_knot = k;
-    return res;
-  };
-
-  // 1. The jerk-free optimum. Its constraints hold on every interval by construction;
-  // the exact closed-form peaks confirm it (and give the maxima). Should rounding ever
-  // leave an exceedance, that interval's limits are tightened and the profile solved
-  // again; after max_repairs a uniform slow-down ends it.
-  // Drive moments are lazy constraints: the profile is solved with the stages' torque
-  // constraints only where they are needed. After each solve, every stage's torque is
-  // bounded rigorously; a stage above its limit gets its own (then finer) enclosure and,
-  // if still above, its torque constraints (and its neighbours'); a constrained stage near
-  // its limit gets finer enclosures, which allow more. Solved again until nothing changes.
-  // Up to 4 sub-boxes where a drive moment binds; up to 32 around an infeasible stage,
-  // before the limits are believed to allow no motion there.
-  constexpr int kMaxDepth = 2, kFailDepth = 5;
-  auto refine = [&](int i, int depth) {
-    depth = std::min(depth, kFailDepth);
-    if (!g.torque || i < 0 || i >= g.N || g.depth[static_cast<std::size_t>(i)] >= depth) return false;
-    enclose_interval(path, lim, g, i, depth);
-    return true;
-  };
-  // The neighbours constrained with a stage: the constrained stretch slows the motion
-  // there, which moves the hard acceleration to the next unconstrained stage, so a fixed
-  // window would walk a long acceleration phase a few stages per solve. The window
-  // doubles with every solve that still finds a drive moment above its limit: log₂ N
-  // solves at most.
-  int activation_window = 2;
-  auto activate = [&](int i, std::uint32_t joints) {
-    bool changed = false;
-    for (int d = -activation_window; d <= activation_window; ++d) {
-      const int j = i + d;
-      if (j < 0 || j >= g.N) continue;
-      std::uint32_t& bits = g.torque_active[static_cast<std::size_t>(j)];
-      if ((bits | joints) == bits) continue;
-      bits |= joints;
-      refine(j, 0);
-      changed = true;
-    }
-    return changed;
-  };
-  Profile p;
-  for (int round = 0;; ++round) {
-    p = solver.solve(sc);
-    ++res.solves;
-    if (!p.ok) {
-      // Refine around the failure before believing it.
-      bool refined = false;
-      for (int d = -2; d <= 2; ++d) {
-        const int j = std::clamp(p.failed_interval + d, 0, g.N - 1);
-        refined |= refine(j, std::max(kMaxDepth, g.depth[static_cast<std::size_t>(j)] + 1));
-      }
-      if (refined) continue;
-      return fail(p);
-    }
-    if (g.torque && round < 60) {
-      bool changed = false, any_over = false;
-      for (int i = 0; i < g.N; ++i) {
-        const auto ii = static_cast<std::size_t>(i);
-        double worst = 0;
-        std::uint32_t over = 0, near = 0;  // joints above the limit, and close to it
-        for (int a = 0; a < n; ++a) {
-          const double T = g.torque_limit[static_cast<std::size_t>(a)];
-          if (!std::isfinite(T)) continue;
-          const Interval t = interval_torque(g, p.u[ii], p.x[ii], p.x[ii + 1], i, a);
-          const double r = std::max(t.hi, -t.lo) / T;
-          worst = std::max(worst, r);
-          if (r > 1 + tol) over |= 1u << a;
-          if (r > 0.9) near |= 1u << a;
-        }
-        if (over) {
-          any_over = true;
-          // Constrain it (its own enclosure first: the block's may be the reason) and,
-          // where already constrained, tighten the bound.
-          const bool was = (g.torque_active[ii] | near) == g.torque_active[ii];
-          const bool own = refine(i, 0), constrained = activate(i, near);  // both, always
-          changed |= own || constrained;
-          if (was) changed |= refine(i, std::min(kMaxDepth, g.depth[ii] + 1));
-        } else if (near && g.depth[ii] >= 0 && (g.torque_active[ii] | near) != g.torque_active[ii]) {
-          changed |= activate(i, near);  // about to bind: constrain it now rather than next round
-        } else if (worst > 0.97 && p.binding[ii].kind == LimitKind::kDriveMoment) {
-          if (g.depth[ii] < kMaxDepth) changed |= refine(i, g.depth[ii] + 1);  // tighter bounds allow more
-        }
-      }
-      if (changed) {
-        if (any_over) activation_window = std::min(2 * activation_window, g.N);
-        continue;
-      }
-    }
-    double worst_v = 0, worst_a = 0;
-    bool exceeded = false;
-    res.max_velocity.setZero();
-    res.max_acceleration.setZero();
-    res.max_jerk.setZero();
-    for (int i = 0; i < g.N; ++i) {
-      double rv = 0, ra = 0;
-      for (int a = 0; a < n; ++a) {
-        const IntervalPeaks pk = interval_peaks(g, p, i, a);
-        res.max_velocity[a] = std::max(res.max_velocity[a], pk.velocity);
-        res.max_acceleration[a] = std::max(res.max_acceleration[a], pk.acceleration);
-        res.max_jerk[a] = std::max(res.max_jerk[a], pk.jerk);
-        rv = std::max(rv, pk.velocity / lim.velocity[a]);
-        if (lim.acceleration) ra = std::max(ra, pk.acceleration / (*lim.acceleration)[a]);
-      }
-      worst_v = std::max(worst_v, rv);
-      worst_a = std::max(worst_a, ra);
-      const auto ii = static_cast<std::size_t>(i);
-      if (rv > 1 + tol) {
-        sc.velocity[ii] *= (1 - 1e-7) / rv;
-        sc.velocity[ii + 1] *= (1 - 1e-7) / rv;
-        exceeded = true;
-      }
-      if (ra > 1 + tol) {
-        sc.acceleration[ii] *= (1 - 1e-7) / ra;
-        exceeded = true;
-      }
-    }
-    if (!exceeded) break;
-    if (res.repairs >= opt.max_repairs) {
-      // Uniform slow-down of the last profile: x and u scale by 1/c².
-      const double c = std::max({1.0, worst_v, std::sqrt(worst_a)}) * (1 + 1e-12);
-      for (double& x : p.x) x /= c * c;
-      for (double& u : p.u) u /= c * c;
-      for (double& dt : p.dt) dt *= c;
-      res.max_velocity /= c;
-      res.max_acceleration /= c * c;
-      res.max_jerk /= c * c * c;
-      res.slowdown = c;
-      break;
-    }
-    ++res.repairs;
-  }
-  res.acceleration_continuous = false;  // q̈ jumps where s̈ does, at the grid points
-
-  // The certified drive-moment bound of the profile, its dynamic part scaled by `f`
-  // (a later uniform slow-down by c: f = 1/c²).
-  auto profile_torque = [&](double f, Eigen::VectorXd& bound) {
-    bool ok = true;
-    bound = Eigen::VectorXd::Zero(n);
-    for (int i = 0; i < g.N; ++i) {
-      const auto ii = static_cast<std::size_t>(i);
-      for (int a = 0; a < n; ++a) {
-        const Interval t = interval_torque(g, p.u[ii], p.x[ii], p.x[ii + 1], i, a, f);
-        const double m = std::max(t.hi, -t.lo);
-        bound[a] = std::max(bound[a], m / gear(lim, a));
-        const double T = g.torque_limit[static_cast<std::size_t>(a)];
-        if (std::isfinite(T) && m > T * (1 + tol)) ok = false;
-      }
-    }
-    return ok;
-  };
-  if (g.torque && !profile_torque(1.0, res.max_drive_moment)) {
-    // Not settled (should not happen: the window reaches every stage in log₂ N solves).
-    // A uniform slow-down by c scales the dynamic part of every drive moment by 1/c²:
-    // the smallest c that certifies them, by bisection, if the static part allows one.
-    Eigen::VectorXd bound;
-    if (profile_torque(0.0, bound)) {
-      double lo = 0.0, hi = 1.0;  // f = 1/c²: lo certified, hi not
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (profile_torque(mid, bound) ? lo : hi) = mid;
-      }
-      if (lo > 0) {
-        const double c = 1 / std::sqrt(lo);
-        for (double& x : p.x) x /= c * c;
-        for (double& u : p.u) u /= c * c;
-        for (double& dt : p.dt) dt *= c;
-        res.max_velocity /= c;
-        res.max_acceleration /= c * c;
-        res.max_jerk /= c * c * c;
-        res.slowdown *= c;
-      }
-    }
-  }
-  if (g.torque && !profile_torque(1.0, res.max_drive_moment)) {
-    res.ok = false;
-    res.message = "the drive moments cannot be certified along the path, not even by a uniform slow-down (the "
-                  "moments needed to hold the arm there exceed a limit)";
-    return res;
-  }
-
-  std::vector<double> grid_t(static_cast<std::size_t>(g.N + 1), 0.0);
-  for (int i = 0; i < g.N; ++i) grid_t[static_cast<std::size_t>(i + 1)] = grid_t[static_cast<std::size_t>(i)] + p.dt[static_cast<std::size_t>(i)];
-  std::vector<double> knot_t;
-  for (int idx : g.knot_index) knot_t.push_back(grid_t[static_cast<std::size_t>(idx)]);
-  res.duration = grid_t.back();
-  res.profile_s = g.s;
-  res.profile_t = grid_t;
-
-  if (opt.phase_plane) {
-    // Phase plane and the active limits of the jerk-free profile.
-    res.phase.s = g.s;
-    const std::vector<double> mvc = solver.maximum_velocity_curve(sc);
-    for (int j = 0; j <= g.N; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      res.phase.sd.push_back(std::sqrt(p.x[jj]));
-      res.phase.sd_max.push_back(std::sqrt(mvc[jj]) / res.slowdown);
-    }
-    for (int i = 0; i < g.N; ++i) {
-      ActiveLimit a = p.binding[static_cast<std::size_t>(i)];
-      if (a.kind == LimitKind::kNone) continue;
-      a.s0 = g.s[static_cast<std::size_t>(i)];
-      a.s1 = g.s[static_cast<std::size_t>(i + 1)];
-      a.t0 = grid_t[static_cast<std::size_t>(i)];
-      a.t1 = grid_t[static_cast<std::size_t>(i + 1)];
-      if (!res.active.empty() && res.active.back().kind == a.kind && res.active.back().joint == a.joint &&
-          res.active.back().s1 == a.s0) {
-        res.active.back().s1 = a.s1;
-        res.active.back().t1 = a.t1;
-      } else {
-        res.active.push_back(a);
-      }
-    }
-  }
-
-  std::vector<LawPiece> law;
+  ToppRun run(path, lim, opt, intervals, rest);
+  if (!run.solve_jerk_free() || !run.certify_drive_moments()) return std::move(run.res);
+  run.record_profile();
   if (lim.jerk) {
-    // 2. Jerk limits: smooth the time law (FIR window w), compose, certify every piece,
-    // repair the window and the local limits, solve again.
-    res.jerk_free_duration = res.duration;
-    const Eigen::VectorXd& J = *lim.jerk;
-    double w = 1e-6;
-    for (int a = 0; a < n; ++a) w = std::max(w, res.max_acceleration[a] / J[a]);
-    constexpr int kAttempts = 24;
-    MotionCertificate cert;
-    Trajectory tr;
-    for (int attempt = 0;; ++attempt) {
-      tr = compose_time_law(path, smooth_time_law(g, p, w), law);
-      cert = certify_motion(path, g, lim, tr, law, 1.0);
-      if (cert.holds(tol) || attempt + 1 >= kAttempts) break;
-      double window = 1.0;
-      std::vector<double> fv(static_cast<std::size_t>(g.N + 1), 1.0), fa(static_cast<std::size_t>(g.N), 1.0),
-          ft(static_cast<std::size_t>(g.N), 1.0);
-      bool local = false;
-      for (std::size_t k = 0; k < cert.pieces.size(); ++k) {
-        const PieceRatios& r = cert.pieces[k];
-        double v = r.velocity, a = r.acceleration, t = r.torque;
-        if (r.jerk > 1 + tol) {
-          if (r.jerk_from_sddd) {
-            window = std::max(window, r.jerk);
-          } else {
-            // Jerk from speed (the q''' and q'' terms): slow down there.
-            v = std::max(v, std::cbrt(r.jerk));
-            a = std::max(a, std::pow(r.jerk, 2.0 / 3.0));
-          }
-        }
-        if (v <= 1 + tol && a <= 1 + tol && t <= 1 + tol) continue;
-        local = true;
-        const int i0 = std::clamp(static_cast<int>(std::upper_bound(g.s.begin(), g.s.end(), law[k].s0) - g.s.begin()) - 1, 0, g.N - 1);
-        const int i1 = std::clamp(static_cast<int>(std::lower_bound(g.s.begin(), g.s.end(), law[k].s1) - g.s.begin()) - 1, i0, g.N - 1);
-        for (int i = i0; i <= i1; ++i) {
-          const auto ii = static_cast<std::size_t>(i);
-          fv[ii] = std::max(fv[ii], v);
-          fv[ii + 1] = std::max(fv[ii + 1], v);
-          fa[ii] = std::max(fa[ii], a);
-          ft[ii] = std::max(ft[ii], t);
-        }
-      }
-      if (window > 1 + tol) w *= std::min(4.0, window * 1.01);
-      if (local) {
-        for (std::size_t i = 0; i < fv.size(); ++i) {
-          if (fv[i] > 1 + tol) sc.velocity[i] *= (1 - 1e-3) / fv[i];
-        }
-        for (std::size_t i = 0; i < fa.size(); ++i) {
-          if (fa[i] > 1 + tol) sc.acceleration[i] *= (1 - 1e-3) / fa[i];
-          if (ft[i] > 1 + tol) {
-            sc.torque[i] *= (1 - 1e-3) / ft[i];
-            if (g.torque_active[i] != (1u << n) - 1) {
-              g.torque_active[i] = (1u << n) - 1;
-              refine(static_cast<int>(i), 0);
-            }
-          }
-        }
-        ++res.repairs;
-        p = solver.solve(sc);
-        if (!p.ok) return fail(p);
-      }
-    }
-    double c = 1.0;
-    if (!cert.holds(tol)) {
-      // Last resort: the whole motion slower (v/c, a/c², j/c³; torques re-certified).
-      c = std::max({1.0, cert.velocity, std::sqrt(cert.acceleration), std::cbrt(cert.jerk), std::sqrt(cert.torque)}) *
-          (1 + 1e-12);
-      for (int k = 0; k < 200 && c < 1e3; ++k, c *= 1.05) {
-        cert = certify_motion(path, g, lim, slowed_down(tr, c), law, c);
-        if (cert.holds(tol)) break;
-      }
-      if (!cert.holds(tol)) {
-        res.ok = false;
-        res.message = "the jerk-limited motion could not be certified within the limits";
-        return res;
-      }
-      tr = slowed_down(tr, c);
-    }
-    res.slowdown *= c;
-    res.law_slowdown = c;
-    res.trajectory = std::move(tr);
-    res.duration = res.trajectory.duration();
-    res.jerk_window = w;
-    res.acceleration_continuous = true;
-    res.max_velocity = cert.max_velocity;
-    res.max_acceleration = cert.max_acceleration;
-    res.max_jerk = cert.max_jerk;
-    res.max_drive_moment = cert.max_drive_moment;
-    if (opt.phase_plane) {
-      for (const LawPiece& lp : law) {
-        res.phase.smoothed_s.push_back(lp.s0);
-        res.phase.smoothed_sd.push_back(lp.c[1] / c);
-      }
-      res.phase.smoothed_s.push_back(path.length());
-      res.phase.smoothed_sd.push_back(0.0);
-    }
-    res.profile_s.clear();
-    res.profile_t.clear();
-    for (std::size_t k = 0; k < law.size(); ++k) {
-      res.profile_s.push_back(law[k].s0);
-      res.profile_t.push_back(res.trajectory.t[k]);
-    }
-    res.profile_s.push_back(path.length());
-    res.profile_t.push_back(res.duration);
-    // The time of each path knot: the composed pieces end at the knots.
-    knot_t.assign(1, 0.0);
-    for (int k = 1; k < path.num_pieces(); ++k) {
-      const double sk = path.s[static_cast<std::size_t>(k)];
-      double tk = res.duration;
-      for (std::size_t j = 0; j < law.size(); ++j) {
-        if (law[j].s1 >= sk) {
-          tk = res.trajectory.t[j + 1];
-          break;
-        }
-      }
-      knot_t.push_back(tk);
-    }
-    knot_t.push_back(res.duration);
+    if (!run.smooth_for_jerk()) return std::move(run.res);
   } else if (opt.trajectory) {
-    res.trajectory = compose_constant_acceleration(path, g, p);
-    res.trajectory.t.back() = res.duration;
+    run.compose_jerk_free();
   }
-
-  // 3. A whole number of controller periods: slow down to the next multiple.
-  if (opt.period > 0 && res.duration > 0) {
-    const double periods = std::ceil(res.duration / opt.period - 1e-9);
-    const double c = periods * opt.period / res.duration;
-    if (c > 1 + 1e-15) {
-      if (g.torque) {
-        Eigen::VectorXd bound;
-        bool ok;
-        if (lim.jerk) {
-          const MotionCertificate cc = certify_motion(path, g, lim, slowed_down(res.trajectory, c), law, c * res.law_slowdown);
-          ok = cc.holds(tol);
-          bound = cc.max_drive_moment;
-        } else {
-          ok = profile_torque(1.0 / (c * c), bound);
-        }
-        if (!ok) {
-          res.ok = false;
-          res.message = "the drive moments exceed a limit after rounding the duration up to whole output periods";
-          return res;
-        }
-        res.max_drive_moment = bound;
-      }
-      if (!res.trajectory.t.empty()) {
-        res.trajectory = slowed_down(res.trajectory, c);
-        res.trajectory.t.back() = periods * opt.period;
-      }
-      res.duration = periods * opt.period;
-      for (double& t : knot_t) t *= c;
-      knot_t.back() = res.duration;
-      for (double& t : res.profile_t) t *= c;
-      res.profile_t.back() = res.duration;
-      res.max_velocity /= c;
-      res.max_acceleration /= c * c;
-      res.max_jerk /= c * c * c;
-      res.slowdown *= c;
-    }
-  }
-  res.knot_times = std::move(knot_t);
-  res.ok = true;
-  return res;
+  if (!run.round_to_periods()) return std::move(run.res);
+  run.finish();
+  return std::move(run.res);
 }
 
 }  // namespace cellplan

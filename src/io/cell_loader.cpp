@@ -437,6 +437,22 @@ class CellReader {
   }
 
   Cell read() {
+    const YAML::Node root = load_root();
+    Cell cell;
+    cell.file = path_;
+    cell.name = root["name"] ? text(root["name"], "name") : fs::path(path_).stem().string();
+    read_robot(require(root, "", "robot"), root["tool"], cell);
+    read_objects(root["objects"], cell);
+    read_task(require(root, "", "task"), cell);
+    read_planner(root["planner"], cell);
+    check_output_size(root, cell);
+    // The loader's warnings travel with the model's into every plan's warnings.
+    cell.robot.warnings.insert(cell.robot.warnings.end(), mesh_warnings_.begin(), mesh_warnings_.end());
+    return cell;
+  }
+
+  /// The file's YAML, refused unless it is a cell file of a version this reader knows.
+  YAML::Node load_root() const {
     YAML::Node root;
     const std::string text_of_file = text_ ? *text_ : read_input_file(path_, kMaxCellFileBytes, "cell file");
     try {
@@ -455,48 +471,62 @@ class CellReader {
     if (integer(version, "cellplan") != 1) {
       fail(version, "cellplan", "unsupported schema version " + excerpt(version.Scalar()) + "; this cellplan reads version 1");
     }
+    return root;
+  }
 
-    Cell cell;
-    cell.file = path_;
-    cell.name = root["name"] ? text(root["name"], "name") : fs::path(path_).stem().string();
-
-    // robot
-    const YAML::Node robot = require(root, "", "robot");
+  void read_robot(const YAML::Node& robot, const YAML::Node& tool_node, Cell& cell) {
     check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller", "rated_payload",
                                 "limit_sources"});
     if (robot["rated_payload"]) cell.rated_payload = bounded(robot["rated_payload"], "robot.rated_payload", 0.0, kMaxMass);
-    if (const YAML::Node ls = robot["limit_sources"]) {
-      const std::string f = "robot.limit_sources";
-      if (!ls.IsMap()) fail(ls, f, "expected a map of limit kinds to \"data sheet\" or \"estimate\", got " + describe(ls));
-      check_keys(ls, f, {"position", "velocity", "acceleration", "jerk", "torque"});
-      for (const auto& kv : ls) {
-        const std::string kind = kv.first.as<std::string>(), field = join(f, kind);
-        const std::string v = text(kv.second, field);
-        if (v != "data sheet" && v != "estimate") fail(kv.second, field, "must be \"data sheet\" or \"estimate\", got " + excerpt(v));
-        cell.limit_provenance[kind] = v;
-      }
-    }
+    read_limit_sources(robot["limit_sources"], cell);
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
-    PackagePaths packages;
-    if (robot["packages"]) {
-      const YAML::Node pk = robot["packages"];
-      if (!pk.IsMap()) fail(pk, "robot.packages", "expected a map of package name to folder, got " + describe(pk));
-      for (const auto& kv : pk) {
-        const std::string name = kv.first.Scalar(), field = "robot.packages." + kv.first.Scalar();
-        fs::path dir(text(kv.second, field));
-        if (dir.is_relative()) dir = fs::path(path_).parent_path() / dir;
-        std::error_code ec;
-        if (!fs::is_directory(dir, ec)) fail(kv.second, field, "package folder not found: " + dir.lexically_normal().string());
-        packages[name] = fs::absolute(dir, ec).lexically_normal().string();
-      }
-    }
+    const PackagePaths packages = read_packages(robot["packages"]);
     {
       std::error_code ec;
       const std::string cell_folder = fs::absolute(fs::path(path_), ec).parent_path().string();
       cell.robot = load_urdf(cell.urdf_path, packages, {cell_folder});
     }
+    read_guided_frame(robot, tool_node, cell);
+    if (robot["joint_limits"]) {
+      read_joint_limits(robot["joint_limits"], cell);
+      cell.position_limits_source = "cell";
+    }
+    check_turns(robot["joint_limits"] ? robot["joint_limits"] : robot["urdf"], cell);
+    if (robot["controller"]) cell.controller = read_controller(robot["controller"], cell);
+  }
+
+  void read_limit_sources(const YAML::Node& ls, Cell& cell) const {
+    if (!ls) return;
+    const std::string f = "robot.limit_sources";
+    if (!ls.IsMap()) fail(ls, f, "expected a map of limit kinds to \"data sheet\" or \"estimate\", got " + describe(ls));
+    check_keys(ls, f, {"position", "velocity", "acceleration", "jerk", "torque"});
+    for (const auto& kv : ls) {
+      const std::string kind = kv.first.as<std::string>(), field = join(f, kind);
+      const std::string v = text(kv.second, field);
+      if (v != "data sheet" && v != "estimate") fail(kv.second, field, "must be \"data sheet\" or \"estimate\", got " + excerpt(v));
+      cell.limit_provenance[kind] = v;
+    }
+  }
+
+  PackagePaths read_packages(const YAML::Node& pk) const {
+    PackagePaths packages;
+    if (!pk) return packages;
+    if (!pk.IsMap()) fail(pk, "robot.packages", "expected a map of package name to folder, got " + describe(pk));
+    for (const auto& kv : pk) {
+      const std::string name = kv.first.Scalar(), field = "robot.packages." + kv.first.Scalar();
+      fs::path dir(text(kv.second, field));
+      if (dir.is_relative()) dir = fs::path(path_).parent_path() / dir;
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec)) fail(kv.second, field, "package folder not found: " + dir.lexically_normal().string());
+      packages[name] = fs::absolute(dir, ec).lexically_normal().string();
+    }
+    return packages;
+  }
+
+  /// The planning group: base to the URDF's tool_link, or to the TCP of the cell's tool,
+  /// with the analytic solver and the base pose.
+  void read_guided_frame(const YAML::Node& robot, const YAML::Node& tool_node, Cell& cell) {
     // The guided frame: the URDF's tool_link, or the TCP of the cell's tool.
-    const YAML::Node tool_node = root["tool"];
     if (tool_node && robot["tool_link"]) {
       fail(robot["tool_link"], "robot.tool_link", "give robot.tool_link or a tool (whose TCP is then the guided frame), not both");
     }
@@ -535,50 +565,38 @@ class CellReader {
       cell.base_pose = X_WB;
       cell.tool = tool;
     }
-    const int n = cell.group.dof();
-    if (robot["joint_limits"]) {
-      read_joint_limits(robot["joint_limits"], cell);
-      cell.position_limits_source = "cell";
-    }
-    check_turns(robot["joint_limits"] ? robot["joint_limits"] : robot["urdf"], cell);
-    if (robot["controller"]) cell.controller = read_controller(robot["controller"], cell);
+  }
 
-    // objects
-    if (root["objects"] && !root["objects"].IsNull()) {
-      const YAML::Node objs = root["objects"];
-      if (!objs.IsSequence()) fail(objs, "objects", "expected a list, got " + describe(objs));
-      std::set<std::string> names;
-      for (std::size_t i = 0; i < objs.size(); ++i) {
-        const std::string f = "objects[" + std::to_string(i) + "]";
-        WorldObject o = object(objs[i], f);
-        if (!names.insert(o.name).second) fail(objs[i], f + ".name", "duplicate object name '" + o.name + "'");
-        cell.objects.push_back(std::move(o));
-      }
+  void read_objects(const YAML::Node& objs, Cell& cell) const {
+    if (!objs || objs.IsNull()) return;
+    if (!objs.IsSequence()) fail(objs, "objects", "expected a list, got " + describe(objs));
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      const std::string f = "objects[" + std::to_string(i) + "]";
+      WorldObject o = object(objs[i], f);
+      if (!names.insert(o.name).second) fail(objs[i], f + ".name", "duplicate object name '" + o.name + "'");
+      cell.objects.push_back(std::move(o));
     }
+  }
 
-    // task
-    const YAML::Node task = require(root, "", "task");
+  /// The support points of a task as read, with the gripper action at each (it closes at
+  /// a pick, opens at a place); callable as the points' sink.
+  struct PointList {
+    std::vector<TaskPoint> points;
+    std::vector<GripperAction> actions;
+    void operator()(TaskPoint p, const std::string& label, GripperAction action) {
+      if (!label.empty()) p.label = label;
+      points.push_back(std::move(p));
+      actions.push_back(action);
+    }
+  };
+
+  void read_task(const YAML::Node& task, Cell& cell) {
     check_keys(task, "task", {"coordinates", "orientation", "points", "start", "pick", "place", "via",
                               "approach", "retreat", "free_axis", "gripper", "part", "jobs", "home"});
-    const YAML::Node cn = require(task, "task", "coordinates");
-    const std::string c = text(cn, "task.coordinates");
-    if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
-    else if (c == "cartesian") cell.coordinates = TaskCoordinates::kCartesian;
-    else fail(cn, "task.coordinates", "expected cylindrical or cartesian, got " + excerpt(c));
-    const YAML::Node on = require(task, "task", "orientation");
-    const std::string o = text(on, "task.orientation");
-    if (o == "hand_angle") cell.orientation = TaskOrientation::kHandAngle;
-    else if (o == "rpy") cell.orientation = TaskOrientation::kRpy;
-    else if (o == "none") cell.orientation = TaskOrientation::kNone;
-    else fail(on, "task.orientation", "expected hand_angle, rpy or none, got " + excerpt(o));
-    std::vector<TaskPoint> points;
-    std::vector<GripperAction> actions;  // per point: the gripper closes at a pick, opens at a place
-    auto add = [&](TaskPoint p, const std::string& label, GripperAction action) {
-      if (!label.empty()) p.label = label;
-      points.push_back(p);
-      actions.push_back(action);
-    };
-    YAML::Node pts = task["points"];
+    read_task_frame(task, cell);
+    PointList add;
+    const YAML::Node pts = task["points"];
     const bool single = task["pick"] || task["place"];
     const int forms = (pts ? 1 : 0) + (single ? 1 : 0) + (task["jobs"] ? 1 : 0);
     if (forms > 1) fail(task, "task", "give one of points, pick and place, or jobs");
@@ -596,128 +614,160 @@ class CellReader {
       cell.pick_and_place = true;
       pick_and_place_points(task, "task", "", cell, add);
     } else if (task["jobs"]) {
-      // A cycle of jobs in order, each a pick and place or a point curve; stretches
-      // between given points are planned as in the pick-and-place form.
       cell.pick_and_place = true;
-      const YAML::Node jobs = task["jobs"];
-      if (!jobs.IsSequence() || jobs.size() == 0) fail(jobs, "task.jobs", "expected a non-empty list of jobs, got " + describe(jobs));
-      for (const char* key : {"via", "approach", "retreat"}) {
-        if (task[key]) fail(task[key], join("task", key), "belongs to a job (task.jobs[i]) in a cycle of jobs");
-      }
-      std::set<std::string> names;
-      for (std::size_t i = 0; i < jobs.size(); ++i) {
-        const YAML::Node job = jobs[i];
-        const std::string f = "task.jobs[" + std::to_string(i) + "]";
-        if (!job.IsMap()) fail(job, f, "expected a job {name, pick, place, ...} or {name, points}, got " + describe(job));
-        check_keys(job, f, {"name", "pick", "place", "via", "approach", "retreat", "points"});
-        const std::string name = job["name"] ? text(job["name"], join(f, "name")) : "job" + std::to_string(i + 1);
-        if (name.empty()) fail(job["name"], join(f, "name"), "must not be empty");
-        if (!names.insert(name).second) fail(job["name"] ? job["name"] : job, join(f, "name"), "duplicate job name '" + name + "'");
-        if (job["points"]) {
-          for (const char* key : {"pick", "place", "via", "approach", "retreat"}) {
-            if (job[key]) fail(job[key], join(f, key), "give either points or pick and place, not both");
-          }
-          const YAML::Node jp = job["points"];
-          if (!jp.IsSequence() || jp.size() == 0) fail(jp, join(f, "points"), "expected a non-empty list of points, got " + describe(jp));
-          for (std::size_t j = 0; j < jp.size(); ++j) {
-            TaskPoint p = point(jp[j], join(f, "points") + "[" + std::to_string(j) + "]", cell.coordinates, cell.orientation);
-            add(p, name + "." + (p.label.empty() ? "P" + std::to_string(j + 1) : p.label), GripperAction::kNone);
-          }
-        } else {
-          pick_and_place_points(job, f, name + ".", cell, add);
-        }
-      }
+      read_jobs(task, cell, add);
     } else {
-      if (!pts || pts.IsNull()) fail(task, "task.points", "missing required key (or give pick and place, or jobs)");
-      if (!pts.IsSequence()) fail(pts, "task.points", "expected a list, got " + describe(pts));
-      if (pts.size() == 0) fail(pts, "task.points", "the point list is empty; a task needs at least one support point");
-      if (pts.size() > static_cast<std::size_t>(kMaxSupportPoints)) {
-        fail(pts, "task.points", std::to_string(pts.size()) + " points, more than the cap of " + std::to_string(kMaxSupportPoints));
-      }
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        add(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates, cell.orientation), "", GripperAction::kNone);
-      }
-      if (home) {  // "home" is taken by the loop's ends
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-          if (points[i + 1].label == "home" || points[i + 1].label == "home-return") {
-            fail(pts[i]["label"], "task.points[" + std::to_string(i) + "].label", "'" + points[i + 1].label + "' names the loop's ends with task.home");
-          }
-        }
-      }
+      read_point_list(task, cell, home.has_value(), add);
     }
     if (home) add(home_point, "home-return", GripperAction::kNone);
-    if (points.size() > static_cast<std::size_t>(kMaxSupportPoints)) {
-      fail(task, "task", std::to_string(points.size()) + " support points, more than the cap of " + std::to_string(kMaxSupportPoints));
+    if (add.points.size() > static_cast<std::size_t>(kMaxSupportPoints)) {
+      fail(task, "task", std::to_string(add.points.size()) + " support points, more than the cap of " + std::to_string(kMaxSupportPoints));
     }
     for (const char* key : {"via", "approach", "retreat", "gripper", "part"}) {
       if (task[key] && !cell.pick_and_place) fail(task[key], join("task", key), "only with pick and place (or jobs)");
     }
-    cell.support_points = make_support_points(cell.coordinates, cell.orientation, points);
+    cell.support_points = make_support_points(cell.coordinates, cell.orientation, add.points);
     if (home) {  // the loop's ends are the home configuration itself, not any pose solution
       cell.support_points.front().pinned_q = *home;
       cell.support_points.back().pinned_q = *home;
       cell.start = *home;
     }
-    if (task["gripper"] || task["part"]) {
-      // The robot stops at each pick and place: the gripper closes, then opens.
-      double close_time = 0, open_time = 0;
-      if (task["gripper"]) {
-        const YAML::Node g = task["gripper"];
-        check_keys(g, "task.gripper", {"close_time", "open_time"});
-        if (g["close_time"]) close_time = bounded(g["close_time"], "task.gripper.close_time", 0.0, 60.0);
-        if (g["open_time"]) open_time = bounded(g["open_time"], "task.gripper.open_time", 0.0, 60.0);
-      }
-      for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
-        SupportPoint& sp = cell.support_points[k];
-        sp.action = actions[k];
-        if (actions[k] == GripperAction::kGrasp) sp.dwell = close_time;
-        if (actions[k] == GripperAction::kRelease) sp.dwell = open_time;
-      }
-    }
-    if (task["part"]) {
-      const YAML::Node pt = task["part"];
-      const std::string f = "task.part";
-      check_keys(pt, f, {"name", "mass", "com", "inertia", "geometry"});
-      Inertial part;
-      part.mass = bounded(require(pt, f, "mass"), join(f, "mass"), 0.0, kMaxMass);
-      if (pt["com"]) part.p_LCom = bounded_vector(pt["com"], join(f, "com"), 3, -kMaxExtent, kMaxExtent);
-      if (pt["inertia"]) part.I_Com_L = inertia_tensor(pt["inertia"], join(f, "inertia"));
-      cell.part = part;
-      if (pt["name"]) {
-        cell.part_name = text(pt["name"], join(f, "name"));
-        if (cell.part_name.empty()) fail(pt["name"], join(f, "name"), "must not be empty");
-      }
-      for (const WorldObject& obj : cell.objects) {
-        if (obj.name == cell.part_name) {
-          fail(pt["name"] ? pt["name"] : pt, join(f, "name"), "an object is already named '" + cell.part_name + "'; name the part differently");
-        }
-      }
-      if (cell.robot.link_index(cell.part_name) >= 0) {
-        fail(pt["name"] ? pt["name"] : pt, join(f, "name"), "the robot has a link named '" + cell.part_name + "'; name the part differently");
-      }
-      if (pt["geometry"]) {
-        const YAML::Node gs = pt["geometry"];
-        const std::string fg = join(f, "geometry");
-        if (!gs.IsSequence() || gs.size() == 0) fail(gs, fg, "expected a non-empty list of shapes, got " + describe(gs));
-        if (cell.orientation == TaskOrientation::kNone) fail(gs, fg, "needs a hand orientation (hand_angle or rpy): the part's pose follows the hand");
-        for (std::size_t i = 0; i < gs.size(); ++i) {
-          const std::string fi = fg + "[" + std::to_string(i) + "]";
-          check_keys(gs[i], fi, {"mesh", "scale", "box", "cylinder", "sphere", "pose"});
-          Geometry g = shape(gs[i], fi);
-          if (gs[i]["pose"]) g.X_LG = pose(gs[i]["pose"], join(fi, "pose"));
-          cell.part_geometry.push_back(std::move(g));
-        }
-      }
-    }
+    if (task["gripper"] || task["part"]) read_gripper(task["gripper"], add.actions, cell);
+    if (task["part"]) read_part(task["part"], cell);
     if (cell.part) {
       // In the hand from each pick up to its place.
       bool held = false;
       for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
-        if (actions[k] == GripperAction::kGrasp) held = true;
-        if (actions[k] == GripperAction::kRelease) held = false;
+        if (add.actions[k] == GripperAction::kGrasp) held = true;
+        if (add.actions[k] == GripperAction::kRelease) held = false;
         cell.support_points[k].carrying = held;
       }
     }
+    check_labels(task, home.has_value(), cell);
+    if (task["start"] && !home) cell.start = joint_vector(task["start"], "task.start", cell);
+    if (task["free_axis"]) read_free_axis(task["free_axis"], cell);
+  }
+
+  void read_task_frame(const YAML::Node& task, Cell& cell) const {
+    const YAML::Node cn = require(task, "task", "coordinates");
+    const std::string c = text(cn, "task.coordinates");
+    if (c == "cylindrical") cell.coordinates = TaskCoordinates::kCylindrical;
+    else if (c == "cartesian") cell.coordinates = TaskCoordinates::kCartesian;
+    else fail(cn, "task.coordinates", "expected cylindrical or cartesian, got " + excerpt(c));
+    const YAML::Node on = require(task, "task", "orientation");
+    const std::string o = text(on, "task.orientation");
+    if (o == "hand_angle") cell.orientation = TaskOrientation::kHandAngle;
+    else if (o == "rpy") cell.orientation = TaskOrientation::kRpy;
+    else if (o == "none") cell.orientation = TaskOrientation::kNone;
+    else fail(on, "task.orientation", "expected hand_angle, rpy or none, got " + excerpt(o));
+  }
+
+  /// A cycle of jobs in order, each a pick and place or a point curve; stretches between
+  /// given points are planned as in the pick-and-place form.
+  void read_jobs(const YAML::Node& task, const Cell& cell, PointList& add) const {
+    const YAML::Node jobs = task["jobs"];
+    if (!jobs.IsSequence() || jobs.size() == 0) fail(jobs, "task.jobs", "expected a non-empty list of jobs, got " + describe(jobs));
+    for (const char* key : {"via", "approach", "retreat"}) {
+      if (task[key]) fail(task[key], join("task", key), "belongs to a job (task.jobs[i]) in a cycle of jobs");
+    }
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const YAML::Node job = jobs[i];
+      const std::string f = "task.jobs[" + std::to_string(i) + "]";
+      if (!job.IsMap()) fail(job, f, "expected a job {name, pick, place, ...} or {name, points}, got " + describe(job));
+      check_keys(job, f, {"name", "pick", "place", "via", "approach", "retreat", "points"});
+      const std::string name = job["name"] ? text(job["name"], join(f, "name")) : "job" + std::to_string(i + 1);
+      if (name.empty()) fail(job["name"], join(f, "name"), "must not be empty");
+      if (!names.insert(name).second) fail(job["name"] ? job["name"] : job, join(f, "name"), "duplicate job name '" + name + "'");
+      if (job["points"]) {
+        for (const char* key : {"pick", "place", "via", "approach", "retreat"}) {
+          if (job[key]) fail(job[key], join(f, key), "give either points or pick and place, not both");
+        }
+        const YAML::Node jp = job["points"];
+        if (!jp.IsSequence() || jp.size() == 0) fail(jp, join(f, "points"), "expected a non-empty list of points, got " + describe(jp));
+        for (std::size_t j = 0; j < jp.size(); ++j) {
+          TaskPoint p = point(jp[j], join(f, "points") + "[" + std::to_string(j) + "]", cell.coordinates, cell.orientation);
+          add(p, name + "." + (p.label.empty() ? "P" + std::to_string(j + 1) : p.label), GripperAction::kNone);
+        }
+      } else {
+        pick_and_place_points(job, f, name + ".", cell, add);
+      }
+    }
+  }
+
+  void read_point_list(const YAML::Node& task, const Cell& cell, bool home, PointList& add) const {
+    const YAML::Node pts = task["points"];
+    if (!pts || pts.IsNull()) fail(task, "task.points", "missing required key (or give pick and place, or jobs)");
+    if (!pts.IsSequence()) fail(pts, "task.points", "expected a list, got " + describe(pts));
+    if (pts.size() == 0) fail(pts, "task.points", "the point list is empty; a task needs at least one support point");
+    if (pts.size() > static_cast<std::size_t>(kMaxSupportPoints)) {
+      fail(pts, "task.points", std::to_string(pts.size()) + " points, more than the cap of " + std::to_string(kMaxSupportPoints));
+    }
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      add(point(pts[i], "task.points[" + std::to_string(i) + "]", cell.coordinates, cell.orientation), "", GripperAction::kNone);
+    }
+    if (home) {  // "home" is taken by the loop's ends
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (add.points[i + 1].label == "home" || add.points[i + 1].label == "home-return") {
+          fail(pts[i]["label"], "task.points[" + std::to_string(i) + "].label", "'" + add.points[i + 1].label + "' names the loop's ends with task.home");
+        }
+      }
+    }
+  }
+
+  /// The robot stops at each pick and place: the gripper closes, then opens.
+  void read_gripper(const YAML::Node& g, const std::vector<GripperAction>& actions, Cell& cell) const {
+    double close_time = 0, open_time = 0;
+    if (g) {
+      check_keys(g, "task.gripper", {"close_time", "open_time"});
+      if (g["close_time"]) close_time = bounded(g["close_time"], "task.gripper.close_time", 0.0, 60.0);
+      if (g["open_time"]) open_time = bounded(g["open_time"], "task.gripper.open_time", 0.0, 60.0);
+    }
+    for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
+      SupportPoint& sp = cell.support_points[k];
+      sp.action = actions[k];
+      if (actions[k] == GripperAction::kGrasp) sp.dwell = close_time;
+      if (actions[k] == GripperAction::kRelease) sp.dwell = open_time;
+    }
+  }
+
+  void read_part(const YAML::Node& pt, Cell& cell) const {
+    const std::string f = "task.part";
+    check_keys(pt, f, {"name", "mass", "com", "inertia", "geometry"});
+    Inertial part;
+    part.mass = bounded(require(pt, f, "mass"), join(f, "mass"), 0.0, kMaxMass);
+    if (pt["com"]) part.p_LCom = bounded_vector(pt["com"], join(f, "com"), 3, -kMaxExtent, kMaxExtent);
+    if (pt["inertia"]) part.I_Com_L = inertia_tensor(pt["inertia"], join(f, "inertia"));
+    cell.part = part;
+    if (pt["name"]) {
+      cell.part_name = text(pt["name"], join(f, "name"));
+      if (cell.part_name.empty()) fail(pt["name"], join(f, "name"), "must not be empty");
+    }
+    for (const WorldObject& obj : cell.objects) {
+      if (obj.name == cell.part_name) {
+        fail(pt["name"] ? pt["name"] : pt, join(f, "name"), "an object is already named '" + cell.part_name + "'; name the part differently");
+      }
+    }
+    if (cell.robot.link_index(cell.part_name) >= 0) {
+      fail(pt["name"] ? pt["name"] : pt, join(f, "name"), "the robot has a link named '" + cell.part_name + "'; name the part differently");
+    }
+    if (pt["geometry"]) {
+      const YAML::Node gs = pt["geometry"];
+      const std::string fg = join(f, "geometry");
+      if (!gs.IsSequence() || gs.size() == 0) fail(gs, fg, "expected a non-empty list of shapes, got " + describe(gs));
+      if (cell.orientation == TaskOrientation::kNone) fail(gs, fg, "needs a hand orientation (hand_angle or rpy): the part's pose follows the hand");
+      for (std::size_t i = 0; i < gs.size(); ++i) {
+        const std::string fi = fg + "[" + std::to_string(i) + "]";
+        check_keys(gs[i], fi, {"mesh", "scale", "box", "cylinder", "sphere", "pose"});
+        Geometry g = shape(gs[i], fi);
+        if (gs[i]["pose"]) g.X_LG = pose(gs[i]["pose"], join(fi, "pose"));
+        cell.part_geometry.push_back(std::move(g));
+      }
+    }
+  }
+
+  void check_labels(const YAML::Node& task, bool home, const Cell& cell) const {
+    const YAML::Node pts = task["points"];
     std::set<std::string> labels;
     for (std::size_t i = 0; i < cell.support_points.size(); ++i) {
       if (labels.insert(cell.support_points[i].label).second) continue;
@@ -727,34 +777,34 @@ class CellReader {
       }
       fail(task, "task", "two support points are labelled '" + cell.support_points[i].label + "'; label the via points differently");
     }
-    if (task["start"] && !home) cell.start = joint_vector(task["start"], "task.start", cell);
-    if (task["free_axis"]) {
-      const YAML::Node fa = task["free_axis"];
-      const std::string f = "task.free_axis";
-      check_keys(fa, f, {"axis", "step_deg", "range_deg"});
-      if (fa["axis"] && text(fa["axis"], join(f, "axis")) != "z") fail(fa["axis"], join(f, "axis"), "only the tool's z axis (the approach axis) may be free");
-      if (cell.orientation == TaskOrientation::kNone) fail(fa, f, "needs an orientation (hand_angle or rpy)");
-      const double step = fa["step_deg"] ? bounded(fa["step_deg"], join(f, "step_deg"), 0.01, 360.0) : 10.0;
-      Eigen::VectorXd range = Eigen::Vector2d(-180, 180);
-      if (fa["range_deg"]) range = bounded_vector(fa["range_deg"], join(f, "range_deg"), 2, -720.0, 720.0);
-      if (!(range[0] <= range[1])) fail(fa["range_deg"], join(f, "range_deg"), "expected [lower, upper] with lower <= upper");
-      const double count = std::floor((range[1] - range[0]) / step + 1e-9) + 1;
-      if (count > kMaxFreeAxisAngles) {
-        fail(fa["step_deg"] ? fa["step_deg"] : fa, join(f, "step_deg"),
-             "samples the axis at " + format(count) + " angles, more than the cap of " + std::to_string(kMaxFreeAxisAngles));
-      }
-      for (double a = range[0]; a <= range[1] + 1e-9; a += step) {
-        if (a > range[0] && std::abs(a - range[0] - 360) < 1e-9) break;  // a full turn: -180 and 180 are one
-        cell.free_axis_angles.push_back(a * M_PI / 180);
-      }
-    }
+  }
 
-    // planner
+  void read_free_axis(const YAML::Node& fa, Cell& cell) const {
+    const std::string f = "task.free_axis";
+    check_keys(fa, f, {"axis", "step_deg", "range_deg"});
+    if (fa["axis"] && text(fa["axis"], join(f, "axis")) != "z") fail(fa["axis"], join(f, "axis"), "only the tool's z axis (the approach axis) may be free");
+    if (cell.orientation == TaskOrientation::kNone) fail(fa, f, "needs an orientation (hand_angle or rpy)");
+    const double step = fa["step_deg"] ? bounded(fa["step_deg"], join(f, "step_deg"), 0.01, 360.0) : 10.0;
+    Eigen::VectorXd range = Eigen::Vector2d(-180, 180);
+    if (fa["range_deg"]) range = bounded_vector(fa["range_deg"], join(f, "range_deg"), 2, -720.0, 720.0);
+    if (!(range[0] <= range[1])) fail(fa["range_deg"], join(f, "range_deg"), "expected [lower, upper] with lower <= upper");
+    const double count = std::floor((range[1] - range[0]) / step + 1e-9) + 1;
+    if (count > kMaxFreeAxisAngles) {
+      fail(fa["step_deg"] ? fa["step_deg"] : fa, join(f, "step_deg"),
+           "samples the axis at " + format(count) + " angles, more than the cap of " + std::to_string(kMaxFreeAxisAngles));
+    }
+    for (double a = range[0]; a <= range[1] + 1e-9; a += step) {
+      if (a > range[0] && std::abs(a - range[0] - 360) < 1e-9) break;  // a full turn: -180 and 180 are one
+      cell.free_axis_angles.push_back(a * M_PI / 180);
+    }
+  }
+
+  void read_planner(const YAML::Node& pl, Cell& cell) {
+    const int n = cell.group.dof();
     PlannerOptions& p = cell.planner;
     p.velocity_limits = cell.group.limits.velocity();
     p.energy_coefficients = Eigen::VectorXd::Ones(n);
-    if (root["planner"]) {
-      const YAML::Node pl = root["planner"];
+    if (pl) {
       check_keys(pl, "planner", {"metric", "velocity_limits", "energy_coefficients", "seed",
                                  "continuation", "ik", "selection", "candidates",
                                  "acceleration_limits", "timing", "dynamics", "clearance", "collision",
@@ -815,7 +865,12 @@ class CellReader {
       if (pl["kinematics"]) select_kinematics(pl["kinematics"], cell);
     }
     if (p.dynamics.gear_ratios.size() == 0) p.dynamics.gear_ratios = Eigen::VectorXd::Ones(n);
-    read_torque_limits(root["planner"] ? root["planner"]["torque_limits"] : YAML::Node(), cell);
+    read_torque_limits(pl ? pl["torque_limits"] : YAML::Node(), cell);
+  }
+
+  /// trajectory.csv's size, refused before anything is planned.
+  void check_output_size(const YAML::Node& root, const Cell& cell) const {
+    const PlannerOptions& p = cell.planner;
     const double rows = static_cast<double>(p.timing.output_samples) * static_cast<double>(cell.support_points.size());
     if (p.timing.output_period <= 0 && rows > static_cast<double>(kMaxOutputSamples)) {
       const YAML::Node at = root["planner"] && root["planner"]["timing"] ? root["planner"]["timing"]["output_samples"] : YAML::Node();
@@ -823,9 +878,6 @@ class CellReader {
                                                               " samples to trajectory.csv, more than the cap of " +
                                                               std::to_string(kMaxOutputSamples));
     }
-    // The loader's warnings travel with the model's into every plan's warnings.
-    cell.robot.warnings.insert(cell.robot.warnings.end(), mesh_warnings_.begin(), mesh_warnings_.end());
-    return cell;
   }
 
   long long bounded_integer(const YAML::Node& node, const std::string& field, long long lo, long long hi) const {

@@ -24,7 +24,21 @@ Json events_to_json(const TimingResult& timing) {
 
 Json plan_to_json(const Cell& cell, const Plan& plan) { return plan_to_json(cell, plan, check_verdict(cell, plan)); }
 
-Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
+namespace {
+
+Json pose_json(const Pose& X) {
+  Json p = Json::object();
+  p["xyz"] = Json(Eigen::VectorXd(X.translation()));
+  p["rpy"] = Json(Eigen::VectorXd(rpy_from_rotation(X.linear())));
+  return p;
+}
+
+Json inertia6(const Eigen::Matrix3d& I) {
+  return Json(Eigen::VectorXd((Eigen::VectorXd(6) << I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)).finished()));
+}
+
+/// The cell as planned: robot, tool, part, limits, controller, seed.
+Json cell_header(const Cell& cell, const Plan& plan) {
   Json j = Json::object();
   j["cellplan"] = 1;
   j["cell"] = cell.name;
@@ -32,12 +46,6 @@ Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdic
   j["dof"] = cell.group.dof();
   j["joint_names"] = Json(cell.group.joint_names);
   j["tool_link"] = cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name;
-  auto pose_json = [](const Pose& X) {
-    Json p = Json::object();
-    p["xyz"] = Json(Eigen::VectorXd(X.translation()));
-    p["rpy"] = Json(Eigen::VectorXd(rpy_from_rotation(X.linear())));
-    return p;
-  };
   j["base_pose"] = pose_json(cell.base_pose);
   if (cell.tool) {
     const ToolDescription& t = *cell.tool;
@@ -47,13 +55,9 @@ Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdic
     tool["tcp"] = pose_json(t.X_FT);
     tool["mass"] = t.inertial.mass;
     tool["com"] = Json(Eigen::VectorXd(t.inertial.p_LCom));
-    const Eigen::Matrix3d& I = t.inertial.I_Com_L;
-    tool["inertia"] = Json(Eigen::VectorXd((Eigen::VectorXd(6) << I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)).finished()));
+    tool["inertia"] = inertia6(t.inertial.I_Com_L);
     j["tool"] = tool;
   }
-  auto inertia6 = [](const Eigen::Matrix3d& I) {
-    return Json(Eigen::VectorXd((Eigen::VectorXd(6) << I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)).finished()));
-  };
   if (cell.part) {  // in the guided (TCP) frame
     Json part = Json::object();
     part["name"] = cell.part_name;
@@ -84,207 +88,143 @@ Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdic
   }
   j["seed"] = static_cast<long long>(cell.planner.seed);
 
-  Json points = Json::array();
-  for (std::size_t k = 0; k < plan.points.size(); ++k) {
-    const SupportPointResult& r = plan.points[k];
-    Json p = Json::object();
-    p["label"] = r.point.label;
-    p["lambda"] = r.point.lambda;
-    p["position"] = Json(Eigen::VectorXd(r.point.target.p_WT));
-    if (r.point.target.R_WT) {
-      Json R = Json::array();
-      for (int row = 0; row < 3; ++row) R.push_back(Json(Eigen::VectorXd((*r.point.target.R_WT).row(row).transpose())));
-      p["rotation"] = R;
-    }
-    p["kind"] = support_point_kind(r.point);
-    p["inserted"] = r.point.inserted;  // kind's two cases as flags, as before it
-    p["proposed"] = r.point.curve == CurveKind::kTraced;
-    Json configs = Json::array();
-    Json singular = Json::array();
-    for (const Configuration& c : r.ik.configurations) {
-      configs.push_back(Json(c.q));
-      singular.push_back(c.singular);
-    }
-    p["configurations"] = configs;
-    p["singular"] = singular;
-    if (!r.contacts.empty()) {
-      Json feasible = Json::array(), contacts = Json::array();
-      for (const ContactReport& c : r.contacts) {
-        feasible.push_back(!c.collision);
-        if (c.collision) {
-          contacts.push_back(c);
-        } else {
-          contacts.push_back(Json());
-        }
-      }
-      p["feasible"] = feasible;
-      p["collisions"] = contacts;
-    }
-    p["local_searches"] = r.ik.local_searches;
-    if (r.diagnosis) p["unreachable"] = *r.diagnosis;
-    points.push_back(p);
-  }
-  j["support_points"] = points;
+  return j;
+}
 
-  j["metric"] = to_string(cell.planner.metric);
-  j["velocity_limits"] = Json(cell.planner.velocity_limits);
-  {
-    // Where each limit in force comes from (null: no such limit).
-    Json src = Json::object();
-    src["position"] = cell.position_limits_source;
-    src["velocity"] = cell.velocity_limits_source;
-    src["acceleration"] = cell.planner.timing.acceleration_limits ? Json("cell") : Json();
-    src["jerk"] = cell.planner.timing.jerk_limits ? Json("cell") : Json();
-    const TorqueLimitSource t = cell.planner.dynamics.limit_source;
-    src["torque"] = t == TorqueLimitSource::kUrdf ? Json("urdf") : t == TorqueLimitSource::kCell ? Json("cell") : Json();
-    // What the numbers are, where the cell says so (robot.limit_sources).
-    for (const auto& [kind, what] : cell.limit_provenance) {
-      if (!src[kind].is_null()) src[kind] = what;
-    }
-    j["limit_sources"] = src;
+/// Where each limit in force comes from (null: no such limit).
+Json limit_sources(const Cell& cell) {
+  Json src = Json::object();
+  src["position"] = cell.position_limits_source;
+  src["velocity"] = cell.velocity_limits_source;
+  src["acceleration"] = cell.planner.timing.acceleration_limits ? Json("cell") : Json();
+  src["jerk"] = cell.planner.timing.jerk_limits ? Json("cell") : Json();
+  const TorqueLimitSource t = cell.planner.dynamics.limit_source;
+  src["torque"] = t == TorqueLimitSource::kUrdf ? Json("urdf") : t == TorqueLimitSource::kCell ? Json("cell") : Json();
+  // What the numbers are, where the cell says so (robot.limit_sources).
+  for (const auto& [kind, what] : cell.limit_provenance) {
+    if (!src[kind].is_null()) src[kind] = what;
   }
-  j["max_deviation"] = cell.planner.max_deviation;  // null: unbounded
-  if (cell.planner.metric == Metric::kEnergy) {
-    j["energy_coefficients"] = Json(cell.planner.energy_coefficients);
-  }
-  if (plan.start_index) j["start_configuration"] = *plan.start_index;
-  else j["start_configuration"] = Json();
-  j["selection"] = cell.planner.selection == Selection::kTimed ? "timed" : "proxy";
-  if (plan.path.found) {
-    j["sequence"] = Json(plan.path.sequence);
-    j["path_cost"] = plan.path.cost;
-    Json qs = Json::array();
-    for (std::size_t k = 0; k < plan.path.sequence.size(); ++k) {
-      const double* q = plan.graph.config(static_cast<int>(k), plan.path.sequence[k]);
-      qs.push_back(Json(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q, plan.graph.dof))));
-    }
-    j["sequence_configurations"] = qs;
-    Json mp = Json::object();
-    mp["sequence"] = Json(plan.minpath.sequence);
-    mp["path_cost"] = plan.minpath.cost;
-    j["minpath"] = mp;
+  return src;
+}
+
+/// The timing method and its details (SOTOS's stretching, or the TOPP's path and
+/// active limits).
+Json timing_details(const Cell& cell, const TimingResult& ts) {
+  const TimingOptions& to = cell.planner.timing;
+  Json timing = Json::object();
+  timing["method"] = to_string(ts.method);
+  if (ts.method == TimingMethod::kSotos) {
+    timing["stretch"] = to.stretch;
+    timing["rule"] = to.rule == TimingOptions::StretchRule::kFixed ? "fixed" : "exceedance";
+    timing["check"] = to.check == TimingOptions::Check::kExact ? "exact" : "sampled";
+    timing["quintic_ends"] = to.quintic_ends;
+    timing["mode"] = to.check_quintic ? "default" : "paper";
+    timing["rescaled"] = ts.rescaled;
   } else {
-    j["sequence"] = Json();
-    j["path_cost"] = Json();
-  }
-  if (plan.timing) {
-    const TimingResult& ts = *plan.timing;
-    const TimingOptions& to = cell.planner.timing;
-    j["time_scale"] = Json(ts.knot_of_support_point);
-    j["initial_time_scale"] = Json(ts.initial_time_scale);
-    j["duration"] = ts.duration;
-    j["stretch_iterations"] = ts.stretch_iterations;
-    Json timing = Json::object();
-    timing["method"] = to_string(ts.method);
-    if (ts.method == TimingMethod::kSotos) {
-      timing["stretch"] = to.stretch;
-      timing["rule"] = to.rule == TimingOptions::StretchRule::kFixed ? "fixed" : "exceedance";
-      timing["check"] = to.check == TimingOptions::Check::kExact ? "exact" : "sampled";
-      timing["quintic_ends"] = to.quintic_ends;
-      timing["mode"] = to.check_quintic ? "default" : "paper";
-      timing["rescaled"] = ts.rescaled;
-    } else {
-      Json path = Json::object();
-      path["spline"] = "cubic";
-      path["knots"] = "time_scale";
-      path["ends"] = "natural";
-      path["inserted_knots"] = ts.path ? ts.path->inserted_knots : 0;
-      path["length"] = ts.path ? ts.path->length() : 0.0;
-      timing["path"] = path;
-      timing["grid_intervals"] = ts.grid_intervals;
-      timing["repairs"] = ts.repairs;
-      timing["slowdown"] = ts.slowdown;
-      timing["rest_to_rest"] = ts.rest_to_rest;
-      // Velocity limits alone: the kinematic optimum, ṡ jumps from rest at the ends.
-      timing["velocity_jumps_at_ends"] = !ts.rest_to_rest;
-      timing["jerk_window"] = to.jerk_limits ? Json(ts.jerk_window) : Json();
-      timing["jerk_free_duration"] = to.jerk_limits ? Json(ts.jerk_free_duration) : Json();
-      Json active = Json::array();
-      for (const ActiveLimit& a : ts.active) {
-        Json o = Json::object();
-        o["limit"] = to_string(a.kind);
-        o["joint"] = a.joint >= 0 ? Json(cell.group.joint_names[static_cast<std::size_t>(a.joint)]) : Json();
-        o["s"] = Json(std::vector<double>{a.s0, a.s1});
-        o["t"] = Json(std::vector<double>{a.t0, a.t1});
-        active.push_back(o);
-      }
-      timing["active_limits"] = active;
-    }
-    timing["output_period"] = to.output_period > 0 ? Json(to.output_period) : Json();
-    timing["output_samples"] = to.output_period > 0 ? Json() : Json(to.output_samples);
-    j["timing"] = timing;
-    // The delivered motion's exact maxima per joint against the limits.
-    auto ratio = [](const Eigen::VectorXd& value, const Eigen::VectorXd& limit) {
-      return Json(Eigen::VectorXd(value.cwiseQuotient(limit)));
-    };
-    Json limits = Json::object();
-    limits["max_velocity"] = Json(ts.max_velocity);
-    limits["velocity_limits"] = Json(cell.planner.velocity_limits);
-    limits["velocity_ratio"] = ratio(ts.max_velocity, cell.planner.velocity_limits);
-    limits["max_acceleration"] = Json(ts.max_acceleration);
-    limits["acceleration_limits"] = to.acceleration_limits ? Json(*to.acceleration_limits) : Json();
-    if (to.acceleration_limits) limits["acceleration_ratio"] = ratio(ts.max_acceleration, *to.acceleration_limits);
-    limits["acceleration_continuous"] = ts.acceleration_continuous;
-    // Without jerk limits q̈ jumps where s̈ does: max_jerk is the largest inside the pieces.
-    limits["max_jerk"] = ts.max_jerk.size() ? Json(ts.max_jerk) : Json();
-    limits["jerk_limits"] = to.jerk_limits ? Json(*to.jerk_limits) : Json();
-    if (to.jerk_limits) limits["jerk_ratio"] = ratio(ts.max_jerk, *to.jerk_limits);
-    const DynamicsOptions& dyn = cell.planner.dynamics;
-    limits["torque_limits"] = dyn.limit_source == TorqueLimitSource::kUrdf   ? "urdf"
-                                : dyn.limit_source == TorqueLimitSource::kNone ? "none"
-                                                                               : "cell";
-    limits["drive_moment_limits"] = dyn.drive_moment_limits ? Json(*dyn.drive_moment_limits) : Json();
-    if (dyn.drive_moment_limits && ts.max_drive_moment.size()) {
-      // A proven upper bound over the whole motion (interval enclosures of the dynamics).
-      limits["max_drive_moment"] = Json(ts.max_drive_moment);
-      limits["drive_moment_ratio"] = ratio(ts.max_drive_moment, *dyn.drive_moment_limits);
-    }
-    j["limits"] = limits;
-    Json cands = Json::array();
-    for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
-      const CandidateTiming& c = plan.candidates[i];
+    Json path = Json::object();
+    path["spline"] = "cubic";
+    path["knots"] = "time_scale";
+    path["ends"] = "natural";
+    path["inserted_knots"] = ts.path ? ts.path->inserted_knots : 0;
+    path["length"] = ts.path ? ts.path->length() : 0.0;
+    timing["path"] = path;
+    timing["grid_intervals"] = ts.grid_intervals;
+    timing["repairs"] = ts.repairs;
+    timing["slowdown"] = ts.slowdown;
+    timing["rest_to_rest"] = ts.rest_to_rest;
+    // Velocity limits alone: the kinematic optimum, ṡ jumps from rest at the ends.
+    timing["velocity_jumps_at_ends"] = !ts.rest_to_rest;
+    timing["jerk_window"] = to.jerk_limits ? Json(ts.jerk_window) : Json();
+    timing["jerk_free_duration"] = to.jerk_limits ? Json(ts.jerk_free_duration) : Json();
+    Json active = Json::array();
+    for (const ActiveLimit& a : ts.active) {
       Json o = Json::object();
-      o["kind"] = describe(c, plan.collision.checked);
-      o["edges_checked"] = c.edges_checked;
-      o["chosen"] = static_cast<int>(i) == plan.chosen_candidate;
-      o["sequence"] = Json(c.sequence);
-      o["path_cost"] = c.path_cost;
-      o["time_scale_duration"] = c.time_scale_duration;
-      o["duration"] = c.duration;
-      o["stretch_iterations"] = c.stretch_iterations;
-      o["respects_start"] = c.respects_start;
-      o["gain"] = c.gain;
-      cands.push_back(o);
+      o["limit"] = to_string(a.kind);
+      o["joint"] = a.joint >= 0 ? Json(cell.group.joint_names[static_cast<std::size_t>(a.joint)]) : Json();
+      o["s"] = Json(std::vector<double>{a.s0, a.s1});
+      o["t"] = Json(std::vector<double>{a.t0, a.t1});
+      active.push_back(o);
     }
-    j["candidates"] = cands;
-    j["events"] = events_to_json(*plan.timing);
-    Json carried = Json::array();
-    for (const auto& [t0, t1] : plan.timing->carrying) carried.push_back(Json(Eigen::VectorXd(Eigen::Vector2d(t0, t1))));
-    j["part_carried"] = carried;
-    j["candidates_pruned"] = plan.candidates_pruned;
-    const DynamicsSummary& d = plan.dynamics;
-    // Unknown masses (no inertials) or an unknown effort ("0"): null, never 0 N·m.
-    const bool known = cell.robot.dynamics_known;
-    j["torques_known"] = known;
-    j["peak_torque"] = known ? Json(d.peak_torque) : Json();
-    j["peak_torque_time"] = known ? Json(d.peak_time) : Json();
-    j["effort_limits"] = Json(cell.group.limits.effort());  // an unknown one (+inf) is null
-    // Against the limits in force (planner.torque_limits when given, else the URDF's effort).
-    j["torque_ratio"] = known ? Json(torque_ratios(cell, plan)) : Json();
-    j["peak_drive_moment"] = known ? Json(d.peak_drive_moment) : Json();
-    j["peak_power"] = known ? Json(d.peak_power) : Json();
-    Json ex = Json::array();
-    for (const TorqueExceedance& e : d.exceedances) {
-      Json o = Json::object();
-      o["joint"] = cell.group.joint_names[static_cast<std::size_t>(e.joint)];
-      o["time"] = e.time;
-      o["torque"] = e.torque;
-      o["limit"] = e.limit;
-      o["excess"] = std::abs(e.torque) / e.limit - 1.0;
-      ex.push_back(o);
-    }
-    j["torque_exceedances"] = ex;
+    timing["active_limits"] = active;
   }
+  timing["output_period"] = to.output_period > 0 ? Json(to.output_period) : Json();
+  timing["output_samples"] = to.output_period > 0 ? Json() : Json(to.output_samples);
+  return timing;
+}
+
+Json limits_json(const Cell& cell, const TimingResult& ts) {
+  const TimingOptions& to = cell.planner.timing;
+  // The delivered motion's exact maxima per joint against the limits.
+  auto ratio = [](const Eigen::VectorXd& value, const Eigen::VectorXd& limit) {
+    return Json(Eigen::VectorXd(value.cwiseQuotient(limit)));
+  };
+  Json limits = Json::object();
+  limits["max_velocity"] = Json(ts.max_velocity);
+  limits["velocity_limits"] = Json(cell.planner.velocity_limits);
+  limits["velocity_ratio"] = ratio(ts.max_velocity, cell.planner.velocity_limits);
+  limits["max_acceleration"] = Json(ts.max_acceleration);
+  limits["acceleration_limits"] = to.acceleration_limits ? Json(*to.acceleration_limits) : Json();
+  if (to.acceleration_limits) limits["acceleration_ratio"] = ratio(ts.max_acceleration, *to.acceleration_limits);
+  limits["acceleration_continuous"] = ts.acceleration_continuous;
+  // Without jerk limits q̈ jumps where s̈ does: max_jerk is the largest inside the pieces.
+  limits["max_jerk"] = ts.max_jerk.size() ? Json(ts.max_jerk) : Json();
+  limits["jerk_limits"] = to.jerk_limits ? Json(*to.jerk_limits) : Json();
+  if (to.jerk_limits) limits["jerk_ratio"] = ratio(ts.max_jerk, *to.jerk_limits);
+  const DynamicsOptions& dyn = cell.planner.dynamics;
+  limits["torque_limits"] = dyn.limit_source == TorqueLimitSource::kUrdf   ? "urdf"
+                              : dyn.limit_source == TorqueLimitSource::kNone ? "none"
+                                                                             : "cell";
+  limits["drive_moment_limits"] = dyn.drive_moment_limits ? Json(*dyn.drive_moment_limits) : Json();
+  if (dyn.drive_moment_limits && ts.max_drive_moment.size()) {
+    // A proven upper bound over the whole motion (interval enclosures of the dynamics).
+    limits["max_drive_moment"] = Json(ts.max_drive_moment);
+    limits["drive_moment_ratio"] = ratio(ts.max_drive_moment, *dyn.drive_moment_limits);
+  }
+  return limits;
+}
+
+Json candidate_json(const CandidateTiming& c, bool collision_checked, bool chosen) {
+  Json o = Json::object();
+  o["kind"] = describe(c, collision_checked);
+  o["edges_checked"] = c.edges_checked;
+  o["chosen"] = chosen;
+  o["sequence"] = Json(c.sequence);
+  o["path_cost"] = c.path_cost;
+  o["time_scale_duration"] = c.time_scale_duration;
+  o["duration"] = c.duration;
+  o["stretch_iterations"] = c.stretch_iterations;
+  o["respects_start"] = c.respects_start;
+  o["gain"] = c.gain;
+  return o;
+}
+
+/// The drive torques of the delivered motion.
+void add_dynamics(Json& j, const Cell& cell, const Plan& plan) {
+  const DynamicsSummary& d = plan.dynamics;
+  // Unknown masses (no inertials) or an unknown effort ("0"): null, never 0 N·m.
+  const bool known = cell.robot.dynamics_known;
+  j["torques_known"] = known;
+  j["peak_torque"] = known ? Json(d.peak_torque) : Json();
+  j["peak_torque_time"] = known ? Json(d.peak_time) : Json();
+  j["effort_limits"] = Json(cell.group.limits.effort());  // an unknown one (+inf) is null
+  // Against the limits in force (planner.torque_limits when given, else the URDF's effort).
+  j["torque_ratio"] = known ? Json(torque_ratios(cell, plan)) : Json();
+  j["peak_drive_moment"] = known ? Json(d.peak_drive_moment) : Json();
+  j["peak_power"] = known ? Json(d.peak_power) : Json();
+  Json ex = Json::array();
+  for (const TorqueExceedance& e : d.exceedances) {
+    Json o = Json::object();
+    o["joint"] = cell.group.joint_names[static_cast<std::size_t>(e.joint)];
+    o["time"] = e.time;
+    o["torque"] = e.torque;
+    o["limit"] = e.limit;
+    o["excess"] = std::abs(e.torque) / e.limit - 1.0;
+    ex.push_back(o);
+  }
+  j["torque_exceedances"] = ex;
+}
+
+Json collision_json(const Cell& cell, const Plan& plan) {
   Json col = Json::object();
   const CollisionSummary& cs = plan.collision;
   col["checked"] = cs.checked;
@@ -315,42 +255,139 @@ Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdic
     for (const ClosestApproach& a : cs.closest_approaches) approaches.push_back(closest_approach_to_json(a.contact, a.time));
     col["closest_approaches"] = approaches;
   }
-  j["collision"] = col;
-  if (!plan.stretches.empty()) {
-    Json st = Json::array();
-    for (const StretchReport& r : plan.stretches) {
-      Json o = Json::object();
-      o["from"] = r.from;
-      o["to"] = r.to;
-      o["curve"] = r.proposed ? "proposed" : "given";
-      o["planner"] = r.proposed ? Json(r.planner) : Json();
-      o["planning_ms"] = r.planning_ms;
-      o["length"] = r.length;
-      o["proposed_points"] = r.support_points;
-      o["joint_path_length"] = r.joint_length;
-      o["proposals"] = r.proposals;
-      o["roadmap_proposal"] = r.roadmap;
-      o["chosen_proposal"] = r.proposed ? Json(r.chosen_proposal) : Json();
-      o["proposal_durations"] = Json(r.proposal_durations);  // s; null: not solved or not plannable
-      st.push_back(o);
-    }
-    j["stretches"] = st;
+  return col;
+}
+
+Json deviation_json(const Cell& cell, const Plan& plan) {
+  Json dev = Json::array(), ori = Json::array();
+  for (const DeviationReport& d : plan.deviation) {
+    dev.push_back(d.position);
+    ori.push_back(d.orientation);
   }
+  Json d = Json::object();
+  d["max_deviation"] = std::isfinite(cell.planner.max_deviation) ? Json(cell.planner.max_deviation) : Json();
+  d["elementary_motions"] = dev;
+  d["elementary_motions_orientation"] = ori;
+  d["trajectory"] = plan.trajectory_deviation.position;
+  d["trajectory_orientation"] = plan.trajectory_deviation.orientation;
+  return d;
+}
+
+}  // namespace
+
+void to_json(Json& j, const SupportPointResult& r) {
+  Json p = Json::object();
+  p["label"] = r.point.label;
+  p["lambda"] = r.point.lambda;
+  p["position"] = Json(Eigen::VectorXd(r.point.target.p_WT));
+  if (r.point.target.R_WT) {
+    Json R = Json::array();
+    for (int row = 0; row < 3; ++row) R.push_back(Json(Eigen::VectorXd((*r.point.target.R_WT).row(row).transpose())));
+    p["rotation"] = R;
+  }
+  p["kind"] = support_point_kind(r.point);
+  p["inserted"] = r.point.inserted;  // kind's two cases as flags, as before it
+  p["proposed"] = r.point.curve == CurveKind::kTraced;
+  Json configs = Json::array();
+  Json singular = Json::array();
+  for (const Configuration& c : r.ik.configurations) {
+    configs.push_back(Json(c.q));
+    singular.push_back(c.singular);
+  }
+  p["configurations"] = configs;
+  p["singular"] = singular;
+  if (!r.contacts.empty()) {
+    Json feasible = Json::array(), contacts = Json::array();
+    for (const ContactReport& c : r.contacts) {
+      feasible.push_back(!c.collision);
+      if (c.collision) {
+        contacts.push_back(c);
+      } else {
+        contacts.push_back(Json());
+      }
+    }
+    p["feasible"] = feasible;
+    p["collisions"] = contacts;
+  }
+  p["local_searches"] = r.ik.local_searches;
+  if (r.diagnosis) p["unreachable"] = *r.diagnosis;
+  j = std::move(p);
+}
+
+void to_json(Json& j, const StretchReport& r) {
+  Json o = Json::object();
+  o["from"] = r.from;
+  o["to"] = r.to;
+  o["curve"] = r.proposed ? "proposed" : "given";
+  o["planner"] = r.proposed ? Json(r.planner) : Json();
+  o["planning_ms"] = r.planning_ms;
+  o["length"] = r.length;
+  o["proposed_points"] = r.support_points;
+  o["joint_path_length"] = r.joint_length;
+  o["proposals"] = r.proposals;
+  o["roadmap_proposal"] = r.roadmap;
+  o["chosen_proposal"] = r.proposed ? Json(r.chosen_proposal) : Json();
+  o["proposal_durations"] = Json(r.proposal_durations);  // s; null: not solved or not plannable
+  j = std::move(o);
+}
+
+Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
+  Json j = cell_header(cell, plan);
+  Json points = Json::array();
+  for (const SupportPointResult& r : plan.points) points.push_back(r);
+  j["support_points"] = points;
+
+  j["metric"] = to_string(cell.planner.metric);
+  j["velocity_limits"] = Json(cell.planner.velocity_limits);
+  j["limit_sources"] = limit_sources(cell);
+  j["max_deviation"] = cell.planner.max_deviation;  // null: unbounded
+  if (cell.planner.metric == Metric::kEnergy) {
+    j["energy_coefficients"] = Json(cell.planner.energy_coefficients);
+  }
+  if (plan.start_index) j["start_configuration"] = *plan.start_index;
+  else j["start_configuration"] = Json();
+  j["selection"] = cell.planner.selection == Selection::kTimed ? "timed" : "proxy";
+  if (plan.path.found) {
+    j["sequence"] = Json(plan.path.sequence);
+    j["path_cost"] = plan.path.cost;
+    Json qs = Json::array();
+    for (std::size_t k = 0; k < plan.path.sequence.size(); ++k) {
+      const double* q = plan.graph.config(static_cast<int>(k), plan.path.sequence[k]);
+      qs.push_back(Json(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q, plan.graph.dof))));
+    }
+    j["sequence_configurations"] = qs;
+    Json mp = Json::object();
+    mp["sequence"] = Json(plan.minpath.sequence);
+    mp["path_cost"] = plan.minpath.cost;
+    j["minpath"] = mp;
+  } else {
+    j["sequence"] = Json();
+    j["path_cost"] = Json();
+  }
+  if (plan.timing) {
+    const TimingResult& ts = *plan.timing;
+    j["time_scale"] = Json(ts.knot_of_support_point);
+    j["initial_time_scale"] = Json(ts.initial_time_scale);
+    j["duration"] = ts.duration;
+    j["stretch_iterations"] = ts.stretch_iterations;
+    j["timing"] = timing_details(cell, ts);
+    j["limits"] = limits_json(cell, ts);
+    Json cands = Json::array();
+    for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
+      cands.push_back(candidate_json(plan.candidates[i], plan.collision.checked, static_cast<int>(i) == plan.chosen_candidate));
+    }
+    j["candidates"] = cands;
+    j["events"] = events_to_json(ts);
+    Json carried = Json::array();
+    for (const auto& [t0, t1] : ts.carrying) carried.push_back(Json(Eigen::VectorXd(Eigen::Vector2d(t0, t1))));
+    j["part_carried"] = carried;
+    j["candidates_pruned"] = plan.candidates_pruned;
+    add_dynamics(j, cell, plan);
+  }
+  j["collision"] = collision_json(cell, plan);
+  if (!plan.stretches.empty()) j["stretches"] = Json(plan.stretches);
   j["insertions"] = plan.insertions;
-  if (!plan.deviation.empty()) {
-    Json dev = Json::array(), ori = Json::array();
-    for (const DeviationReport& d : plan.deviation) {
-      dev.push_back(d.position);
-      ori.push_back(d.orientation);
-    }
-    Json d = Json::object();
-    d["max_deviation"] = std::isfinite(cell.planner.max_deviation) ? Json(cell.planner.max_deviation) : Json();
-    d["elementary_motions"] = dev;
-    d["elementary_motions_orientation"] = ori;
-    d["trajectory"] = plan.trajectory_deviation.position;
-    d["trajectory_orientation"] = plan.trajectory_deviation.orientation;
-    j["deviation"] = d;
-  }
+  if (!plan.deviation.empty()) j["deviation"] = deviation_json(cell, plan);
   j["warnings"] = Json(verdict.warnings);  // the one list (check_report.h)
   j["diagnosis"] = Json(plan.diagnosis);
 

@@ -119,23 +119,8 @@ std::vector<std::size_t> report_samples(const TrajectorySamples& s) {
   return at;
 }
 
-Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
-  const int n = cell.group.dof();
-  Json j = Json::object();
-  j["cell"] = cell.name;
-  j["file"] = cell.file;
-  j["status"] = to_string(plan.status);
-  j["joint_names"] = Json(cell.group.joint_names);
-  Json v = Json::object();
-  v["deployable"] = verdict.deployable;
-  v["reasons"] = Json(verdict.reasons);
-  v["text"] = verdict_text(verdict);
-  v["joints"] = check_to_json(cell, plan, verdict)["joints"];  // check's records: margins in rad or m, `prismatic`
-  j["verdict"] = v;
-  j["diagnosis"] = Json(plan.diagnosis);
-  j["warnings"] = Json(verdict.warnings);  // the one list: the plan's, the loader's and the verdict's
-
-  // Support points and their configurations.
+/// The support points, their kinds and how many configurations are collision-free.
+Json report_points(const Plan& plan) {
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
     Json o = Json::object();
@@ -151,9 +136,11 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
     o["feasible"] = feasible;
     pts.push_back(o);
   }
-  j["support_points"] = pts;
+  return pts;
+}
 
-  // Key figures.
+/// The key figures: cycle time, gains over the alternatives, peak torque, clearance.
+Json report_figures(const Cell& cell, const Plan& plan) {
   Json fig = Json::object();
   fig["cycle_time"] = plan.timing ? Json(plan.timing->trajectory.duration()) : Json();
   // The headline gain is over the best alternative timed (the fastest other sequence):
@@ -178,7 +165,10 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
   for (const StageTiming& t : plan.timings) timings[t.stage] = t.ms;
   fig["timings_ms"] = timings;
   fig["insertions"] = plan.insertions;
-  j["figures"] = fig;
+  return fig;
+}
+
+Json report_candidates(const Plan& plan) {
   Json cands = Json::array();
   for (std::size_t i = 0; i < plan.candidates.size(); ++i) {
     Json o = Json::object();
@@ -188,9 +178,12 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
     o["chosen"] = static_cast<int>(i) == plan.chosen_candidate;
     cands.push_back(o);
   }
-  j["candidates"] = cands;
+  return cands;
+}
 
-  // Time series and limits.
+/// Time series and limits, and (topp) the phase plane.
+void add_report_series(Json& j, const Cell& cell, const Plan& plan) {
+  const int n = cell.group.dof();
   if (plan.timing) {
     Json ts = Json::object();
     const std::vector<std::size_t> at = report_samples(plan.samples);
@@ -232,59 +225,61 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
       j["phase"] = ph;
     }
   }
+}
 
-  // Γ_L: layers, node feasibility, edge states, MINPATH and the planned sequence.
-  if (plan.graph.num_layers() > 0) {
-    Json g = Json::object();
-    Json sizes = Json::array();
-    for (int k = 0; k < plan.graph.num_layers(); ++k) sizes.push_back(plan.graph.layer_size(k));
-    g["layer_sizes"] = sizes;
-    // Bounded: every edge while Γ_L is small; beyond that the checked ones (blocked
-    // first) up to a cap, and per stretch the counts — the report's size must not grow
-    // with the number of edges (a 50-point free-axis job has millions).
-    constexpr std::size_t kAllEdges = 4000, kListedEdges = 4000;
-    const std::size_t total = plan.edge_state.size();
-    Json edges = Json::array(), summary = Json::array();
-    std::size_t listed = 0;
-    auto each_edge = [&](auto&& f) {
-      std::size_t e = 0;
-      for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
-        for (int a = 0; a < plan.graph.layer_size(k); ++a) {
-          for (int b = 0; b < plan.graph.layer_size(k + 1); ++b, ++e) f(k, a, b, e < total ? static_cast<int>(plan.edge_state[e]) : 0);
-        }
-      }
-    };
-    if (total <= kAllEdges) {
-      each_edge([&](int k, int a, int b, int st) { edges.push_back(Json(std::vector<int>{k, a, b, st})); });
-      listed = total;
-    } else {
-      for (int wanted : {static_cast<int>(EdgeState::kBlocked), static_cast<int>(EdgeState::kFree)}) {
-        each_edge([&](int k, int a, int b, int st) {
-          if (st == wanted && listed < kListedEdges) {
-            edges.push_back(Json(std::vector<int>{k, a, b, st}));
-            ++listed;
-          }
-        });
+/// Γ_L: layers, node feasibility, edge states, MINPATH and the planned sequence.
+Json report_graph(const Plan& plan) {
+  Json g = Json::object();
+  Json sizes = Json::array();
+  for (int k = 0; k < plan.graph.num_layers(); ++k) sizes.push_back(plan.graph.layer_size(k));
+  g["layer_sizes"] = sizes;
+  // Bounded: every edge while Γ_L is small; beyond that the checked ones (blocked
+  // first) up to a cap, and per stretch the counts — the report's size must not grow
+  // with the number of edges (a 50-point free-axis job has millions).
+  constexpr std::size_t kAllEdges = 4000, kListedEdges = 4000;
+  const std::size_t total = plan.edge_state.size();
+  Json edges = Json::array(), summary = Json::array();
+  std::size_t listed = 0;
+  auto each_edge = [&](auto&& f) {
+    std::size_t e = 0;
+    for (int k = 0; k + 1 < plan.graph.num_layers(); ++k) {
+      for (int a = 0; a < plan.graph.layer_size(k); ++a) {
+        for (int b = 0; b < plan.graph.layer_size(k + 1); ++b, ++e) f(k, a, b, e < total ? static_cast<int>(plan.edge_state[e]) : 0);
       }
     }
-    std::vector<std::array<long long, 3>> per(static_cast<std::size_t>(std::max(0, plan.graph.num_layers() - 1)), {0, 0, 0});
-    each_edge([&](int k, int, int, int st) {
-      auto& c = per[static_cast<std::size_t>(k)];
-      ++c[0];
-      if (st == static_cast<int>(EdgeState::kFree)) ++c[1];
-      if (st == static_cast<int>(EdgeState::kBlocked)) ++c[2];
-    });
-    for (const auto& c : per) summary.push_back(Json(std::vector<long long>{c[0], c[1], c[2]}));
-    g["edges"] = edges;
-    g["edges_total"] = static_cast<long long>(total);
-    g["edges_listed"] = static_cast<long long>(listed);
-    g["edge_summary"] = summary;  // per stretch: [edges, checked free, blocked]
-    g["minpath"] = plan.minpath.found ? Json(plan.minpath.sequence) : Json();
-    g["planned"] = plan.path.found ? Json(plan.path.sequence) : Json();
-    j["graph"] = g;
+  };
+  if (total <= kAllEdges) {
+    each_edge([&](int k, int a, int b, int st) { edges.push_back(Json(std::vector<int>{k, a, b, st})); });
+    listed = total;
+  } else {
+    for (int wanted : {static_cast<int>(EdgeState::kBlocked), static_cast<int>(EdgeState::kFree)}) {
+      each_edge([&](int k, int a, int b, int st) {
+        if (st == wanted && listed < kListedEdges) {
+          edges.push_back(Json(std::vector<int>{k, a, b, st}));
+          ++listed;
+        }
+      });
+    }
   }
+  std::vector<std::array<long long, 3>> per(static_cast<std::size_t>(std::max(0, plan.graph.num_layers() - 1)), {0, 0, 0});
+  each_edge([&](int k, int, int, int st) {
+    auto& c = per[static_cast<std::size_t>(k)];
+    ++c[0];
+    if (st == static_cast<int>(EdgeState::kFree)) ++c[1];
+    if (st == static_cast<int>(EdgeState::kBlocked)) ++c[2];
+  });
+  for (const auto& c : per) summary.push_back(Json(std::vector<long long>{c[0], c[1], c[2]}));
+  g["edges"] = edges;
+  g["edges_total"] = static_cast<long long>(total);
+  g["edges_listed"] = static_cast<long long>(listed);
+  g["edge_summary"] = summary;  // per stretch: [edges, checked free, blocked]
+  g["minpath"] = plan.minpath.found ? Json(plan.minpath.sequence) : Json();
+  g["planned"] = plan.path.found ? Json(plan.path.sequence) : Json();
+  return g;
+}
 
-  // The configurations in the r–ζ plane (Bild 10): link origins of the chain.
+/// The configurations in the r–ζ plane (Bild 10): link origins of the chain.
+Json report_arm_sections(const Cell& cell, const Plan& plan) {
   KinematicsData kin(cell.robot);
   std::vector<int> chain_links{cell.robot.root_link};
   for (int jt : cell.group.chain_joints) chain_links.push_back(cell.robot.joints[static_cast<std::size_t>(jt)].child_link);
@@ -309,9 +304,11 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
     }
     arms.push_back(layer);
   }
-  j["arm_sections"] = arms;
+  return arms;
+}
 
-  // The curve C (given, inserted and proposed points, and its stretches).
+/// The curve C (given, inserted and proposed points, and its stretches).
+Json report_curve(const Cell& cell, const Plan& plan) {
   Json curve = Json::array();
   for (std::size_t k = 0; k + 1 < plan.points.size(); ++k) {
     for (int i = 0; i < 8; ++i) {
@@ -320,9 +317,11 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
     }
   }
   if (!plan.points.empty()) curve.push_back(Json(Eigen::VectorXd(plan.points.back().point.target.p_WT)));
-  j["curve"] = curve;
+  return curve;
+}
 
-  // The workspace section of the guided point.
+/// The workspace section of the guided point.
+Json report_workspace(const Cell& cell) {
   WorkspaceOptions wo;
   wo.samples = 20000;
   wo.resolution = 0.01;
@@ -335,10 +334,14 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
   Json cells = Json::array();
   for (const auto& col : w.occupied) cells.push_back(Json(std::vector<int>(col.begin(), col.end())));
   ws["cells"] = cells;
-  j["workspace"] = ws;
+  return ws;
+}
 
-  // 3-D: meshes of the links (in their link frames) and objects (in the world), and the
-  // link poses along the motion (or at a first configuration when not planned).
+/// 3-D: meshes of the links (in their link frames) and objects (in the world), and the
+/// link poses along the motion (or at a first configuration when not planned).
+void add_report_scene(Json& j, const Cell& cell, const Plan& plan) {
+  const int n = cell.group.dof();
+  KinematicsData kin(cell.robot);
   Json links = Json::array();
   std::vector<int> shown;
   for (std::size_t l = 0; l < cell.robot.links.size(); ++l) {
@@ -396,9 +399,34 @@ Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict
   }
   j["frame_times"] = Json(frame_t);
   j["frames"] = poses;
-  return j;
 }
 
+Json report_data(const Cell& cell, const Plan& plan, const CheckVerdict& verdict) {
+  Json j = Json::object();
+  j["cell"] = cell.name;
+  j["file"] = cell.file;
+  j["status"] = to_string(plan.status);
+  j["joint_names"] = Json(cell.group.joint_names);
+  Json v = Json::object();
+  v["deployable"] = verdict.deployable;
+  v["reasons"] = Json(verdict.reasons);
+  v["text"] = verdict_text(verdict);
+  v["joints"] = check_to_json(cell, plan, verdict)["joints"];  // check's records: margins in rad or m, `prismatic`
+  j["verdict"] = v;
+  j["diagnosis"] = Json(plan.diagnosis);
+  j["warnings"] = Json(verdict.warnings);  // the one list: the plan's, the loader's and the verdict's
+
+  j["support_points"] = report_points(plan);
+  j["figures"] = report_figures(cell, plan);
+  j["candidates"] = report_candidates(plan);
+  add_report_series(j, cell, plan);
+  if (plan.graph.num_layers() > 0) j["graph"] = report_graph(plan);
+  j["arm_sections"] = report_arm_sections(cell, plan);
+  j["curve"] = report_curve(cell, plan);
+  j["workspace"] = report_workspace(cell);
+  add_report_scene(j, cell, plan);
+  return j;
+}
 
 }  // namespace
 

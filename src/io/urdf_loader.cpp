@@ -442,18 +442,8 @@ Geometry to_geometry(const urdf::Geometry& g, const urdf::Pose& origin, const st
   return out;
 }
 
-}  // namespace
-
-RobotModel parse_urdf(const std::string& text, const std::string& path, const PackagePaths& packages,
-                      const std::vector<std::string>& mesh_folders) {
-  // TinyXML 2.6.2 (Debian's, under urdfdom too) steps over a UTF-8 sequence whole even
-  // where the end of the text cuts it short, and then reads on past the end — into
-  // whatever the heap holds there, so it shows only sometimes (the URDF fuzzer found it
-  // after 10⁵ runs: tests/fuzz/regressions/urdf_loader/utf8-cut-at-the-end.urdf). Both
-  // parse a copy followed by NUL bytes, so such a step lands inside the string; the first
-  // NUL still ends the text for TinyXML.
-  const std::string xml = text + std::string(8, '\0');
-  const XmlLines lines = scan_xml(xml, path);
+/// urdfdom's model of the text; its error, when it rejects it, at the line it means.
+urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const XmlLines& lines, const std::string& path) {
   CapturedLog log;
   urdf::ModelInterfaceSharedPtr urdf;
   {
@@ -473,6 +463,97 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
     if (line == 0) line = urdfdom_error_line(xml, m, field);
     throw InputError(path, line, field, "invalid URDF: " + (m.empty() ? "urdfdom rejected it" : m));
   }
+  return urdf;
+}
+
+/// A link: its inertial (checked) and its collision geometry (meshes loaded).
+Link to_link(const urdf::Link& ul, const XmlLines& lines, const std::string& path, const PackagePaths& packages,
+             const std::vector<std::string>& mesh_folders, std::vector<std::string>& warnings) {
+  const urdf::Link* l = &ul;
+  Link link;
+  link.name = l->name;
+  const int line = lines.link.count(l->name) ? lines.link.at(l->name) : 0;
+  if (l->inertial) {
+    const auto& in = *l->inertial;
+    const Pose X_LI = to_pose(in.origin);
+    Eigen::Matrix3d I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    link.inertial.mass = in.mass;
+    link.inertial.p_LCom = X_LI.translation();
+    link.inertial.I_Com_L = X_LI.linear() * I * X_LI.linear().transpose();
+    if (in.mass < 0) {
+      throw InputError(path, line, "link '" + l->name + "' <mass value>",
+                       "mass must not be negative, got " + std::to_string(in.mass));
+    }
+    require_range(in.mass, 0, kMaxLinkMass, path, line, "link '" + l->name + "' <mass value>", "kg");
+    require_origin(in.origin, path, line, "link '" + l->name + "' <inertial> <origin>");
+    require_inertia(I, path, line, "link '" + l->name + "' <inertia>");
+  }
+  for (const auto& c : l->collision_array) {
+    if (!c || !c->geometry) continue;
+    link.collision.push_back(to_geometry(*c->geometry, c->origin, path, line, l->name, packages, mesh_folders));
+    if (const auto& mesh = link.collision.back().mesh; mesh && mesh->duplicates_removed > 0) {
+      warnings.push_back("link '" + l->name + "': mesh " + link.collision.back().mesh_path + " repeats " +
+                       std::to_string(mesh->duplicates_removed) + " triangles; the repeats were dropped");
+    }
+  }
+  return link;
+}
+
+/// A movable joint's range, velocity and effort limits, checked.
+struct JointRange {
+  double lower = 0, upper = 0, velocity = 0, effort = 0;
+};
+JointRange joint_range(const urdf::JointLimits& L, const Joint& joint, const std::string& path, int line,
+                       const std::string& field, std::vector<std::string>& warnings) {
+  double lower = L.lower, upper = L.upper;
+  if (joint.type == JointType::kContinuous) {
+    lower = -HUGE_VAL;
+    upper = HUGE_VAL;
+  } else if (lower > upper) {
+    std::ostringstream msg;
+    msg << "inverted position limits: lower " << lower << " > upper " << upper;
+    throw InputError(path, line, field + " <limit>", msg.str());
+  }
+  if (joint.type != JointType::kContinuous) {
+    // A revolute joint turns at most 100 rad either way (16 turns), a prismatic one
+    // travels at most 100 m: beyond that, stages that sample the range would not end.
+    const double cap = joint.type == JointType::kRevolute ? kMaxRevoluteRange : kMaxExtent;
+    const char* unit = joint.type == JointType::kRevolute ? "rad" : "m";
+    require_range(lower, -cap, cap, path, line, field + " <limit lower>", unit);
+    require_range(upper, -cap, cap, path, line, field + " <limit upper>", unit);
+  }
+  require_range(L.velocity, -1e3, 1e3, path, line, field + " <limit velocity>", "(rad/s or m/s)");
+  require_range(L.effort, -1e7, 1e7, path, line, field + " <limit effort>", "(N·m or N)");
+  if (!(L.velocity > 0)) {
+    throw InputError(path, line, field + " <limit velocity>",
+                     "must be positive, got " + std::to_string(L.velocity));
+  }
+  double effort = L.effort;
+  if (effort == 0) {
+    // ROS-Industrial's "unknown": no torque limit for this joint, none claimed.
+    effort = HUGE_VAL;
+    warnings.push_back("joint '" + joint.name + "' has effort=\"0\" (unknown) in the URDF: its torque limit is off");
+  } else if (!(effort > 0)) {
+    throw InputError(path, line, field + " <limit effort>",
+                     "must be positive (or 0 for unknown), got " + std::to_string(L.effort));
+  }
+  return {lower, upper, L.velocity, effort};
+}
+
+}  // namespace
+
+RobotModel parse_urdf(const std::string& text, const std::string& path, const PackagePaths& packages,
+                      const std::vector<std::string>& mesh_folders) {
+  // TinyXML 2.6.2 (Debian's, under urdfdom too) steps over a UTF-8 sequence whole even
+  // where the end of the text cuts it short, and then reads on past the end — into
+  // whatever the heap holds there, so it shows only sometimes (the URDF fuzzer found it
+  // after 10⁵ runs: tests/fuzz/regressions/urdf_loader/utf8-cut-at-the-end.urdf). Both
+  // parse a copy followed by NUL bytes, so such a step lands inside the string; the first
+  // NUL still ends the text for TinyXML.
+  const std::string xml = text + std::string(8, '\0');
+  const XmlLines lines = scan_xml(xml, path);
+  const urdf::ModelInterfaceSharedPtr urdf = parse_with_urdfdom(xml, lines, path);
 
   RobotModel model;
   model.name = urdf->getName();
@@ -485,33 +566,7 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
   for (const auto& l : order) {
     const int idx = static_cast<int>(model.links.size());
     link_index[l->name] = idx;
-    Link link;
-    link.name = l->name;
-    const int line = lines.link.count(l->name) ? lines.link.at(l->name) : 0;
-    if (l->inertial) {
-      const auto& in = *l->inertial;
-      const Pose X_LI = to_pose(in.origin);
-      Eigen::Matrix3d I;
-      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      link.inertial.mass = in.mass;
-      link.inertial.p_LCom = X_LI.translation();
-      link.inertial.I_Com_L = X_LI.linear() * I * X_LI.linear().transpose();
-      if (in.mass < 0) {
-        throw InputError(path, line, "link '" + l->name + "' <mass value>",
-                         "mass must not be negative, got " + std::to_string(in.mass));
-      }
-      require_range(in.mass, 0, kMaxLinkMass, path, line, "link '" + l->name + "' <mass value>", "kg");
-      require_origin(in.origin, path, line, "link '" + l->name + "' <inertial> <origin>");
-      require_inertia(I, path, line, "link '" + l->name + "' <inertia>");
-    }
-    for (const auto& c : l->collision_array) {
-      if (!c || !c->geometry) continue;
-      link.collision.push_back(to_geometry(*c->geometry, c->origin, path, line, l->name, packages, mesh_folders));
-      if (const auto& mesh = link.collision.back().mesh; mesh && mesh->duplicates_removed > 0) {
-        model.warnings.push_back("link '" + l->name + "': mesh " + link.collision.back().mesh_path + " repeats " +
-                                 std::to_string(mesh->duplicates_removed) + " triangles; the repeats were dropped");
-      }
-    }
+    Link link = to_link(*l, lines, path, packages, mesh_folders, model.warnings);
     model.links.push_back(std::move(link));
   }
   model.root_link = 0;
@@ -543,46 +598,14 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
       if (joint.axis.norm() < 1e-12) throw InputError(path, line, field + " <axis>", "zero axis");
       joint.axis.normalize();
       if (!uj->limits) throw InputError(path, line, field + " <limit>", "missing <limit>");
-      const auto& L = *uj->limits;
-      double lower = L.lower, upper = L.upper;
-      if (joint.type == JointType::kContinuous) {
-        lower = -HUGE_VAL;
-        upper = HUGE_VAL;
-      } else if (lower > upper) {
-        std::ostringstream msg;
-        msg << "inverted position limits: lower " << lower << " > upper " << upper;
-        throw InputError(path, line, field + " <limit>", msg.str());
-      }
-      if (joint.type != JointType::kContinuous) {
-        // A revolute joint turns at most 100 rad either way (16 turns), a prismatic one
-        // travels at most 100 m: beyond that, stages that sample the range would not end.
-        const double cap = joint.type == JointType::kRevolute ? kMaxRevoluteRange : kMaxExtent;
-        const char* unit = joint.type == JointType::kRevolute ? "rad" : "m";
-        require_range(lower, -cap, cap, path, line, field + " <limit lower>", unit);
-        require_range(upper, -cap, cap, path, line, field + " <limit upper>", unit);
-      }
-      require_range(L.velocity, -1e3, 1e3, path, line, field + " <limit velocity>", "(rad/s or m/s)");
-      require_range(L.effort, -1e7, 1e7, path, line, field + " <limit effort>", "(N·m or N)");
-      if (!(L.velocity > 0)) {
-        throw InputError(path, line, field + " <limit velocity>",
-                         "must be positive, got " + std::to_string(L.velocity));
-      }
-      double effort = L.effort;
-      if (effort == 0) {
-        // ROS-Industrial's "unknown": no torque limit for this joint, none claimed.
-        effort = HUGE_VAL;
-        model.warnings.push_back("joint '" + joint.name + "' has effort=\"0\" (unknown) in the URDF: its torque limit is off");
-      } else if (!(effort > 0)) {
-        throw InputError(path, line, field + " <limit effort>",
-                         "must be positive (or 0 for unknown), got " + std::to_string(L.effort));
-      }
+      const JointRange r = joint_range(*uj->limits, joint, path, line, field, model.warnings);
       joint.q_index = model.dof++;
       model.joint_of_q.push_back(static_cast<int>(model.joints.size()));
       names.push_back(joint.name);
-      lo.push_back(lower);
-      hi.push_back(upper);
-      vel.push_back(L.velocity);
-      eff.push_back(effort);
+      lo.push_back(r.lower);
+      hi.push_back(r.upper);
+      vel.push_back(r.velocity);
+      eff.push_back(r.effort);
     }
     model.links[joint.child_link].parent_joint = static_cast<int>(model.joints.size());
     if (joint.type != JointType::kFixed && !order[i]->inertial) {
