@@ -108,18 +108,22 @@ set_source_files_properties(src/core/opw_kinematics.cpp src/core/ur_kinematics.c
 cellplan_warnings(cellplan_core)
 
 # ---- io: URDF (urdfdom), cell files (yaml-cpp), outputs --------------------
-# The report page is web code under src/report/ (linted by the ReportWebLint test),
-# embedded in the library at build time with its stylesheet and scripts inline.
-set(CELLPLAN_REPORT_FILES src/report/report.html src/report/report.css
+# The web pages are web code under src/report/ (linted by the ReportWebLint test),
+# embedded in the library at build time with their stylesheets and scripts inline:
+# generated/NAME.cpp defines cellplan::detail::SYMBOL from src/report/PAGE.
+function(cellplan_embed_page name page symbol)
+  set(files ${ARGN})
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/${name}.cpp
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND ${CMAKE_COMMAND} -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/src/report/${page}
+            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/${name}.cpp -DSYMBOL=${symbol}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_page.cmake
+    DEPENDS ${files} cmake/embed_page.cmake
+    COMMENT "Embedding src/report/${page}")
+endfunction()
+cellplan_embed_page(report_page report.html kReportHtml src/report/report.html src/report/report.css
   src/report/error_capture.js src/report/report.js)
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/report_page.cpp
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
-  COMMAND ${CMAKE_COMMAND} -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/src/report/report.html
-          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/report_page.cpp -DSYMBOL=kReportHtml
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_page.cmake
-  DEPENDS ${CELLPLAN_REPORT_FILES} cmake/embed_page.cmake
-  COMMENT "Embedding the report page (src/report/)")
 
 add_library(cellplan_io
   src/io/urdf_loader.cpp
@@ -203,10 +207,14 @@ target_link_libraries(cellplan_pipeline PUBLIC cellplan_core cellplan_collision 
 cellplan_warnings(cellplan_pipeline)
 
 # ---- layout sweep: many variants of a cell, locally or as a Slurm job array --
+# sweep.html is web code beside the report's (src/report/sweep.*, linted with it).
+cellplan_embed_page(sweep_page sweep.html kSweepHtml src/report/sweep.html src/report/sweep.css
+  src/report/error_capture.js src/report/sweep.js)
 add_library(cellplan_sweep
   src/sweep/sweep_file.cpp
   src/sweep/sweep_run.cpp
   src/sweep/sweep_html.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/sweep_page.cpp
   src/sweep/slurm.cpp
 )
 add_library(cellplan::sweep ALIAS cellplan_sweep)

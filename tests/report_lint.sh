@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The report page's web code, linted as web code: ESLint (src/report/.eslintrc.json:
+# The web pages' code (the report and sweep.html), linted as web code: ESLint (src/report/.eslintrc.json:
 # eslint:recommended plus strict mode, no shadowing, no globals) on its scripts, HTML Tidy
-# on the page. Both come from Debian (eslint, tidy; installed by scripts/setup.sh).
+# on the pages. Both come from Debian (eslint, tidy; installed by scripts/setup.sh).
 set -euo pipefail
 dir=${1:?usage: report_lint.sh SRC_REPORT_DIR}
 cd "$dir"
@@ -11,5 +11,5 @@ done
 # Debian's eslint keeps its modules in /usr/share/nodejs, which a Node.js from elsewhere
 # does not search; its default formatter needs a module Debian does not ship with it.
 NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH} eslint --no-eslintrc -c .eslintrc.json -f unix --max-warnings 0 ./*.js
-tidy -q -e report.html
-echo "report_lint: $(ls ./*.js | wc -l) scripts and report.html clean"
+for page in ./*.html; do tidy -q -e "$page"; done
+echo "report_lint: $(ls ./*.js | wc -l) scripts and $(ls ./*.html | wc -l) pages clean"

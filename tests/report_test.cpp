@@ -18,23 +18,6 @@ namespace fs = std::filesystem;
 
 using testing::read_file;
 
-/// Chromium as the probe runs it: headless, software WebGL, no network chatter.
-std::string chromium(const std::string& dir, const std::string& args) {
-  return "chromium --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader "
-         "--disable-background-networking --disable-component-update --disable-sync --no-first-run "
-         "--disable-quic --user-data-dir=" + dir + "/chromium-profile --virtual-time-budget=8000 " + args;
-}
-
-/// The page's self-test result (#selftest), parsed from the JSON text it prints; null
-/// when the page did not run it.
-Json selftest(const std::string& report_dir) {
-  std::string dom;
-  testing::run_command(chromium(report_dir, "--dump-dom 'file://" + report_dir + "/report.html#selftest'") + " 2>/dev/null", &dom);
-  const auto at = dom.find("SELFTEST {");
-  if (at == std::string::npos) return Json();
-  return testing::parse_json(dom.substr(at + 9, dom.find('<', at) - at - 9), "the self-test's result");
-}
-
 TEST(Report, PaperCellReportWorksInABrowser) {
   const std::string dir = testing::make_temp_dir();
   std::string out;
@@ -47,7 +30,7 @@ TEST(Report, PaperCellReportWorksInABrowser) {
   const std::string html = read_file(dir + "/report.html");
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));
   EXPECT_EQ(html.find("https://"), std::string::npos);
-  Json r = selftest(dir);
+  Json r = testing::page_selftest(dir + "/report.html");
   ASSERT_TRUE(r.is_object()) << "the page did not run its self-test";
   EXPECT_EQ(r["errors"], Json::array()) << r;
   EXPECT_GE(r["plots"].get<double>(), 16);  // 4 plots × 4 joints
@@ -76,7 +59,7 @@ TEST(Report, PaperCellReportWorksInABrowser) {
     EXPECT_GT(least, 0.0);
   }
   // A screenshot that is not blank.
-  testing::run_command(chromium(dir, "--window-size=1280,4200 --screenshot=" + dir + "/shot.png 'file://" + dir + "/report.html'") +
+  testing::run_command(testing::chromium(dir, "--window-size=1280,4200 --screenshot=" + dir + "/shot.png 'file://" + dir + "/report.html'") +
                            " 2>/dev/null", &out);
   ASSERT_TRUE(fs::exists(dir + "/shot.png"));
   EXPECT_GT(fs::file_size(dir + "/shot.png"), 100000u);
@@ -94,12 +77,12 @@ TEST(Report, AFailedPlanStillShowsWhatBlocked) {
   std::ofstream(dir + "/far.yaml") << text;
   std::string out;
   EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " plan " + dir + "/far.yaml --out " + dir + "/out --quiet", &out), 1);
-  Json r = selftest(dir + "/out");
+  Json r = testing::page_selftest(dir + "/out/report.html");
   ASSERT_TRUE(r.is_object());
   EXPECT_EQ(r["errors"], Json::array()) << r;
   EXPECT_EQ(r["verdict"], "NOT DEPLOYABLE") << r;
   std::string dom;
-  testing::run_command(chromium(dir + "/out", "--dump-dom 'file://" + dir + "/out/report.html'") + " 2>/dev/null", &dom);
+  testing::run_command(testing::chromium(dir + "/out", "--dump-dom 'file://" + dir + "/out/report.html'") + " 2>/dev/null", &dom);
   EXPECT_NE(dom.find("support point P6"), std::string::npos);
   EXPECT_NE(dom.find("outside the workspace"), std::string::npos);
   fs::remove_all(dir);
@@ -130,7 +113,7 @@ TEST(Report, ALargeJobsReportIsBoundedAndStillWorks) {
   EXPECT_LT(data.size(), 4u << 20) << "report_data.js is " << data.size() << " bytes";
   EXPECT_LT(std::count(out.begin(), out.end(), '\n'), 150 * 20) << "the console lists every configuration";
   EXPECT_NE(out.find("more (plan.json lists every configuration)"), std::string::npos);
-  Json r = selftest(dir + "/out");
+  Json r = testing::page_selftest(dir + "/out/report.html");
   ASSERT_TRUE(r.is_object()) << "the page did not run its self-test";
   EXPECT_EQ(r["errors"], Json::array()) << r;
   EXPECT_EQ(r["view"], true) << r;

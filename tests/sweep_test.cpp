@@ -282,11 +282,27 @@ TEST(Sweep, ATrayGridGivesOneRowPerVariantTheSameWithOneAndTwoThreads) {
     EXPECT_GE(a["distance"].as<double>(), a["clearance"].as<double>()) << a["body_a"].as<std::string>();
   }
   EXPECT_TRUE(fs::exists(dir + "/j1/best/report.html"));
+  // sweep.html, opened in a browser: drawn without errors, offline.
   const std::string html = testing::read_file(dir + "/j1/sweep.html");
-  EXPECT_NE(html.find("<svg"), std::string::npos);
-  EXPECT_NE(html.find("href='best/report.html'"), std::string::npos);
-  EXPECT_NE(html.find("url(#hatch)"), std::string::npos);  // the unreachable corner is marked
-  EXPECT_EQ(html.find("http"), std::string::npos);          // offline
+  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // offline: the SVG namespace only
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  {
+    const Json page = testing::page_selftest(dir + "/j1/sweep.html");
+    ASSERT_TRUE(page.is_object()) << "sweep.html did not run its self-test";
+    EXPECT_EQ(page["errors"], Json::array()) << page;
+    EXPECT_EQ(page["cells"].get<int>(), 9) << page;  // a 3 × 3 grid
+    EXPECT_GE(page["hatched"].get<int>(), 1) << page;  // the unreachable corner is marked
+    EXPECT_EQ(page["colour_bar"], true) << page;
+    EXPECT_EQ(page["best_report"], "best/report.html") << page;
+    EXPECT_EQ(page["rows"].get<int>(), 9) << page;
+    // Every axis says its unit: the parameters' (m, × for a scale) and the times' (s).
+    for (const Json& label : page["axis_labels"]) {
+      const std::string l = label.get<std::string>();
+      EXPECT_TRUE(l.find(" (m)") != std::string::npos || l.find(" (s)") != std::string::npos || l.find(" (mm)") != std::string::npos ||
+                  l.find(" (×)") != std::string::npos)
+          << l;
+    }
+  }
   // results.jsonl: the same rows.
   std::ifstream jl(dir + "/j1/results.jsonl");
   std::string line;

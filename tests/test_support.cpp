@@ -190,6 +190,21 @@ std::string meshes_from_temp_dir() {
   return "../.." + source_path("meshes/");
 }
 
+std::string chromium(const std::string& dir, const std::string& args) {
+  return "chromium --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader "
+         "--disable-background-networking --disable-component-update --disable-sync --no-first-run "
+         "--disable-quic --user-data-dir=" + dir + "/chromium-profile --virtual-time-budget=8000 " + args;
+}
+
+Json page_selftest(const std::string& page) {
+  const std::string dir = std::filesystem::path(page).parent_path().string();
+  std::string dom;
+  run_command(chromium(dir, "--dump-dom 'file://" + page + "#selftest'") + " 2>/dev/null", &dom);
+  const auto at = dom.find("SELFTEST {");
+  if (at == std::string::npos) return Json();
+  return parse_json(dom.substr(at + 9, dom.find('<', at) - at - 9), "the self-test's result");
+}
+
 std::string make_temp_dir() {
   char tmpl[] = "/tmp/cellplan_test_XXXXXX";
   const char* d = ::mkdtemp(tmpl);

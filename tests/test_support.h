@@ -52,6 +52,13 @@ Json read_json(const std::string& path);
 /// A fresh empty temporary folder.
 std::string make_temp_dir();
 
+/// Chromium as the browser tests run it: headless, software WebGL, no network chatter,
+/// its profile under `dir`; `args` are the page and what to do with it.
+std::string chromium(const std::string& dir, const std::string& args);
+/// A page's self-test result: the JSON it prints after "SELFTEST " when opened at
+/// `page`#selftest; null when it did not run it.
+Json page_selftest(const std::string& page);
+
 /// The repository's meshes/ folder relative to a folder of make_temp_dir(), with a
 /// trailing slash: for a copy of a URDF there (a URDF's absolute mesh paths must lie in
 /// its own, the cell's or a package's folder; README, Security).

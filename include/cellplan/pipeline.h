@@ -5,10 +5,24 @@
 // a program built against the installed package.
 #pragma once
 
+#include <cstdint>
+#include <optional>
+
 #include "cellplan/feasibility.h"
 #include "cellplan/planner.h"
 
 namespace cellplan {
+
+/// What a caller overrides in a loaded cell for one plan: the CLI's --seed and --metric,
+/// the Python module's plan(cell, seed=, metric=). Unset: the cell's own.
+struct PlanOverrides {
+  std::optional<std::uint64_t> seed;  ///< planner.seed
+  std::optional<Metric> metric;       ///< planner.metric
+  bool empty() const { return !seed && !metric; }
+};
+
+/// The cell as the overrides say (the one place where they are applied).
+void apply_overrides(Cell& cell, const PlanOverrides& overrides);
 
 /// The pick-and-place flow (src/pipeline/pick_and_place.cpp): each stretch between given poses
 /// is first planned along its straight curve; where that is infeasible OMPL proposes

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "cellplan/json.h"
+
 namespace cellplan {
 
 enum class SweepSampling { kGrid, kLatinHypercube, kSobol };
@@ -102,6 +104,10 @@ struct SweepRow {
 SweepRow evaluate_variant(const SweepSpec& spec, std::size_t variant, const std::vector<double>& values,
                           int planner_threads = 1);
 
+/// One row as a record: variant, parameters (by name), planned, deployable, cycle_time,
+/// min_clearance, ..., reason, plan_ms; a number not measured is null. results.jsonl and
+/// sweep.html write it.
+Json row_to_json(const SweepSpec& spec, const SweepRow& row);
 /// One row as a JSON line, and back (throws InputError naming `where` on a bad line).
 std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row);
 SweepRow row_from_json_line(const SweepSpec& spec, const std::string& line, const std::string& where);
@@ -117,7 +123,10 @@ std::optional<std::size_t> best_row(const std::vector<SweepRow>& rows);
 /// Rows that no other deployable row beats in both cycle time and clearance, by cycle time.
 std::vector<std::size_t> pareto_front(const std::vector<SweepRow>& rows);
 
-/// sweep.html: offline, one file; `report_link` is the best variant's report (or empty).
+/// What sweep.html shows: the parameters (with their units), every row, the best row and
+/// the Pareto front (indices into rows), the best variant's report (or empty).
+Json sweep_page_data(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& report_link);
+/// sweep.html: offline, one file (the page's web code with sweep_page_data inline).
 std::string sweep_html(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& report_link);
 
 // ---- the sweep folder --------------------------------------------------------------

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <new>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -53,8 +54,7 @@ const char* kSummary =
 
 struct Args {
   std::string command, cell, out;
-  std::optional<std::string> metric;
-  std::optional<std::uint64_t> seed;
+  cellplan::PlanOverrides overrides;  ///< --seed, --metric
   bool quiet = false;
   bool json = false;
   int repeat = 10;
@@ -75,19 +75,60 @@ struct Args {
   std::string plan_dir;  ///< check --plan DIR
 };
 
-long count_value(const std::string& flag, const std::string& v, long lo, long hi, const std::string& what) {
+/// A count in [lo, hi], or bad input naming the flag.
+void check_count(const std::string& flag, const std::string& v, long lo, long hi, const std::string& what) {
   char* end = nullptr;
   errno = 0;
   const long n = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end || errno == ERANGE || n < lo || n > hi) throw cellplan::InputError("", 0, flag, "expected " + what + ", got " + cellplan::excerpt(v));
-  return n;
 }
 
-double real_value(const std::string& flag, const std::string& v, double lo, double hi, const std::string& what) {
+/// A real number in [lo, hi], or bad input naming the flag.
+void check_real(const std::string& flag, const std::string& v, double lo, double hi, const std::string& what) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end || !(x >= lo && x <= hi)) throw cellplan::InputError("", 0, flag, "expected " + what + ", got " + cellplan::excerpt(v));
-  return x;
+}
+
+void check_seed(const std::string& v) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || *end || v[0] == '-' || v[0] == '+' || v[0] == ' ') {
+    throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got " + cellplan::excerpt(v));
+  }
+  if (errno == ERANGE || x > 9223372036854775807ull) {
+    throw cellplan::InputError("", 0, "--seed", "must be at most 9223372036854775807, got " + cellplan::excerpt(v));
+  }
+}
+
+/// A CLI11 validator that runs `check` on the option's text before CLI11 converts it:
+/// a bad value is an InputError naming the flag, with the messages the tests and the
+/// README show, and only a checked value reaches the typed variable.
+CLI::Validator checked(std::function<void(const std::string&)> check) {
+  return CLI::Validator(
+      [check = std::move(check)](std::string& text) {
+        check(text);
+        return std::string();
+      },
+      "");
+}
+
+/// A typed option whose text is checked first (checked()).
+template <class T>
+CLI::Option* typed_option(CLI::App* c, const std::string& flag, T& value, const std::string& help,
+                          std::function<void(const std::string&)> check) {
+  return c->add_option(flag, value, help)->check(checked(std::move(check)));
+}
+
+CLI::Option* count_option(CLI::App* c, const std::string& flag, int& value, const std::string& help, long lo, long hi,
+                          const std::string& what) {
+  return typed_option(c, flag, value, help, [=](const std::string& v) { check_count(flag, v, lo, hi, what); });
+}
+
+CLI::Option* real_option(CLI::App* c, const std::string& flag, double& value, const std::string& help, double lo, double hi,
+                         const std::string& what) {
+  return typed_option(c, flag, value, help, [=](const std::string& v) { check_real(flag, v, lo, hi, what); });
 }
 
 /// The command line (CLI11): one subcommand with its own options and --help; a flag that
@@ -99,21 +140,35 @@ Args parse_args(int argc, char** argv) {
     throw cellplan::InputError("", 0, "", "unknown command '" + std::string(argv[1]) + "' (commands: plan, check, bench, export, sweep, workspace, equations)");
   }
   Args a;
-  std::string seed, repeat, ompl_runs, ompl_time, samples, period, jobs, export_format, metric;
+  std::string export_format;
   CLI::App app(kSummary, "cellplan");
   app.require_subcommand(1, 1);
   app.fallthrough(false);
   auto cell_arg = [&](CLI::App* c, const std::string& what) { c->add_option("CELL", a.cell, what)->required(); };
   auto quiet = [&](CLI::App* c) { c->add_flag("--quiet", a.quiet, "print nothing but errors"); };
+  auto seed_option = [&](CLI::App* c, const std::string& help) {
+    c->add_option_function<std::uint64_t>("--seed", [&](const std::uint64_t& v) { a.overrides.seed = v; }, help)
+        ->check(checked(check_seed));
+  };
   auto planning = [&](CLI::App* c) {
-    c->add_option("--metric", metric, "MINPATH criterion: time (tau) or energy (rho); overrides planner.metric");
-    c->add_option("--seed", seed, "random seed (ELMO's Monte-Carlo starts, OMPL); overrides planner.seed");
+    c->add_option_function<std::string>(
+         "--metric", [&](const std::string& v) { a.overrides.metric = cellplan::parse_metric(v); },
+         "MINPATH criterion: time (tau) or energy (rho); overrides planner.metric")
+        ->check(checked([](const std::string& v) {
+          try {
+            (void)cellplan::parse_metric(v);
+          } catch (const cellplan::InputError& e) {
+            throw cellplan::InputError("", 0, "--metric", e.message());
+          }
+        }));
+    seed_option(c, "random seed (ELMO's Monte-Carlo starts, OMPL); overrides planner.seed");
   };
   CLI::App* plan = app.add_subcommand("plan", "plan the cell; writes DIR/plan.json, trajectory.csv and .json, events.csv, the report");
   cell_arg(plan, "the cell file");
   plan->add_option("--out", a.out, "the output folder (replaced as a whole when the run completes)")->required();
   plan->add_option("--export", export_format, "also write the controller program into DIR: urscript|rapid|krl|csv (docs/export.md)");
-  plan->add_option("--period", period, "--export csv/urscript servoj: the controller's cycle in s (default: the robot's)");
+  real_option(plan, "--period", a.period, "--export csv/urscript servoj: the controller's cycle in s (default: the robot's)", 1e-4, 1.0,
+              "a period from 0.0001 to 1 s");
   plan->add_option("--program", a.program, "--export urscript: servoj (a fixed-rate stream) or movej (waypoints)");
   planning(plan);
   quiet(plan);
@@ -125,24 +180,24 @@ Args parse_args(int argc, char** argv) {
   quiet(check);
   CLI::App* bench = app.add_subcommand("bench", "the whole plan N times: median/min/max wall and CPU time per stage");
   cell_arg(bench, "the cell file");
-  bench->add_option("--repeat", repeat, "plans (default 10)");
+  count_option(bench, "--repeat", a.repeat, "plans (default 10)", 1, 100000, "a count from 1 to 100000");
   bench->add_flag("--json", a.json, "print the figures as JSON");
   bench->add_option("--ompl-log", a.ompl_log, "also benchmark OMPL's planners on the cell's joint-space query; OMPL's log (Planner Arena)");
-  bench->add_option("--ompl-runs", ompl_runs, "--ompl-log: runs per planner (default 10)");
-  bench->add_option("--ompl-time", ompl_time, "--ompl-log: seconds per run (default 1)");
+  count_option(bench, "--ompl-runs", a.ompl_runs, "--ompl-log: runs per planner (default 10)", 1, 100000, "a count from 1 to 100000");
+  real_option(bench, "--ompl-time", a.ompl_time, "--ompl-log: seconds per run (default 1)", 1e-6, 1e6, "a positive time in s");
   planning(bench);
   quiet(bench);
   CLI::App* exp = app.add_subcommand("export", "the planned motion as a controller program or a fixed-rate joint stream (docs/export.md)");
   exp->add_option("PLAN_DIR", a.cell, "the --out folder of a successful cellplan plan")->required();
   exp->add_option("--format", a.format, "urscript|rapid|krl|csv")->required();
   exp->add_option("--out", a.out, "the program file (krl: NAME.src, with NAME.dat beside it)")->required();
-  exp->add_option("--period", period, "csv and urscript servoj: the stream's period in s");
+  real_option(exp, "--period", a.period, "csv and urscript servoj: the stream's period in s", 1e-4, 1.0, "a period from 0.0001 to 1 s");
   exp->add_option("--program", a.program, "urscript: servoj (a fixed-rate stream) or movej (waypoints)");
   quiet(exp);
   CLI::App* sweep = app.add_subcommand("sweep", "plan and check every variant of a layout sweep (docs/sweep.md); sweep --merge DIR assembles one");
   sweep->add_option("SWEEP", a.cell, "the sweep file");
   sweep->add_option("--out", a.out, "the sweep folder: results.csv, results.jsonl, best.yaml, best/, sweep.html (a rerun resumes)");
-  sweep->add_option("--jobs", jobs, "threads here (default: the machine's cores)");
+  count_option(sweep, "--jobs", a.jobs, "threads here (default: the machine's cores)", 1, 1024, "a thread count from 1 to 1024");
   sweep->add_option("--engine", a.engine, "local (default) or slurm (a job array)");
   sweep->add_flag("--no-wait", a.no_wait, "--engine slurm: submit and return (then sweep --merge DIR)");
   sweep->add_option("--shard", a.shard, "I/N: plan shard I only (what a Slurm array task runs)");
@@ -151,9 +206,9 @@ Args parse_args(int argc, char** argv) {
   CLI::App* ws = app.add_subcommand("workspace", "the reachable positions within the joint limits: workspace.csv and workspace.json");
   cell_arg(ws, "the cell file");
   ws->add_option("--out", a.out, "the output folder")->required();
-  ws->add_option("--samples", samples, "random configurations (default 50000)");
+  count_option(ws, "--samples", a.samples, "random configurations (default 50000)", 1, 100000000, "a count");
   ws->add_option("--link", a.link, "the link whose positions are sampled (default: the guided frame)");
-  ws->add_option("--seed", seed, "random seed of the samples; overrides planner.seed");
+  seed_option(ws, "random seed of the samples; overrides planner.seed");
   quiet(ws);
   CLI::App* eq = app.add_subcommand("equations", "the robot's kinematics and equations of motion in closed form (docs/lagrange.md)");
   cell_arg(eq, "the cell file");
@@ -175,25 +230,6 @@ Args parse_args(int argc, char** argv) {
     throw cellplan::InputError("", 0, "", what);
   }
   a.command = app.get_subcommands().front()->get_name();
-  if (!metric.empty()) a.metric = metric;
-  if (!seed.empty()) {
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long x = std::strtoull(seed.c_str(), &end, 10);
-    if (*end || seed[0] == '-' || seed[0] == '+' || seed[0] == ' ') {
-      throw cellplan::InputError("", 0, "--seed", "expected a non-negative integer, got " + cellplan::excerpt(seed));
-    }
-    if (errno == ERANGE || x > 9223372036854775807ull) {
-      throw cellplan::InputError("", 0, "--seed", "must be at most 9223372036854775807, got " + cellplan::excerpt(seed));
-    }
-    a.seed = x;
-  }
-  if (!repeat.empty()) a.repeat = static_cast<int>(count_value("--repeat", repeat, 1, 100000, "a count from 1 to 100000"));
-  if (!ompl_runs.empty()) a.ompl_runs = static_cast<int>(count_value("--ompl-runs", ompl_runs, 1, 100000, "a count from 1 to 100000"));
-  if (!ompl_time.empty()) a.ompl_time = real_value("--ompl-time", ompl_time, 1e-6, 1e6, "a positive time in s");
-  if (!samples.empty()) a.samples = static_cast<int>(count_value("--samples", samples, 1, 100000000, "a count"));
-  if (!jobs.empty()) a.jobs = static_cast<int>(count_value("--jobs", jobs, 1, 1024, "a thread count from 1 to 1024"));
-  if (!period.empty()) a.period = real_value("--period", period, 1e-4, 1.0, "a period from 0.0001 to 1 s");
   if (a.program != "servoj" && a.program != "movej") {
     throw cellplan::InputError("", 0, "--program", "expected servoj or movej, got " + cellplan::excerpt(a.program));
   }
@@ -391,14 +427,7 @@ cellplan::Cell load_command_cell(const Args& args, double& load_ms) {
   const auto t_load = std::chrono::steady_clock::now();
   cellplan::Cell cell = cellplan::load_cell(args.cell);
   load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
-  if (args.metric) {
-    try {
-      cell.planner.metric = cellplan::parse_metric(*args.metric);
-    } catch (const cellplan::InputError& e) {
-      throw cellplan::InputError("", 0, "--metric", e.message());
-    }
-  }
-  if (args.seed) cell.planner.seed = *args.seed;
+  cellplan::apply_overrides(cell, args.overrides);
   if (args.export_format) {  // a robot with no known convention is refused before planning
     cellplan::check_exportable(cell.controller, cell.group.dof(), cellplan::parse_export_format(*args.export_format), cell.name,
                                 cell.file);
@@ -491,8 +520,8 @@ int run_bench(const Args& args, const cellplan::Cell& cell, double load_ms) {
 int run_check(const Args& args, const cellplan::Cell& cell) {
   if (!args.plan_dir.empty()) {
     // The folder's verdict, written when it was planned from these very files.
-    if (args.seed || args.metric) {
-      throw cellplan::InputError("", 0, args.seed ? "--seed" : "--metric",
+    if (args.overrides.seed || args.overrides.metric) {
+      throw cellplan::InputError("", 0, args.overrides.seed ? "--seed" : "--metric",
                                  "the plan in --plan's folder keeps the seed and metric it was planned with; "
                                  "check without --plan to plan again with others");
     }

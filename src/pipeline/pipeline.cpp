@@ -16,6 +16,11 @@ bool has_collision_geometry(const Cell& cell) {
   return geometry;
 }
 
+void apply_overrides(Cell& cell, const PlanOverrides& overrides) {
+  if (overrides.seed) cell.planner.seed = *overrides.seed;
+  if (overrides.metric) cell.planner.metric = *overrides.metric;
+}
+
 Plan plan_with_checks(const Cell& cell) {
   const auto start = std::chrono::steady_clock::now();
   // planner.time_budget from here on: every stage and every copy of the cell sees it.

@@ -57,11 +57,21 @@ std::shared_ptr<const cellplan::Cell> load(const py::object& path) {
   return std::make_shared<const cellplan::Cell>(cellplan::load_cell(p));
 }
 
-PlanResult plan(const std::shared_ptr<const cellplan::Cell>& cell, std::optional<std::uint64_t> seed) {
+PlanResult plan(const std::shared_ptr<const cellplan::Cell>& cell, std::optional<std::uint64_t> seed,
+               std::optional<std::string> metric) {
   std::shared_ptr<const cellplan::Cell> c = cell_argument(cell, "plan");
-  if (seed) {
+  cellplan::PlanOverrides overrides;
+  overrides.seed = seed;
+  if (metric) {
+    try {
+      overrides.metric = cellplan::parse_metric(*metric);
+    } catch (const cellplan::InputError& e) {
+      throw cellplan::InputError("", 0, "metric", e.message());
+    }
+  }
+  if (!overrides.empty()) {  // the cell planned, with the overrides, is the result's
     auto copy = std::make_shared<cellplan::Cell>(*cell);
-    copy->planner.seed = *seed;
+    cellplan::apply_overrides(*copy, overrides);
     c = copy;
   }
   PlanResult r{c, {}};
@@ -146,12 +156,13 @@ PYBIND11_MODULE(cellplan, m) {
 
   m.def("load_cell", &load, py::arg("path"),
         "Loads and validates a cell file, a str or os.PathLike (raises InputError, TypeError for another type)");
-  m.def("plan", &plan, py::arg("cell"), py::arg("seed") = py::none(),
-        "Plans the cell as `cellplan plan` does; seed overrides planner.seed");
+  m.def("plan", &plan, py::arg("cell"), py::arg("seed") = py::none(), py::arg("metric") = py::none(),
+        "Plans the cell as `cellplan plan` does; seed and metric ('time' or 'energy') override planner.seed and "
+        "planner.metric, as the CLI's --seed and --metric do");
   m.def(
       "check",
       [](const std::shared_ptr<const cellplan::Cell>& cell) {
-        const PlanResult r = plan(cell_argument(cell, "check"), std::nullopt);
+        const PlanResult r = plan(cell_argument(cell, "check"), std::nullopt, std::nullopt);
         const cellplan::CheckVerdict v = cellplan::check_verdict(*r.cell, r.plan);
         return json_loads(cellplan::dump_json(cellplan::check_to_json(*r.cell, r.plan, v)));
       },

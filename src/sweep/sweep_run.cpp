@@ -105,7 +105,7 @@ SweepRow evaluate_variant(const SweepSpec& spec, std::size_t variant, const std:
   return done();
 }
 
-std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row) {
+Json row_to_json(const SweepSpec& spec, const SweepRow& row) {
   Json j;
   j["variant"] = row.variant;
   Json params = Json::object();
@@ -124,8 +124,10 @@ std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row) {
   j["inserted_points"] = row.inserted_points;
   j["reason"] = row.reason;
   j["plan_ms"] = row.plan_ms;
-  return j.dump() + "\n";
+  return j;
 }
+
+std::string row_to_json_line(const SweepSpec& spec, const SweepRow& row) { return row_to_json(spec, row).dump() + "\n"; }
 
 namespace {
 SweepRow parse_row(const SweepSpec& spec, const std::string& line, const std::string& where);

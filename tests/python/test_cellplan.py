@@ -107,6 +107,20 @@ def test_the_seed_argument_is_the_cli_seed():
     assert cell.seed == 1  # the loaded cell is not changed
 
 
+def test_the_metric_argument_is_the_cli_metric():
+    """plan(cell, metric=) overrides planner.metric as --metric does (one PlanOverrides)."""
+    cell = cellplan.load_cell(PAPER)
+    with tempfile.TemporaryDirectory() as d:
+        subprocess.run([BINARY, "plan", cell.file, "--out", os.path.join(d, "o"), "--metric", "energy", "--quiet"], check=True)
+        with open(os.path.join(d, "o", "plan.json")) as f:
+            reference = json.load(f)
+    assert reference["metric"] == "energy"
+    result = cellplan.plan(cell, metric="energy")
+    assert result.duration == reference["duration"]
+    with pytest.raises(cellplan.InputError, match="metric"):
+        cellplan.plan(cell, metric="speed")
+
+
 def test_bad_arguments_raise_type_and_value_errors_not_a_crash():
     """SecurityTest's Python side: None, other types and NUL bytes are refused with a
     message; os.PathLike is a path; a failed plan hands out no trajectory."""
