@@ -45,6 +45,7 @@ set(CELLPLAN_TESTS
   security_test
   plan_soak_test
   sweep_test
+  stage_test
 )
 foreach(t ${CELLPLAN_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -53,6 +54,7 @@ foreach(t ${CELLPLAN_TESTS})
   gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 endforeach()
 add_dependencies(cli_test cellplan)
+target_link_libraries(stage_test PRIVATE cellplan_pipeline)
 add_dependencies(sweep_test cellplan)
 target_link_libraries(sweep_test PRIVATE cellplan_sweep yaml-cpp)
 add_dependencies(export_test cellplan)

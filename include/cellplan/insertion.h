@@ -13,9 +13,17 @@ namespace cellplan {
 /// max_orientation_deviation).
 bool deviation_insertion_enabled(const Cell& cell);
 
-/// Inserts the midpoint of C between plan.points[k] and plan.points[k+1] (labelled
-/// I1, I2, ... in order of insertion), solved by ELMO with continuation from both
-/// neighbours and node-checked; counts it in plan.insertions.
-void insert_support_point(const Cell& cell, Plan& plan, int k, FeasibilityChecker* checker);
+/// The insertion stage's result: the new support point and the node checks it took.
+struct InsertedPoint {
+  SupportPointResult point;
+  long long node_checks = 0;
+};
+
+/// The midpoint of C between points[k] and points[k+1], the `number`-th insertion of the
+/// plan (labelled I<number>, its random stream seed_stream::inserted_point(number)),
+/// solved by ELMO with continuation from both neighbours' configurations and
+/// node-checked. The caller places it after points[k].
+InsertedPoint inserted_point(const Cell& cell, const std::vector<SupportPointResult>& points, int k, int number,
+                             FeasibilityChecker* checker);
 
 }  // namespace cellplan

@@ -12,9 +12,10 @@ bool deviation_insertion_enabled(const Cell& cell) {
   return std::isfinite(cell.planner.max_deviation) || std::isfinite(cell.planner.max_orientation_deviation);
 }
 
-void insert_support_point(const Cell& cell, Plan& plan, int k, FeasibilityChecker* checker) {
-  const SupportPoint& a = plan.points[static_cast<std::size_t>(k)].point;
-  const SupportPoint& b = plan.points[static_cast<std::size_t>(k + 1)].point;
+InsertedPoint inserted_point(const Cell& cell, const std::vector<SupportPointResult>& points, int k, int number,
+                             FeasibilityChecker* checker) {
+  const SupportPoint& a = points[static_cast<std::size_t>(k)].point;
+  const SupportPoint& b = points[static_cast<std::size_t>(k + 1)].point;
   SupportPoint mid;
   mid.lambda = 0.5 * (a.lambda + b.lambda);
   mid.target = curve_target(cell, a, b, 0.5);
@@ -30,14 +31,14 @@ void insert_support_point(const Cell& cell, Plan& plan, int k, FeasibilityChecke
   }
   mid.inserted = true;
   mid.carrying = a.carrying;  // the part stays in the hand between a and b
-  mid.label = "I" + std::to_string(++plan.insertions);
+  mid.label = "I" + std::to_string(number);
   std::vector<Eigen::VectorXd> seeds;  // continuation from both neighbours
   for (int n : {k, k + 1}) {
-    for (const Configuration& c : plan.points[static_cast<std::size_t>(n)].ik.configurations) seeds.push_back(c.q);
+    for (const Configuration& c : points[static_cast<std::size_t>(n)].ik.configurations) seeds.push_back(c.q);
   }
-  SupportPointResult r = solve_support_point(cell, mid, seeds, seed_stream::inserted_point(plan.insertions));
-  plan.collision.node_checks += check_nodes(cell, r, checker);
-  plan.points.insert(plan.points.begin() + k + 1, std::move(r));
+  InsertedPoint r{solve_support_point(cell, mid, seeds, seed_stream::inserted_point(number)), 0};
+  r.node_checks = check_nodes(cell, r.point, checker);
+  return r;
 }
 
 }  // namespace cellplan

@@ -159,7 +159,14 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
   }
 
   const EdgeMetric metric = make_edge_metric(opt.metric, opt.velocity_limits, opt.energy_coefficients);
-  auto insert = [&](int k) { clock.time("insertion", [&] { insert_support_point(cell, plan, k, checker); }); };
+  auto insert = [&](int k) {
+    clock.time("insertion", [&] {
+      InsertedPoint ins = inserted_point(cell, plan.points, k, plan.insertions + 1, checker);
+      ++plan.insertions;
+      plan.collision.node_checks += ins.node_checks;
+      plan.points.insert(plan.points.begin() + k + 1, std::move(ins.point));
+    });
+  };
   auto fail = [&](PlanStatus status, std::vector<std::string> why) {
     plan.status = status;
     plan.diagnosis.insert(plan.diagnosis.end(), why.begin(), why.end());

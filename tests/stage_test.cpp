@@ -1,0 +1,138 @@
+// The planner's stages tested as stages (issue 33): each called on a hand-built state —
+// ELMO's points of the paper cell, the graph built from them, a delivered plan altered by
+// hand — and its result checked against an independent computation, not against a whole
+// plan. The motion check's stage test is MotionCheckStage.* (collision_planner_test.cpp).
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cellplan/candidates.h"
+#include "cellplan/collision_scene.h"
+#include "cellplan/delivery_check.h"
+#include "cellplan/elmo.h"
+#include "cellplan/feasible_graph.h"
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/insertion.h"
+#include "cellplan/output_records.h"
+#include "cellplan/planner.h"
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+bool contains(const std::vector<std::string>& lines, const std::string& part) {
+  for (const std::string& l : lines) {
+    if (l.find(part) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(InsertionStage, TheMidpointOfCSolvedFromBothNeighboursAndNotPlacedByTheStage) {
+  const Cell& cell = testing::paper_cell();
+  const std::vector<SupportPointResult> points = elmo(cell);
+  ASSERT_EQ(points.size(), cell.support_points.size());
+  const int k = 3;
+  const InsertedPoint ins = inserted_point(cell, points, k, 7, nullptr);
+  const SupportPoint& p = ins.point.point;
+  EXPECT_EQ(p.label, "I7");  // the plan's 7th insertion
+  EXPECT_TRUE(p.inserted);
+  EXPECT_STREQ(support_point_kind(p), "inserted");
+  EXPECT_DOUBLE_EQ(p.lambda, 0.5 * (points[k].point.lambda + points[k + 1].point.lambda));
+  EXPECT_EQ(p.carrying, points[k].point.carrying);
+  EXPECT_EQ(ins.node_checks, 0);  // no checker: nothing checked
+  EXPECT_TRUE(ins.point.contacts.empty());
+  // Every configuration reaches the new target: FK(IK(x)) = x.
+  ASSERT_FALSE(ins.point.ik.configurations.empty());
+  for (const Configuration& c : ins.point.ik.configurations) {
+    const Pose X = tool_pose(cell.robot, cell.group, c.q);
+    EXPECT_LT((X.translation() - p.target.p_WT).norm(), 1e-9);
+    if (p.target.R_WT) {
+      EXPECT_LT((X.linear() - *p.target.R_WT).norm(), 1e-9);
+    }
+  }
+  // The stage returns the point; the points it read are the caller's to change.
+  EXPECT_EQ(points.size(), cell.support_points.size());
+  // Its own random stream: the same number, the same point.
+  const InsertedPoint again = inserted_point(cell, points, k, 7, nullptr);
+  ASSERT_EQ(again.point.ik.configurations.size(), ins.point.ik.configurations.size());
+  for (std::size_t i = 0; i < again.point.ik.configurations.size(); ++i) {
+    EXPECT_EQ(again.point.ik.configurations[i].q, ins.point.ik.configurations[i].q);
+  }
+  // With a checker every configuration gets its contact report.
+  const CollisionScene scene(cell);
+  CollisionChecker checker(scene);
+  const InsertedPoint checked = inserted_point(cell, points, k, 7, &checker);
+  EXPECT_EQ(checked.point.contacts.size(), checked.point.ik.configurations.size());
+  EXPECT_GT(checked.node_checks, 0);
+}
+
+TEST(CandidateSelectionStage, ChoosesTheFastestTimedSequenceAsTimingItAloneSays) {
+  const Cell& cell = testing::paper_cell();
+  const std::vector<SupportPointResult> points = elmo(cell);
+  FeasibleGraph fg = make_feasible_graph(points, cell.group.dof());
+  const EdgeMetric metric = make_edge_metric(cell.planner.metric, cell.planner.velocity_limits, cell.planner.energy_coefficients);
+  const std::optional<int> start = start_configuration(cell, points.front());
+  const MinPathResult mp = feasible_min_path(fg, metric, start, nullptr, false);
+  ASSERT_TRUE(mp.found);
+  const CandidateSelection sel = select_candidate(cell, fg, mp, start, metric, nullptr);
+  ASSERT_GE(sel.chosen, 0);
+  ASSERT_GT(sel.candidates.size(), 1u);
+  // MINPATH's optimum first, as the best of the k best.
+  EXPECT_EQ(sel.candidates.front().kind, CandidateKind::kKBest);
+  EXPECT_EQ(sel.candidates.front().rank, 1);
+  EXPECT_EQ(sel.candidates.front().sequence, mp.sequence);
+  const CandidateTiming& chosen = sel.candidates[static_cast<std::size_t>(sel.chosen)];
+  EXPECT_TRUE(chosen.respects_start);
+  for (const CandidateTiming& c : sel.candidates) {
+    // Each candidate's duration is what the timing stage gives its sequence alone.
+    const TimingResult t = time_sequence(cell, fg.graph, c.sequence, TimingDetail::kRanking);
+    ASSERT_TRUE(t.ok) << t.message;
+    EXPECT_EQ(c.duration, t.duration);
+    EXPECT_DOUBLE_EQ(c.gain, (c.duration - chosen.duration) / chosen.duration);
+    if (c.respects_start) {
+      EXPECT_LE(chosen.duration, c.duration);
+    }
+    // (3.1) is a lower bound of any timing of the sequence.
+    EXPECT_LE(c.time_scale_duration, c.duration * (1 + 1e-12));
+  }
+  // The paper's way: MINPATH's optimum is planned, the pure configuration sequences
+  // timed beside it for the comparison, no k best.
+  Cell proxy = cell;
+  proxy.planner.selection = Selection::kProxy;
+  const CandidateSelection paper = select_candidate(proxy, fg, mp, start, metric, nullptr);
+  ASSERT_EQ(paper.chosen, 0);
+  EXPECT_EQ(paper.candidates[0].kind, CandidateKind::kMinPath);
+  EXPECT_EQ(paper.candidates[0].sequence, mp.sequence);
+  for (std::size_t i = 1; i < paper.candidates.size(); ++i) EXPECT_EQ(paper.candidates[i].kind, CandidateKind::kPureConfiguration);
+}
+
+TEST(DeliveryCheckStage, NamesTheLimitAnAlteredMotionBreaks) {
+  const Cell& cell = testing::paper_cell();
+  const Plan plan = plan_cell(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  EXPECT_TRUE(delivery_violations(cell, plan).empty());
+  // The same motion against halved velocity limits: over by up to 100 %.
+  Cell slower = cell;
+  slower.planner.velocity_limits *= 0.5;
+  const std::vector<std::string> v = delivery_violations(slower, plan);
+  ASSERT_FALSE(v.empty());
+  EXPECT_TRUE(contains(v, "exceeds the velocity limit of " + cell.group.joint_names[0])) << v.front();
+  // A position range the motion leaves.
+  Cell narrow = cell;
+  const JointLimits& L = cell.group.limits;
+  Eigen::VectorXd upper = L.upper();
+  upper[0] = plan.points.front().ik.configurations.front().q[0] + 1e-3;
+  narrow.group.limits = JointLimits(cell.group.joint_names, L.lower(), upper, L.velocity(), L.effort());
+  EXPECT_TRUE(contains(delivery_violations(narrow, plan), "leaves the position range of " + cell.group.joint_names[0]));
+  // A number that is not one.
+  Plan broken = plan;
+  broken.samples.qd[1][0] = std::nan("");
+  EXPECT_TRUE(contains(delivery_violations(cell, broken), "not finite"));
+  // Nothing timed, nothing to deliver.
+  Plan untimed = plan;
+  untimed.timing.reset();
+  EXPECT_TRUE(delivery_violations(cell, untimed).empty());
+}
+
+}  // namespace
+}  // namespace cellplan
