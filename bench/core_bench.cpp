@@ -190,7 +190,7 @@ void BM_SotosPaperCell(benchmark::State& state) {
   int iterations = 0;
   for (auto _ : state) {
     const TimeScalingResult r = time_scale(q, cell.planner.velocity_limits, cell.planner.timing);
-    iterations = r.stretch_iterations;
+    iterations = r.details.stretch_iterations;
     benchmark::DoNotOptimize(r.trajectory.duration());
   }
   state.counters["stretch_iterations"] = iterations;
@@ -215,7 +215,7 @@ void BM_SotosLong(benchmark::State& state) {
   int iterations = 0;
   for (auto _ : state) {
     const TimeScalingResult r = time_scale(q, Eigen::VectorXd::Ones(6), opt);
-    iterations = r.stretch_iterations;
+    iterations = r.details.stretch_iterations;
     benchmark::DoNotOptimize(r.trajectory.duration());
   }
   state.counters["stretch_iterations"] = iterations;

@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
     for (int M : {10, 100, 1000, 10000}) {
       const auto q = smooth_path(M, n, static_cast<std::uint64_t>(M + n));
       int iterations = 0;
-      const double t = median_ms([&] { iterations = time_scale(q, Eigen::VectorXd::Ones(n), TimingOptions{}).stretch_iterations; });
+      const double t = median_ms([&] { iterations = time_scale(q, Eigen::VectorXd::Ones(n), TimingOptions{}).details.stretch_iterations; });
       Json row = Json::object();
       row["M"] = M;
       row["n"] = n;

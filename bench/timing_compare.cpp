@@ -482,7 +482,7 @@ int main(int argc, char** argv) {
     }
     Json row = Json::object();
     row["support_points"] = M;
-    row["grid_intervals"] = r.grid_intervals;
+    row["grid_intervals"] = r.details.grid_intervals;
     row["duration"] = r.duration;
     row["cpu_ms_median"] = median(cpu);
     row["us_per_support_point"] = 1e3 * median(cpu) / M;

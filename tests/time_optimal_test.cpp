@@ -83,7 +83,7 @@ TEST(TimeOptimal, PaperPathVelocityOnlyReachesTheKinematicOptimum) {
   // lower bound Σ τ = 4.4924 s (infinite acceleration) is never beaten.
   EXPECT_LE(r.duration, 4.55);
   EXPECT_GE(r.duration, 4.4924);
-  EXPECT_FALSE(r.rest_to_rest);  // velocity limits only: ṡ jumps at the ends
+  EXPECT_FALSE(r.details.rest_to_rest);  // velocity limits only: ṡ jumps at the ends
   RecordProperty("duration", std::to_string(r.duration));
   const DerivativeMaxima m = derivative_maxima(r.trajectory);
   EXPECT_LE(m.velocity.maxCoeff(), 1 + 1e-9);
@@ -103,7 +103,7 @@ TEST(TimeOptimal, PaperPathWithAccelerationLimitsIsExactEverywhere) {
   // SOTOS: 7.065 s; TOPP-RA (uniform knots, 1000 grid points) 5.80 s.
   EXPECT_LE(r.duration, 5.50);
   EXPECT_GE(r.duration, kinematic_lower_bound(paper_path(), lim));
-  EXPECT_TRUE(r.rest_to_rest);
+  EXPECT_TRUE(r.details.rest_to_rest);
   RecordProperty("duration", std::to_string(r.duration));
   // Dense sampling at 100× the grid and the exact maxima agree: no limit exceeded by
   // more than 1e-9 relative, and both are used.
@@ -233,9 +233,9 @@ TEST(TimeOptimal, RandomPathsNeverExceedALimit) {
       ADD_FAILURE() << "trial " << trial << ": " << r.message;
       continue;
     }
-    repaired += r.repairs > 0 && !lim.jerk ? 1 : 0;
-    slowed += r.slowdown > 1 && lim.jerk ? 1 : 0;
-    EXPECT_TRUE(lim.jerk || r.slowdown == 1.0) << "trial " << trial;  // without jerk limits no slow-down is needed
+    repaired += r.details.repairs > 0 && !lim.jerk ? 1 : 0;
+    slowed += r.details.slowdown > 1 && lim.jerk ? 1 : 0;
+    EXPECT_TRUE(lim.jerk || r.details.slowdown == 1.0) << "trial " << trial;  // without jerk limits no slow-down is needed
     // Exact maxima from the delivered polynomials (independent of the solver's own
     // certificate).
     const DerivativeMaxima m = derivative_maxima(r.trajectory);
@@ -367,8 +367,8 @@ TEST(TimeOptimal, TorqueLimitsSettleOnALongDensePath) {
   const JointPath path = path_through(q, lim.velocity, g.limits.lower(), g.limits.upper());
   const ToppResult r = time_optimal_parameterization(path, lim);
   ASSERT_TRUE(r.ok) << r.message;
-  EXPECT_LE(r.solves, 40);
-  EXPECT_EQ(r.slowdown, 1.0);
+  EXPECT_LE(r.details.solves, 40);
+  EXPECT_EQ(r.details.slowdown, 1.0);
   const KDL::Chain chain = testing::to_kdl(model, g);
   KDL::ChainIdSolver_RNE kdl(chain, KDL::Vector(0, 0, -9.80665));
   double ratio = 0;
@@ -387,7 +387,7 @@ TEST(TimeOptimal, TorqueLimitsSettleOnALongDensePath) {
   }
   EXPECT_LE(ratio, 1 + 1e-9);
   EXPECT_GE(ratio, 0.9);  // the drives are what limits the motion
-  RecordProperty("solves", std::to_string(r.solves));
+  RecordProperty("solves", std::to_string(r.details.solves));
 }
 
 TEST(TimeOptimal, GravityBeyondADriveIsDiagnosed) {
@@ -429,7 +429,7 @@ TEST(TimeOptimal, JerkLimitsHoldExactlyAndCostAStatedTime) {
     const Dense d = dense_ratios(r.trajectory, lim, 20);
     EXPECT_LE(d.jerk, 1 + 1e-9);
     // The cost against the jerk-free optimum: positive, and more for a lower limit.
-    EXPECT_GT(r.duration, r.jerk_free_duration);
+    EXPECT_GT(r.duration, r.details.jerk_free_duration);
     EXPECT_GT(r.duration, previous);
     previous = r.duration;
     // At rest with zero acceleration at both ends.
@@ -439,7 +439,7 @@ TEST(TimeOptimal, JerkLimitsHoldExactlyAndCostAStatedTime) {
     r.trajectory.evaluate(r.duration, q, qd, qdd);
     EXPECT_LT(qd.cwiseAbs().maxCoeff() + qdd.cwiseAbs().maxCoeff(), 1e-9);
     RecordProperty("jerk_" + std::to_string(static_cast<int>(J)) + "_cost",
-                   std::to_string(r.duration / r.jerk_free_duration - 1));
+                   std::to_string(r.duration / r.details.jerk_free_duration - 1));
   }
 }
 
@@ -497,7 +497,7 @@ TEST(TimeOptimal, DegeneratePaths) {
     EXPECT_LE(m.acceleration.maxCoeff(), 3 * (1 + 1e-9));
     // Somewhere the profile meets the maximum velocity curve.
     double closest = HUGE_VAL;
-    for (std::size_t j = 1; j + 1 < r.phase.s.size(); ++j) closest = std::min(closest, r.phase.sd_max[j] - r.phase.sd[j]);
+    for (std::size_t j = 1; j + 1 < r.details.phase.s.size(); ++j) closest = std::min(closest, r.details.phase.sd_max[j] - r.details.phase.sd[j]);
     EXPECT_LT(closest, 1e-6);
   }
 }

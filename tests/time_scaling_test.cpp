@@ -190,7 +190,7 @@ TEST(Sotos, IterationCapFallsBackToAUniformRescale) {
   TimingOptions opt;
   opt.max_iterations = 1;
   const TimeScalingResult r = time_scale(q, Eigen::Vector2d(1, 1), opt);
-  EXPECT_TRUE(r.rescaled);
+  EXPECT_TRUE(r.details.rescaled);
   EXPECT_LE(r.max_velocity.maxCoeff(), 1 + 1e-9);
 }
 

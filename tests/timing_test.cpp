@@ -57,7 +57,7 @@ TEST(Timing, ToppPlansThePaperCellFaster) {
       EXPECT_LE(plan.timing->max_acceleration.maxCoeff(), 2 * (1 + 1e-9));
     } else {
       // Velocity limits alone: kinematic only, and said so.
-      EXPECT_FALSE(plan.timing->rest_to_rest);
+      EXPECT_FALSE(plan.timing->topp.rest_to_rest);
       EXPECT_TRUE(std::any_of(plan.warnings.begin(), plan.warnings.end(),
                               [](const std::string& w) { return w.find("kinematic only") != std::string::npos; }));
     }

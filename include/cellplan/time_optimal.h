@@ -89,14 +89,10 @@ enum class ToppFailure {
   kPeriodRounding,      ///< rounding up to whole output periods breaks a drive moment
 };
 const char* to_string(ToppFailure failure);
-struct ToppResult {
-  bool ok = false;
-  ToppFailure failure = ToppFailure::kNone;
-  std::string message;        ///< why not, when !ok (which limit, which joint, where)
-  int failed_knot = -1;       ///< the path piece (between knots k and k+1) where it failed
-  double duration = 0.0;      ///< T
-  Trajectory trajectory;      ///< q(t): the path composed with s(t) (when requested)
-  std::vector<double> knot_times;  ///< t at each path knot
+/// What the time-optimal parameterisation tells beside the motion: its profile, phase
+/// plane, active limits and how it was reached. A timed motion of either method carries
+/// it (TimingResult::topp).
+struct ToppDetails {
   /// s(t) at the grid points (or, with jerk limits, the starts of the composed pieces):
   /// increasing pairs; between them s(t) is monotone.
   std::vector<double> profile_s, profile_t;
@@ -110,13 +106,22 @@ struct ToppResult {
   bool rest_to_rest = true;   ///< false: velocity limits only, ṡ jumps at the ends
   double jerk_window = 0.0;   ///< s, the FIR window (0 without jerk limits)
   double jerk_free_duration = 0.0;  ///< with jerk limits: the jerk-free optimum's T
+};
+struct ToppResult {
+  bool ok = false;
+  ToppFailure failure = ToppFailure::kNone;
+  std::string message;        ///< why not, when !ok (which limit, which joint, where)
+  int failed_knot = -1;       ///< the path piece (between knots k and k+1) where it failed
+  double duration = 0.0;      ///< T
+  Trajectory trajectory;      ///< q(t): the path composed with s(t) (when requested)
+  std::vector<double> knot_times;  ///< t at each path knot
+  ToppDetails details;
   /// Certified maxima per joint over the delivered motion: exact for q̇, q̈, q⃛ (q⃛ inside
   /// pieces when q̈ jumps at grid points, i.e. without jerk limits); a proven upper bound
   /// for |M^s| (and the largest value at the grid points, a lower bound).
   Eigen::VectorXd max_velocity, max_acceleration, max_jerk, max_drive_moment;
   bool acceleration_continuous = false;
 };
-
 /// The time-optimal parameterisation of `path` under `limits`. A path of one knot
 /// gives a zero-duration motion. Infeasible limits (a drive that cannot hold the arm
 /// against gravity somewhere on the path) are an ordinary outcome: ok = false.

@@ -51,12 +51,17 @@ struct TimingOptions {
   int max_iterations = 5000;  ///< then one uniform rescale guarantees the limits
 };
 
+/// What SOTOS tells beside the motion: how it was reached. A timed motion of either
+/// method carries it (TimingResult::sotos).
+struct SotosDetails {
+  int stretch_iterations = 0;
+  bool rescaled = false;  ///< the iteration cap was hit; a uniform rescale finished
+};
 struct TimeScalingResult {
   Trajectory trajectory;
   std::vector<double> initial_time_scale;  ///< (3.1)
   std::vector<double> knot_of_support_point;  ///< t of each input support point
-  int stretch_iterations = 0;
-  bool rescaled = false;           ///< the iteration cap was hit; a uniform rescale finished
+  SotosDetails details;
   Eigen::VectorXd max_velocity;    ///< max |q̇^a| of the delivered trajectory (exact)
   Eigen::VectorXd max_acceleration;  ///< max |q̈^a|
   std::vector<std::string> notes;  ///< merged repeated configurations, single point, ...

@@ -15,6 +15,7 @@
 #include "cellplan/cell.h"
 #include "cellplan/joint_path.h"
 #include "cellplan/time_optimal.h"
+#include "cellplan/time_scaling.h"
 #include "cellplan/trajectory.h"
 
 namespace cellplan {
@@ -43,10 +44,11 @@ struct MotionStops {
   bool empty() const { return index.empty(); }
 };
 
-/// A timed configuration sequence.
+/// A timed configuration sequence, the same record for both methods; what each method
+/// tells beside the motion is in its details (`topp` or `sotos`, the other left empty).
 struct TimingResult {
   TimingMethod method = TimingMethod::kTopp;
-  bool ok = true;
+  bool ok = false;
   std::string message;                      ///< why not, when !ok
   double duration = 0.0;                    ///< T
   Trajectory trajectory;                    ///< q(t) (empty when only the duration was asked)
@@ -57,25 +59,15 @@ struct TimingResult {
   Eigen::VectorXd max_velocity, max_acceleration, max_jerk, max_drive_moment;
   bool acceleration_continuous = false;
   std::vector<std::string> notes;           ///< merged repeated configurations, single point, ...
-  // SOTOS:
-  int stretch_iterations = 0;
-  bool rescaled = false;  ///< the iteration cap was hit; a uniform rescale finished
-  // TOPP:
-  std::optional<JointPath> path;            ///< the geometric path q(s)
-  std::vector<int> path_knot_of_support_point;
-  PhasePlane phase;
-  std::vector<ActiveLimit> active;
-  std::vector<double> profile_s, profile_t;  ///< s(t) samples (time_optimal.h)
-  int grid_intervals = 0, repairs = 0;
-  double slowdown = 1.0;
-  bool rest_to_rest = true;  ///< false: velocity limits only, ṡ jumps at the ends (kinematic optimum)
-  double jerk_window = 0.0, jerk_free_duration = 0.0;
+  SotosDetails sotos;  ///< method sotos: the stretching
+  ToppDetails topp;    ///< method topp: the profile, phase plane and active limits
+  std::optional<JointPath> path;            ///< topp: the geometric path q(s)
+  std::vector<int> path_knot_of_support_point;  ///< topp: the path knot of each support point
   // Stops (gripper actions): the motion is timed in segments at rest at both ends.
   std::vector<TimedEvent> events;
   std::vector<std::pair<double, double>> carrying;  ///< time intervals with the part on the TCP
   int segments = 1;
 };
-
 enum class TimingDetail {
   /// The duration for ranking candidates: knot times and maxima, no trajectory. With jerk
   /// limits, the jerk-free optimum (the chosen sequence is then timed with them).

@@ -94,7 +94,7 @@ CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const M
     c.edges_checked = edges_checked && (c.respects_start || !checker);
     c.time_scale_duration = t.initial_time_scale.empty() ? 0.0 : t.initial_time_scale.back();
     c.duration = t.duration;
-    c.stretch_iterations = t.stretch_iterations;
+    c.stretch_iterations = t.sotos.stretch_iterations;
     if (c.respects_start) best = std::min(best, c.duration);
     sel.candidates.push_back(std::move(c));
   };

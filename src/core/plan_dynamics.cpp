@@ -63,7 +63,7 @@ void trajectory_dynamics(const Cell& cell, const TimingResult& timing, Trajector
   std::vector<double> peak_signed(static_cast<std::size_t>(n), 0.0);
   std::vector<double> times = sample_times_between(timing.knot_of_support_point, opt.peak_samples);
   // The time-optimal motion switches s̈ at its grid points: the torques peak there.
-  times.insert(times.end(), timing.profile_t.begin(), timing.profile_t.end());
+  times.insert(times.end(), timing.topp.profile_t.begin(), timing.topp.profile_t.end());
   std::sort(times.begin(), times.end());
   for (double t : times) {
     const Eigen::VectorXd tau = joint_torque(t);
@@ -116,7 +116,7 @@ std::vector<std::string> plan_warnings(const Cell& cell, const Plan& plan) {
   std::vector<std::string> out = cell.robot.warnings;  // an unknown effort, missing inertials
   const TimingResult& timing = *plan.timing;
   for (const std::string& note : timing.notes) out.push_back(note);
-  if (timing.rescaled) out.push_back("SOTOS reached its iteration cap; a uniform rescale met the limits");
+  if (timing.sotos.rescaled) out.push_back("SOTOS reached its iteration cap; a uniform rescale met the limits");
   if (timing.method == TimingMethod::kTopp) {
     const bool acceleration = cell.planner.timing.acceleration_limits.has_value();
     const bool torque = cell.planner.dynamics.drive_moment_limits.has_value();
@@ -124,9 +124,9 @@ std::vector<std::string> plan_warnings(const Cell& cell, const Plan& plan) {
       out.push_back("no acceleration or torque limits: the cycle time is kinematic only (velocity limits), and the "
                     "motion starts and stops with a jump in joint velocity");
     }
-    if (timing.slowdown > 1 + 1e-12 && cell.planner.timing.output_period <= 0) {
+    if (timing.topp.slowdown > 1 + 1e-12 && cell.planner.timing.output_period <= 0) {
       std::ostringstream msg;
-      msg << "the time-optimal timing needed a uniform slow-down by " << timing.slowdown << " to meet every limit exactly";
+      msg << "the time-optimal timing needed a uniform slow-down by " << timing.topp.slowdown << " to meet every limit exactly";
       out.push_back(msg.str());
     }
   }

@@ -917,8 +917,8 @@ class ToppRun {
  public:
   ToppRun(const JointPath& path, const PathLimits& lim, const ToppOptions& opt, int intervals, bool rest)
       : path_(path), lim_(lim), opt_(opt), n_(path.dof), g_(make_grid(path, lim, intervals)), solver_(g_, lim, rest) {
-    res.rest_to_rest = rest;
-    res.grid_intervals = g_.N;
+    res.details.rest_to_rest = rest;
+    res.details.grid_intervals = g_.N;
     res.max_velocity = res.max_acceleration = res.max_jerk = res.max_drive_moment = Eigen::VectorXd::Zero(n_);
     sc_.velocity.assign(static_cast<std::size_t>(g_.N + 1), 1.0);
     sc_.acceleration.assign(static_cast<std::size_t>(g_.N), 1.0);
@@ -960,7 +960,7 @@ class ToppRun {
     res.max_velocity /= c;
     res.max_acceleration /= c * c;
     res.max_jerk /= c * c * c;
-    res.slowdown *= c;
+    res.details.slowdown *= c;
   }
   /// The uniform slow-down by c of the jerk-free profile: x and u scale by 1/c².
   void slow_down_profile(double c) {
@@ -1118,7 +1118,7 @@ bool ToppRun::repair_kinematic(double& worst_v, double& worst_a) {
 bool ToppRun::solve_jerk_free() {
   for (int round = 0;; ++round) {
     p_ = solver_.solve(sc_);
-    ++res.solves;
+    ++res.details.solves;
     if (!p_.ok) {
       // Refine around the failure before believing it.
       bool refined = false;
@@ -1138,11 +1138,11 @@ bool ToppRun::solve_jerk_free() {
     }
     double worst_v = 0, worst_a = 0;
     if (!repair_kinematic(worst_v, worst_a)) break;
-    if (res.repairs >= opt_.max_repairs) {
+    if (res.details.repairs >= opt_.max_repairs) {
       slow_down_profile(std::max({1.0, worst_v, std::sqrt(worst_a)}) * (1 + 1e-12));
       break;
     }
-    ++res.repairs;
+    ++res.details.repairs;
   }
   res.acceleration_continuous = false;  // q̈ jumps where s̈ does, at the grid points
   return true;
@@ -1194,15 +1194,15 @@ void ToppRun::record_profile() {
   for (int i = 0; i < g_.N; ++i) grid_t[static_cast<std::size_t>(i + 1)] = grid_t[static_cast<std::size_t>(i)] + p_.dt[static_cast<std::size_t>(i)];
   for (int idx : g_.knot_index) knot_t_.push_back(grid_t[static_cast<std::size_t>(idx)]);
   res.duration = grid_t.back();
-  res.profile_s = g_.s;
-  res.profile_t = grid_t;
+  res.details.profile_s = g_.s;
+  res.details.profile_t = grid_t;
   if (!opt_.phase_plane) return;
-  res.phase.s = g_.s;
+  res.details.phase.s = g_.s;
   const std::vector<double> mvc = solver_.maximum_velocity_curve(sc_);
   for (int j = 0; j <= g_.N; ++j) {
     const auto jj = static_cast<std::size_t>(j);
-    res.phase.sd.push_back(std::sqrt(p_.x[jj]));
-    res.phase.sd_max.push_back(std::sqrt(mvc[jj]) / res.slowdown);
+    res.details.phase.sd.push_back(std::sqrt(p_.x[jj]));
+    res.details.phase.sd_max.push_back(std::sqrt(mvc[jj]) / res.details.slowdown);
   }
   for (int i = 0; i < g_.N; ++i) {
     ActiveLimit a = p_.binding[static_cast<std::size_t>(i)];
@@ -1211,12 +1211,12 @@ void ToppRun::record_profile() {
     a.s1 = g_.s[static_cast<std::size_t>(i + 1)];
     a.t0 = grid_t[static_cast<std::size_t>(i)];
     a.t1 = grid_t[static_cast<std::size_t>(i + 1)];
-    if (!res.active.empty() && res.active.back().kind == a.kind && res.active.back().joint == a.joint &&
-        res.active.back().s1 == a.s0) {
-      res.active.back().s1 = a.s1;
-      res.active.back().t1 = a.t1;
+    if (!res.details.active.empty() && res.details.active.back().kind == a.kind && res.details.active.back().joint == a.joint &&
+        res.details.active.back().s1 == a.s0) {
+      res.details.active.back().s1 = a.s1;
+      res.details.active.back().t1 = a.t1;
     } else {
-      res.active.push_back(a);
+      res.details.active.push_back(a);
     }
   }
 }
@@ -1270,7 +1270,7 @@ bool ToppRun::repair_smoothed(const MotionCertificate& cert, double& w) {
       }
     }
   }
-  ++res.repairs;
+  ++res.details.repairs;
   p_ = solver_.solve(sc_);
   return p_.ok || fail_profile(p_);
 }
@@ -1279,7 +1279,7 @@ bool ToppRun::repair_smoothed(const MotionCertificate& cert, double& w) {
 /// repair the window and the local limits, solve again; a uniform slow-down last.
 bool ToppRun::smooth_for_jerk() {
   const double tol = opt_.tolerance;
-  res.jerk_free_duration = res.duration;
+  res.details.jerk_free_duration = res.duration;
   const Eigen::VectorXd& J = *lim_.jerk;
   double w = 1e-6;
   for (int a = 0; a < n_; ++a) w = std::max(w, res.max_acceleration[a] / J[a]);
@@ -1304,11 +1304,11 @@ bool ToppRun::smooth_for_jerk() {
     if (!cert.holds(tol)) return fail(ToppFailure::kJerkUncertified, "the jerk-limited motion could not be certified within the limits");
     tr = slowed_down(tr, c);
   }
-  res.slowdown *= c;
-  res.law_slowdown = c;
+  res.details.slowdown *= c;
+  res.details.law_slowdown = c;
   res.trajectory = std::move(tr);
   res.duration = res.trajectory.duration();
-  res.jerk_window = w;
+  res.details.jerk_window = w;
   res.acceleration_continuous = true;
   res.max_velocity = cert.max_velocity;
   res.max_acceleration = cert.max_acceleration;
@@ -1316,20 +1316,20 @@ bool ToppRun::smooth_for_jerk() {
   res.max_drive_moment = cert.max_drive_moment;
   if (opt_.phase_plane) {
     for (const LawPiece& lp : law_) {
-      res.phase.smoothed_s.push_back(lp.s0);
-      res.phase.smoothed_sd.push_back(lp.c[1] / c);
+      res.details.phase.smoothed_s.push_back(lp.s0);
+      res.details.phase.smoothed_sd.push_back(lp.c[1] / c);
     }
-    res.phase.smoothed_s.push_back(path_.length());
-    res.phase.smoothed_sd.push_back(0.0);
+    res.details.phase.smoothed_s.push_back(path_.length());
+    res.details.phase.smoothed_sd.push_back(0.0);
   }
-  res.profile_s.clear();
-  res.profile_t.clear();
+  res.details.profile_s.clear();
+  res.details.profile_t.clear();
   for (std::size_t k = 0; k < law_.size(); ++k) {
-    res.profile_s.push_back(law_[k].s0);
-    res.profile_t.push_back(res.trajectory.t[k]);
+    res.details.profile_s.push_back(law_[k].s0);
+    res.details.profile_t.push_back(res.trajectory.t[k]);
   }
-  res.profile_s.push_back(path_.length());
-  res.profile_t.push_back(res.duration);
+  res.details.profile_s.push_back(path_.length());
+  res.details.profile_t.push_back(res.duration);
   // The time of each path knot: the composed pieces end at the knots.
   knot_t_.assign(1, 0.0);
   for (int k = 1; k < path_.num_pieces(); ++k) {
@@ -1363,7 +1363,7 @@ bool ToppRun::round_to_periods() {
     Eigen::VectorXd bound;
     bool ok;
     if (lim_.jerk) {
-      const MotionCertificate cc = certify_motion(path_, g_, lim_, slowed_down(res.trajectory, c), law_, c * res.law_slowdown);
+      const MotionCertificate cc = certify_motion(path_, g_, lim_, slowed_down(res.trajectory, c), law_, c * res.details.law_slowdown);
       ok = cc.holds(opt_.tolerance);
       bound = cc.max_drive_moment;
     } else {
@@ -1379,8 +1379,8 @@ bool ToppRun::round_to_periods() {
   res.duration = periods * opt_.period;
   for (double& t : knot_t_) t *= c;
   knot_t_.back() = res.duration;
-  for (double& t : res.profile_t) t *= c;
-  res.profile_t.back() = res.duration;
+  for (double& t : res.details.profile_t) t *= c;
+  res.details.profile_t.back() = res.duration;
   scale_maxima(c);
   return true;
 }

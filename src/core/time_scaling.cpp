@@ -264,7 +264,7 @@ TimeScalingResult time_scale(const std::vector<Eigen::VectorXd>& configurations,
     double worst = 0.0;
     for (std::size_t k = 0; k < ratio.velocity.size(); ++k) worst = std::max(worst, ratio.worst(k));
     if (worst <= 1 + tol) break;
-    if (res.stretch_iterations >= opt.max_iterations) {
+    if (res.details.stretch_iterations >= opt.max_iterations) {
       // Uniform stretching by s scales q̇ by 1/s and q̈ by 1/s² exactly: one rescale
       // by the worst ratio (square-rooted for accelerations) meets every limit.
       double s = 1.0;
@@ -273,10 +273,10 @@ TimeScalingResult time_scale(const std::vector<Eigen::VectorXd>& configurations,
       }
       s *= 1 + 1e-9;
       for (double& x : t) x *= s;
-      res.rescaled = true;
+      res.details.rescaled = true;
       break;
     }
-    ++res.stretch_iterations;
+    ++res.details.stretch_iterations;
     // (3.4) violated: stretch exactly those intervals, h_k := α_k h_k.
     std::vector<double> h(t.size() - 1);
     for (std::size_t k = 0; k + 1 < t.size(); ++k) {

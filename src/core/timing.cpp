@@ -41,13 +41,13 @@ TimingResult sotos(const Cell& cell, const std::vector<Eigen::VectorXd>& q) {
   r.knot_of_support_point = std::move(s.knot_of_support_point);
   r.max_velocity = s.max_velocity;
   r.max_acceleration = s.max_acceleration;
-  r.stretch_iterations = s.stretch_iterations;
-  r.rescaled = s.rescaled;
+  r.sotos = s.details;
   r.notes = std::move(s.notes);
   // SOTOS's splines are C² with quintic (or cubic) pieces: q̈ is continuous.
   const DerivativeMaxima m = derivative_maxima(r.trajectory);
   r.max_jerk = m.jerk;
   r.acceleration_continuous = m.acceleration_continuous;
+  r.ok = true;
   return r;
 }
 
@@ -90,17 +90,9 @@ TimingResult time_segment(const Cell& cell, const std::vector<Eigen::VectorXd>& 
   r.max_jerk = t.max_jerk;
   if (cell.planner.dynamics.drive_moment_limits) r.max_drive_moment = t.max_drive_moment;
   r.acceleration_continuous = t.acceleration_continuous;
-  r.phase = std::move(t.phase);
-  r.active = std::move(t.active);
-  r.grid_intervals = t.grid_intervals;
-  r.repairs = t.repairs;
-  r.slowdown = t.slowdown;
-  r.rest_to_rest = t.rest_to_rest;
-  r.jerk_window = t.jerk_window;
-  r.jerk_free_duration = t.jerk_free_duration;
-  r.profile_s = std::move(t.profile_s);
-  r.profile_t = std::move(t.profile_t);
+  r.topp = std::move(t.details);
   r.path = std::move(jp.path);
+  r.ok = true;
   return r;
 }
 
@@ -137,6 +129,33 @@ void append_pieces(Trajectory& out, const Trajectory& seg) {
       for (int i = 0; i < out.order; ++i) out.coefficients.push_back(i < seg.order ? c[i] : 0.0);
     }
   }
+}
+
+/// A segment's TOPP details appended to the motion's: its profile, phase plane and
+/// active limits shifted to start at path parameter s0 and time t0 (the phase planes side
+/// by side along s), its counts added.
+void append_topp_details(ToppDetails& into, const ToppDetails& seg, double s0, double t0, double seg_duration) {
+  for (double t : seg.profile_t) into.profile_t.push_back(t0 + t);
+  for (double x : seg.profile_s) into.profile_s.push_back(s0 + x);
+  for (ActiveLimit a : seg.active) {
+    a.s0 += s0;
+    a.s1 += s0;
+    a.t0 += t0;
+    a.t1 += t0;
+    into.active.push_back(a);
+  }
+  for (std::size_t i = 0; i < seg.phase.s.size(); ++i) {
+    into.phase.s.push_back(s0 + seg.phase.s[i]);
+    into.phase.sd.push_back(seg.phase.sd[i]);
+    into.phase.sd_max.push_back(seg.phase.sd_max[i]);
+  }
+  into.grid_intervals += seg.grid_intervals;
+  into.repairs += seg.repairs;
+  into.solves += seg.solves;
+  into.slowdown = std::max(into.slowdown, seg.slowdown);
+  into.rest_to_rest = into.rest_to_rest && seg.rest_to_rest;
+  into.jerk_window = std::max(into.jerk_window, seg.jerk_window);
+  into.jerk_free_duration += seg.jerk_free_duration > 0 ? seg.jerk_free_duration : seg_duration;
 }
 
 Eigen::VectorXd max_of(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -241,7 +260,7 @@ TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::Vect
     if (dwell > 0) {
       if (detail == TimingDetail::kFull) append_rest(r.trajectory, q[k], dwell);
       r.duration += dwell;
-      r.jerk_free_duration += dwell;
+      r.topp.jerk_free_duration += dwell;
     }
   };
   for (std::size_t b = 0; b < seg.size(); ++b) {
@@ -254,33 +273,14 @@ TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::Vect
     // A support point's knot is when the robot arrives there (a dwell follows it).
     if (b == 0) r.knot_of_support_point.push_back(0.0);
     for (std::size_t i = 1; i < sr.knot_of_support_point.size(); ++i) r.knot_of_support_point.push_back(t0 + sr.knot_of_support_point[i]);
-    for (double t : sr.profile_t) r.profile_t.push_back(t0 + t);
-    for (double x : sr.profile_s) r.profile_s.push_back(s_offset + x);
-    for (ActiveLimit a : sr.active) {
-      a.s0 += s_offset;
-      a.s1 += s_offset;
-      a.t0 += t0;
-      a.t1 += t0;
-      r.active.push_back(a);
-    }
-    for (std::size_t i = 0; i < sr.phase.s.size(); ++i) {
-      r.phase.s.push_back(s_offset + sr.phase.s[i]);
-      r.phase.sd.push_back(sr.phase.sd[i]);
-      r.phase.sd_max.push_back(sr.phase.sd_max[i]);
-    }
+    append_topp_details(r.topp, sr.topp, s_offset, t0, sr.duration);
     if (sr.path) s_offset += sr.path->length();
     r.max_velocity = max_of(r.max_velocity, sr.max_velocity);
     r.max_acceleration = max_of(r.max_acceleration, sr.max_acceleration);
     r.max_jerk = max_of(r.max_jerk, sr.max_jerk);
     r.max_drive_moment = max_of(r.max_drive_moment, sr.max_drive_moment);
-    r.grid_intervals += sr.grid_intervals;
-    r.repairs += sr.repairs;
-    r.slowdown = std::max(r.slowdown, sr.slowdown);
-    r.rest_to_rest = r.rest_to_rest && sr.rest_to_rest;
-    r.jerk_window = std::max(r.jerk_window, sr.jerk_window);
-    r.jerk_free_duration += sr.jerk_free_duration > 0 ? sr.jerk_free_duration : sr.duration;
-    r.stretch_iterations += sr.stretch_iterations;
-    r.rescaled = r.rescaled || sr.rescaled;
+    r.sotos.stretch_iterations += sr.sotos.stretch_iterations;
+    r.sotos.rescaled = r.sotos.rescaled || sr.sotos.rescaled;
     r.duration += sr.duration;
     rest(bounds[b + 1], carried[b], b + 1 < seg.size() ? carried[b + 1] : false);
   }
@@ -288,12 +288,13 @@ TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::Vect
   // Each segment ends at rest, so q̇ is continuous at the joins; q̈ generally is not.
   r.acceleration_continuous = false;
   if (detail == TimingDetail::kFull) r.max_jerk = derivative_maxima(r.trajectory).jerk;
+  r.ok = true;
   return r;
 }
 
 double time_at_path_parameter(const TimingResult& timing, double s) {
-  const auto& S = timing.profile_s;
-  const auto& T = timing.profile_t;
+  const auto& S = timing.topp.profile_s;
+  const auto& T = timing.topp.profile_t;
   if (S.empty()) return 0.0;
   if (s <= S.front()) return T.front();
   if (s >= S.back()) return T.back();

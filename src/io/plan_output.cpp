@@ -119,7 +119,7 @@ Json timing_details(const Cell& cell, const TimingResult& ts) {
     timing["check"] = to.check == TimingOptions::Check::kExact ? "exact" : "sampled";
     timing["quintic_ends"] = to.quintic_ends;
     timing["mode"] = to.check_quintic ? "default" : "paper";
-    timing["rescaled"] = ts.rescaled;
+    timing["rescaled"] = ts.sotos.rescaled;
   } else {
     Json path = Json::object();
     path["spline"] = "cubic";
@@ -128,16 +128,16 @@ Json timing_details(const Cell& cell, const TimingResult& ts) {
     path["inserted_knots"] = ts.path ? ts.path->inserted_knots : 0;
     path["length"] = ts.path ? ts.path->length() : 0.0;
     timing["path"] = path;
-    timing["grid_intervals"] = ts.grid_intervals;
-    timing["repairs"] = ts.repairs;
-    timing["slowdown"] = ts.slowdown;
-    timing["rest_to_rest"] = ts.rest_to_rest;
+    timing["grid_intervals"] = ts.topp.grid_intervals;
+    timing["repairs"] = ts.topp.repairs;
+    timing["slowdown"] = ts.topp.slowdown;
+    timing["rest_to_rest"] = ts.topp.rest_to_rest;
     // Velocity limits alone: the kinematic optimum, ṡ jumps from rest at the ends.
-    timing["velocity_jumps_at_ends"] = !ts.rest_to_rest;
-    timing["jerk_window"] = to.jerk_limits ? Json(ts.jerk_window) : Json();
-    timing["jerk_free_duration"] = to.jerk_limits ? Json(ts.jerk_free_duration) : Json();
+    timing["velocity_jumps_at_ends"] = !ts.topp.rest_to_rest;
+    timing["jerk_window"] = to.jerk_limits ? Json(ts.topp.jerk_window) : Json();
+    timing["jerk_free_duration"] = to.jerk_limits ? Json(ts.topp.jerk_free_duration) : Json();
     Json active = Json::array();
-    for (const ActiveLimit& a : ts.active) {
+    for (const ActiveLimit& a : ts.topp.active) {
       Json o = Json::object();
       o["limit"] = to_string(a.kind);
       o["joint"] = a.joint >= 0 ? Json(cell.group.joint_names[static_cast<std::size_t>(a.joint)]) : Json();
@@ -369,7 +369,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdic
     j["time_scale"] = Json(ts.knot_of_support_point);
     j["initial_time_scale"] = Json(ts.initial_time_scale);
     j["duration"] = ts.duration;
-    j["stretch_iterations"] = ts.stretch_iterations;
+    j["stretch_iterations"] = ts.sotos.stretch_iterations;
     j["timing"] = timing_details(cell, ts);
     j["limits"] = limits_json(cell, ts);
     Json cands = Json::array();
@@ -528,7 +528,7 @@ std::string plan_summary(const Cell& cell, const Plan& plan, const CheckVerdict&
           << (c.respects_start ? "" : "  (violates task.start)") << "\n";
     }
     out << "cycle time " << plan.timing->duration << " s";
-    if (plan.timing->method == TimingMethod::kSotos) out << " after " << plan.timing->stretch_iterations << " stretch iterations";
+    if (plan.timing->method == TimingMethod::kSotos) out << " after " << plan.timing->sotos.stretch_iterations << " stretch iterations";
     out << " (" << to_string(plan.timing->method) << ")\n";
     out << "peak |qd| / v_max:";
     for (int a = 0; a < n; ++a) out << " " << plan.timing->max_velocity[a] / cell.planner.velocity_limits[a];

@@ -210,14 +210,14 @@ void add_report_series(Json& j, const Cell& cell, const Plan& plan) {
     // The time-optimal timing's phase plane: ṡ(s) against the maximum velocity curve,
     // with the support points' path parameters.
     const TimingResult& tm = *plan.timing;
-    if (tm.method == TimingMethod::kTopp && tm.path && !tm.phase.s.empty()) {
+    if (tm.method == TimingMethod::kTopp && tm.path && !tm.topp.phase.s.empty()) {
       Json ph = Json::object();
-      ph["s"] = Json(tm.phase.s);
-      ph["sd"] = Json(tm.phase.sd);
-      ph["sd_max"] = Json(tm.phase.sd_max);
-      if (!tm.phase.smoothed_s.empty()) {
-        ph["smoothed_s"] = Json(tm.phase.smoothed_s);
-        ph["smoothed_sd"] = Json(tm.phase.smoothed_sd);
+      ph["s"] = Json(tm.topp.phase.s);
+      ph["sd"] = Json(tm.topp.phase.sd);
+      ph["sd_max"] = Json(tm.topp.phase.sd_max);
+      if (!tm.topp.phase.smoothed_s.empty()) {
+        ph["smoothed_s"] = Json(tm.topp.phase.smoothed_s);
+        ph["smoothed_sd"] = Json(tm.topp.phase.smoothed_sd);
       }
       std::vector<double> knots;
       for (int k : tm.path_knot_of_support_point) knots.push_back(tm.path->s[static_cast<std::size_t>(k)]);
