@@ -127,6 +127,8 @@ cellplan_embed_page(report_page report.html kReportHtml src/report/report.html s
 
 add_library(cellplan_io
   src/io/urdf_loader.cpp
+  src/io/srdf.cpp
+  src/io/opw_parameters_file.cpp
   src/io/cell_loader.cpp
   src/io/json.cpp
   src/io/plan_output.cpp

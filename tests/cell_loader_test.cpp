@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cellplan/collision_scene.h"
 #include "cellplan/error.h"
 #include "test_support.h"
 
@@ -274,6 +275,67 @@ TEST(UnitGuards, DegreesAndMillimetresWhereRadiansAndMetresAreExpectedAreNamed) 
   // Within ±2π and 10 m, and inside the limits: loads.
   const std::string ok = replace(replace(base_cell(), "rpy: [0, 0, 0.5]", "rpy: [-6.28, 0, 6.28]"), "xyz: [0.5, 0, 0]", "xyz: [9.5, 0, 0]");
   EXPECT_NO_THROW(load_cell(write_temp("ok.yaml", ok.substr(0, ok.find("planner:")) + "  start: [1, 1.5, 1, 1]\n" + ok.substr(ok.find("planner:")))));
+}
+
+}  // namespace
+}  // namespace cellplan
+
+namespace cellplan {
+namespace {
+
+/// An SRDF for the paper arm, as MoveIt's setup assistant writes one.
+std::string paper_arm_srdf(const std::string& extra = "") {
+  return "<?xml version=\"1.0\"?>\n"
+         "<robot name=\"paper_arm\">\n"
+         "  <group name=\"arm\"><chain base_link=\"base_link\" tip_link=\"tip\"/></group>\n"
+         "  <disable_collisions link1=\"upper_arm\" link2=\"forearm\" reason=\"Adjacent\"/>\n"
+         "  <disable_collisions link1=\"column\" link2=\"hand\" reason=\"Never\"/>\n"
+         "  <disable_collisions link1=\"hand\" link2=\"tip\" reason=\"Adjacent\"/>\n" +
+         extra + "</robot>\n";
+}
+
+TEST(Srdf, ItsDisabledPairsAreLeftOutWithTheirReasons) {
+  const std::string srdf = write_temp("arm.srdf", paper_arm_srdf());
+  const Cell cell = load_cell(write_temp("srdf.yaml", replace(base_cell(), "  tool_link: tip\n", "  tool_link: tip\n  srdf: " + srdf + "\n")));
+  // Both pairs of links with geometry; hand/tip says nothing (tip has no collision geometry).
+  ASSERT_EQ(cell.planner.collision.allowed.size(), 2u);
+  EXPECT_EQ(cell.planner.collision.allowed[1].a, "column");
+  EXPECT_EQ(cell.planner.collision.allowed[1].b, "hand");
+  EXPECT_EQ(cell.planner.collision.allowed[1].reason, "srdf: Never");
+  // The scene leaves them out and says why; without the SRDF column/hand is checked.
+  const CollisionScene with(cell);
+  bool listed = false;
+  for (const AllowedPair& p : with.allowed_pairs()) listed |= p.a == "column" && p.b == "hand" && p.reason == "srdf: Never";
+  EXPECT_TRUE(listed);
+  const Cell plain = load_cell(write_temp("plain.yaml", base_cell()));
+  const CollisionScene without(plain);
+  EXPECT_LT(with.num_checked_pairs(), without.num_checked_pairs());
+}
+
+TEST(Srdf, ALinkOfAnotherRobotOrBadXmlIsNamedAtItsLine) {
+  const auto load_with = [&](const std::string& srdf_text, const std::string& name) {
+    const std::string srdf = write_temp(name, srdf_text);
+    try {
+      load_cell(write_temp("srdf_" + name + ".yaml", replace(base_cell(), "  tool_link: tip\n", "  tool_link: tip\n  srdf: " + srdf + "\n")));
+      ADD_FAILURE() << "no error for " << name;
+      return InputError("", 0, "", "");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), srdf) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      return e;
+    }
+  };
+  const InputError other = load_with(paper_arm_srdf("  <disable_collisions link1=\"shoulder_link\" link2=\"hand\" reason=\"Never\"/>\n"),
+                                     "other.srdf");
+  EXPECT_EQ(other.line(), 7);
+  EXPECT_EQ(other.field(), "disable_collisions link1");
+  EXPECT_NE(std::string(other.what()).find("'shoulder_link' is not in the URDF"), std::string::npos) << other.what();
+  const InputError broken = load_with("<robot name=\"x\">\n  <disable_collisions link1=\"a\"\n", "broken.srdf");
+  EXPECT_NE(std::string(broken.what()).find("malformed XML"), std::string::npos) << broken.what();
+  const InputError half = load_with(paper_arm_srdf("  <disable_collisions link1=\"hand\"/>\n"), "half.srdf");
+  EXPECT_EQ(half.field(), "disable_collisions link2");
+  const InputError xacro = load_with(paper_arm_srdf(), "arm.srdf.xacro");
+  EXPECT_NE(std::string(xacro.what()).find("expand it first"), std::string::npos) << xacro.what();
 }
 
 }  // namespace

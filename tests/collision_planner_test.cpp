@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cellplan/elmo.h"
+
 #include "cellplan/cell_loader.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/forward_kinematics.h"
@@ -137,6 +139,61 @@ TEST(CollisionPlanning, ABlockedSupportPointIsNamed) {
     EXPECT_TRUE(c.collision);
     EXPECT_EQ(c.body_b, "crate");
   }
+}
+
+TEST(CollisionPlanning, EveryPairThatBlocksASupportPointIsNamedInOneRun) {
+  // Two boxes around P6: the diagnosis names both pairs, with how many of the point's
+  // configurations each blocks — not one pair per run.
+  Cell cell = testing::paper_cell();
+  for (const char* name : {"crate", "bin"}) {
+    WorldObject block;
+    block.name = name;
+    block.geometry.shape = Geometry::Shape::kBox;
+    block.geometry.box_size = Eigen::Vector3d(0.06, 0.06, 0.06);
+    block.X_WO.translation() = cell.support_points[5].target.p_WT;
+    cell.objects.push_back(block);
+  }
+  const Plan plan = plan_with_collision(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kNoSequence);
+  std::string p6;
+  for (const std::string& d : plan.diagnosis) {
+    if (d.rfind("support point P6: every configuration collides: ", 0) == 0) p6 = d;
+  }
+  ASSERT_FALSE(p6.empty()) << plan.diagnosis.front();
+  EXPECT_NE(p6.find("/ crate (in all 2 of 2 configurations"), std::string::npos) << p6;
+  EXPECT_NE(p6.find("/ bin (in all 2 of 2 configurations"), std::string::npos) << p6;
+}
+
+TEST(CollisionChecking, CollidingPairsListsEveryPairTheFirstContactHides) {
+  Cell cell = testing::paper_cell();
+  const Eigen::Vector3d at = cell.support_points[5].target.p_WT;
+  for (const char* name : {"crate", "bin"}) {
+    WorldObject block;
+    block.name = name;
+    block.geometry.shape = Geometry::Shape::kBox;
+    block.geometry.box_size = Eigen::Vector3d(0.06, 0.06, 0.06);
+    block.X_WO.translation() = at;
+    cell.objects.push_back(block);
+  }
+  const CollisionScene scene(cell);
+  CollisionChecker checker(scene);
+  const std::vector<SupportPointResult> points = elmo(cell);
+  const Eigen::VectorXd& q = points[5].ik.configurations.front().q;
+  const ContactReport first = checker.check_configuration(q);
+  ASSERT_TRUE(first.collision);
+  const std::vector<ContactReport> all = checker.colliding_pairs(q, Holding{});
+  ASSERT_GE(all.size(), 2u);
+  int crate = 0, bin = 0;
+  for (const ContactReport& c : all) {
+    EXPECT_TRUE(c.collision);
+    EXPECT_LE(c.distance, c.clearance + 1e-5);
+    crate += c.body_b == "crate";
+    bin += c.body_b == "bin";
+  }
+  EXPECT_GE(crate, 1);
+  EXPECT_GE(bin, 1);
+  // Far from everything: none.
+  EXPECT_TRUE(checker.colliding_pairs(points[0].ik.configurations.front().q, Holding{}).empty());
 }
 
 TEST(CollisionPlanning, LazyEqualsEagerOnSeededRandomCells) {

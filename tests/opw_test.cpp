@@ -2,6 +2,8 @@
 // analytic one, wrist singularities, wrong parameters, and tool-axis freedom.
 #include "cellplan/opw_kinematics.h"
 
+#include <array>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +15,7 @@
 #include "cellplan/collision_scene.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/opw_parameters_file.h"
 #include "cellplan/pipeline.h"
 #include "cellplan/support_curve_proposal.h"
 #include "test_support.h"
@@ -298,6 +301,98 @@ TEST(MachineTending, Kr6CellIsPlannedEndToEndAndCollisionFree) {
     }
   }
   EXPECT_LT(plan.collision.node_checks * 2, static_cast<long long>(configurations));
+}
+
+// ---- ROS-Industrial OPW parameter files -------------------------------------------------
+
+TEST(OpwParameterFile, ReadsTheFilesAsTheSupportPackagesPublishThem) {
+  // kuka_kr6_support's R900-2 file: comments, deg() offsets.
+  const OpwParameters p = read_opw_parameters_file(testing::source_path("tests/data/robots/kuka_kr6_support/config/opw_parameters_kr6r900_2.yaml"));
+  EXPECT_EQ(p.a1, 0.025);
+  EXPECT_EQ(p.a2, -0.025);
+  EXPECT_EQ(p.b, 0.0);
+  EXPECT_EQ(p.c1, 0.400);
+  EXPECT_EQ(p.c2, 0.455);
+  EXPECT_EQ(p.c3, 0.420);
+  EXPECT_EQ(p.c4, 0.090);
+  EXPECT_DOUBLE_EQ(p.offsets[1], -M_PI / 2);
+  EXPECT_EQ(p.offsets[0], 0.0);
+  const std::array<double, 6> signs{-1, 1, 1, -1, 1, -1};
+  EXPECT_EQ(p.signs, signs);
+}
+
+TEST(OpwParameterFile, ACellNamesOneAndItIsCheckedAgainstTheUrdf) {
+  // The KR 6 R700 sixx cell with the support package's own file instead of the numbers.
+  const std::string file = testing::source_path("tests/data/robots/kuka_kr6_support/config/opw_kinematics_kr6r700sixx.yaml");
+  std::string text = testing::read_file(testing::source_path("cells/kr6_pick_place.yaml"));
+  const std::size_t at = text.find("  ik: {solver: opw,");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = text.find("]}\n", text.find("signs:", at)) + 3;
+  text.replace(at, end - at, "  ik: {solver: opw, parameters: " + file + "}\n");
+  const Cell from_file = load_cell_text(testing::source_path("cells/kr6_from_file.yaml"), text);
+  const Cell given = load_cell(testing::source_path("cells/kr6_pick_place.yaml"));
+  const auto* solver = dynamic_cast<const OpwIkSolver*>(from_file.ik_solver.get());
+  ASSERT_NE(solver, nullptr);
+  const OpwParameters& p = solver->parameters();
+  const OpwParameters& q = dynamic_cast<const OpwIkSolver&>(*given.ik_solver).parameters();
+  EXPECT_EQ(p.a1, q.a1);
+  EXPECT_EQ(p.c2, q.c2);
+  EXPECT_EQ(p.c4, q.c4);
+  EXPECT_EQ(p.signs, q.signs);
+  EXPECT_NEAR(p.offsets[1], q.offsets[1], 1e-11);  // the file's -1.57079632679 is -π/2 to 5e-12
+  // It plans the cell as the numbers do.
+  const Plan a = plan_with_checks(from_file), b = plan_with_checks(given);
+  ASSERT_EQ(a.status, PlanStatus::kSuccess);
+  ASSERT_TRUE(a.timing && b.timing);
+  EXPECT_NEAR(a.timing->duration, b.timing->duration, 1e-6 * b.timing->duration);
+  // A wrong file (another robot's) is refused when the cell loads, naming the check.
+  std::string other = text;
+  other.replace(other.find(file), file.size(),
+                testing::source_path("tests/data/robots/kuka_kr6_support/config/opw_parameters_kr6r900_2.yaml"));
+  try {
+    (void)load_cell_text(testing::source_path("cells/kr6_other.yaml"), other);
+    ADD_FAILURE() << "another robot's parameters were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "robot.ik.parameters") << e.what();
+    EXPECT_NE(std::string(e.what()).find("do not match the URDF"), std::string::npos) << e.what();
+  }
+  // The file or the numbers, not both.
+  std::string both = text;
+  both.replace(both.find("parameters: "), 12, "a1: 0.025, parameters: ");
+  EXPECT_THROW((void)load_cell_text(testing::source_path("cells/kr6_both.yaml"), both), InputError);
+}
+
+TEST(OpwParameterFile, AFaultIsNamedAtItsFileLineAndKey) {
+  const std::string dir = testing::make_temp_dir();
+  const auto error_of = [&](const std::string& text) {
+    const std::string path = dir + "/opw.yaml";
+    std::ofstream(path) << text;
+    try {
+      (void)read_opw_parameters_file(path);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), path);
+      return std::make_pair(e.line(), e.field() + ": " + e.message());
+    }
+    return std::make_pair(-1, std::string("no error"));
+  };
+  const std::string good = "opw_kinematics_geometric_parameters:\n  a1: 0.025\n  a2: -0.035\n  b: 0\n  c1: 0.4\n  c2: 0.315\n"
+                           "  c3: 0.365\n  c4: 0.08\nopw_kinematics_joint_offsets: [0, deg(-90), 0, 0, 0, 0]\n"
+                           "opw_kinematics_joint_sign_corrections: [-1, 1, 1, -1, 1, -1]\n";
+  EXPECT_EQ(error_of(good).first, -1) << error_of(good).second;
+  auto e = error_of(std::string(good).replace(good.find("c4: 0.08"), 8, "c4: abc"));
+  EXPECT_EQ(e.first, 8);
+  EXPECT_NE(e.second.find("opw_kinematics_geometric_parameters.c4: expected a finite number or deg(x)"), std::string::npos) << e.second;
+  e = error_of(std::string(good).replace(good.find("deg(-90)"), 8, "dg(-90)"));
+  EXPECT_EQ(e.first, 9);
+  EXPECT_NE(e.second.find("opw_kinematics_joint_offsets[1]"), std::string::npos) << e.second;
+  e = error_of(std::string(good).replace(good.find("deg(-90)"), 8, "-90"));
+  EXPECT_NE(e.second.find("degrees? write deg(x)"), std::string::npos) << e.second;
+  e = error_of(std::string(good).replace(good.find("[-1, 1, 1,"), 10, "[-1, 2, 1,"));
+  EXPECT_NE(e.second.find("opw_kinematics_joint_sign_corrections[1]: must be 1 or -1"), std::string::npos) << e.second;
+  e = error_of(good + "opw_kinematics_extra: 1\n");
+  EXPECT_NE(e.second.find("unknown key"), std::string::npos) << e.second;
+  e = error_of(std::string(good).replace(good.find("  c1: 0.4\n"), 10, ""));
+  EXPECT_NE(e.second.find("opw_kinematics_geometric_parameters.c1: missing"), std::string::npos) << e.second;
 }
 
 }  // namespace

@@ -84,6 +84,13 @@ struct ProposalOptions {
   int roadmap_alternatives = 3;
 };
 
+/// A pair of bodies the collision checks leave out, and why: "declared" (the cell's
+/// planner.collision.allowed) or "srdf: <its reason>" (robot.srdf's disable_collisions).
+struct AllowedCollision {
+  std::string a, b;
+  std::string reason = "declared";
+};
+
 /// What the collision checks count as a collision and which pairs of bodies they leave
 /// out: the cell file's planner.clearance, self_collision, skip_never_touching and
 /// allowed_collisions (collision_scene.h builds the scene from them).
@@ -99,7 +106,7 @@ struct CollisionOptions {
   double near_miss_factor = 2.0;
   bool self_collision = true;
   /// Pairs never checked (link, object or part names), besides those the scene finds itself.
-  std::vector<std::pair<std::string, std::string>> allowed;
+  std::vector<AllowedCollision> allowed;
   int sampling = 300;       ///< random configurations to find always- and never-touching pairs
   /// Also skip self pairs never in contact in the samples (MoveIt's setup assistant
   /// does this by default). Off by default: a rare contact the samples missed would

@@ -87,6 +87,7 @@ class CollisionChecker : public FeasibilityChecker {
   MotionReport check_path(const std::function<Eigen::VectorXd(double)>& q_of_s, const Eigen::VectorXd& speed_bound,
                           const Holding& holding, double approach_resolution) override;
   ContactReport proximity(const Eigen::VectorXd& q, const Holding& holding) override;
+  std::vector<ContactReport> colliding_pairs(const Eigen::VectorXd& q, const Holding& holding) override;
   std::vector<std::string> part_contacts(const Eigen::VectorXd& q) override;
 
   std::unique_ptr<FeasibilityChecker> fork() const override;

@@ -14,10 +14,17 @@ namespace cellplan {
 /// word "inserted" for inserted ones); empty when all are reachable.
 std::vector<std::string> unreachable_points(const std::vector<SupportPointResult>& points);
 
-/// No configuration sequence: the points whose every configuration collides, the blocked
-/// elementary motions with their bodies, and the verdict.
+/// No configuration sequence: the points whose every configuration collides (with every
+/// pair in contact there, asked of `checker`, so that one run names all of them), the
+/// blocked elementary motions with their bodies, and the verdict. checker null: not
+/// collision-checked.
 std::vector<std::string> no_sequence(const std::vector<SupportPointResult>& points, const FeasibleGraph& graph,
-                                     bool collision_checked);
+                                     FeasibilityChecker* checker);
+
+/// "every configuration collides: A / B (in all 4 configurations, 2 mm apart at most), …"
+/// from every colliding pair of each configuration of a point.
+std::string all_configurations_collide(const SupportPointResult& point,
+                                       const std::vector<std::vector<ContactReport>>& pairs_per_configuration);
 
 /// Deviation insertion ran out of its budget between points k and k+1.
 std::string deviation_budget_exhausted(const Plan& plan, int k, int max_insertions);

@@ -85,6 +85,13 @@ class FeasibilityChecker {
   /// The smallest distance between any checked pair at q (for reports).
   virtual ContactReport proximity(const Eigen::VectorXd& q, const Holding& holding) = 0;
   ContactReport proximity(const Eigen::VectorXd& q) { return proximity(q, Holding{}); }
+  /// Every checked pair closer than its clearance at q (check_configuration stops at the
+  /// first): for diagnoses that name all of them.
+  virtual std::vector<ContactReport> colliding_pairs(const Eigen::VectorXd& q, const Holding& holding) {
+    const ContactReport c = check_configuration(q, holding);
+    if (c.collision) return {c};
+    return {};
+  }
   /// The objects the carried part touches (closer than the clearance) at q: its support.
   virtual std::vector<std::string> part_contacts(const Eigen::VectorXd& q) {
     (void)q;

@@ -518,17 +518,19 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     return -1;
   };
   std::set<std::pair<int, int>> skip;
-  for (const auto& [a, b] : options.allowed) {
+  for (const AllowedCollision& pair : options.allowed) {
+    const std::string &a = pair.a, &b = pair.b;
     const int ia = find_link_body(a), ib = find_link_body(b);
     if (ia == -1 || ib == -1) {
       throw InputError("", 0, "planner.collision.allowed",
                        "unknown body '" + (ia == -1 ? a : b) + "' (links with collision geometry and objects)");
     }
     if (ia >= 0 && ib >= 0) skip.insert(std::minmax(ia, ib));
-    data->allowed.push_back({a, b, "declared"});
+    data->allowed.push_back({a, b, pair.reason});
   }
   auto object_allowed = [&](int link_body, const std::string& object) {
-    for (const auto& [a, b] : options.allowed) {
+    for (const AllowedCollision& pair : options.allowed) {
+      const std::string &a = pair.a, &b = pair.b;
       const std::string& ln = data->bodies[static_cast<std::size_t>(link_body)].name;
       if ((a == ln && b == object) || (b == ln && a == object)) return true;
     }
@@ -683,6 +685,18 @@ ContactReport CollisionChecker::proximity(const Eigen::VectorXd& q, const Holdin
     if (d < best.distance) best = contact(*scene_, *pairs[i], d, d <= pairs[i]->clearance + kContactTolerance);
   }
   return best;
+}
+
+std::vector<ContactReport> CollisionChecker::colliding_pairs(const Eigen::VectorXd& q, const Holding& holding) {
+  using namespace detail;
+  update_poses(*scene_, *data_, q);
+  std::vector<ContactReport> out;
+  for (const Pair* p : active_pairs(*scene_, *data_, holding)) {
+    if (sphere_bound(*scene_, *data_, *p) > p->clearance + kContactTolerance) continue;
+    const double d = pair_distance(*scene_, *data_, *p, true);
+    if (d <= p->clearance + kContactTolerance) out.push_back(contact(*scene_, *p, d, true));
+  }
+  return out;
 }
 
 std::vector<std::string> CollisionChecker::part_contacts(const Eigen::VectorXd& q) {

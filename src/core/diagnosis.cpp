@@ -1,7 +1,9 @@
 #include "cellplan/diagnosis.h"
 
+#include <algorithm>
 #include <sstream>
 
+#include "cellplan/holding.h"
 #include "cellplan/motion_check.h"
 
 namespace cellplan {
@@ -16,16 +18,52 @@ std::vector<std::string> unreachable_points(const std::vector<SupportPointResult
   return out;
 }
 
+std::string all_configurations_collide(const SupportPointResult& point,
+                                       const std::vector<std::vector<ContactReport>>& pairs_per_configuration) {
+  // Each pair once, in the order first met, with the configurations it blocks.
+  struct Seen {
+    std::string a, b;
+    int configurations = 0;
+    double distance = 0;  // the largest distance among them (m): how far from touching
+  };
+  std::vector<Seen> seen;
+  for (const std::vector<ContactReport>& pairs : pairs_per_configuration) {
+    for (const ContactReport& c : pairs) {
+      auto it = std::find_if(seen.begin(), seen.end(), [&](const Seen& s) { return s.a == c.body_a && s.b == c.body_b; });
+      if (it == seen.end()) {
+        seen.push_back({c.body_a, c.body_b, 0, c.distance});
+        it = seen.end() - 1;
+      }
+      ++it->configurations;
+      it->distance = std::max(it->distance, c.distance);
+    }
+  }
+  const std::size_t n = pairs_per_configuration.size();
+  std::ostringstream o;
+  o << "support point " << point.point.label << ": every configuration collides: ";
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const Seen& s = seen[i];
+    o << (i ? "; " : "") << s.a << " / " << s.b << " (in " << (static_cast<std::size_t>(s.configurations) == n ? "all " : "")
+      << s.configurations << " of " << n << " configurations"
+      << (s.distance > 0 ? ", within the clearance" : ", touching") << ")";
+  }
+  return o.str();
+}
+
 std::vector<std::string> no_sequence(const std::vector<SupportPointResult>& points, const FeasibleGraph& graph,
-                                     bool collision_checked) {
+                                     FeasibilityChecker* checker) {
   std::vector<std::string> out;
   for (const SupportPointResult& p : points) {
     bool all = !p.contacts.empty();
     for (const ContactReport& c : p.contacts) all = all && c.collision;
-    if (all) {
-      out.push_back("support point " + p.point.label + ": every configuration collides, e.g. " +
-                    describe_contact(p.contacts.front()));
+    if (!all) continue;
+    std::vector<std::vector<ContactReport>> pairs;
+    const Holding holding = node_holding(p.point);
+    for (std::size_t j = 0; j < p.ik.configurations.size(); ++j) {
+      pairs.push_back(checker ? checker->colliding_pairs(p.ik.configurations[j].q, holding) : std::vector<ContactReport>{});
+      if (pairs.back().empty() && j < p.contacts.size()) pairs.back().push_back(p.contacts[j]);
     }
+    out.push_back(all_configurations_collide(p, pairs));
   }
   for (const BlockedEdge& b : graph.blocked) {
     std::ostringstream o;
@@ -36,7 +74,7 @@ std::vector<std::string> no_sequence(const std::vector<SupportPointResult>& poin
                                            : describe_contact(b.contact));
     out.push_back(o.str());
   }
-  out.push_back(collision_checked ? "no collision-free configuration sequence connects the support points"
+  out.push_back(checker ? "no collision-free configuration sequence connects the support points"
                                   : "no configuration sequence connects the support points");
   return out;
 }

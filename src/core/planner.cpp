@@ -199,7 +199,7 @@ Plan plan_cell(const Cell& cell, FeasibilityChecker* checker) {
         insert(k);
         continue;
       }
-      fail(PlanStatus::kNoSequence, no_sequence(plan.points, fg, checker != nullptr));
+      fail(PlanStatus::kNoSequence, no_sequence(plan.points, fg, checker));
       break;
     }
     // MINPATH's elementary motions that depart from C: insert points there.

@@ -19,7 +19,9 @@
 #include "cellplan/generated_kinematics.h"
 #include "cellplan/random.h"
 #include "cellplan/resource_limits.h"
+#include "cellplan/srdf.h"
 #include "cellplan/mesh_loader.h"
+#include "cellplan/opw_parameters_file.h"
 #include "cellplan/urdf_loader.h"
 
 namespace cellplan {
@@ -476,7 +478,7 @@ class CellReader {
 
   void read_robot(const YAML::Node& robot, const YAML::Node& tool_node, Cell& cell) {
     check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller", "rated_payload",
-                                "limit_sources"});
+                                "limit_sources", "srdf"});
     if (robot["rated_payload"]) cell.rated_payload = bounded(robot["rated_payload"], "robot.rated_payload", 0.0, kMaxMass);
     read_limit_sources(robot["limit_sources"], cell);
     cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
@@ -487,6 +489,11 @@ class CellReader {
       cell.robot = load_urdf(cell.urdf_path, packages, {cell_folder});
     }
     read_guided_frame(robot, tool_node, cell);
+    if (robot["srdf"]) {
+      // MoveIt's disable_collisions pairs, left out as the cell's own allowed pairs are.
+      const std::vector<AllowedCollision> pairs = read_srdf_allowed(file_path(robot["srdf"], "robot.srdf", "SRDF file"), cell.robot);
+      cell.planner.collision.allowed.insert(cell.planner.collision.allowed.end(), pairs.begin(), pairs.end());
+    }
     if (robot["joint_limits"]) {
       read_joint_limits(robot["joint_limits"], cell);
       cell.position_limits_source = "cell";
@@ -1018,7 +1025,7 @@ class CellReader {
                  "unknown body '" + name + "' (bodies: " + list + ")");
           }
         }
-        p.collision.allowed.emplace_back(x, y);
+        p.collision.allowed.push_back({x, y, "declared"});
       }
     }
   }
@@ -1117,8 +1124,8 @@ class CellReader {
   /// random configurations within the limits (within ±π per joint if one_turn); a
   /// difference above 1e-9 is bad input.
   template <class Forward>
-  void check_against_urdf(const YAML::Node& node, const Cell& cell, const std::string& solver, std::uint64_t seed, bool one_turn,
-                          const Forward& forward) const {
+  void check_against_urdf(const YAML::Node& node, const std::string& field, const Cell& cell, const std::string& solver,
+                          std::uint64_t seed, bool one_turn, const Forward& forward) const {
     Rng rng(seed);
     double worst = 0;
     for (int trial = 0; trial < 100; ++trial) {
@@ -1130,7 +1137,7 @@ class CellReader {
       worst = std::max(worst, (tool_pose(cell.robot, cell.group, q).matrix() - forward(q).matrix()).cwiseAbs().maxCoeff());
     }
     if (worst > 1e-9) {
-      fail(node, "robot.ik", "the " + solver + " parameters do not match the URDF's forward kinematics of '" +
+      fail(node, field, "the " + solver + " parameters do not match the URDF's forward kinematics of '" +
                                  cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name + "' (poses differ by up to " +
                                  format(worst) + " on random configurations)");
     }
@@ -1151,7 +1158,7 @@ class CellReader {
     p.d6 = bounded(require(node, f, "d6"), join(f, "d6"), -10.0, 10.0);
     if (p.a2 == 0 || p.a3 == 0 || p.d6 == 0) fail(node, f, "a2, a3 and d6 must not be zero");
     // Within one turn: the limits of a UR joint span two.
-    check_against_urdf(node, cell, "UR", seed_stream::kUrParameterCheck, true, [&](const Eigen::VectorXd& q) { return ur_forward(p, q.data()); });
+    check_against_urdf(node, "robot.ik", cell, "UR", seed_stream::kUrParameterCheck, true, [&](const Eigen::VectorXd& q) { return ur_forward(p, q.data()); });
     cell.ik_solver = std::make_shared<UrIkSolver>(p);
   }
 
@@ -1163,12 +1170,22 @@ class CellReader {
     const std::string f = "robot.ik";
     const std::string solver = node.IsMap() ? text(require(node, f, "solver"), join(f, "solver")) : "";
     if (solver == "ur") return read_ur_solver(node, cell);
-    check_keys(node, f, {"solver", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"});
+    check_keys(node, f, {"solver", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs", "parameters"});
     if (solver == "numeric") return;
     if (solver != "opw") fail(node["solver"], join(f, "solver"), "expected numeric, opw or ur, got " + excerpt(solver));
     if (cell.group.dof() != 6) fail(node, f, "OPW needs a six-axis chain, this one has " + std::to_string(cell.group.dof()));
     const char* keys[] = {"a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "signs"};
-    if (std::none_of(std::begin(keys), std::end(keys), [&](const char* k) { return bool(node[k]); })) {
+    const bool numbers = std::any_of(std::begin(keys), std::end(keys), [&](const char* k) { return bool(node[k]); });
+    if (node["parameters"]) {
+      // A ROS-Industrial opw_parameters_*.yaml, as the support packages publish it.
+      if (numbers) fail(node["parameters"], join(f, "parameters"), "give a parameter file or the parameters (a1 ... c4), not both");
+      const OpwParameters p = read_opw_parameters_file(file_path(node["parameters"], join(f, "parameters"), "OPW parameter file"));
+      check_against_urdf(node["parameters"], join(f, "parameters"), cell, "OPW", seed_stream::kOpwParameterCheck, false,
+                         [&](const Eigen::VectorXd& q) { return opw_forward(p, q.data()); });
+      cell.ik_solver = std::make_shared<OpwIkSolver>(p);
+      return;
+    }
+    if (!numbers) {
       // No parameters given: read them off the URDF.
       std::string why;
       const std::optional<OpwParameters> derived = derive_opw_parameters(cell.robot, cell.group, &why);
@@ -1195,7 +1212,7 @@ class CellReader {
         p.signs[static_cast<std::size_t>(i)] = sg[i];
       }
     }
-    check_against_urdf(node, cell, "OPW", seed_stream::kOpwParameterCheck, false, [&](const Eigen::VectorXd& q) { return opw_forward(p, q.data()); });
+    check_against_urdf(node, "robot.ik", cell, "OPW", seed_stream::kOpwParameterCheck, false, [&](const Eigen::VectorXd& q) { return opw_forward(p, q.data()); });
     cell.ik_solver = std::make_shared<OpwIkSolver>(p);
   }
 

@@ -1,0 +1,10 @@
+opw_kinematics_geometric_parameters:
+  a1:  0.025
+  a2: -0.035
+  b:   0.000
+  c1:  0.400
+  c2:  0.315
+  c3:  0.365
+  c4:  0.080
+opw_kinematics_joint_offsets: [0.0, -1.57079632679, 0, 0, 0, 0]
+opw_kinematics_joint_sign_corrections: [-1, 1, 1, -1, 1, -1]
