@@ -455,8 +455,35 @@ TEST_F(Cli, BenchReportsStagesAndCounts) {
                                      " --repeat 1 --quiet --ompl-log " + log + " --ompl-runs 1 --ompl-time 0.2", &out), 0) << out;
   const std::string text = read_file(log);
   EXPECT_NE(text.find("Experiment paper-pick-place"), std::string::npos);
+  EXPECT_EQ(text.rfind("OMPL version 1.", 0), 0u) << text.substr(0, 40);  // not blank (Debian's OMPL_VERSION is "")
   EXPECT_NE(text.find("geometric_RRTConnect"), std::string::npos);
   EXPECT_EQ(testing::run_command(bin + " bench x.yaml --repeat 0", &out), 2);
+}
+
+TEST_F(Cli, CheckSuggestsTheAllowedPairsAsLinesToPaste) {
+  std::string out;
+  const std::string cell = testing::source_path("cells/kr6_pick_place.yaml");
+  ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " check " + cell + " --suggest-allowed", &out), 0) << out;
+  EXPECT_NE(out.find("planner:\n  collision:\n    allowed:\n"), std::string::npos) << out;
+  std::istringstream lines(out);
+  std::string line;
+  int pairs = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("      - [", 0) != 0) continue;
+    ++pairs;
+    EXPECT_TRUE(line.find("# adjacent") != std::string::npos || line.find("# always in contact (sampled)") != std::string::npos ||
+                line.find("# never in contact (sampled)") != std::string::npos)
+        << line;
+  }
+  EXPECT_GT(pairs, 0) << out;
+  // The same pairs as JSON, each with its reason.
+  ASSERT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " check " + cell + " --suggest-allowed --json", &out), 0) << out;
+  const Json j = testing::parse_json(out);
+  ASSERT_TRUE(j.is_array());
+  EXPECT_EQ(static_cast<int>(j.size()), pairs);
+  for (const Json& p : j) EXPECT_FALSE(p.at("reason").get<std::string>().empty());
+  EXPECT_EQ(testing::run_command(std::string(CELLPLAN_BINARY) + " check " + cell + " --suggest-allowed --plan /tmp", &out), 2);
+  EXPECT_NE(out.find("--suggest-allowed"), std::string::npos) << out;
 }
 
 TEST_F(Cli, UsageErrors) {

@@ -74,6 +74,13 @@ class CollisionScene {
   std::shared_ptr<const detail::SceneData> data_;
 };
 
+/// The link pairs a cell could leave out of the self-collision checks, as MoveIt's setup
+/// assistant finds them: adjacent links, and pairs always or never in contact in
+/// `samples` seeded random configurations (within the joint limits), each with its reason.
+/// Pairs the cell already allows (planner.collision.allowed, robot.srdf) are not repeated.
+/// For `cellplan check --suggest-allowed`, which prints them as lines to paste.
+std::vector<AllowedPair> suggested_allowed_pairs(const Cell& cell, int samples);
+
 /// The per-thread context: poses, scratch and counters.
 class CollisionChecker : public FeasibilityChecker {
  public:

@@ -73,6 +73,7 @@ struct Args {
   bool no_wait = false;
   std::string shard, merge;
   std::string plan_dir;  ///< check --plan DIR
+  bool suggest_allowed = false;  ///< check --suggest-allowed
 };
 
 /// A count in [lo, hi], or bad input naming the flag.
@@ -176,6 +177,9 @@ Args parse_args(int argc, char** argv) {
   cell_arg(check, "the cell file");
   check->add_flag("--json", a.json, "print the verdict as JSON");
   check->add_option("--plan", a.plan_dir, "the verdict of the plan in DIR (a cellplan plan --out folder) without planning again");
+  check->add_flag("--suggest-allowed", a.suggest_allowed,
+                  "print the planner.collision.allowed lines for the link pairs that are adjacent or always or never in "
+                  "contact in 1000 sampled configurations (as MoveIt's setup assistant finds them), without planning");
   planning(check);
   quiet(check);
   CLI::App* bench = app.add_subcommand("bench", "the whole plan N times: median/min/max wall and CPU time per stage");
@@ -517,7 +521,40 @@ int run_bench(const Args& args, const cellplan::Cell& cell, double load_ms) {
   return plans.back().status == cellplan::PlanStatus::kSuccess ? kOk : kNotPlanned;
 }
 
+/// check --suggest-allowed: the pairs as YAML to paste, each with its reason.
+int run_suggest_allowed(const Args& args, const cellplan::Cell& cell) {
+  constexpr int kSamples = 1000;
+  const std::vector<cellplan::AllowedPair> pairs = cellplan::suggested_allowed_pairs(cell, kSamples);
+  if (args.json) {
+    cellplan::Json j = cellplan::Json::array();
+    for (const cellplan::AllowedPair& p : pairs) {
+      cellplan::Json o = cellplan::Json::object();
+      o["a"] = p.a;
+      o["b"] = p.b;
+      o["reason"] = p.reason;
+      j.push_back(o);
+    }
+    std::cout << cellplan::dump_json(j);
+    return kOk;
+  }
+  std::cout << "# " << cell.name << ": link pairs found in " << kSamples
+            << " sampled configurations, as MoveIt's setup assistant finds them.\n"
+               "# Adjacent and always-touching pairs are left out of the checks already; a never-touching\n"
+               "# pair is checked until it is listed. Paste the lines you accept into the cell file:\n"
+               "planner:\n  collision:\n    allowed:\n";
+  for (const cellplan::AllowedPair& p : pairs) {
+    // As JSON strings: valid YAML whatever the link names hold.
+    std::cout << "      - [" << cellplan::Json(p.a).dump() << ", " << cellplan::Json(p.b).dump() << "]  # " << p.reason << "\n";
+  }
+  if (pairs.empty()) std::cout << "      []  # none found\n";
+  return kOk;
+}
+
 int run_check(const Args& args, const cellplan::Cell& cell) {
+  if (args.suggest_allowed) {
+    if (!args.plan_dir.empty()) throw cellplan::InputError("", 0, "--suggest-allowed", "samples the cell's robot; not with --plan");
+    return run_suggest_allowed(args, cell);
+  }
   if (!args.plan_dir.empty()) {
     // The folder's verdict, written when it was planned from these very files.
     if (args.overrides.seed || args.overrides.metric) {

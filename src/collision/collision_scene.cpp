@@ -608,6 +608,21 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
   data_ = std::move(data);
 }
 
+std::vector<AllowedPair> suggested_allowed_pairs(const Cell& cell, int samples) {
+  CollisionOptions o = cell.planner.collision;
+  o.self_collision = true;
+  o.skip_never_touching = true;
+  o.sampling = samples;
+  const CollisionScene scene(cell, o);
+  std::vector<AllowedPair> out;
+  for (const AllowedPair& p : scene.allowed_pairs()) {
+    const bool declared = std::any_of(cell.planner.collision.allowed.begin(), cell.planner.collision.allowed.end(),
+                                      [&](const AllowedCollision& a) { return (a.a == p.a && a.b == p.b) || (a.a == p.b && a.b == p.a); });
+    if (!declared && p.reason != "holds the part") out.push_back(p);
+  }
+  return out;
+}
+
 CollisionScene::~CollisionScene() = default;
 CollisionScene::CollisionScene(CollisionScene&&) noexcept = default;
 const std::vector<AllowedPair>& CollisionScene::allowed_pairs() const { return data_->allowed; }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 #include <optional>
+#include <fstream>
 #include <sstream>
 
 #include <ompl/base/Goal.h>
@@ -28,6 +29,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+#include <ompl/config.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -316,8 +318,28 @@ void write_ompl_benchmark_log(const Cell& cell, FeasibilityChecker& checker, con
   request.displayProgress = false;
   request.saveConsoleOutput = false;  // it would write files of its own into the working folder
   benchmark.benchmark(request);
+  // Debian's OMPL 1.5.2 defines OMPL_VERSION as "": the log's first line would read
+  // "OMPL version " and Planner Arena could not tell the version. It is written here from
+  // the version numbers the headers do give.
+  std::ostringstream log;
+  benchmark.saveResultsToStream(log);
+  std::string text = log.str();
+  const std::string blank = "OMPL version \n";
+  if (text.compare(0, blank.size(), blank) == 0) {
+    text.replace(0, blank.size(), "OMPL version " + std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) +
+                                      "." + std::to_string(OMPL_PATCH_VERSION) + "\n");
+  }
   const std::string tmp = path + ".tmp";
-  if (!benchmark.saveResultsToFile(tmp.c_str()) || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out.flush()) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write the OMPL benchmark log " + path);
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot write the OMPL benchmark log " + path);
   }
