@@ -2,6 +2,8 @@
 // ELMO's points of the paper cell, the graph built from them, a delivered plan altered by
 // hand — and its result checked against an independent computation, not against a whole
 // plan. The motion check's stage test is MotionCheckStage.* (collision_planner_test.cpp).
+// Dynamics and diagnosis likewise: the torques against the Lagrange form, the message of
+// a blocked point from hand-built contact reports.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -9,11 +11,14 @@
 #include "cellplan/candidates.h"
 #include "cellplan/collision_scene.h"
 #include "cellplan/delivery_check.h"
+#include "cellplan/diagnosis.h"
+#include "cellplan/dynamics.h"
 #include "cellplan/elmo.h"
 #include "cellplan/feasible_graph.h"
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/insertion.h"
 #include "cellplan/output_records.h"
+#include "cellplan/plan_dynamics.h"
 #include "cellplan/planner.h"
 #include "test_support.h"
 
@@ -132,6 +137,44 @@ TEST(DeliveryCheckStage, NamesTheLimitAnAlteredMotionBreaks) {
   Plan untimed = plan;
   untimed.timing.reset();
   EXPECT_TRUE(delivery_violations(cell, untimed).empty());
+}
+
+TEST(DynamicsStage, TheDriveTorquesAlongTheMotionAreTheLagrangeForms) {
+  // The stage computes them by RNEA; the Lagrange form (4.1)-(4.2) is the independent one.
+  const Cell& cell = testing::paper_cell();
+  const Plan plan = plan_cell(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess);
+  TrajectorySamples s;
+  DynamicsSummary summary;
+  trajectory_dynamics(cell, *plan.timing, s, summary);
+  ASSERT_GT(s.t.size(), 10u);
+  const int n = cell.group.dof();
+  const Eigen::VectorXd& ratios = cell.planner.dynamics.gear_ratios;
+  Eigen::VectorXd largest = Eigen::VectorXd::Zero(n);
+  for (std::size_t i = 0; i < s.t.size(); ++i) {
+    Eigen::VectorXd q, qd, qdd;
+    plan.timing->trajectory.evaluate(s.t[i], q, qd, qdd);
+    EXPECT_LT((s.q[i] - q).cwiseAbs().maxCoeff(), 1e-12);
+    const Eigen::VectorXd tau = inverse_dynamics_lagrange(cell.robot, cell.group.to_full(q), cell.group.to_full(qd) - cell.group.to_full(Eigen::VectorXd::Zero(n)),
+                                                          cell.group.to_full(qdd) - cell.group.to_full(Eigen::VectorXd::Zero(n)), cell.planner.dynamics.gravity);
+    for (int a = 0; a < n; ++a) {
+      const double joint = tau[cell.group.q_indices[static_cast<std::size_t>(a)]];
+      EXPECT_NEAR(s.torque[i][a], joint / ratios[a], 1e-8 * (1 + std::abs(joint))) << "t = " << s.t[i] << ", joint " << a + 1;
+      EXPECT_NEAR(s.power[i][a], joint * qd[a], 1e-8 * (1 + std::abs(joint * qd[a])));
+      largest[a] = std::max(largest[a], std::abs(joint));
+    }
+  }
+  // The peaks are taken on a denser grid than the samples: never below them.
+  for (int a = 0; a < n; ++a) EXPECT_GE(summary.peak_torque[a], largest[a] * (1 - 1e-12)) << "joint " << a + 1;
+}
+
+TEST(DiagnosisStage, EveryPairOfABlockedPointIsNamedWithTheConfigurationsItBlocks) {
+  SupportPointResult p;
+  p.point.label = "P6";
+  const ContactReport hand{true, 0.0, "hand", "crate", 0.01}, arm{true, 0.004, "forearm", "bin", 0.01};
+  EXPECT_EQ(all_configurations_collide(p, {{hand, arm}, {hand}}),
+            "support point P6: every configuration collides: hand / crate (in all 2 of 2 configurations, touching); "
+            "forearm / bin (in 1 of 2 configurations, within the clearance)");
 }
 
 }  // namespace
