@@ -480,5 +480,31 @@ TEST_F(LocalSlurm, AFailedShardIsNamedAndARerunSubmitsItAlone) {
   EXPECT_EQ(table_without_times(dir_ + "/local/results.csv"), table_without_times(dir_ + "/s/results.csv"));
 }
 
+TEST_F(LocalSlurm, ARunningArrayIsWaitedForNotSubmittedAgain) {
+  const std::string sweep = write(dir_, "sweep.yaml",
+      "cellplan_sweep: 1\ncell: " + source_path("cells/paper_pick_place.yaml") +
+      "\nshard_size: 2\nparameters:\n"
+      "  - {name: obstacle_x, path: 'objects[obstacle].pose.xyz[0]', values: [-0.05, 0.0, 0.05, 0.1]}\n");
+  std::string out;
+  // The tasks held 20 s each (CELLPLAN_SWEEP_SHARD_DELAY; sbatch exports the environment).
+  ASSERT_EQ(run_command("CELLPLAN_SWEEP_SHARD_DELAY=20 " + slurm("sweep '" + sweep + "' --out '" + dir_ + "/s' --engine slurm --no-wait"),
+                        &out), 0) << out;
+  // At once: the merge says the array is still running, and does not advise a rerun.
+  EXPECT_EQ(run_command(slurm("sweep --merge '" + dir_ + "/s'"), &out), 1) << out;
+  EXPECT_NE(out.find("is still running"), std::string::npos) << out;
+  EXPECT_EQ(out.find("run the same command again"), std::string::npos) << out;
+  // A rerun meanwhile submits nothing.
+  EXPECT_EQ(run_command(slurm("sweep '" + sweep + "' --out '" + dir_ + "/s' --engine slurm --no-wait"), &out), 1) << out;
+  EXPECT_NE(out.find("sweep not submitted: job array"), std::string::npos) << out;
+  // Once it has run, the merge assembles the table.
+  int status = 1;
+  for (int attempt = 0; attempt < 300 && status != 0; ++attempt) {
+    status = run_command(slurm("sweep --merge '" + dir_ + "/s' --quiet"), &out);
+    if (status != 0) run_command("sleep 1", &out);
+  }
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_TRUE(fs::exists(dir_ + "/s/results.csv"));
+}
+
 }  // namespace
 }  // namespace cellplan

@@ -191,4 +191,11 @@ std::string slurm_array_list(const std::vector<Shard>& shards);
 std::string submit_slurm(const SweepSpec& spec, const std::string& dir, const std::vector<Shard>& shards,
                          int shard_count, const std::string& cellplan, bool wait);
 
+/// The job array last submitted for the sweep in `dir` (DIR/slurm/job_id), if any.
+std::optional<std::string> recorded_slurm_job(const std::string& dir);
+
+/// How many tasks of job `id` Slurm still has pending or running (squeue); nullopt when
+/// Slurm cannot be asked (no squeue, no cluster configured here).
+std::optional<int> active_slurm_tasks(const std::string& id);
+
 }  // namespace cellplan

@@ -17,6 +17,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <chrono>
@@ -358,6 +359,11 @@ int run_sweep(const Args& args) {
     if (const char* fail = std::getenv("CELLPLAN_SWEEP_FAIL_SHARD"); fail && std::to_string(i) == fail) {
       throw std::runtime_error("shard " + std::to_string(i) + " failed (CELLPLAN_SWEEP_FAIL_SHARD)");
     }
+    // Test seam: CELLPLAN_SWEEP_SHARD_DELAY=S keeps each shard's task running S seconds
+    // first, so that a merge or a rerun meets the array still running.
+    if (const char* delay = std::getenv("CELLPLAN_SWEEP_SHARD_DELAY")) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(std::min(60.0, std::max(0.0, std::atof(delay)))));
+    }
     const std::vector<cellplan::Shard> todo = cellplan::missing_shards({shards[i]}, dir);
     cellplan::run_shards(spec, variants, todo, dir, jobs);
     say("shard " + std::to_string(i) + "/" + std::to_string(n) + (todo.empty() ? " was already done" : " done"));
@@ -371,6 +377,15 @@ int run_sweep(const Args& args) {
         std::to_string(shards.size() - missing.size()) + " shards already done, " + std::to_string(todo) + " variants to plan" +
         (args.engine == "slurm" ? " on Slurm" : " on " + std::to_string(jobs) + " thread(s)"));
     if (args.engine == "slurm" && !missing.empty()) {
+      // Submitting while this folder's array still runs would plan its shards twice.
+      if (const std::optional<std::string> job = cellplan::recorded_slurm_job(dir)) {
+        const std::optional<int> active = cellplan::active_slurm_tasks(*job);
+        if (active && *active > 0) {
+          std::cerr << "cellplan: sweep not submitted: job array " << *job << " of " << dir << " is still running (" << *active
+                    << " tasks pending or running); merge when it has finished: cellplan sweep --merge " << dir << "\n";
+          return kNotPlanned;
+        }
+      }
       const std::string id = cellplan::submit_slurm(spec, dir, missing, static_cast<int>(shards.size()), this_program(), !args.no_wait);
       say("job array " + id + " (" + cellplan::slurm_array_list(missing) + ") " + (args.no_wait ? "submitted" : "finished"));
       if (args.no_wait) {
@@ -400,8 +415,19 @@ int run_sweep(const Args& args) {
     for (const cellplan::Shard& s : result.missing) {
       std::cerr << " " << s.index << " (variants " << s.first << "-" << s.last - 1 << ")";
     }
-    std::cerr << "\n  their logs: " << dir << "/slurm/shard-<i>.log (Slurm); run the same command again to plan them"
-              << " (finished shards are kept)\n";
+    std::cerr << "\n  their logs: " << dir << "/slurm/shard-<i>.log (Slurm); ";
+    // A running array is waited for, not submitted again (that would plan its shards twice).
+    const std::optional<std::string> job = cellplan::recorded_slurm_job(dir);
+    const std::optional<int> active = job ? cellplan::active_slurm_tasks(*job) : std::nullopt;
+    if (job && active && *active > 0) {
+      std::cerr << "job array " << *job << " is still running (" << *active << " tasks pending or running): merge again when it"
+                << " has finished (squeue -j " << *job << "); do not run the sweep again meanwhile\n";
+    } else if (job && !active) {
+      std::cerr << "if job array " << *job << " is still running (Slurm could not be asked here), merge again when it has"
+                << " finished; once it has ended, run the same command again to plan them (finished shards are kept)\n";
+    } else {
+      std::cerr << "run the same command again to plan them (finished shards are kept)\n";
+    }
     return kNotPlanned;
   }
   if (result.refused) {

@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "cellplan/atomic_file.h"
@@ -127,7 +129,31 @@ std::string submit_slurm(const SweepSpec& spec, const std::string& dir, const st
   if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
     throw InputError("", 0, "--engine", "slurm: sbatch refused the job array: " + f.output);
   }
+  // Recorded so that a merge or a rerun can ask whether the array is still running.
+  write_file_atomically((slurm_dir / "job_id").string(), id + "\n");
   return id;
+}
+
+std::optional<std::string> recorded_slurm_job(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "slurm" / "job_id");
+  std::string id;
+  if (!(in >> id) || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return id;
+}
+
+std::optional<int> active_slurm_tasks(const std::string& id) {
+  // One line per task not yet ended, its state (PENDING, RUNNING, COMPLETING, ...); an
+  // ended job is not listed (squeue exits 0 with no lines, or 1 for an id it has dropped).
+  const Finished f = run({"squeue", "-h", "-r", "-j", id, "-o", "%T"});
+  if (f.status != 0) {
+    if (f.status == 1 && f.output.find("Invalid job id") != std::string::npos) return 0;
+    return std::nullopt;
+  }
+  int active = 0;
+  std::istringstream lines(f.output);
+  std::string state;
+  while (lines >> state) active += state != "COMPLETED" && state != "FAILED" && state != "CANCELLED" ? 1 : 0;
+  return active;
 }
 
 }  // namespace cellplan
