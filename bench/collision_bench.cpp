@@ -31,7 +31,7 @@ Cell paper_cell_gjk(bool gjk) {
 std::vector<Eigen::VectorXd> planned_configurations() {
   const Cell& cell = paper_cell();
   std::vector<Eigen::VectorXd> q;
-  for (const auto& p : elmo(cell)) q.push_back(p.ik.configurations.front().q);
+  for (const auto& p : elmo(PlanningProblem(cell))) q.push_back(p.ik.configurations.front().q);
   return q;
 }
 

@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
     // OMPL alone: IK of the four poses (seeded like cellplan's), the configurations a user
     // would take, RRTConnect between retreat and approach, straight ends.
     t0 = std::chrono::steady_clock::now();
-    const std::vector<SupportPointResult> ik = elmo(pick_r);  // pick, retreat, approach, place
+    const std::vector<SupportPointResult> ik = elmo(PlanningProblem(pick_r));  // pick, retreat, approach, place
     auto free_configurations = [&](const SupportPointResult& p) {
       std::vector<Eigen::VectorXd> out;
       for (const Configuration& c : p.ik.configurations) {
@@ -160,10 +160,10 @@ int main(int argc, char** argv) {
       stops.label.push_back("w" + std::to_string(i));
     }
     t0 = std::chrono::steady_clock::now();
-    const TimingResult ts = time_configurations(pick_r, path, TimingDetail::kFull, &stops);
+    const TimingResult ts = time_configurations(PlanningProblem(pick_r), path, TimingDetail::kFull, &stops);
     straight.planning_ms.push_back(planning + ms_since(t0));
     t0 = std::chrono::steady_clock::now();
-    const TimingResult tm = time_configurations(pick_r, path, TimingDetail::kFull);
+    const TimingResult tm = time_configurations(PlanningProblem(pick_r), path, TimingDetail::kFull);
     smooth.planning_ms.push_back(planning + ms_since(t0));
     for (auto [v, t, ratio] : {std::tuple{&straight, &ts, &ratio_straight}, std::tuple{&smooth, &tm, &ratio_smooth}}) {
       if (!t->ok) {

@@ -135,7 +135,7 @@ void BM_ElmoMinpathPaperCell(benchmark::State& state) {
   const EdgeMetric metric = make_edge_metric(cell.planner.metric, cell.planner.velocity_limits,
                                              cell.planner.energy_coefficients);
   for (auto _ : state) {
-    const auto points = elmo(cell);
+    const auto points = elmo(PlanningProblem(cell));
     std::vector<std::vector<Eigen::VectorXd>> layers;
     for (const auto& p : points) {
       std::vector<Eigen::VectorXd> layer;
@@ -186,7 +186,7 @@ BENCHMARK(BM_Minpath)->Args({1000, 8, 6})->Unit(benchmark::kMicrosecond);
 void BM_SotosPaperCell(benchmark::State& state) {
   const Cell& cell = paper_cell();
   std::vector<Eigen::VectorXd> q;
-  for (const auto& p : elmo(cell)) q.push_back(p.ik.configurations.front().q);
+  for (const auto& p : elmo(PlanningProblem(cell))) q.push_back(p.ik.configurations.front().q);
   int iterations = 0;
   for (auto _ : state) {
     const TimeScalingResult r = time_scale(q, cell.planner.velocity_limits, cell.planner.timing);

@@ -88,6 +88,7 @@ target_link_libraries(cell_model_test PRIVATE cellplan_pipeline ${orocos_kdl_LIB
 
 # No function in src/ over 150 lines (generated code aside): each one job (issue 33).
 add_test(NAME Style.NoFunctionOver150Lines COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Style.StagesReadTheRunNotTheCell COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/stage_inputs.py ${PROJECT_SOURCE_DIR})
 
 # The report page's HTML and JavaScript (src/report/), linted as web code.
 add_test(NAME ReportWebLint COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report_lint.sh ${PROJECT_SOURCE_DIR}/src/report)

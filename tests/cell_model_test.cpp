@@ -601,7 +601,7 @@ TEST(Gripper, TheRobotRestsAtThePickAndThePlaceAndTheCycleIsTheSum) {
   const std::vector<std::pair<int, int>> segments = {{0, pick}, {pick, place}, {place, static_cast<int>(qs.size()) - 1}};
   for (const auto& [a, b] : segments) {
     const std::vector<Eigen::VectorXd> part(qs.begin() + a, qs.begin() + b + 1);
-    sum += time_configurations(cell, part, TimingDetail::kFull).duration;
+    sum += time_configurations(PlanningProblem(cell), part, TimingDetail::kFull).duration;
   }
   EXPECT_NEAR(tm.duration, sum, 1e-9 * sum);
   // Without a gripper the motion passes through pick and place: one C² path, no events.

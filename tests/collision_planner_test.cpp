@@ -73,14 +73,14 @@ TEST(MotionCheckStage, ReportsTheFirstFailingStretchAndWhy) {
   const Plan plan = plan_with_collision(cell);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
   const TimingResult& timing = *plan.timing;
-  const MotionCheckResult free = check_delivered_motion(cell, plan.points, timing, nullptr);
+  const MotionCheckResult free = check_delivered_motion(PlanningProblem(cell), plan.points, timing, nullptr);
   EXPECT_EQ(free.failure, MotionFailure::kNone);
   EXPECT_EQ(free.failed_stretch, -1);
   EXPECT_GT(free.deviation.position, 0.0);
   // Held to 1 µm from C: the first stretch that departs more fails, as a deviation.
   Cell tight = cell;
   tight.planner.max_deviation = 1e-6;
-  const MotionCheckResult dev = check_delivered_motion(tight, plan.points, timing, nullptr);
+  const MotionCheckResult dev = check_delivered_motion(PlanningProblem(tight), plan.points, timing, nullptr);
   EXPECT_EQ(dev.failure, MotionFailure::kDeviation);
   EXPECT_GE(dev.failed_stretch, 0);
   EXPECT_EQ(describe_failure(dev), "deviation");
@@ -97,7 +97,7 @@ TEST(MotionCheckStage, ReportsTheFirstFailingStretchAndWhy) {
   blocked.objects.push_back(box);
   const CollisionScene scene(blocked);
   CollisionChecker checker(scene);
-  const MotionCheckResult hit = check_delivered_motion(blocked, plan.points, timing, &checker);
+  const MotionCheckResult hit = check_delivered_motion(PlanningProblem(blocked), plan.points, timing, &checker);
   EXPECT_EQ(hit.failure, MotionFailure::kCollision);
   EXPECT_LE(hit.failed_stretch, k);
   EXPECT_EQ(hit.contact.body_b, "intruder");
@@ -177,7 +177,7 @@ TEST(CollisionChecking, CollidingPairsListsEveryPairTheFirstContactHides) {
   }
   const CollisionScene scene(cell);
   CollisionChecker checker(scene);
-  const std::vector<SupportPointResult> points = elmo(cell);
+  const std::vector<SupportPointResult> points = elmo(PlanningProblem(cell));
   const Eigen::VectorXd& q = points[5].ik.configurations.front().q;
   const ContactReport first = checker.check_configuration(q);
   ASSERT_TRUE(first.collision);

@@ -32,7 +32,7 @@ double pose_error(const RobotModel& model, const PlanningGroup& group, const Pos
 
 TEST(Elmo, EveryConfigurationOfThePaperCellReachesItsTarget) {
   const Cell& cell = testing::paper_cell();
-  const auto points = elmo(cell);
+  const auto points = elmo(PlanningProblem(cell));
   ASSERT_EQ(points.size(), 11u);
   for (const auto& p : points) {
     ASSERT_EQ(p.ik.configurations.size(), 2u) << p.point.label;
@@ -112,7 +112,7 @@ TEST(Elmo, ContinuationFindsTheSameSetAsAFreshSearch) {
   const Cell& cell = testing::paper_cell();
   Cell no_continuation = cell;
   no_continuation.planner.continuation = false;
-  const auto a = elmo(cell), b = elmo(no_continuation);
+  const auto a = elmo(PlanningProblem(cell)), b = elmo(PlanningProblem(no_continuation));
   for (std::size_t k = 0; k < a.size(); ++k) {
     ASSERT_EQ(a[k].ik.configurations.size(), b[k].ik.configurations.size());
     for (std::size_t j = 0; j < a[k].ik.configurations.size(); ++j) {

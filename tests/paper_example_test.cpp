@@ -175,8 +175,8 @@ TEST(PaperExample, ProductivityGainOf24_8PercentUnderThePaperReading) {
     cell.planner.timing.rule = r.rule;
     cell.planner.timing.check = r.check;
     cell.planner.timing.check_quintic = r.check_quintic;
-    const double T1 = time_sequence(cell, plan.graph, std::vector<int>(11, 0)).duration;
-    const double T2 = time_sequence(cell, plan.graph, std::vector<int>(11, 1)).duration;
+    const double T1 = time_sequence(PlanningProblem(cell), plan.graph, std::vector<int>(11, 0)).duration;
+    const double T2 = time_sequence(PlanningProblem(cell), plan.graph, std::vector<int>(11, 1)).duration;
     EXPECT_NEAR(T1, r.T1, 5e-5);
     EXPECT_NEAR(T2, r.T2, 5e-5);
   }
@@ -184,8 +184,8 @@ TEST(PaperExample, ProductivityGainOf24_8PercentUnderThePaperReading) {
   cell.planner.timing.rule = R::kExceedance;
   cell.planner.timing.check = C::kExact;
   cell.planner.timing.check_quintic = false;
-  const double T1 = time_sequence(cell, plan.graph, std::vector<int>(11, 0)).duration;
-  const double T2 = time_sequence(cell, plan.graph, std::vector<int>(11, 1)).duration;
+  const double T1 = time_sequence(PlanningProblem(cell), plan.graph, std::vector<int>(11, 0)).duration;
+  const double T2 = time_sequence(PlanningProblem(cell), plan.graph, std::vector<int>(11, 1)).duration;
   EXPECT_NEAR(100 * (T2 - T1) / T1, 24.8, 0.05);
 }
 

@@ -31,7 +31,7 @@ const Cell& pick_cell() {
 /// The pick cell's blocked transfer: post-pick's first configuration, and every
 /// configuration of pre-place.
 std::pair<Eigen::VectorXd, std::vector<Eigen::VectorXd>> blocked_transfer(const Cell& cell) {
-  const auto ends = elmo(cell);
+  const auto ends = elmo(PlanningProblem(cell));
   std::vector<Eigen::VectorXd> goals;
   for (const Configuration& c : ends[2].ik.configurations) goals.push_back(c.q);
   return {ends[1].ik.configurations.front().q, goals};
@@ -93,7 +93,7 @@ TEST(Proposal, JointPathIsCollisionFreeBetweenItsWaypoints) {
   const Cell& cell = pick_cell();
   const CollisionScene scene(cell);
   CollisionChecker checker(scene);
-  const auto ends = elmo(cell);
+  const auto ends = elmo(PlanningProblem(cell));
   for (const std::string name : {"RRTConnect", "RRTstar"}) {
     ProposalOptions opt = cell.planner.proposal;
     opt.planner = name;

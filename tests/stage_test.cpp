@@ -34,10 +34,10 @@ bool contains(const std::vector<std::string>& lines, const std::string& part) {
 
 TEST(InsertionStage, TheMidpointOfCSolvedFromBothNeighboursAndNotPlacedByTheStage) {
   const Cell& cell = testing::paper_cell();
-  const std::vector<SupportPointResult> points = elmo(cell);
+  const std::vector<SupportPointResult> points = elmo(PlanningProblem(cell));
   ASSERT_EQ(points.size(), cell.support_points.size());
   const int k = 3;
-  const InsertedPoint ins = inserted_point(cell, points, k, 7, nullptr);
+  const InsertedPoint ins = inserted_point(PlanningProblem(cell), points, k, 7, nullptr);
   const SupportPoint& p = ins.point.point;
   EXPECT_EQ(p.label, "I7");  // the plan's 7th insertion
   EXPECT_TRUE(p.inserted);
@@ -58,7 +58,7 @@ TEST(InsertionStage, TheMidpointOfCSolvedFromBothNeighboursAndNotPlacedByTheStag
   // The stage returns the point; the points it read are the caller's to change.
   EXPECT_EQ(points.size(), cell.support_points.size());
   // Its own random stream: the same number, the same point.
-  const InsertedPoint again = inserted_point(cell, points, k, 7, nullptr);
+  const InsertedPoint again = inserted_point(PlanningProblem(cell), points, k, 7, nullptr);
   ASSERT_EQ(again.point.ik.configurations.size(), ins.point.ik.configurations.size());
   for (std::size_t i = 0; i < again.point.ik.configurations.size(); ++i) {
     EXPECT_EQ(again.point.ik.configurations[i].q, ins.point.ik.configurations[i].q);
@@ -66,20 +66,20 @@ TEST(InsertionStage, TheMidpointOfCSolvedFromBothNeighboursAndNotPlacedByTheStag
   // With a checker every configuration gets its contact report.
   const CollisionScene scene(cell);
   CollisionChecker checker(scene);
-  const InsertedPoint checked = inserted_point(cell, points, k, 7, &checker);
+  const InsertedPoint checked = inserted_point(PlanningProblem(cell), points, k, 7, &checker);
   EXPECT_EQ(checked.point.contacts.size(), checked.point.ik.configurations.size());
   EXPECT_GT(checked.node_checks, 0);
 }
 
 TEST(CandidateSelectionStage, ChoosesTheFastestTimedSequenceAsTimingItAloneSays) {
   const Cell& cell = testing::paper_cell();
-  const std::vector<SupportPointResult> points = elmo(cell);
+  const std::vector<SupportPointResult> points = elmo(PlanningProblem(cell));
   FeasibleGraph fg = make_feasible_graph(points, cell.group.dof());
   const EdgeMetric metric = make_edge_metric(cell.planner.metric, cell.planner.velocity_limits, cell.planner.energy_coefficients);
-  const std::optional<int> start = start_configuration(cell, points.front());
+  const std::optional<int> start = start_configuration(cell.start, points.front());
   const MinPathResult mp = feasible_min_path(fg, metric, start, nullptr, false);
   ASSERT_TRUE(mp.found);
-  const CandidateSelection sel = select_candidate(cell, fg, mp, start, metric, nullptr);
+  const CandidateSelection sel = select_candidate(PlanningProblem(cell), fg, mp, start, metric, nullptr);
   ASSERT_GE(sel.chosen, 0);
   ASSERT_GT(sel.candidates.size(), 1u);
   // MINPATH's optimum first, as the best of the k best.
@@ -90,7 +90,7 @@ TEST(CandidateSelectionStage, ChoosesTheFastestTimedSequenceAsTimingItAloneSays)
   EXPECT_TRUE(chosen.respects_start);
   for (const CandidateTiming& c : sel.candidates) {
     // Each candidate's duration is what the timing stage gives its sequence alone.
-    const TimingResult t = time_sequence(cell, fg.graph, c.sequence, TimingDetail::kRanking);
+    const TimingResult t = time_sequence(PlanningProblem(cell), fg.graph, c.sequence, TimingDetail::kRanking);
     ASSERT_TRUE(t.ok) << t.message;
     EXPECT_EQ(c.duration, t.duration);
     EXPECT_DOUBLE_EQ(c.gain, (c.duration - chosen.duration) / chosen.duration);
@@ -102,7 +102,8 @@ TEST(CandidateSelectionStage, ChoosesTheFastestTimedSequenceAsTimingItAloneSays)
   }
   // The paper's way: MINPATH's optimum is planned, the pure configuration sequences
   // timed beside it for the comparison, no k best.
-  Cell proxy = cell;
+  // (An option of the run, not a copy of the cell.)
+  PlanningProblem proxy(cell);
   proxy.planner.selection = Selection::kProxy;
   const CandidateSelection paper = select_candidate(proxy, fg, mp, start, metric, nullptr);
   ASSERT_EQ(paper.chosen, 0);
@@ -115,9 +116,9 @@ TEST(DeliveryCheckStage, NamesTheLimitAnAlteredMotionBreaks) {
   const Cell& cell = testing::paper_cell();
   const Plan plan = plan_cell(cell);
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
-  EXPECT_TRUE(delivery_violations(cell, plan).empty());
+  EXPECT_TRUE(delivery_violations(PlanningProblem(cell), plan).empty());
   // The same motion against halved velocity limits: over by up to 100 %.
-  Cell slower = cell;
+  PlanningProblem slower(cell);
   slower.planner.velocity_limits *= 0.5;
   const std::vector<std::string> v = delivery_violations(slower, plan);
   ASSERT_FALSE(v.empty());
@@ -128,15 +129,15 @@ TEST(DeliveryCheckStage, NamesTheLimitAnAlteredMotionBreaks) {
   Eigen::VectorXd upper = L.upper();
   upper[0] = plan.points.front().ik.configurations.front().q[0] + 1e-3;
   narrow.group.limits = JointLimits(cell.group.joint_names, L.lower(), upper, L.velocity(), L.effort());
-  EXPECT_TRUE(contains(delivery_violations(narrow, plan), "leaves the position range of " + cell.group.joint_names[0]));
+  EXPECT_TRUE(contains(delivery_violations(PlanningProblem(narrow), plan), "leaves the position range of " + cell.group.joint_names[0]));
   // A number that is not one.
   Plan broken = plan;
   broken.samples.qd[1][0] = std::nan("");
-  EXPECT_TRUE(contains(delivery_violations(cell, broken), "not finite"));
+  EXPECT_TRUE(contains(delivery_violations(PlanningProblem(cell), broken), "not finite"));
   // Nothing timed, nothing to deliver.
   Plan untimed = plan;
   untimed.timing.reset();
-  EXPECT_TRUE(delivery_violations(cell, untimed).empty());
+  EXPECT_TRUE(delivery_violations(PlanningProblem(cell), untimed).empty());
 }
 
 TEST(DynamicsStage, TheDriveTorquesAlongTheMotionAreTheLagrangeForms) {
@@ -146,7 +147,7 @@ TEST(DynamicsStage, TheDriveTorquesAlongTheMotionAreTheLagrangeForms) {
   ASSERT_EQ(plan.status, PlanStatus::kSuccess);
   TrajectorySamples s;
   DynamicsSummary summary;
-  trajectory_dynamics(cell, *plan.timing, s, summary);
+  trajectory_dynamics(PlanningProblem(cell), *plan.timing, s, summary);
   ASSERT_GT(s.t.size(), 10u);
   const int n = cell.group.dof();
   const Eigen::VectorXd& ratios = cell.planner.dynamics.gear_ratios;
@@ -175,6 +176,36 @@ TEST(DiagnosisStage, EveryPairOfABlockedPointIsNamedWithTheConfigurationsItBlock
   EXPECT_EQ(all_configurations_collide(p, {{hand, arm}, {hand}}),
             "support point P6: every configuration collides: hand / crate (in all 2 of 2 configurations, touching); "
             "forearm / bin (in 1 of 2 configurations, within the clearance)");
+}
+
+TEST(PlanningProblemRun, OtherPointsAndStartOverTheCellPlanAsACellWithThemDoes) {
+  // A run over the loaded cell (no copy of it) with its own support points, start and
+  // options gives the plan that a whole cell with those values gives, bit for bit.
+  const Cell& cell = testing::paper_cell();
+  const std::vector<SupportPoint> points(cell.support_points.begin() + 2, cell.support_points.begin() + 7);
+  const Plan whole = plan_cell(cell);
+  ASSERT_EQ(whole.status, PlanStatus::kSuccess);
+  const Eigen::VectorXd start = whole.points[2].ik.configurations.back().q;
+  PlanningProblem run(cell, points, start);
+  run.planner.selection = Selection::kProxy;
+  Cell copied = cell;
+  copied.support_points = points;
+  copied.start = start;
+  copied.planner.selection = Selection::kProxy;
+  const Plan a = plan_cell(run), b = plan_cell(copied);
+  ASSERT_EQ(a.status, PlanStatus::kSuccess);
+  ASSERT_EQ(a.points.size(), points.size() + static_cast<std::size_t>(a.insertions));
+  EXPECT_EQ(a.path.sequence, b.path.sequence);
+  EXPECT_EQ(a.start_index, b.start_index);
+  ASSERT_TRUE(a.timing && b.timing);
+  EXPECT_EQ(a.timing->duration, b.timing->duration);
+  EXPECT_EQ(a.timing->trajectory.coefficients, b.timing->trajectory.coefficients);
+  EXPECT_EQ(a.dynamics.peak_torque, b.dynamics.peak_torque);
+  // The run's options, not the cell's, were used: the cell selects by timing and starts
+  // nowhere in particular.
+  EXPECT_EQ(a.candidates.size(), b.candidates.size());
+  EXPECT_EQ(a.candidates.front().kind, CandidateKind::kMinPath);
+  EXPECT_EQ(*a.start_index, start_configuration(start, a.points.front()));
 }
 
 }  // namespace

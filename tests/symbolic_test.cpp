@@ -223,7 +223,7 @@ TEST(GeneratedCode, SelectedAsTheKinematicsBackend) {
   const Cell fast = load_cell(dir + "/gen.yaml");
   ASSERT_NE(fast.group.generated, nullptr);
   const Cell& slow = testing::paper_cell();
-  const auto a = elmo(fast), b = elmo(slow);
+  const auto a = elmo(PlanningProblem(fast)), b = elmo(PlanningProblem(slow));
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     ASSERT_EQ(a[k].ik.configurations.size(), b[k].ik.configurations.size());

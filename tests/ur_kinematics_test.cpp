@@ -89,7 +89,7 @@ TEST(UrKinematics, TheUr5eUrdfIsTheDenavitHartenbergChainAndElmoFindsEveryConfig
     const Pose flange = tcp * cell.group.X_FT.inverse(Eigen::Isometry);
     EXPECT_LT((flange.matrix() - ur_forward(kUr5e, q.data()).matrix()).cwiseAbs().maxCoeff(), 1e-12);
   }
-  const std::vector<SupportPointResult> points = elmo(cell);
+  const std::vector<SupportPointResult> points = elmo(PlanningProblem(cell));
   ASSERT_FALSE(points.empty());
   for (const SupportPointResult& p : points) {
     ASSERT_FALSE(p.ik.configurations.empty()) << p.point.label;

@@ -21,8 +21,8 @@ namespace cellplan {
 /// The configurations of a sequence of Γ_L, one per layer.
 std::vector<Eigen::VectorXd> sequence_configurations(const ConfigurationGraph& graph, const std::vector<int>& sequence);
 
-/// One sequence of Γ_L timed as the cell says.
-TimingResult time_sequence(const Cell& cell, const ConfigurationGraph& graph, const std::vector<int>& sequence,
+/// One sequence of Γ_L timed as the run's options say.
+TimingResult time_sequence(const PlanningProblem& problem, const ConfigurationGraph& graph, const std::vector<int>& sequence,
                            TimingDetail detail = TimingDetail::kFull, const MotionStops* stops = nullptr);
 
 struct CandidateSelection {
@@ -37,7 +37,7 @@ struct CandidateSelection {
 /// any timing) is not below the best duration so far is pruned before any check; one
 /// timed slower than the best is reported without its edges being checked; only a
 /// faster one is collision-checked (cached in the graph) and may win.
-CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& graph, const MinPathResult& minpath,
+CandidateSelection select_candidate(const PlanningProblem& problem, FeasibleGraph& graph, const MinPathResult& minpath,
                                     std::optional<int> start, const EdgeMetric& metric, FeasibilityChecker* checker,
                                     const MotionStops* stops = nullptr);
 

@@ -26,8 +26,8 @@ DeviationReport deviation_from_curve(const Cell& cell, const SupportPoint& a, co
 std::vector<DeviationReport> elementary_motion_deviations(const Cell& cell, const std::vector<SupportPointResult>& points,
                                                           const ConfigurationGraph& graph, const std::vector<int>& sequence);
 
-/// The stretches whose deviation exceeds the cell's max_deviation or
+/// The stretches whose deviation exceeds the options' max_deviation or
 /// max_orientation_deviation.
-std::vector<int> deviating_stretches(const Cell& cell, const std::vector<DeviationReport>& deviations);
+std::vector<int> deviating_stretches(const PlannerOptions& options, const std::vector<DeviationReport>& deviations);
 
 }  // namespace cellplan

@@ -9,10 +9,11 @@
 
 #include "cellplan/cell.h"
 #include "cellplan/plan.h"
+#include "cellplan/planning_problem.h"
 
 namespace cellplan {
 
 /// The reasons the plan's motion cannot be delivered; empty when it can.
-std::vector<std::string> delivery_violations(const Cell& cell, const Plan& plan);
+std::vector<std::string> delivery_violations(const PlanningProblem& problem, const Plan& plan);
 
 }  // namespace cellplan

@@ -26,12 +26,13 @@ std::vector<std::string> no_sequence(const std::vector<SupportPointResult>& poin
 std::string all_configurations_collide(const SupportPointResult& point,
                                        const std::vector<std::vector<ContactReport>>& pairs_per_configuration);
 
-/// Deviation insertion ran out of its budget between points k and k+1.
-std::string deviation_budget_exhausted(const Plan& plan, int k, int max_insertions);
+/// Deviation insertion ran out of its budget (`insertions` made) between points k and k+1.
+std::string deviation_budget_exhausted(const std::vector<SupportPointResult>& points, int insertions, int k,
+                                       int max_insertions);
 
 /// The delivered motion fails its check between points k and k+1 and no point may be
 /// inserted.
-std::string motion_check_failed(const Plan& plan, int k, const std::string& why);
+std::string motion_check_failed(const std::vector<SupportPointResult>& points, int k, const std::string& why);
 
 /// No candidate could be timed within the limits.
 std::string timing_failed(const std::vector<std::string>& failures);

@@ -6,12 +6,13 @@
 #include "cellplan/cell.h"
 #include "cellplan/feasibility.h"
 #include "cellplan/plan.h"
+#include "cellplan/planning_problem.h"
 
 namespace cellplan {
 
-/// True when the cell asks for insertion on deviation (a finite max_deviation or
+/// True when the options ask for insertion on deviation (a finite max_deviation or
 /// max_orientation_deviation).
-bool deviation_insertion_enabled(const Cell& cell);
+bool deviation_insertion_enabled(const PlannerOptions& options);
 
 /// The insertion stage's result: the new support point and the node checks it took.
 struct InsertedPoint {
@@ -23,7 +24,7 @@ struct InsertedPoint {
 /// plan (labelled I<number>, its random stream seed_stream::inserted_point(number)),
 /// solved by ELMO with continuation from both neighbours' configurations and
 /// node-checked. The caller places it after points[k].
-InsertedPoint inserted_point(const Cell& cell, const std::vector<SupportPointResult>& points, int k, int number,
-                             FeasibilityChecker* checker);
+InsertedPoint inserted_point(const PlanningProblem& problem, const std::vector<SupportPointResult>& points, int k,
+                             int number, FeasibilityChecker* checker);
 
 }  // namespace cellplan

@@ -10,6 +10,7 @@
 #include "cellplan/cell.h"
 #include "cellplan/feasibility.h"
 #include "cellplan/plan.h"
+#include "cellplan/planning_problem.h"
 #include "cellplan/timing.h"
 
 namespace cellplan {
@@ -38,7 +39,7 @@ inline constexpr double kApproachResolution = 0.001;
 
 /// approach_resolution > 0: also record each pair's closest approach to within it
 /// (FeasibilityChecker::check_path), for the report of the final plan.
-MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<SupportPointResult>& points,
+MotionCheckResult check_delivered_motion(const PlanningProblem& problem, const std::vector<SupportPointResult>& points,
                                          const TimingResult& timing, FeasibilityChecker* checker,
                                          double approach_resolution = 0.0);
 

@@ -30,6 +30,9 @@ void apply_overrides(Cell& cell, const PlanOverrides& overrides);
 /// plan_cell does; when no collision-free sequence follows the given curve, its
 /// blocked stretches get proposals the same way (the given points are kept).
 /// `plan.stretches` records what happened per stretch.
+Plan plan_task(const PlanningProblem& problem, FeasibilityChecker* checker);
+
+/// plan_task of the cell as loaded.
 Plan plan_task(const Cell& cell, FeasibilityChecker* checker);
 
 /// Whether the robot's links or the cell's objects have collision geometry.

@@ -14,6 +14,7 @@
 
 #include "cellplan/cell.h"
 #include "cellplan/joint_path.h"
+#include "cellplan/planning_problem.h"
 #include "cellplan/time_optimal.h"
 #include "cellplan/time_scaling.h"
 #include "cellplan/trajectory.h"
@@ -34,13 +35,14 @@ struct TimedEvent {
 /// Where a timed motion comes to rest: the support points (indices into the sequence,
 /// increasing) with a gripper action, each for its dwell. Between a grasp and the next
 /// release the part is carried: those segments are timed, and their torques computed,
-/// on `carrying` (the cell with the part on the TCP; null: the part weighs nothing).
+/// on `carrying` (the robot with the part on the TCP, robot_with_part; null: the part
+/// weighs nothing).
 struct MotionStops {
   std::vector<int> index;
   std::vector<double> dwell;
   std::vector<GripperAction> action;
   std::vector<std::string> label;
-  const Cell* carrying = nullptr;
+  const RobotModel* carrying = nullptr;
   bool empty() const { return index.empty(); }
 };
 
@@ -75,16 +77,18 @@ enum class TimingDetail {
   kFull,  ///< the trajectory, its maxima and (topp) the phase plane
 };
 
-/// The limits the cell imposes on the timing of its planning group.
-PathLimits path_limits(const Cell& cell);
+/// The limits the run's options impose on the timing of the cell's planning group, torque
+/// limits computed on `robot` (the cell's, or robot_with_part). `robot` outlives the limits.
+PathLimits path_limits(const PlanningProblem& problem, const RobotModel& robot);
 
-/// Times `configurations` (group coordinates, one per support point) as the cell says;
-/// with stops, segment by segment, each at rest at both ends, the dwells between.
-TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::VectorXd>& configurations,
+/// Times `configurations` (group coordinates, one per support point) as the run's options
+/// say; with stops, segment by segment, each at rest at both ends, the dwells between.
+TimingResult time_configurations(const PlanningProblem& problem, const std::vector<Eigen::VectorXd>& configurations,
                                  TimingDetail detail, const MotionStops* stops = nullptr);
 
-/// The cell with task.part on the guided frame (the model's TCP link carries its mass).
-Cell cell_with_part(const Cell& cell);
+/// The cell's robot with task.part on the guided frame (the TCP link carries its mass);
+/// the robot itself without a part.
+RobotModel robot_with_part(const Cell& cell);
 
 /// The time at which a topp motion reaches path parameter s (linear between the
 /// profile's samples; exact at them).
@@ -92,6 +96,6 @@ double time_at_path_parameter(const TimingResult& timing, double s);
 
 /// The output sample times of a timed motion: output_samples per support interval, or
 /// every output_period seconds (ending exactly at T).
-std::vector<double> output_sample_times(const Cell& cell, const TimingResult& timing);
+std::vector<double> output_sample_times(const PlanningProblem& problem, const TimingResult& timing);
 
 }  // namespace cellplan

@@ -30,9 +30,9 @@ std::vector<Eigen::VectorXd> sequence_configurations(const ConfigurationGraph& g
   return q;
 }
 
-TimingResult time_sequence(const Cell& cell, const ConfigurationGraph& graph, const std::vector<int>& sequence,
+TimingResult time_sequence(const PlanningProblem& problem, const ConfigurationGraph& graph, const std::vector<int>& sequence,
                            TimingDetail detail, const MotionStops* stops) {
-  return time_configurations(cell, sequence_configurations(graph, sequence), detail, stops);
+  return time_configurations(problem, sequence_configurations(graph, sequence), detail, stops);
 }
 
 namespace {
@@ -45,10 +45,10 @@ struct Proposal {
 
 }  // namespace
 
-CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const MinPathResult& minpath,
+CandidateSelection select_candidate(const PlanningProblem& problem, FeasibleGraph& fg, const MinPathResult& minpath,
                                     std::optional<int> start, const EdgeMetric& metric, FeasibilityChecker* checker,
                                     const MotionStops* stops) {
-  const PlannerOptions& opt = cell.planner;
+  const PlannerOptions& opt = problem.planner;
   const ConfigurationGraph& graph = fg.graph;
   const bool timed = opt.selection == Selection::kTimed;
   // Always timed: MINPATH's optimum and the pure configuration sequences.
@@ -98,7 +98,7 @@ CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const M
     if (c.respects_start) best = std::min(best, c.duration);
     sel.candidates.push_back(std::move(c));
   };
-  // The timings are computed on the cell's threads, the choice is made in the order
+  // The timings are computed on the run's threads, the choice is made in the order
   // below from them: the same selection on any number of threads. A ranked candidate
   // whose lower bound cannot beat the best of `always` is never timed; one pruned later
   // by a better ranked candidate may have been timed for nothing (the price of threads).
@@ -106,7 +106,7 @@ CandidateSelection select_candidate(const Cell& cell, FeasibleGraph& fg, const M
   auto time_all = [&](const std::vector<const Proposal*>& todo) {
     std::vector<TimingResult> out(todo.size());
     parallel_for(todo.size(), threads, [&](std::size_t begin, std::size_t end, int) {
-      for (std::size_t i = begin; i < end; ++i) out[i] = time_sequence(cell, graph, todo[i]->sequence, TimingDetail::kRanking, stops);
+      for (std::size_t i = begin; i < end; ++i) out[i] = time_sequence(problem, graph, todo[i]->sequence, TimingDetail::kRanking, stops);
     });
     return out;
   };

@@ -75,11 +75,10 @@ std::vector<DeviationReport> elementary_motion_deviations(const Cell& cell, cons
   return out;
 }
 
-std::vector<int> deviating_stretches(const Cell& cell, const std::vector<DeviationReport>& deviations) {
+std::vector<int> deviating_stretches(const PlannerOptions& options, const std::vector<DeviationReport>& deviations) {
   std::vector<int> out;
   for (std::size_t k = 0; k < deviations.size(); ++k) {
-    if (deviations[k].position > cell.planner.max_deviation ||
-        deviations[k].orientation > cell.planner.max_orientation_deviation) {
+    if (deviations[k].position > options.max_deviation || deviations[k].orientation > options.max_orientation_deviation) {
       out.push_back(static_cast<int>(k));
     }
   }

@@ -19,7 +19,8 @@ std::string percent_over(double ratio) {
 
 }  // namespace
 
-std::vector<std::string> delivery_violations(const Cell& cell, const Plan& plan) {
+std::vector<std::string> delivery_violations(const PlanningProblem& problem, const Plan& plan) {
+  const Cell& cell = problem.cell;
   std::vector<std::string> out;
   if (!plan.timing) return out;
   const TimingResult& tm = *plan.timing;
@@ -40,9 +41,9 @@ std::vector<std::string> delivery_violations(const Cell& cell, const Plan& plan)
     out.push_back("the timed motion holds numbers that are not finite (a limit or option makes the timing overflow)");
     return out;
   }
-  const char* why = tm.method == TimingMethod::kSotos && !cell.planner.timing.check_quintic
+  const char* why = tm.method == TimingMethod::kSotos && !problem.planner.timing.check_quintic
                         ? " (timing mode 'paper' checks only the cubic spline)"
-                    : tm.method == TimingMethod::kSotos && cell.planner.timing.check == TimingOptions::Check::kSampled
+                    : tm.method == TimingMethod::kSotos && problem.planner.timing.check == TimingOptions::Check::kSampled
                         ? " (timing check 'sampled' looks at Z points per interval only)"
                         : "";
   auto over = [&](const std::string& what, int a, double ratio) {
@@ -68,19 +69,19 @@ std::vector<std::string> delivery_violations(const Cell& cell, const Plan& plan)
   }
   const DerivativeMaxima m = derivative_maxima(tr);
   for (int a = 0; a < n; ++a) {
-    const double rv = m.velocity[a] / cell.planner.velocity_limits[a];
+    const double rv = m.velocity[a] / problem.planner.velocity_limits[a];
     if (rv > 1 + tol) over("velocity limit", a, rv);
-    if (cell.planner.timing.acceleration_limits) {
-      const double ra = m.acceleration[a] / (*cell.planner.timing.acceleration_limits)[a];
+    if (problem.planner.timing.acceleration_limits) {
+      const double ra = m.acceleration[a] / (*problem.planner.timing.acceleration_limits)[a];
       if (ra > 1 + tol) over("acceleration limit", a, ra);
     }
-    if (cell.planner.timing.jerk_limits) {
-      const double rj = m.jerk[a] / (*cell.planner.timing.jerk_limits)[a];
+    if (problem.planner.timing.jerk_limits) {
+      const double rj = m.jerk[a] / (*problem.planner.timing.jerk_limits)[a];
       if (rj > 1 + tol || !m.acceleration_continuous) over("jerk limit", a, std::max(rj, 1.0));
     }
   }
   // Drive moments the timing promised to respect, at the samples and the peak grid.
-  const DynamicsOptions& d = cell.planner.dynamics;
+  const DynamicsOptions& d = problem.planner.dynamics;
   if (tm.method == TimingMethod::kTopp && d.drive_moment_limits) {
     for (int a = 0; a < n; ++a) {
       const double limit = (*d.drive_moment_limits)[a];

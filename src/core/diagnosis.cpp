@@ -79,17 +79,18 @@ std::vector<std::string> no_sequence(const std::vector<SupportPointResult>& poin
   return out;
 }
 
-std::string deviation_budget_exhausted(const Plan& plan, int k, int max_insertions) {
+std::string deviation_budget_exhausted(const std::vector<SupportPointResult>& points, int insertions, int k,
+                                       int max_insertions) {
   std::ostringstream o;
-  o << "the motion still deviates from C by more than planner.max_deviation after " << plan.insertions
+  o << "the motion still deviates from C by more than planner.max_deviation after " << insertions
     << " inserted support points (planner.max_insertions = " << max_insertions << "), between "
-    << plan.points[static_cast<std::size_t>(k)].point.label << " and " << plan.points[static_cast<std::size_t>(k + 1)].point.label;
+    << points[static_cast<std::size_t>(k)].point.label << " and " << points[static_cast<std::size_t>(k + 1)].point.label;
   return o.str();
 }
 
-std::string motion_check_failed(const Plan& plan, int k, const std::string& why) {
-  return "the timed motion between " + plan.points[static_cast<std::size_t>(k)].point.label + " and " +
-         plan.points[static_cast<std::size_t>(k + 1)].point.label + " fails its check (" + why +
+std::string motion_check_failed(const std::vector<SupportPointResult>& points, int k, const std::string& why) {
+  return "the timed motion between " + points[static_cast<std::size_t>(k)].point.label + " and " +
+         points[static_cast<std::size_t>(k + 1)].point.label + " fails its check (" + why +
          ") and no more support points may be inserted";
 }
 

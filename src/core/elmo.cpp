@@ -13,9 +13,10 @@
 
 namespace cellplan {
 
-IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
+IkResult free_axis_ik(const Cell& cell, const IkOptions& ik, const PoseTarget& target,
+                      const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
   if (cell.free_axis_angles.empty() || !target.R_WT) {
-    return cell.ik_solver->solve(cell.robot, cell.group, target, cell.planner.ik, seeds, rng);
+    return cell.ik_solver->solve(cell.robot, cell.group, target, ik, seeds, rng);
   }
   // The configuration manifold along the free rotation about the tool's z axis, sampled.
   IkResult all;
@@ -23,7 +24,7 @@ IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vec
   for (double angle : cell.free_axis_angles) {
     PoseTarget t = target;
     t.R_WT = *target.R_WT * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    IkResult r = cell.ik_solver->solve(cell.robot, cell.group, t, cell.planner.ik, seeds, rng);
+    IkResult r = cell.ik_solver->solve(cell.robot, cell.group, t, ik, seeds, rng);
     all.local_searches += r.local_searches;
     all.iterations += r.iterations;
     if (r.best_residual < all.best_residual) {
@@ -32,15 +33,16 @@ IkResult free_axis_ik(const Cell& cell, const PoseTarget& target, const std::vec
     }
     for (Configuration& c : r.configurations) {
       bool dup = false;
-      for (const Configuration& d : all.configurations) dup |= (c.q - d.q).cwiseAbs().maxCoeff() < cell.planner.ik.duplicate_tolerance;
+      for (const Configuration& d : all.configurations) dup |= (c.q - d.q).cwiseAbs().maxCoeff() < ik.duplicate_tolerance;
       if (!dup) all.configurations.push_back(std::move(c));
     }
   }
   return all;
 }
 
-SupportPointResult solve_support_point(const Cell& cell, const SupportPoint& point,
+SupportPointResult solve_support_point(const PlanningProblem& problem, const SupportPoint& point,
                                        const std::vector<Eigen::VectorXd>& seeds, std::uint64_t stream) {
+  const Cell& cell = problem.cell;
   SupportPointResult r;
   r.point = point;
   if (point.pinned_q) {  // its pose is the configuration's own (FK of it)
@@ -50,10 +52,10 @@ SupportPointResult solve_support_point(const Cell& cell, const SupportPoint& poi
     r.ik.best_q = c.q;
     return r;
   }
-  Rng rng(derive_seed(cell.planner.seed, stream));
-  r.ik = free_axis_ik(cell, point.target, seeds, rng);
+  Rng rng(derive_seed(problem.planner.seed, stream));
+  r.ik = free_axis_ik(cell, problem.planner.ik, point.target, seeds, rng);
   if (r.ik.configurations.empty()) {
-    r.diagnosis = diagnose_unreachable(cell.robot, cell.group, point.target, cell.planner.ik, r.ik, rng);
+    r.diagnosis = diagnose_unreachable(cell.robot, cell.group, point.target, problem.planner.ik, r.ik, rng);
   }
   return r;
 }
@@ -62,24 +64,25 @@ namespace {
 
 /// Whether a point's solutions do not depend on the previous point's: without
 /// continuation, or when the analytic solver answers every point (it takes no seeds).
-bool points_independent(const Cell& cell) {
-  if (!cell.planner.continuation) return true;
-  return std::all_of(cell.support_points.begin(), cell.support_points.end(), [&](const SupportPoint& p) {
-    return cell.ik_solver->closed_form_for(p.target, cell.planner.ik);
+bool points_independent(const PlanningProblem& problem) {
+  if (!problem.planner.continuation) return true;
+  return std::all_of(problem.support_points.begin(), problem.support_points.end(), [&](const SupportPoint& p) {
+    return problem.cell.ik_solver->closed_form_for(p.target, problem.planner.ik);
   });
 }
 
 }  // namespace
 
-std::vector<SupportPointResult> elmo(const Cell& cell) {
-  const std::size_t m = cell.support_points.size();
-  if (points_independent(cell)) {
+std::vector<SupportPointResult> elmo(const PlanningProblem& problem) {
+  const std::vector<SupportPoint>& points = problem.support_points;
+  const std::size_t m = points.size();
+  if (points_independent(problem)) {
     // Each point from its own random stream: the same result on any number of threads.
     std::vector<SupportPointResult> out(m);
-    parallel_for(m, worker_threads(cell.planner.threads), [&](std::size_t begin, std::size_t end, int) {
+    parallel_for(m, worker_threads(problem.planner.threads), [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t k = begin; k < end; ++k) {
-        check_time_budget(cell.planner, "elmo");
-        out[k] = solve_support_point(cell, cell.support_points[k], {}, seed_stream::support_point(k));
+        check_time_budget(problem.planner, "elmo");
+        out[k] = solve_support_point(problem, points[k], {}, seed_stream::support_point(k));
       }
     });
     return out;
@@ -87,10 +90,10 @@ std::vector<SupportPointResult> elmo(const Cell& cell) {
   std::vector<SupportPointResult> out;
   out.reserve(m);
   std::vector<Eigen::VectorXd> seeds;
-  for (std::size_t k = 0; k < cell.support_points.size(); ++k) {
-    check_time_budget(cell.planner, "elmo");
-    out.push_back(solve_support_point(cell, cell.support_points[k], seeds, seed_stream::support_point(k)));
-    if (cell.planner.continuation) {
+  for (std::size_t k = 0; k < m; ++k) {
+    check_time_budget(problem.planner, "elmo");
+    out.push_back(solve_support_point(problem, points[k], seeds, seed_stream::support_point(k)));
+    if (problem.planner.continuation) {
       seeds.clear();
       for (const Configuration& c : out.back().ik.configurations) seeds.push_back(c.q);
     }
@@ -163,12 +166,13 @@ long long check_nodes(const Cell& cell, SupportPointResult& r, FeasibilityChecke
   return checks;
 }
 
-long long check_all_nodes(const Cell& cell, std::vector<SupportPointResult>& points, FeasibilityChecker* checker) {
+long long check_all_nodes(const PlanningProblem& problem, std::vector<SupportPointResult>& points,
+                          FeasibilityChecker* checker) {
   if (!checker) {
     for (SupportPointResult& p : points) p.contacts.clear();
     return 0;
   }
-  const int threads = std::min<int>(worker_threads(cell.planner.threads), static_cast<int>(points.size()));
+  const int threads = std::min<int>(worker_threads(problem.planner.threads), static_cast<int>(points.size()));
   std::vector<std::unique_ptr<FeasibilityChecker>> forks;
   for (int t = 1; t < threads; ++t) {
     forks.push_back(checker->fork());
@@ -181,8 +185,8 @@ long long check_all_nodes(const Cell& cell, std::vector<SupportPointResult>& poi
   parallel_for(points.size(), static_cast<int>(forks.size()) + 1, [&](std::size_t begin, std::size_t end, int worker) {
     FeasibilityChecker* mine = worker == 0 ? checker : forks[static_cast<std::size_t>(worker - 1)].get();
     for (std::size_t k = begin; k < end; ++k) {
-      check_time_budget(cell.planner, "node checks");
-      checks[static_cast<std::size_t>(worker)] += check_nodes(cell, points[k], mine);
+      check_time_budget(problem.planner, "node checks");
+      checks[static_cast<std::size_t>(worker)] += check_nodes(problem.cell, points[k], mine);
     }
   });
   for (const auto& f : forks) checker->absorb(*f);
@@ -191,12 +195,12 @@ long long check_all_nodes(const Cell& cell, std::vector<SupportPointResult>& poi
   return total;
 }
 
-std::optional<int> start_configuration(const Cell& cell, const SupportPointResult& first) {
-  if (!cell.start) return std::nullopt;
+std::optional<int> start_configuration(const std::optional<Eigen::VectorXd>& start, const SupportPointResult& first) {
+  if (!start) return std::nullopt;
   int best = -1;
   double best_d = HUGE_VAL;
   for (std::size_t j = 0; j < first.ik.configurations.size(); ++j) {
-    const double d = (first.ik.configurations[j].q - *cell.start).squaredNorm();
+    const double d = (first.ik.configurations[j].q - *start).squaredNorm();
     if (d < best_d) {
       best_d = d;
       best = static_cast<int>(j);

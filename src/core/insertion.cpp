@@ -8,12 +8,13 @@
 
 namespace cellplan {
 
-bool deviation_insertion_enabled(const Cell& cell) {
-  return std::isfinite(cell.planner.max_deviation) || std::isfinite(cell.planner.max_orientation_deviation);
+bool deviation_insertion_enabled(const PlannerOptions& options) {
+  return std::isfinite(options.max_deviation) || std::isfinite(options.max_orientation_deviation);
 }
 
-InsertedPoint inserted_point(const Cell& cell, const std::vector<SupportPointResult>& points, int k, int number,
-                             FeasibilityChecker* checker) {
+InsertedPoint inserted_point(const PlanningProblem& problem, const std::vector<SupportPointResult>& points, int k,
+                             int number, FeasibilityChecker* checker) {
+  const Cell& cell = problem.cell;
   const SupportPoint& a = points[static_cast<std::size_t>(k)].point;
   const SupportPoint& b = points[static_cast<std::size_t>(k + 1)].point;
   SupportPoint mid;
@@ -36,7 +37,7 @@ InsertedPoint inserted_point(const Cell& cell, const std::vector<SupportPointRes
   for (int n : {k, k + 1}) {
     for (const Configuration& c : points[static_cast<std::size_t>(n)].ik.configurations) seeds.push_back(c.q);
   }
-  InsertedPoint r{solve_support_point(cell, mid, seeds, seed_stream::inserted_point(number)), 0};
+  InsertedPoint r{solve_support_point(problem, mid, seeds, seed_stream::inserted_point(number)), 0};
   r.node_checks = check_nodes(cell, r.point, checker);
   return r;
 }

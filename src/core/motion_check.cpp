@@ -60,8 +60,10 @@ struct Stretch {
 
 }  // namespace
 
-MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<SupportPointResult>& points,
+MotionCheckResult check_delivered_motion(const PlanningProblem& problem, const std::vector<SupportPointResult>& points,
                                          const TimingResult& timing, FeasibilityChecker* checker, double approach_resolution) {
+  const Cell& cell = problem.cell;
+  const PlannerOptions& options = problem.planner;
   MotionCheckResult out;
   const int n = cell.group.dof();
   const std::size_t count = timing.knot_of_support_point.size();
@@ -108,7 +110,7 @@ MotionCheckResult check_delivered_motion(const Cell& cell, const std::vector<Sup
     const DeviationReport d = deviation_from_curve(cell, points[k].point, points[k + 1].point, st.q_of_s, 32);
     out.deviation.position = std::max(out.deviation.position, d.position);
     out.deviation.orientation = std::max(out.deviation.orientation, d.orientation);
-    if (d.position > cell.planner.max_deviation || d.orientation > cell.planner.max_orientation_deviation) {
+    if (d.position > options.max_deviation || d.orientation > options.max_orientation_deviation) {
       out.failed_stretch = static_cast<int>(k);
       out.failure = MotionFailure::kDeviation;
       return out;

@@ -9,16 +9,17 @@
 
 namespace cellplan {
 
-void trajectory_dynamics(const Cell& cell, const TimingResult& timing, TrajectorySamples& samples,
+void trajectory_dynamics(const PlanningProblem& problem, const TimingResult& timing, TrajectorySamples& samples,
                          DynamicsSummary& summary) {
+  const Cell& cell = problem.cell;
   const RobotModel& model = cell.robot;
   const PlanningGroup& group = cell.group;
   const int n = group.dof();
-  const DynamicsOptions& opt = cell.planner.dynamics;
+  const DynamicsOptions& opt = problem.planner.dynamics;
   const Eigen::VectorXd ratios = opt.gear_ratios.size() == n ? opt.gear_ratios : Eigen::VectorXd::Ones(n);
   RneaData data(model);
   // While the part is carried, the TCP link carries its mass too.
-  const RobotModel loaded = cell.part ? with_payload(model, group.tool_link, *cell.part) : model;
+  const RobotModel loaded = robot_with_part(cell);
   RneaData loaded_data(loaded);
   auto carried_at = [&](double t) {
     for (const auto& [t0, t1] : timing.carrying) {
@@ -45,7 +46,7 @@ void trajectory_dynamics(const Cell& cell, const TimingResult& timing, Trajector
   };
 
   samples = TrajectorySamples{};
-  for (double t : output_sample_times(cell, timing)) {
+  for (double t : output_sample_times(problem, timing)) {
     const Eigen::VectorXd tau = joint_torque(t);
     samples.t.push_back(t);
     samples.q.push_back(q);
@@ -112,19 +113,20 @@ void minimum_clearance(const Plan& plan, const MotionCheckResult& check, Feasibi
   collision.closest_approaches = std::move(approaches);
 }
 
-std::vector<std::string> plan_warnings(const Cell& cell, const Plan& plan) {
+std::vector<std::string> plan_warnings(const PlanningProblem& problem, const Plan& plan) {
+  const Cell& cell = problem.cell;
   std::vector<std::string> out = cell.robot.warnings;  // an unknown effort, missing inertials
   const TimingResult& timing = *plan.timing;
   for (const std::string& note : timing.notes) out.push_back(note);
   if (timing.sotos.rescaled) out.push_back("SOTOS reached its iteration cap; a uniform rescale met the limits");
   if (timing.method == TimingMethod::kTopp) {
-    const bool acceleration = cell.planner.timing.acceleration_limits.has_value();
-    const bool torque = cell.planner.dynamics.drive_moment_limits.has_value();
+    const bool acceleration = problem.planner.timing.acceleration_limits.has_value();
+    const bool torque = problem.planner.dynamics.drive_moment_limits.has_value();
     if (!acceleration && !torque) {
       out.push_back("no acceleration or torque limits: the cycle time is kinematic only (velocity limits), and the "
                     "motion starts and stops with a jump in joint velocity");
     }
-    if (timing.topp.slowdown > 1 + 1e-12 && cell.planner.timing.output_period <= 0) {
+    if (timing.topp.slowdown > 1 + 1e-12 && problem.planner.timing.output_period <= 0) {
       std::ostringstream msg;
       msg << "the time-optimal timing needed a uniform slow-down by " << timing.topp.slowdown << " to meet every limit exactly";
       out.push_back(msg.str());

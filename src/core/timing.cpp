@@ -13,17 +13,17 @@ namespace cellplan {
 
 const char* to_string(TimingMethod method) { return method == TimingMethod::kTopp ? "topp" : "sotos"; }
 
-PathLimits path_limits(const Cell& cell) {
+PathLimits path_limits(const PlanningProblem& problem, const RobotModel& robot) {
   PathLimits lim;
-  lim.velocity = cell.planner.velocity_limits;
-  lim.acceleration = cell.planner.timing.acceleration_limits;
-  lim.jerk = cell.planner.timing.jerk_limits;
-  const DynamicsOptions& d = cell.planner.dynamics;
+  lim.velocity = problem.planner.velocity_limits;
+  lim.acceleration = problem.planner.timing.acceleration_limits;
+  lim.jerk = problem.planner.timing.jerk_limits;
+  const DynamicsOptions& d = problem.planner.dynamics;
   if (d.drive_moment_limits) {
     lim.drive_moment = d.drive_moment_limits;
     lim.gear_ratios = d.gear_ratios;
-    lim.model = &cell.robot;
-    lim.group = &cell.group;
+    lim.model = &robot;
+    lim.group = &problem.cell.group;
     lim.gravity = d.gravity;
   }
   return lim;
@@ -31,8 +31,8 @@ PathLimits path_limits(const Cell& cell) {
 
 namespace {
 
-TimingResult sotos(const Cell& cell, const std::vector<Eigen::VectorXd>& q) {
-  TimeScalingResult s = time_scale(q, cell.planner.velocity_limits, cell.planner.timing);
+TimingResult sotos(const PlannerOptions& options, const std::vector<Eigen::VectorXd>& q) {
+  TimeScalingResult s = time_scale(q, options.velocity_limits, options.timing);
   TimingResult r;
   r.method = TimingMethod::kSotos;
   r.duration = s.trajectory.duration();
@@ -55,12 +55,16 @@ TimingResult sotos(const Cell& cell, const std::vector<Eigen::VectorXd>& q) {
 
 namespace {
 
-TimingResult time_segment(const Cell& cell, const std::vector<Eigen::VectorXd>& q, TimingDetail detail) {
-  if (cell.planner.timing.method == TimingMethod::kSotos) return sotos(cell, q);
+/// One segment timed on `robot` (the cell's, or the one carrying the part).
+TimingResult time_segment(const PlanningProblem& problem, const RobotModel& robot, const std::vector<Eigen::VectorXd>& q,
+                          TimingDetail detail) {
+  const PlannerOptions& options = problem.planner;
+  const PlanningGroup& group = problem.cell.group;
+  if (options.timing.method == TimingMethod::kSotos) return sotos(options, q);
   TimingResult r;
   r.method = TimingMethod::kTopp;
-  r.initial_time_scale = initial_time_scale(q, cell.planner.velocity_limits);
-  JointPathResult jp = make_joint_path(q, cell.planner.velocity_limits, cell.group.limits.lower(), cell.group.limits.upper());
+  r.initial_time_scale = initial_time_scale(q, options.velocity_limits);
+  JointPathResult jp = make_joint_path(q, options.velocity_limits, group.limits.lower(), group.limits.upper());
   r.notes = jp.notes;
   r.path_knot_of_support_point = jp.path.knot_of_point;
   if (!jp.ok) {
@@ -69,11 +73,11 @@ TimingResult time_segment(const Cell& cell, const std::vector<Eigen::VectorXd>& 
     return r;
   }
   ToppOptions opt;
-  opt.grid_intervals = cell.planner.timing.grid_intervals;
-  opt.period = cell.planner.timing.output_period;
+  opt.grid_intervals = options.timing.grid_intervals;
+  opt.period = options.timing.output_period;
   opt.trajectory = detail == TimingDetail::kFull;
   opt.phase_plane = detail == TimingDetail::kFull;
-  PathLimits limits = path_limits(cell);
+  PathLimits limits = path_limits(problem, robot);
   if (detail == TimingDetail::kRanking) limits.jerk.reset();
   ToppResult t = time_optimal_parameterization(jp.path, limits, opt);
   if (q.size() == 1) r.notes.push_back("a single support point: nothing to traverse, duration 0");
@@ -88,7 +92,7 @@ TimingResult time_segment(const Cell& cell, const std::vector<Eigen::VectorXd>& 
   r.max_velocity = t.max_velocity;
   r.max_acceleration = t.max_acceleration;
   r.max_jerk = t.max_jerk;
-  if (cell.planner.dynamics.drive_moment_limits) r.max_drive_moment = t.max_drive_moment;
+  if (options.dynamics.drive_moment_limits) r.max_drive_moment = t.max_drive_moment;
   r.acceleration_continuous = t.acceleration_continuous;
   r.topp = std::move(t.details);
   r.path = std::move(jp.path);
@@ -98,10 +102,8 @@ TimingResult time_segment(const Cell& cell, const std::vector<Eigen::VectorXd>& 
 
 }  // namespace
 
-Cell cell_with_part(const Cell& cell) {
-  Cell c = cell;
-  if (cell.part) c.robot = with_payload(cell.robot, cell.group.tool_link, *cell.part);
-  return c;
+RobotModel robot_with_part(const Cell& cell) {
+  return cell.part ? with_payload(cell.robot, cell.group.tool_link, *cell.part) : cell.robot;
 }
 
 namespace {
@@ -166,9 +168,11 @@ Eigen::VectorXd max_of(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::VectorXd>& q, TimingDetail detail,
-                                 const MotionStops* stops) {
-  if (!stops || stops->empty() || q.size() < 2) return time_segment(cell, q, detail);
+TimingResult time_configurations(const PlanningProblem& problem, const std::vector<Eigen::VectorXd>& q,
+                                 TimingDetail detail, const MotionStops* stops) {
+  const Cell& cell = problem.cell;
+  const PlannerOptions& options = problem.planner;
+  if (!stops || stops->empty() || q.size() < 2) return time_segment(problem, cell.robot, q, detail);
   // Segments between the stops (and the ends), each timed at rest at both ends; one
   // after a grasp and before the release on the cell with the part.
   std::vector<std::size_t> bounds{0};
@@ -183,7 +187,7 @@ TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::Vect
     return -1;
   };
   TimingResult r;
-  r.method = cell.planner.timing.method;
+  r.method = options.timing.method;
   r.segments = static_cast<int>(bounds.size()) - 1;
   // Time the segments (the part is carried after a grasp, until a release).
   std::vector<TimingResult> seg;
@@ -199,9 +203,9 @@ TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::Vect
   for (std::size_t b = 0; b + 1 < bounds.size(); ++b) {
     const std::size_t k0 = bounds[b], k1 = bounds[b + 1];
     const std::vector<Eigen::VectorXd> part(q.begin() + static_cast<std::ptrdiff_t>(k0), q.begin() + static_cast<std::ptrdiff_t>(k1) + 1);
-    const Cell& on = carrying && stops->carrying ? *stops->carrying : cell;
+    const RobotModel& on = carrying && stops->carrying ? *stops->carrying : cell.robot;
     carried.push_back(carrying);
-    seg.push_back(time_segment(on, part, detail));
+    seg.push_back(time_segment(problem, on, part, detail));
     TimingResult& sr = seg.back();
     for (const std::string& note : sr.notes) {
       if (std::find(r.notes.begin(), r.notes.end(), note) == r.notes.end()) r.notes.push_back(note);
@@ -215,24 +219,25 @@ TimingResult time_configurations(const Cell& cell, const std::vector<Eigen::Vect
   }
   // At every stop the drives hold the arm (with the part while it is held) at rest for
   // the dwell: a drive too weak for that is a diagnosis, not a slower motion.
-  if (cell.planner.dynamics.drive_moment_limits) {
-    const Eigen::VectorXd& limit = *cell.planner.dynamics.drive_moment_limits;
-    const DynamicsOptions& d = cell.planner.dynamics;
+  if (options.dynamics.drive_moment_limits) {
+    const Eigen::VectorXd& limit = *options.dynamics.drive_moment_limits;
+    const DynamicsOptions& d = options.dynamics;
+    const PlanningGroup& group = cell.group;
     for (std::size_t i = 0; i < stops->index.size(); ++i) {
       const std::size_t k = static_cast<std::size_t>(stops->index[i]);
       if (k >= q.size()) continue;
       const bool holding = stops->carrying && stops->action[i] == GripperAction::kRelease;
-      const Cell& on = holding ? *stops->carrying : cell;
-      RneaData data(on.robot);
-      Eigen::VectorXd Q = on.group.to_full(q[k]);
+      const RobotModel& on = holding ? *stops->carrying : cell.robot;
+      RneaData data(on);
+      Eigen::VectorXd Q = group.to_full(q[k]);
       const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Q.size());
-      const Eigen::VectorXd g = inverse_dynamics_rnea(on.robot, Q, zero, zero, d.gravity, data);
-      for (int a = 0; a < on.group.dof(); ++a) {
-        const double ratio = d.gear_ratios.size() == on.group.dof() ? d.gear_ratios[a] : 1.0;
-        const double m = std::abs(g[on.group.q_indices[static_cast<std::size_t>(a)]]) / ratio;
+      const Eigen::VectorXd g = inverse_dynamics_rnea(on, Q, zero, zero, d.gravity, data);
+      for (int a = 0; a < group.dof(); ++a) {
+        const double ratio = d.gear_ratios.size() == group.dof() ? d.gear_ratios[a] : 1.0;
+        const double m = std::abs(g[group.q_indices[static_cast<std::size_t>(a)]]) / ratio;
         if (m > limit[a] * (1 + 1e-9)) {
           std::ostringstream msg;
-          msg << "at " << stops->label[i] << " the drive of " << on.group.joint_names[static_cast<std::size_t>(a)]
+          msg << "at " << stops->label[i] << " the drive of " << group.joint_names[static_cast<std::size_t>(a)]
               << " cannot hold the arm" << (holding ? " with the part" : "") << " at rest: it needs " << m
               << " N·m, its limit is " << limit[a] << " N·m";
           r.ok = false;
@@ -303,15 +308,16 @@ double time_at_path_parameter(const TimingResult& timing, double s) {
   return ds > 0 ? T[i] + (T[i + 1] - T[i]) * (s - S[i]) / ds : T[i];
 }
 
-std::vector<double> output_sample_times(const Cell& cell, const TimingResult& timing) {
-  const double period = cell.planner.timing.output_period;
+std::vector<double> output_sample_times(const PlanningProblem& problem, const TimingResult& timing) {
+  const TimingOptions& options = problem.planner.timing;
+  const double period = options.output_period;
   // The resource policy: trajectory.csv has at most kMaxOutputSamples rows.
   const double rows = period > 0 ? std::ceil(timing.duration / period - 1e-9) + 1
-                                 : static_cast<double>(cell.planner.timing.output_samples) *
+                                 : static_cast<double>(options.output_samples) *
                                            static_cast<double>(std::max<std::size_t>(1, timing.knot_of_support_point.size()) - 1) +
                                        1;
   if (rows > static_cast<double>(kMaxOutputSamples)) {
-    throw InputError(cell.file, 0, period > 0 ? "planner.timing.output_period" : "planner.timing.output_samples",
+    throw InputError(problem.cell.file, 0, period > 0 ? "planner.timing.output_period" : "planner.timing.output_samples",
                      "the plan would write " + std::to_string(static_cast<long long>(rows)) +
                          " samples to trajectory.csv, more than the cap of " + std::to_string(kMaxOutputSamples));
   }
@@ -323,11 +329,11 @@ std::vector<double> output_sample_times(const Cell& cell, const TimingResult& ti
     out.push_back(T);
     return out;
   }
-  std::vector<double> out = sample_times_between(timing.knot_of_support_point, cell.planner.timing.output_samples);
+  std::vector<double> out = sample_times_between(timing.knot_of_support_point, options.output_samples);
   // A cycle that ends in a gripper dwell ends at T, the robot at rest through it: the
   // dwell sampled as an interval of its own.
   if (!out.empty() && timing.duration > out.back()) {
-    const std::vector<double> dwell = sample_times_between({out.back(), timing.duration}, cell.planner.timing.output_samples);
+    const std::vector<double> dwell = sample_times_between({out.back(), timing.duration}, options.output_samples);
     out.insert(out.end(), dwell.begin() + 1, dwell.end());
   }
   return out;

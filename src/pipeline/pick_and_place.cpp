@@ -32,6 +32,7 @@ constexpr double kRelaxMargin = 0.01;
 /// The chain of stretches between consecutive given points: where it has reached, and the
 /// curve assembled so far.
 struct StretchChain {
+  const PlanningProblem& problem;  // the task's run: its options, points and start
   const Cell& cell;
   FeasibilityChecker* checker;
   const std::vector<SupportPoint>& given;
@@ -46,14 +47,13 @@ struct StretchChain {
   std::optional<Eigen::VectorXd> previous_q;
   std::optional<SupportPoint> previous_point;
 
-  StretchChain(const Cell& c, FeasibilityChecker* ch)
-      : cell(c), checker(ch), given(c.support_points), assembled{c.support_points.front()}, current(c.start) {}
+  StretchChain(const PlanningProblem& p, FeasibilityChecker* ch)
+      : problem(p), cell(p.cell), checker(ch), given(p.support_points), assembled{p.support_points.front()}, current(p.start) {}
 
   /// The stretch from given[k] along its own (straight) curve.
   Plan plan_direct(std::size_t k) const {
-    Cell sub = cell;
-    sub.support_points = {given[k], given[k + 1]};
-    sub.start = current;
+    PlanningProblem sub(cell, {given[k], given[k + 1]}, current);
+    sub.planner = problem.planner;
     sub.planner.selection = Selection::kProxy;  // only feasibility matters here: time one sequence
     sub.planner.report_approaches = false;
     // A straight curve that needs many inserted points to get past an obstacle is not
@@ -161,12 +161,12 @@ class StretchProposals {
  public:
   StretchProposals(StretchChain& chain, std::size_t k, std::vector<Eigen::VectorXd> starts,
                    std::vector<Eigen::VectorXd> goals, const Holding& holding)
-      : chain_(chain), cell_(chain.cell), given_(chain.given), k_(k), starts_(std::move(starts)),
+      : chain_(chain), cell_(chain.cell), options_(chain.problem.planner), given_(chain.given), k_(k), starts_(std::move(starts)),
         goals_(std::move(goals)), holding_(holding) {
-    ompl_count_ = cell_.planner.proposal.count;
-    roadmap_ = ompl_count_ > 1 && cell_.planner.proposal.roadmap_points > 0;
-    ro_.points = cell_.planner.proposal.roadmap_points;
-    ro_.alternatives = cell_.planner.proposal.roadmap_alternatives;
+    ompl_count_ = options_.proposal.count;
+    roadmap_ = ompl_count_ > 1 && options_.proposal.roadmap_points > 0;
+    ro_.points = options_.proposal.roadmap_points;
+    ro_.alternatives = options_.proposal.roadmap_alternatives;
     count_ = ompl_count_ + (roadmap_ ? ro_.alternatives : 0);
     candidates_.resize(static_cast<std::size_t>(count_));
     candidate_pts_.resize(static_cast<std::size_t>(count_));
@@ -177,13 +177,13 @@ class StretchProposals {
     report.proposals = ompl_count_;
     report.roadmap = roadmap_;
     report.proposed = true;
-    report.planner = cell_.planner.proposal.planner;
+    report.planner = options_.proposal.planner;
     for (int i = 0; i < ompl_count_; ++i) {
-      const std::uint64_t seed = i == 0 ? cell_.planner.seed : derive_seed(cell_.planner.seed, seed_stream::proposal(k_, i));
-      check_time_budget(cell_.planner, "proposals");
+      const std::uint64_t seed = i == 0 ? options_.seed : derive_seed(options_.seed, seed_stream::proposal(k_, i));
+      check_time_budget(options_, "proposals");
       JointPathProposal& c = candidates_[static_cast<std::size_t>(i)];
       const double cpu_before = detail::process_cpu_ms();  // OMPL runs alone here: the process's CPU is its
-      c = propose_joint_path(cell_, *chain_.checker, starts_, goals_, cell_.planner.proposal, seed, holding_);
+      c = propose_joint_path(cell_, *chain_.checker, starts_, goals_, options_.proposal, seed, holding_);
       chain_.proposal_cpu_ms += detail::process_cpu_ms() - cpu_before;
       chain_.proposal_ms += c.planning_ms;
       report.planning_ms += c.planning_ms;
@@ -207,7 +207,7 @@ class StretchProposals {
   bool choose(StretchReport& report, JointPathProposal& proposal, std::vector<SupportPoint>& pts) {
     report.proposal_durations.assign(static_cast<std::size_t>(count_), std::numeric_limits<double>::quiet_NaN());
     FeasibilityChecker* checker = chain_.checker;
-    const int threads = std::min(worker_threads(cell_.planner.threads), count_);
+    const int threads = std::min(worker_threads(options_.threads), count_);
     for (int w = 1; w < threads; ++w) {
       forks_.push_back(checker->fork());
       if (!forks_.back()) {
@@ -243,7 +243,7 @@ class StretchProposals {
   /// Proposal i pulled like a string, then taut for τ (relax_joint_path), and its
   /// support points.
   void to_support_points(std::size_t i, FeasibilityChecker& mine) {
-    const ProposalOptions& po = cell_.planner.proposal;
+    const ProposalOptions& po = options_.proposal;
     JointPathProposal& c = candidates_[i];
     if (!c.solved) return;
     c.waypoints = relax_joint_path(mine, pull_joint_path(mine, c.waypoints, holding_), inv_v(), po.relax_piece,
@@ -255,7 +255,7 @@ class StretchProposals {
     for (SupportPoint& p : candidate_pts_[i]) p.carrying = given_[k_].carrying;
   }
 
-  Eigen::VectorXd inv_v() const { return cell_.planner.velocity_limits.cwiseInverse(); }
+  Eigen::VectorXd inv_v() const { return options_.velocity_limits.cwiseInverse(); }
 
   /// Proposal i timed with its neighbours: the given point before (where the stretch to
   /// given[k] followed C) and the next given point. The motion does not stop at given[k]
@@ -264,8 +264,8 @@ class StretchProposals {
   /// plannable.
   double timed_duration(std::size_t i, FeasibilityChecker& mine, bool with_neighbours) const {
     const bool before = has_before(), after = k_ + 2 < given_.size();
-    Cell stretch = cell_;
-    stretch.support_points.clear();
+    PlanningProblem stretch(cell_, {}, std::nullopt);
+    stretch.planner = options_;
     if (with_neighbours && before) stretch.support_points.push_back(*chain_.previous_point);
     stretch.support_points.push_back(given_[k_]);
     stretch.support_points.back().trace_q = candidates_[i].waypoints.front();
@@ -324,6 +324,7 @@ class StretchProposals {
 
   StretchChain& chain_;
   const Cell& cell_;
+  const PlannerOptions& options_;  // the task's run's
   const std::vector<SupportPoint>& given_;
   const std::size_t k_;
   const std::vector<Eigen::VectorXd> starts_, goals_;
@@ -340,17 +341,17 @@ class StretchProposals {
 /// Each stretch between consecutive given points planned along its own curve; where that
 /// is blocked, OMPL proposes one (K proposals, the fastest kept); then the assembled
 /// curve is planned.
-Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
+Plan plan_by_stretches(const PlanningProblem& problem, FeasibilityChecker* checker) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const double cpu0 = detail::process_cpu_ms();
-  StretchChain chain(cell, checker);
-  const std::vector<SupportPoint>& given = cell.support_points;
+  StretchChain chain(problem, checker);
+  const std::vector<SupportPoint>& given = problem.support_points;
   for (std::size_t k = 0; k + 1 < given.size(); ++k) {
     StretchReport report;
     report.from = given[k].label;
     report.to = given[k + 1].label;
-    check_time_budget(cell.planner, "stretches");
+    check_time_budget(problem.planner, "stretches");
     const Plan direct = chain.plan_direct(k);
     if (direct.status == PlanStatus::kUnreachable) return direct;
     if (direct.status == PlanStatus::kSuccess) {
@@ -368,11 +369,11 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
     if (!proposals.choose(report, proposal, pts)) return chain.blocked(direct, report, proposals.message());
     chain.take_proposal(k, proposal, pts, report);
   }
-  Cell final_cell = cell;
-  final_cell.support_points = chain.assembled;
+  PlanningProblem assembled(problem.cell, chain.assembled, problem.start);
+  assembled.planner = problem.planner;
   const double before_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const double before_cpu_ms = detail::process_cpu_ms() - cpu0;
-  Plan plan = plan_cell(final_cell, checker);
+  Plan plan = plan_cell(assembled, checker);
   plan.stretches = chain.stretches;
   plan.timings.insert(plan.timings.begin(), {"proposal", chain.proposal_ms, chain.proposal_cpu_ms});
   plan.timings.insert(plan.timings.begin() + 1, {"stretch_checks", before_ms - chain.proposal_ms, before_cpu_ms - chain.proposal_cpu_ms});
@@ -383,15 +384,17 @@ Plan plan_by_stretches(const Cell& cell, FeasibilityChecker* checker) {
 
 }  // namespace
 
-Plan plan_task(const Cell& cell, FeasibilityChecker* checker) {
-  if (!checker || cell.support_points.size() < 2) return plan_cell(cell, checker);
-  if (cell.pick_and_place) return plan_by_stretches(cell, checker);
+Plan plan_task(const Cell& cell, FeasibilityChecker* checker) { return plan_task(PlanningProblem(cell), checker); }
+
+Plan plan_task(const PlanningProblem& problem, FeasibilityChecker* checker) {
+  if (!checker || problem.support_points.size() < 2) return plan_cell(problem, checker);
+  if (problem.cell.pick_and_place) return plan_by_stretches(problem, checker);
   // A point curve is planned as given; only when no collision-free sequence follows it
   // (an obstacle across a stretch, which inserted points cannot pass) are its blocked
   // stretches handed to the proposals, between the given points, which are kept.
-  Plan whole = plan_cell(cell, checker);
+  Plan whole = plan_cell(problem, checker);
   if (whole.status != PlanStatus::kNoSequence) return whole;
-  Plan detour = plan_by_stretches(cell, checker);
+  Plan detour = plan_by_stretches(problem, checker);
   if (detour.status == PlanStatus::kSuccess) {
     std::string blocked;
     for (const StretchReport& r : detour.stretches) {

@@ -23,18 +23,18 @@ void apply_overrides(Cell& cell, const PlanOverrides& overrides) {
 
 Plan plan_with_checks(const Cell& cell) {
   const auto start = std::chrono::steady_clock::now();
-  // planner.time_budget from here on: every stage and every copy of the cell sees it.
-  Cell budgeted = cell;
-  budgeted.planner.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                          std::chrono::duration<double>(cell.planner.time_budget));
+  // planner.time_budget from here on: every stage of this run sees the deadline.
+  PlanningProblem problem(cell);
+  problem.planner.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                         std::chrono::duration<double>(cell.planner.time_budget));
   try {
     std::optional<CollisionScene> scene;
     std::optional<CollisionChecker> checker;
-    if (budgeted.planner.collision_checking && has_collision_geometry(budgeted)) {
-      scene.emplace(budgeted);
+    if (cell.planner.collision_checking && has_collision_geometry(cell)) {
+      scene.emplace(cell);
       checker.emplace(*scene);
     }
-    Plan plan = plan_task(budgeted, checker ? &*checker : nullptr);
+    Plan plan = plan_task(problem, checker ? &*checker : nullptr);
     if (checker) plan.collision.distance_queries = checker->distance_queries();
     return plan;
   } catch (const TimeBudgetExceeded& e) {
