@@ -85,6 +85,24 @@ TEST(Report, AFailedPlanStillShowsWhatBlocked) {
   testing::run_command(testing::chromium(dir + "/out", "--dump-dom 'file://" + dir + "/out/report.html'") + " 2>/dev/null", &dom);
   EXPECT_NE(dom.find("support point P6"), std::string::npos);
   EXPECT_NE(dom.find("outside the workspace"), std::string::npos);
+  // One support-point record (support_point_summary) in check.json and the report, the
+  // reachable and the unreachable alike; plan.json's record agrees on what both hold.
+  const Json check = testing::read_json(dir + "/out/check.json"), data = testing::read_json(dir + "/out/report_data.js");
+  const Json plan = testing::read_json(dir + "/out/plan.json");
+  ASSERT_EQ(check.at("support_points").size(), data.at("support_points").size());
+  bool unreachable_seen = false;
+  for (std::size_t k = 0; k < check.at("support_points").size(); ++k) {
+    Json c = check["support_points"][k], d = data["support_points"][k];
+    EXPECT_EQ(c.at("inserted"), c.at("kind") == "inserted");
+    c.erase("inserted");
+    d.erase("feasible");
+    EXPECT_EQ(c, d) << k;
+    const Json& p = plan["support_points"][k];
+    for (const char* key : {"label", "lambda", "kind", "position"}) EXPECT_EQ(c.at(key), p.at(key)) << k << " " << key;
+    EXPECT_EQ(c.at("unreachable"), p.contains("unreachable") ? p.at("unreachable") : Json()) << k;
+    unreachable_seen |= !c.at("reachable").get<bool>();
+  }
+  EXPECT_TRUE(unreachable_seen);
   fs::remove_all(dir);
 }
 

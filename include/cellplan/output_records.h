@@ -6,6 +6,7 @@
 #include "cellplan/feasibility.h"
 #include "cellplan/ik_all_solutions.h"
 #include "cellplan/json.h"
+#include "cellplan/plan.h"
 #include "cellplan/timing.h"
 
 namespace cellplan {
@@ -24,6 +25,13 @@ void to_json(Json& j, const ReachabilityDiagnosis& diagnosis);
 /// check --json, the report): "given" (the cell's), "inserted" (where the motion left C
 /// or collided) or "proposed" (on a curve OMPL proposed around an obstacle).
 const char* support_point_kind(const SupportPoint& point);
+
+/// A support point as check --json and the report list it: {label, lambda, kind,
+/// position [x, y, z] (m, in W), reachable, unreachable (the diagnosis record, or null),
+/// configurations (how many), collision_free (how many; null when nothing was checked)}.
+/// plan.json's record (to_json of SupportPointResult, plan_output.h) holds these and the
+/// configurations themselves.
+Json support_point_summary(const SupportPointResult& point, bool collision_checked);
 
 /// The closest approach along the planned motion: the contact record and the time (s)
 /// where it is met; null when nothing was measured.

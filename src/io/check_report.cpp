@@ -341,16 +341,8 @@ Json check_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdi
   j["given_poses"] = given;
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
-    Json o = Json::object();
-    o["label"] = p.point.label;
-    o["lambda"] = p.point.lambda;
-    o["kind"] = support_point_kind(p.point);
-    o["inserted"] = p.point.inserted;
-    o["reachable"] = !p.diagnosis.has_value();
-    if (p.diagnosis) o["unreachable"] = *p.diagnosis;
-    o["configurations"] = static_cast<int>(p.ik.configurations.size());
-    const int free = collision_free_count(p);
-    o["collision_free"] = plan.collision.checked ? Json(free) : Json();
+    Json o = support_point_summary(p, plan.collision.checked);
+    o["inserted"] = p.point.inserted;  // kind == "inserted", as a flag (as before kind)
     pts.push_back(o);
   }
   j["support_points"] = pts;

@@ -32,6 +32,19 @@ const char* support_point_kind(const SupportPoint& point) {
   return point.inserted ? "inserted" : point.curve == CurveKind::kTraced ? "proposed" : "given";
 }
 
+Json support_point_summary(const SupportPointResult& p, bool collision_checked) {
+  Json o = Json::object();
+  o["label"] = p.point.label;
+  o["lambda"] = p.point.lambda;
+  o["kind"] = support_point_kind(p.point);
+  o["position"] = Json(Eigen::VectorXd(p.point.target.p_WT));
+  o["reachable"] = !p.diagnosis.has_value();
+  o["unreachable"] = p.diagnosis ? Json(*p.diagnosis) : Json();
+  o["configurations"] = static_cast<int>(p.ik.configurations.size());
+  o["collision_free"] = collision_checked ? Json(collision_free_count(p)) : Json();
+  return o;
+}
+
 Json closest_approach_to_json(const ContactReport& contact, double time) {
   if (!std::isfinite(contact.distance)) return Json();
   Json j = contact;

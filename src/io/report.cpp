@@ -123,14 +123,7 @@ std::vector<std::size_t> report_samples(const TrajectorySamples& s) {
 Json report_points(const Plan& plan) {
   Json pts = Json::array();
   for (const SupportPointResult& p : plan.points) {
-    Json o = Json::object();
-    o["label"] = p.point.label;
-    o["lambda"] = p.point.lambda;
-    o["kind"] = support_point_kind(p.point);
-    o["position"] = Json(Eigen::VectorXd(p.point.target.p_WT));
-    o["reachable"] = !p.diagnosis.has_value();
-    o["unreachable"] = p.diagnosis ? Json(*p.diagnosis) : Json();
-    o["configurations"] = static_cast<int>(p.ik.configurations.size());
+    Json o = support_point_summary(p, plan.collision.checked);
     Json feasible = Json::array();
     for (std::size_t k = 0; k < p.ik.configurations.size(); ++k) feasible.push_back(collision_free(p, k));
     o["feasible"] = feasible;
