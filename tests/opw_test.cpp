@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -182,6 +183,50 @@ TEST(Opw, WrongParametersForAUrdfAreRejected) {
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("do not match the URDF"), std::string::npos) << e.what();
+  }
+}
+
+// The makers print π rounded (Motoman's GP7: `rpy="3.1415926 -1.570796 0"`): no
+// parameters reproduce such a URDF exactly. The KR 6 with its flange's π/2 printed as
+// 1.570796 (off by 3.3e-7, as the GP7's): the data-sheet parameters and the derived ones
+// are accepted with a warning saying how close, every solution is exact on the URDF's own
+// kinematics, and a wrong parameter is still refused.
+TEST(Opw, AUrdfWithRoundedPiIsSolvedExactlyOnItsOwnKinematics) {
+  std::string urdf = testing::read_file(testing::source_path("cells/robots/kuka_kr6_r700_sixx.urdf"));
+  const std::string exact = "rpy=\"0 1.5707963267948966 0\"";
+  ASSERT_NE(urdf.find(exact), std::string::npos);
+  urdf.replace(urdf.find(exact), exact.size(), "rpy=\"0 1.570796 0\"");
+  for (std::size_t at; (at = urdf.find("../../meshes/")) != std::string::npos;) urdf.replace(at, 13, "");
+  const std::string dir = testing::make_temp_dir();
+  std::filesystem::copy(testing::source_path("meshes/kuka_kr6_r700_sixx"), dir + "/kuka_kr6_r700_sixx");
+  std::ofstream(dir + "/rounded.urdf") << urdf;
+  std::string wrong = kKukaOpw;
+  wrong.replace(wrong.find("c2: 0.315"), 9, "c2: 0.314");
+  EXPECT_THROW((void)load_text("rounded_wrong.yaml", robot_cell_at(dir + "/rounded.urdf", wrong)), InputError);
+  for (const char* ik : {kKukaOpw, "{solver: opw}"}) {
+    const Cell cell = load_text("rounded.yaml", robot_cell_at(dir + "/rounded.urdf", ik));
+    ASSERT_EQ(cell.ik_solver->name(), "opw") << ik;
+    bool warned = false;
+    for (const std::string& w : cell.robot.warnings) warned |= w.find("not exactly (the URDF's numbers are rounded)") != std::string::npos;
+    EXPECT_TRUE(warned) << ik;
+    Rng rng(17), unused(1);
+    int solved = 0;
+    for (int t = 0; t < 200; ++t) {
+      const Eigen::VectorXd q = random_q(cell, rng);
+      const Pose X = tool_pose(cell.robot, cell.group, q);
+      PoseTarget target;
+      target.p_WT = X.translation();
+      target.R_WT = X.linear();
+      const IkResult r = cell.ik_solver->solve(cell.robot, cell.group, target, cell.planner.ik, {}, unused);
+      bool found_q = false;
+      for (const Configuration& c : r.configurations) {
+        EXPECT_LT((tool_pose(cell.robot, cell.group, c.q).matrix() - X.matrix()).cwiseAbs().maxCoeff(), 1e-9) << ik;
+        found_q |= (c.q - q).cwiseAbs().maxCoeff() < 1e-6;
+      }
+      EXPECT_TRUE(found_q) << ik << ": the sampled configuration is among the solutions, " << t;
+      solved += found_q;
+    }
+    EXPECT_EQ(solved, 200);
   }
 }
 

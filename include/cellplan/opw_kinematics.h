@@ -38,11 +38,19 @@ struct OpwSolution {
 /// ALL 8 SLOTS ARE ALWAYS WRITTEN.
 std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X);
 
+/// How far (m, and rad as matrix entries) an analytic model (OPW or UR parameters) may
+/// differ from the URDF's forward kinematics and still be used: the makers' URDFs print
+/// π and π/2 rounded (Motoman's GP7: `3.1415926`, `-1.570796`, off by 3.3e-7), which no
+/// parameter set reproduces exactly. Every analytic solution is then refined on the
+/// URDF's own kinematics (closed_form_solutions), so FK(IK(x)) = x holds on the URDF to
+/// the numeric solver's precision; a larger difference is a wrong model, refused.
+inline constexpr double kAnalyticModelTolerance = 1e-6;
+
 /// OPW parameters of a six-joint chain, read off its forward kinematics: for every choice
 /// of signs and of offsets in {0, ±π/2, π} of joints 1–3 the flange position is linear in
 /// (a1, a2, b, c1, c2, c3, c4), fitted by least squares on seeded configurations; joints
 /// 4–6 are then matched on the whole pose. Accepted only if the forward kinematics agree
-/// to 1e-9 and the inverse recovers every sample configuration. std::nullopt, with the
+/// to kAnalyticModelTolerance and the inverse recovers every sample configuration. std::nullopt, with the
 /// reason in *why_not, when the chain is not ortho-parallel with a spherical wrist whose
 /// tool frame is the OPW flange frame.
 std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, const PlanningGroup& group,

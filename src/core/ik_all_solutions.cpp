@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/opw_kinematics.h"
 
 namespace cellplan {
 namespace detail {
@@ -434,6 +435,13 @@ double goal_function(const RobotModel& model, const PlanningGroup& group,
   return detail::residual(model, group, target, q, r, J);
 }
 
+namespace {
+
+/// F below which a closed-form branch is refined on the URDF: (100 × the model tolerance)².
+constexpr double kRefineBelow = 1e4 * kAnalyticModelTolerance * kAnalyticModelTolerance;
+
+}  // namespace
+
 IkResult closed_form_solutions(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
                                const IkOptions& options, const std::array<OpwSolution, 8>& branches) {
   using namespace detail;
@@ -453,7 +461,18 @@ IkResult closed_form_solutions(const RobotModel& model, const PlanningGroup& gro
     for (int a = 0; a < n; ++a) {
       inside &= qa[a] >= group.limits.lower()[a] - 1e-12 && qa[a] <= group.limits.upper()[a] + 1e-12;
     }
-    const double F = goal_function(model, group, target, qa);
+    double F = goal_function(model, group, target, qa);
+    // A model that reproduces the URDF only to its rounding (kAnalyticModelTolerance)
+    // lands next to the URDF's solution: refined there by the local search, whose basin
+    // it is deep inside. A model that reproduces it exactly lands on it: nothing to do.
+    if (!(F < 1e-16) && F < kRefineBelow) {
+      Search search(model, group, target, options, coords);
+      F = search.descend(qa, {}, result.iterations);
+      inside = true;
+      for (int a = 0; a < n; ++a) {
+        inside &= qa[a] >= group.limits.lower()[a] - 1e-12 && qa[a] <= group.limits.upper()[a] + 1e-12;
+      }
+    }
     if (F < result.best_residual) {
       result.best_residual = F;
       result.best_q = qa;

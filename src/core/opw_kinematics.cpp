@@ -158,7 +158,7 @@ bool inverse_recovers(const OpwParameters& p, const std::vector<Eigen::VectorXd>
       if (!s.valid) continue;
       double d = 0;
       for (int a = 0; a < 6; ++a) d = std::max(d, std::abs(std::remainder(s.q[static_cast<std::size_t>(a)] - qs[t][a], 2 * M_PI)));
-      if (d < 1e-6) found = true;
+      if (d < 1e-4) found = true;  // a model off by kAnalyticModelTolerance moves q by about as much
     }
     if (!found) return false;
   }
@@ -209,7 +209,7 @@ std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, cons
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
     if (qr.rank() < 7) return false;
     Eigen::VectorXd L = qr.solve(rhs);
-    if ((A * L - rhs).cwiseAbs().maxCoeff() > 1e-9) return false;
+    if ((A * L - rhs).cwiseAbs().maxCoeff() > kAnalyticModelTolerance) return false;
     for (int i = 0; i < 7; ++i) {
       if (std::abs(L[i]) < 1e-12) L[i] = 0;
     }
@@ -226,7 +226,9 @@ std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, cons
         p.offsets[static_cast<std::size_t>(i + 3)] = o46[static_cast<std::size_t>(i)];
       }
       for (std::size_t t = 0; t < qs.size(); ++t) {
-        if ((opw_forward(p, qs[t].data()).matrix() - poses[t].matrix()).cwiseAbs().maxCoeff() > 1e-9) return false;
+        if ((opw_forward(p, qs[t].data()).matrix() - poses[t].matrix()).cwiseAbs().maxCoeff() > kAnalyticModelTolerance) {
+          return false;
+        }
       }
       if (!inverse_recovers(p, qs, poses)) return false;
       result = p;

@@ -1121,10 +1121,12 @@ class CellReader {
   }
 
   /// An analytic solver's forward kinematics against the URDF's (tool link) on 100 seeded
-  /// random configurations within the limits (within ±π per joint if one_turn); a
-  /// difference above 1e-9 is bad input.
+  /// random configurations within the limits (within ±π per joint if one_turn). A
+  /// difference above kAnalyticModelTolerance is bad input; a smaller one than 1e-9 is
+  /// the URDF's rounded numbers, said in the robot's warnings (the solutions are refined
+  /// on the URDF: closed_form_solutions).
   template <class Forward>
-  void check_against_urdf(const YAML::Node& node, const std::string& field, const Cell& cell, const std::string& solver,
+  void check_against_urdf(const YAML::Node& node, const std::string& field, Cell& cell, const std::string& solver,
                           std::uint64_t seed, bool one_turn, const Forward& forward) const {
     Rng rng(seed);
     double worst = 0;
@@ -1136,10 +1138,16 @@ class CellReader {
       }
       worst = std::max(worst, (tool_pose(cell.robot, cell.group, q).matrix() - forward(q).matrix()).cwiseAbs().maxCoeff());
     }
+    const std::string& tool = cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name;
+    if (!(worst <= kAnalyticModelTolerance)) {
+      fail(node, field, "the " + solver + " parameters do not match the URDF's forward kinematics of '" + tool +
+                            "' (poses differ by up to " + format(worst) + " on random configurations; at most " +
+                            format(kAnalyticModelTolerance) + " is the URDF's rounding)");
+    }
     if (worst > 1e-9) {
-      fail(node, field, "the " + solver + " parameters do not match the URDF's forward kinematics of '" +
-                                 cell.robot.links[static_cast<std::size_t>(cell.group.tool_link)].name + "' (poses differ by up to " +
-                                 format(worst) + " on random configurations)");
+      cell.robot.warnings.push_back(field + ": the " + solver + " parameters reproduce the URDF's forward kinematics of '" + tool +
+                                    "' to " + format(worst) + ", not exactly (the URDF's numbers are rounded): each analytic "
+                                    "solution is refined on the URDF's own kinematics");
     }
   }
 
@@ -1190,6 +1198,10 @@ class CellReader {
       std::string why;
       const std::optional<OpwParameters> derived = derive_opw_parameters(cell.robot, cell.group, &why);
       if (!derived) fail(node, f, "cannot derive OPW parameters of '" + cell.robot.name + "': " + why);
+      // Measured as given ones are (the derivation fits to kAnalyticModelTolerance): a
+      // URDF's rounding is said in the warnings.
+      check_against_urdf(node, f, cell, "OPW", seed_stream::kOpwParameterCheck, false,
+                         [&](const Eigen::VectorXd& q) { return opw_forward(*derived, q.data()); });
       cell.ik_solver = std::make_shared<OpwIkSolver>(*derived);
       return;
     }
