@@ -128,6 +128,8 @@ cellplan_embed_page(report_page report.html kReportHtml src/report/report.html s
 add_library(cellplan_io
   src/io/urdf_loader.cpp
   src/io/srdf.cpp
+  src/io/xacro.cpp
+  src/io/subprocess.cpp
   src/io/opw_parameters_file.cpp
   src/io/cell_loader.cpp
   src/io/json.cpp
@@ -152,7 +154,10 @@ target_include_directories(cellplan_io PUBLIC
 target_include_directories(cellplan_io PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(cellplan_io PUBLIC cellplan_core nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML assimp::assimp)
-target_compile_definitions(cellplan_io PRIVATE CELLPLAN_VERSION="${PROJECT_VERSION}")
+# The xacro expander (scripts/xacro, its npm packages installed there by scripts/setup.sh);
+# CELLPLAN_XACRO_SCRIPT in the environment names another copy.
+target_compile_definitions(cellplan_io PRIVATE CELLPLAN_VERSION="${PROJECT_VERSION}"
+  CELLPLAN_XACRO_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/xacro/expand.mjs")
 cellplan_warnings(cellplan_io)
 cellplan_fuzz_coverage(cellplan_io)
 

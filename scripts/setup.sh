@@ -35,6 +35,22 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# Node.js for the xacro expander (scripts/xacro: the npm package xacro-parser, which
+# Debian does not package); Debian's nodejs and npm where the machine has no node.
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+  echo "setup: installing nodejs npm"
+  SUDO=""
+  if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+# The lock file pins every package; installed again only when it changed.
+if [ ! -f scripts/xacro/node_modules/.package-lock.json ] ||
+  [ scripts/xacro/package-lock.json -nt scripts/xacro/node_modules/.package-lock.json ]; then
+  echo "setup: npm ci in scripts/xacro"
+  npm ci --prefix scripts/xacro --no-audit --no-fund --loglevel=error
+fi
+
 BUILD_DIR=${BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD_DIR" -j "$(nproc)"

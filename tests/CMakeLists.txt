@@ -46,6 +46,7 @@ set(CELLPLAN_TESTS
   plan_soak_test
   sweep_test
   stage_test
+  published_robots_test
 )
 foreach(t ${CELLPLAN_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -85,6 +86,8 @@ target_link_libraries(opw_test PRIVATE cellplan_pipeline)
 target_link_libraries(parallel_test PRIVATE cellplan_pipeline)
 target_include_directories(cell_model_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(cell_model_test PRIVATE cellplan_pipeline ${orocos_kdl_LIBRARIES})
+target_include_directories(published_robots_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(published_robots_test PRIVATE cellplan_pipeline ${orocos_kdl_LIBRARIES})
 
 # No function in src/ over 150 lines (generated code aside): each one job (issue 33).
 add_test(NAME Style.NoFunctionOver150Lines COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py ${PROJECT_SOURCE_DIR})

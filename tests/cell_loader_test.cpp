@@ -334,8 +334,21 @@ TEST(Srdf, ALinkOfAnotherRobotOrBadXmlIsNamedAtItsLine) {
   EXPECT_NE(std::string(broken.what()).find("malformed XML"), std::string::npos) << broken.what();
   const InputError half = load_with(paper_arm_srdf("  <disable_collisions link1=\"hand\"/>\n"), "half.srdf");
   EXPECT_EQ(half.field(), "disable_collisions link2");
-  const InputError xacro = load_with(paper_arm_srdf(), "arm.srdf.xacro");
-  EXPECT_NE(std::string(xacro.what()).find("expand it first"), std::string::npos) << xacro.what();
+  // An .srdf.xacro is expanded first; its errors name the xacro's line.
+  const InputError xacro = load_with(paper_arm_srdf("  <disable_collisions link1=\"${nothing}\" link2=\"hand\"/>\n"), "bad.srdf.xacro");
+  EXPECT_EQ(xacro.field(), "xacro");
+  EXPECT_EQ(xacro.line(), 7);
+  EXPECT_NE(std::string(xacro.what()).find("nothing"), std::string::npos) << xacro.what();
+}
+
+TEST(Srdf, AnSrdfXacroIsExpandedWithTheRobotsProperties) {
+  const std::string text = replace(paper_arm_srdf(), "link1=\"column\" link2=\"hand\"", "link1=\"column\" link2=\"${l}\"");
+  const std::string srdf = write_temp("arm.srdf.xacro", replace(text, "<robot name=\"paper_arm\">",
+                                                                "<robot name=\"paper_arm\" xmlns:xacro=\"http://wiki.ros.org/xacro\">\n"
+                                                                "  <xacro:property name=\"l\" value=\"hand\"/>"));
+  const Cell cell = load_cell(write_temp("srdf_xacro.yaml", replace(base_cell(), "  tool_link: tip\n", "  tool_link: tip\n  srdf: " + srdf + "\n")));
+  ASSERT_EQ(cell.planner.collision.allowed.size(), 2u);
+  EXPECT_EQ(cell.planner.collision.allowed[1].b, "hand");
 }
 
 }  // namespace

@@ -192,7 +192,8 @@ struct Cell {
   /// ELMO's solver for this robot (robot.ik): numeric, or a closed form whose parameters
   /// the loader verified against the URDF. Immutable; copies of the cell share it.
   std::shared_ptr<const IkSolver> ik_solver = numeric_ik_solver();
-  std::string urdf_path;
+  std::string urdf_path;                      ///< robot.urdf: a URDF or a xacro file
+  std::vector<std::string> description_files;  ///< a xacro's files read: itself, its includes, YAML (empty for a URDF)
   Pose base_pose = Pose::Identity();   ///< robot.pose: the URDF root link in the world
   std::optional<ToolDescription> tool;  ///< the cell's tool (its TCP is the guided frame)
   std::vector<WorldObject> objects;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cellplan/planner.h"
+#include "cellplan/xacro.h"
 
 namespace cellplan {
 
@@ -19,6 +20,16 @@ Cell load_cell(const std::string& path);
 /// messages and its folder is where relative paths are taken from; nothing is read from
 /// `path` itself. Without text, reads the file (load_cell).
 Cell load_cell_text(const std::string& path, std::optional<std::string> text);
+
+/// Where a cell's robot description comes from: robot.urdf (a URDF or a xacro file),
+/// robot.xacro_args, robot.packages and the cell's folder, read without loading the rest.
+struct RobotDescriptionSource {
+  std::string path;
+  XacroArgs args;
+  PackagePaths packages;
+  std::vector<std::string> folders;
+};
+RobotDescriptionSource robot_description_source(const std::string& cell_path);
 
 /// Parses `metric` as written in a cell file or on the command line.
 /// Throws InputError.

@@ -46,4 +46,15 @@ inline Pose pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d&
   return X;
 }
 
+/// Where a closed form's own frames sit on the URDF's chain: its base S in the URDF's
+/// base link B (X_BS) and the URDF's flange link F in its end frame E (X_EF). The makers'
+/// packages put them elsewhere than the solver's convention (ur_description's base_link
+/// is turned by π about axis 1 against the controller's base; a flange frame not at the
+/// solver's end frame).
+struct SolverFrames {
+  Pose X_BS = Pose::Identity();
+  Pose X_EF = Pose::Identity();
+  bool identity() const { return X_BS.matrix() == Eigen::Matrix4d::Identity() && X_EF.matrix() == Eigen::Matrix4d::Identity(); }
+};
+
 }  // namespace cellplan

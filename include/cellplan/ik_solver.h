@@ -45,10 +45,14 @@ class NumericIkSolver final : public IkSolver {
   bool closed_form_for(const PoseTarget&, const IkOptions&) const override { return false; }
 };
 
+
 /// Closed forms of a six-axis arm from its base to its flange; the group's base pose and
-/// tool (X_WB, X_FT) bring the target to the flange in the base.
+/// tool (X_WB, X_FT) bring the target to the flange in the base, the solver frames to the
+/// solver's end frame in its base.
 class ClosedFormIkSolver : public IkSolver {
  public:
+  explicit ClosedFormIkSolver(const SolverFrames& frames = {}) : frames_(frames) {}
+  const SolverFrames& frames() const { return frames_; }
   IkResult solve(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target,
                  const IkOptions& options, const std::vector<Eigen::VectorXd>& seeds, Rng& rng) const override;
   bool closed_form_for(const PoseTarget& target, const IkOptions& options) const override {
@@ -56,8 +60,11 @@ class ClosedFormIkSolver : public IkSolver {
   }
 
  protected:
-  /// The eight branches at the flange pose X_BF.
-  virtual std::array<OpwSolution, 8> branches(const Pose& X_BF) const = 0;
+  /// The eight branches at the end-frame pose X_SE in the solver's base.
+  virtual std::array<OpwSolution, 8> branches(const Pose& X_SE) const = 0;
+
+ private:
+  SolverFrames frames_;
 };
 
 /// The OPW closed form (opw_kinematics.h).
@@ -68,19 +75,20 @@ class OpwIkSolver final : public ClosedFormIkSolver {
   const OpwParameters& parameters() const { return parameters_; }
 
  private:
-  std::array<OpwSolution, 8> branches(const Pose& X_BF) const override;
+  std::array<OpwSolution, 8> branches(const Pose& X_SE) const override;
   OpwParameters parameters_;
 };
 
 /// The Universal Robots closed form (ur_kinematics.h).
 class UrIkSolver final : public ClosedFormIkSolver {
  public:
-  explicit UrIkSolver(const UrParameters& parameters) : parameters_(parameters) {}
+  explicit UrIkSolver(const UrParameters& parameters, const SolverFrames& frames = {})
+      : ClosedFormIkSolver(frames), parameters_(parameters) {}
   std::string name() const override { return "ur"; }
   const UrParameters& parameters() const { return parameters_; }
 
  private:
-  std::array<OpwSolution, 8> branches(const Pose& X_BF) const override;
+  std::array<OpwSolution, 8> branches(const Pose& X_SE) const override;
   UrParameters parameters_;
 };
 

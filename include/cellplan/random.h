@@ -51,7 +51,7 @@ inline std::uint64_t hypercube_dimension(int d) { return static_cast<std::uint64
 inline constexpr std::uint64_t kGeneratedKinematicsCheck = 12345;
 /// The analytic solvers' parameters against the URDF's forward kinematics.
 inline constexpr std::uint64_t kOpwParameterCheck = 4242, kUrParameterCheck = 4243;
-inline constexpr std::uint64_t kOpwDerivation = 9173;
+inline constexpr std::uint64_t kOpwDerivation = 9173, kUrDerivation = 9174;
 }  // namespace seed_stream
 
 }  // namespace cellplan

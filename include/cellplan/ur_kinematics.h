@@ -11,6 +11,8 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <string>
 
 #include "cellplan/frames.h"
 
@@ -32,5 +34,25 @@ struct UrSolution {
 /// All 8 branches for the flange pose X, angles in (−π, π]. Invalid branches are marked,
 /// not dropped: all 8 slots are always written.
 std::array<UrSolution, 8> ur_inverse(const UrParameters& p, const Pose& X);
+
+struct RobotModel;
+struct PlanningGroup;
+
+/// A UR arm as a URDF describes it: the parameters and where the solver's base and end
+/// frame sit on the URDF's chain.
+struct UrModel {
+  UrParameters parameters;
+  SolverFrames frames;
+};
+
+/// The UR parameters of a six-joint chain read off its forward kinematics, with the
+/// solver's base turned about axis 1 by a multiple of 90° against the URDF's base link
+/// (ur_description's base_link: π) and any fixed flange frame: the axes are tested for
+/// the UR structure (2, 3, 4 parallel and perpendicular to 1; 5 perpendicular to 4 and
+/// 6), the lengths and the frames' offsets fitted by least squares on seeded
+/// configurations (the flange position is linear in them), the flange rotation read off
+/// one sample. Accepted only if the whole pose agrees to kAnalyticModelTolerance and the
+/// inverse recovers every sample. std::nullopt, with the failed test in *why_not.
+std::optional<UrModel> derive_ur_model(const RobotModel& model, const PlanningGroup& group, std::string* why_not);
 
 }  // namespace cellplan

@@ -29,6 +29,12 @@ using PackagePaths = std::map<std::string, std::string>;
 /// loader passes the cell's folder); a relative path is the URDF author's own layout.
 RobotModel load_urdf(const std::string& path, const PackagePaths& packages = {}, const std::vector<std::string>& mesh_folders = {});
 
+/// Every package find_package would resolve for a description at `description_path`:
+/// `packages`, then those in ROS_PACKAGE_PATH and the description's ancestors (the first
+/// of a name wins, as in the lookup). For xacro's $(find NAME), which names packages only
+/// as it expands.
+PackagePaths known_packages(const std::string& description_path, const PackagePaths& packages);
+
 /// Same, from a string; `path` is used for messages and relative mesh paths.
 RobotModel parse_urdf(const std::string& xml, const std::string& path, const PackagePaths& packages = {},
                       const std::vector<std::string>& mesh_folders = {});

@@ -30,6 +30,8 @@
 #include "cellplan/collision_scene.h"
 #include "cellplan/controller_export.h"
 #include "cellplan/error.h"
+#include "cellplan/resource_limits.h"
+#include "cellplan/xacro.h"
 #include "cellplan/plan_output.h"
 #include "cellplan/planner.h"
 #include "cellplan/support_curve_proposal.h"
@@ -60,6 +62,8 @@ struct Args {
   bool json = false;
   int repeat = 10;
   bool symbols = false;
+  std::vector<std::string> xacro_args;  ///< urdf: --arg NAME:=VALUE
+  std::vector<std::string> packages;    ///< urdf: --package NAME=FOLDER
   int samples = 50000;
   std::string link;
   std::string format = "text", name;
@@ -137,9 +141,9 @@ CLI::Option* real_option(CLI::App* c, const std::string& flag, double& value, co
 /// is unknown, misplaced or without its value is bad input naming the flag; values are
 /// checked here with the messages the tests and the README show.
 Args parse_args(int argc, char** argv) {
-  static const std::vector<std::string> kCommands = {"plan", "check", "bench", "export", "sweep", "workspace", "equations"};
+  static const std::vector<std::string> kCommands = {"plan", "check", "bench", "export", "sweep", "workspace", "equations", "urdf"};
   if (argc >= 2 && argv[1][0] != '-' && std::find(kCommands.begin(), kCommands.end(), argv[1]) == kCommands.end()) {
-    throw cellplan::InputError("", 0, "", "unknown command '" + std::string(argv[1]) + "' (commands: plan, check, bench, export, sweep, workspace, equations)");
+    throw cellplan::InputError("", 0, "", "unknown command '" + std::string(argv[1]) + "' (commands: plan, check, bench, export, sweep, workspace, equations, urdf)");
   }
   Args a;
   std::string export_format;
@@ -220,6 +224,11 @@ Args parse_args(int argc, char** argv) {
   eq->add_flag("--symbols", a.symbols, "keep lengths and masses as symbols");
   eq->add_option("--format", a.format, "text (default), latex or cpp");
   eq->add_option("--name", a.name, "cpp: the name of the generated function set");
+  CLI::App* urdf = app.add_subcommand("urdf", "print the robot's URDF as cellplan reads it: a cell's robot.urdf, or a .xacro expanded");
+  urdf->add_option("CELL_OR_XACRO", a.cell, "a cell file (its robot.urdf, xacro_args and packages) or a URDF/xacro file")->required();
+  urdf->add_option("--arg", a.xacro_args, "a xacro file: $(arg NAME) as NAME:=VALUE (repeatable)");
+  urdf->add_option("--package", a.packages, "a xacro file: package NAME's folder as NAME=FOLDER (repeatable; else ROS_PACKAGE_PATH, "
+                                            "the ancestors' package.xml)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -279,6 +288,39 @@ cellplan::ExportOptions export_options(const Args& args, const std::string& form
 
 /// cellplan export PLAN_DIR --format F --out FILE: nothing is written unless every file is
 /// complete and every check has passed.
+/// cellplan urdf: the description as the loader reads it, so that a xacro's expansion
+/// (and an error located in it) can be looked at.
+int run_urdf(const Args& args) {
+  const auto ends_with = [&](const std::string& tail) {
+    return args.cell.size() >= tail.size() && args.cell.compare(args.cell.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  cellplan::RobotDescriptionSource d;
+  if (cellplan::is_xacro(args.cell) || ends_with(".urdf")) {
+    d.path = args.cell;
+  } else {
+    d = cellplan::robot_description_source(args.cell);
+  }
+  for (const std::string& a : args.xacro_args) {
+    const std::size_t eq = a.find(":=");
+    if (eq == std::string::npos || eq == 0) throw cellplan::InputError("", 0, "--arg", "expected NAME:=VALUE, got " + cellplan::excerpt(a));
+    d.args[a.substr(0, eq)] = a.substr(eq + 2);
+  }
+  for (const std::string& p : args.packages) {
+    const std::size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) throw cellplan::InputError("", 0, "--package", "expected NAME=FOLDER, got " + cellplan::excerpt(p));
+    d.packages[p.substr(0, eq)] = p.substr(eq + 1);
+  }
+  if ((!args.xacro_args.empty() || !args.packages.empty()) && !cellplan::is_xacro(d.path)) {
+    throw cellplan::InputError("", 0, args.xacro_args.empty() ? "--package" : "--arg", "only for a xacro file; " + d.path + " is not one");
+  }
+  if (!cellplan::is_xacro(d.path)) {
+    std::cout << cellplan::read_input_file(d.path, cellplan::kMaxUrdfBytes, "URDF file");
+    return kOk;
+  }
+  std::cout << cellplan::expand_xacro(d.path, d.args, d.packages, d.folders).text;
+  return kOk;
+}
+
 int run_export(const Args& args) {
   namespace fs = std::filesystem;
   const fs::path out(args.out);
@@ -649,6 +691,7 @@ int main(int argc, char** argv) {
     }
     if (args.command == "export") return run_export(args);
     if (args.command == "sweep") return run_sweep(args);
+    if (args.command == "urdf") return run_urdf(args);
     // The output folder is checked before any work: a bad --out is bad input.
     std::optional<cellplan::OutputFolder> out;
     if (args.command == "plan" || args.command == "workspace") out.emplace(args.out);

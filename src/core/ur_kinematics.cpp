@@ -2,6 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/opw_kinematics.h"
+#include "cellplan/random.h"
+#include "cellplan/robot_model.h"
 
 namespace cellplan {
 
@@ -90,6 +99,136 @@ std::array<UrSolution, 8> ur_inverse(const UrParameters& p, const Pose& X) {
     }
   }
   return out;
+}
+
+namespace {
+
+std::string degrees_text(double rad) {
+  std::ostringstream o;
+  o.precision(3);
+  o << rad * 180 / M_PI;
+  return o.str();
+}
+
+/// A rotation taking the base's z to `z` (the smallest one; the identity for z = e_z).
+Eigen::Matrix3d align_z(const Eigen::Vector3d& z) {
+  return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), z).toRotationMatrix();
+}
+
+}  // namespace
+
+std::optional<UrModel> derive_ur_model(const RobotModel& model, const PlanningGroup& group, std::string* why_not) {
+  auto refuse = [&](const std::string& why) -> std::optional<UrModel> {
+    if (why_not) *why_not = why;
+    return std::nullopt;
+  };
+  if (group.dof() != 6) return refuse("the UR solver needs a six-axis chain, this one has " + std::to_string(group.dof()));
+  // The axes at the zero configuration, in the URDF's base.
+  Pose X0;
+  Eigen::Matrix<double, 6, 6> J;
+  tool_pose_and_jacobian(model, group, Eigen::VectorXd::Zero(6), X0, J);
+  std::array<Eigen::Vector3d, 6> z;
+  for (int i = 0; i < 6; ++i) {
+    if (J.col(i).tail<3>().norm() < 0.5) return refuse("joint " + std::to_string(i + 1) + " is not revolute");
+    z[static_cast<std::size_t>(i)] = J.col(i).tail<3>().normalized();
+  }
+  constexpr double kAxisTolerance = 1e-6;
+  auto angle = [&](int a, int b) { return std::acos(std::clamp(z[static_cast<std::size_t>(a)].dot(z[static_cast<std::size_t>(b)]), -1.0, 1.0)); };
+  auto perpendicular = [&](int a, int b) { return std::abs(angle(a, b) - M_PI / 2) < kAxisTolerance; };
+  auto parallel = [&](int a, int b) { return std::abs(std::remainder(angle(a, b), M_PI)) < kAxisTolerance; };
+  for (const auto& [a, b] : {std::pair{1, 2}, std::pair{2, 3}}) {
+    if (!parallel(a, b)) {
+      return refuse("axes " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " are not parallel (" + degrees_text(angle(a, b)) +
+                    "° apart at the zero configuration; a UR arm's shoulder, elbow and wrist-1 axes are)");
+    }
+  }
+  for (const auto& [a, b] : {std::pair{0, 1}, std::pair{3, 4}, std::pair{4, 5}}) {
+    if (!perpendicular(a, b)) {
+      return refuse("axes " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " are not perpendicular (" + degrees_text(angle(a, b)) +
+                    "° at the zero configuration, as a UR arm's are)");
+    }
+  }
+  // Seeded sample configurations inside the limits (within one turn).
+  Rng rng(seed_stream::kUrDerivation);
+  std::vector<Eigen::VectorXd> qs;
+  std::vector<Pose> poses;
+  for (int t = 0; t < 24; ++t) {
+    Eigen::VectorXd q(6);
+    for (int a = 0; a < 6; ++a) q[a] = rng.uniform(std::max(group.limits.lower()[a], -M_PI), std::min(group.limits.upper()[a], M_PI));
+    qs.push_back(q);
+    poses.push_back(tool_pose(model, group, q));
+  }
+  // For a base rotation R0 the flange position is linear in the six lengths, the base
+  // offset (x, y in the solver's base; along axis 1 it is d1's) and the flange offset
+  // (x, y in the end frame; along axis 6 it is d6's).
+  const Eigen::Matrix3d R_align = align_z(z[0]);
+  double best = std::numeric_limits<double>::infinity();
+  std::optional<UrModel> result;
+  for (int k = 0; k < 4 && !result; ++k) {
+    const Eigen::Matrix3d R0 = R_align * Eigen::AngleAxisd(k * M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const int rows = 3 * static_cast<int>(qs.size());
+    Eigen::MatrixXd A(rows, 10);
+    Eigen::VectorXd rhs(rows);
+    for (std::size_t t = 0; t < qs.size(); ++t) {
+      const int r = 3 * static_cast<int>(t);
+      for (int i = 0; i < 6; ++i) {
+        UrParameters unit;
+        double* lengths[6] = {&unit.d1, &unit.a2, &unit.a3, &unit.d4, &unit.d5, &unit.d6};
+        *lengths[i] = 1;
+        A.block<3, 1>(r, i) = ur_forward(unit, qs[t].data()).translation();
+      }
+      const Eigen::Matrix3d R_S = ur_forward(UrParameters{}, qs[t].data()).linear();
+      A.block<3, 1>(r, 6) = Eigen::Vector3d::UnitX();
+      A.block<3, 1>(r, 7) = Eigen::Vector3d::UnitY();
+      A.block<3, 1>(r, 8) = R_S.col(0);
+      A.block<3, 1>(r, 9) = R_S.col(1);
+      rhs.segment<3>(r) = R0.transpose() * poses[t].translation();
+    }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    if (qr.rank() < 10) continue;
+    Eigen::VectorXd L = qr.solve(rhs);
+    const double residual = (A * L - rhs).cwiseAbs().maxCoeff();
+    best = std::min(best, residual);
+    if (residual > kAnalyticModelTolerance) continue;
+    for (int i = 0; i < 10; ++i) {
+      if (std::abs(L[i]) < 1e-12) L[i] = 0;
+    }
+    UrModel m;
+    m.parameters = {L[0], L[1], L[2], L[3], L[4], L[5]};
+    if (m.parameters.a2 == 0 || m.parameters.a3 == 0 || m.parameters.d6 == 0) continue;
+    m.frames.X_BS.linear() = R0;
+    m.frames.X_BS.translation() = R0 * Eigen::Vector3d(L[6], L[7], 0);
+    const Pose X_SE0 = ur_forward(m.parameters, qs[0].data());
+    m.frames.X_EF.translation() = Eigen::Vector3d(L[8], L[9], 0);
+    m.frames.X_EF.linear() = (R0 * X_SE0.linear()).transpose() * poses[0].linear();
+    // Orthonormal again after the rounding of one sample.
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m.frames.X_EF.linear(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+    m.frames.X_EF.linear() = svd.matrixU() * svd.matrixV().transpose();
+    bool fits = true;
+    for (std::size_t t = 0; t < qs.size() && fits; ++t) {
+      const Pose Y = m.frames.X_BS * ur_forward(m.parameters, qs[t].data()) * m.frames.X_EF;
+      fits = (Y.matrix() - poses[t].matrix()).cwiseAbs().maxCoeff() <= kAnalyticModelTolerance;
+      if (!fits) continue;
+      // The inverse recovers the sample (a model off by the tolerance moves q about as much).
+      const Pose X_SE = m.frames.X_BS.inverse(Eigen::Isometry) * poses[t] * m.frames.X_EF.inverse(Eigen::Isometry);
+      bool found = false;
+      for (const UrSolution& s : ur_inverse(m.parameters, X_SE)) {
+        double d = 0;
+        for (int a = 0; a < 6; ++a) d = std::max(d, std::abs(std::remainder(s.q[static_cast<std::size_t>(a)] - qs[t][a], 2 * M_PI)));
+        found = found || (s.valid && d < 1e-4);
+      }
+      fits = found;
+    }
+    if (fits) result = m;
+  }
+  if (!result) {
+    std::ostringstream why;
+    why << "the axes have the UR structure, but no UR parameters reproduce the URDF's flange positions with the "
+           "solver's base turned about axis 1 by a multiple of 90° (best fit off by "
+        << best << " m; the URDF's joint zero may differ from the UR zero, or the wrist is not a UR wrist)";
+    return refuse(why.str());
+  }
+  return result;
 }
 
 }  // namespace cellplan

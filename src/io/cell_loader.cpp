@@ -23,6 +23,7 @@
 #include "cellplan/mesh_loader.h"
 #include "cellplan/opw_parameters_file.h"
 #include "cellplan/urdf_loader.h"
+#include "cellplan/xacro.h"
 
 namespace cellplan {
 namespace {
@@ -453,6 +454,29 @@ class CellReader {
     return cell;
   }
 
+  /// Only where the cell's robot description comes from (`cellplan urdf CELL`): what
+  /// read_robot reads first, nothing else checked, so that a cell whose robot does not
+  /// load further (its IK, its tool) can still show its URDF.
+  RobotDescriptionSource read_description() const {
+    const YAML::Node root = load_root();
+    const YAML::Node robot = require(root, "", "robot");
+    expect_map(robot, "robot");
+    return description_source(robot);
+  }
+
+  RobotDescriptionSource description_source(const YAML::Node& robot) const {
+    RobotDescriptionSource d;
+    d.path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
+    d.args = read_xacro_args(robot["xacro_args"]);
+    if (!d.args.empty() && !is_xacro(d.path)) {
+      fail(robot["xacro_args"], "robot.xacro_args", "robot.urdf is not a .xacro file: there is nothing to pass them to");
+    }
+    d.packages = read_packages(robot["packages"]);
+    std::error_code ec;
+    d.folders = {fs::absolute(fs::path(path_), ec).parent_path().string()};
+    return d;
+  }
+
   /// The file's YAML, refused unless it is a cell file of a version this reader knows.
   YAML::Node load_root() const {
     YAML::Node root;
@@ -478,20 +502,17 @@ class CellReader {
 
   void read_robot(const YAML::Node& robot, const YAML::Node& tool_node, Cell& cell) {
     check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller", "rated_payload",
-                                "limit_sources", "srdf"});
+                                "limit_sources", "srdf", "xacro_args"});
     if (robot["rated_payload"]) cell.rated_payload = bounded(robot["rated_payload"], "robot.rated_payload", 0.0, kMaxMass);
     read_limit_sources(robot["limit_sources"], cell);
-    cell.urdf_path = file_path(require(robot, "robot", "urdf"), "robot.urdf", "URDF file");
-    const PackagePaths packages = read_packages(robot["packages"]);
-    {
-      std::error_code ec;
-      const std::string cell_folder = fs::absolute(fs::path(path_), ec).parent_path().string();
-      cell.robot = load_urdf(cell.urdf_path, packages, {cell_folder});
-    }
+    const RobotDescriptionSource d = description_source(robot);
+    cell.urdf_path = d.path;
+    cell.robot = load_robot_description(d.path, d.args, d.packages, d.folders, &cell.description_files);
     read_guided_frame(robot, tool_node, cell);
     if (robot["srdf"]) {
       // MoveIt's disable_collisions pairs, left out as the cell's own allowed pairs are.
-      const std::vector<AllowedCollision> pairs = read_srdf_allowed(file_path(robot["srdf"], "robot.srdf", "SRDF file"), cell.robot);
+      const std::string srdf = file_path(robot["srdf"], "robot.srdf", "SRDF file");
+      const std::vector<AllowedCollision> pairs = read_srdf_allowed(srdf, cell.robot, d.args, d.packages, d.folders);
       cell.planner.collision.allowed.insert(cell.planner.collision.allowed.end(), pairs.begin(), pairs.end());
     }
     if (robot["joint_limits"]) {
@@ -513,6 +534,21 @@ class CellReader {
       if (v != "data sheet" && v != "estimate") fail(kv.second, field, "must be \"data sheet\" or \"estimate\", got " + excerpt(v));
       cell.limit_provenance[kind] = v;
     }
+  }
+
+  /// robot.xacro_args: {name: value}, the values of xacro's $(arg name), as text.
+  XacroArgs read_xacro_args(const YAML::Node& node) const {
+    XacroArgs args;
+    if (!node) return args;
+    const std::string f = "robot.xacro_args";
+    if (!node.IsMap()) fail(node, f, "expected a map of xacro argument names to values, got " + describe(node));
+    for (const auto& kv : node) {
+      const std::string name = kv.first.Scalar(), field = join(f, name);
+      if (name.empty() || name.find_first_of(" \t\n:=$()") != std::string::npos) fail(kv.first, field, "not a xacro argument name");
+      if (!kv.second.IsScalar()) fail(kv.second, field, "expected a value (text, number or true/false), got " + describe(kv.second));
+      args[name] = kv.second.Scalar();
+    }
+    return args;
   }
 
   PackagePaths read_packages(const YAML::Node& pk) const {
@@ -1157,6 +1193,21 @@ class CellReader {
     const std::string f = "robot.ik";
     check_keys(node, f, {"solver", "d1", "a2", "a3", "d4", "d5", "d6"});
     if (cell.group.dof() != 6) fail(node, f, "the UR solver needs a six-axis chain, this one has " + std::to_string(cell.group.dof()));
+    const char* keys[] = {"d1", "a2", "a3", "d4", "d5", "d6"};
+    if (std::none_of(std::begin(keys), std::end(keys), [&](const char* k) { return bool(node[k]); })) {
+      // No parameters given: read them and the solver's frames off the URDF, as for OPW.
+      std::string why;
+      const std::optional<UrModel> derived = derive_ur_model(cell.robot, cell.group, &why);
+      if (!derived) {
+        fail(node, f, "cannot derive UR parameters of '" + cell.robot.name + "': " + why +
+                          "; give d1 ... d6 of the arm's data sheet, or use solver: numeric, which works for any chain");
+      }
+      check_against_urdf(node, f, cell, "UR", seed_stream::kUrParameterCheck, true, [&](const Eigen::VectorXd& q) {
+        return derived->frames.X_BS * ur_forward(derived->parameters, q.data()) * derived->frames.X_EF;
+      });
+      cell.ik_solver = std::make_shared<UrIkSolver>(derived->parameters, derived->frames);
+      return;
+    }
     UrParameters p;
     p.d1 = bounded(require(node, f, "d1"), join(f, "d1"), -10.0, 10.0);
     p.a2 = bounded(require(node, f, "a2"), join(f, "a2"), -10.0, 10.0);
@@ -1197,7 +1248,7 @@ class CellReader {
       // No parameters given: read them off the URDF.
       std::string why;
       const std::optional<OpwParameters> derived = derive_opw_parameters(cell.robot, cell.group, &why);
-      if (!derived) fail(node, f, "cannot derive OPW parameters of '" + cell.robot.name + "': " + why);
+      if (!derived) fail(node, f, "cannot derive OPW parameters of '" + cell.robot.name + "': " + why + "; solver: numeric works for any chain");
       // Measured as given ones are (the derivation fits to kAnalyticModelTolerance): a
       // URDF's rounding is said in the warnings.
       check_against_urdf(node, f, cell, "OPW", seed_stream::kOpwParameterCheck, false,
@@ -1342,6 +1393,8 @@ Metric parse_metric(const std::string& text) {
 }
 
 Cell load_cell(const std::string& path) { return load_cell_text(path, std::nullopt); }
+
+RobotDescriptionSource robot_description_source(const std::string& path) { return CellReader(path).read_description(); }
 
 Cell load_cell_text(const std::string& path, std::optional<std::string> text) {
   if (path.find('\0') != std::string::npos) throw InputError("", 0, "path", "a path cannot hold a NUL character");

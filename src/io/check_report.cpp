@@ -185,6 +185,11 @@ std::string ik_description(const Cell& cell) {
     const UrParameters& u = ur->parameters();
     out << "analytic UR, d1 " << u.d1 << ", a2 " << u.a2 << ", a3 " << u.a3 << ", d4 " << u.d4 << ", d5 " << u.d5 << ", d6 "
         << u.d6 << " m";
+    if (!ur->frames().identity()) {
+      const Eigen::AngleAxisd turn(ur->frames().X_BS.linear());
+      out << "; the solver's base turned by " << std::setprecision(1) << turn.angle() * 180 / M_PI
+          << "° from the URDF's, its flange frame " << (ur->frames().X_EF.matrix().isApprox(Eigen::Matrix4d::Identity(), 1e-9) ? "the URDF's" : "fixed to the URDF's");
+    }
   } else {
     out << "numeric (all solutions)";
   }

@@ -45,6 +45,9 @@ std::string cell_fingerprint(const Cell& cell) {
   for (const WorldObject& o : cell.objects) add(o.geometry);
   for (const Geometry& g : cell.part_geometry) add(g);
   std::string all = contents(cell.file) + '\0' + contents(cell.urdf_path);
+  // A xacro's includes and YAML files are the robot as much as the xacro itself (by
+  // content, in the order read: the fingerprint does not depend on where the cell lies).
+  for (std::size_t i = 1; i < cell.description_files.size(); ++i) all += '\0' + contents(cell.description_files[i]);
   for (const std::string& m : meshes) all += '\0' + m + '\0' + contents(m);
   return fnv1a_hex(all);
 }

@@ -247,25 +247,31 @@ std::string package_name(const fs::path& folder) {
   return first == std::string::npos ? "" : name.substr(first, last - first + 1);
 }
 
-/// The folder of package `name`, or empty: the cell's map, ROS_PACKAGE_PATH, the URDF's ancestors.
-fs::path find_package(const std::string& name, const std::string& urdf_path, const PackagePaths& packages) {
-  if (const auto it = packages.find(name); it != packages.end()) return it->second;
-  auto holds = [&](const fs::path& d) -> fs::path {
-    if (package_name(d) == name) return d;
-    if (package_name(d / name) == name) return d / name;
-    return {};
-  };
+/// Where packages are looked for after the cell's map, in order: the entries of
+/// ROS_PACKAGE_PATH, then the description's folder and its ancestors. A package is such a
+/// folder (its package.xml names it) or a folder NAME inside one whose package.xml names NAME.
+std::vector<fs::path> package_search_folders(const std::string& description_path) {
+  std::vector<fs::path> folders;
   if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
     std::stringstream entries(env);
     for (std::string e; std::getline(entries, e, ':');) {
-      if (e.empty()) continue;
-      if (fs::path p = holds(e); !p.empty()) return p;
+      if (!e.empty()) folders.emplace_back(e);
     }
   }
   std::error_code ec;
-  for (fs::path d = fs::absolute(urdf_path, ec).parent_path(); !d.empty(); d = d.parent_path()) {
-    if (fs::path p = holds(d); !p.empty()) return p;
+  for (fs::path d = fs::absolute(description_path, ec).parent_path(); !d.empty(); d = d.parent_path()) {
+    folders.push_back(d);
     if (d == d.root_path()) break;
+  }
+  return folders;
+}
+
+/// The folder of package `name`, or empty: the cell's map, then package_search_folders.
+fs::path find_package(const std::string& name, const std::string& urdf_path, const PackagePaths& packages) {
+  if (const auto it = packages.find(name); it != packages.end()) return it->second;
+  for (const fs::path& d : package_search_folders(urdf_path)) {
+    if (package_name(d) == name) return d;
+    if (package_name(d / name) == name) return d / name;
   }
   return {};
 }
@@ -629,6 +635,19 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
     throw InputError(path, 0, "", e.message());
   }
   return model;
+}
+
+PackagePaths known_packages(const std::string& description_path, const PackagePaths& packages) {
+  PackagePaths known = packages;
+  for (const fs::path& d : package_search_folders(description_path)) {
+    if (const std::string n = package_name(d); !n.empty()) known.emplace(n, d.string());
+    std::error_code ec;
+    for (fs::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
+      const fs::path c = it->path();
+      if (!known.count(c.filename().string()) && package_name(c) == c.filename().string()) known.emplace(c.filename().string(), c.string());
+    }
+  }
+  return known;
 }
 
 RobotModel load_urdf(const std::string& path, const PackagePaths& packages, const std::vector<std::string>& mesh_folders) {

@@ -2,11 +2,7 @@
 // `cellplan sweep SWEEP --out DIR --shard i/N` on its node and writing its shard file
 // into DIR (a folder every node sees). Slurm schedules, retries and accounts; cellplan
 // only submits, waits (sbatch --wait) and merges.
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -14,6 +10,7 @@
 
 #include "cellplan/atomic_file.h"
 #include "cellplan/error.h"
+#include "cellplan/subprocess.h"
 #include "cellplan/sweep.h"
 
 namespace cellplan {
@@ -26,48 +23,6 @@ std::string shell_quote(const std::string& text) {
   std::string q = "'";
   for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
-}
-
-struct Finished {
-  int status = -1;     ///< exit status, or -1 when it could not be started
-  std::string output;  ///< stdout and stderr
-};
-
-/// Runs a program (no shell) and collects what it prints.
-Finished run(const std::vector<std::string>& argv) {
-  Finished f;
-  int fds[2];
-  if (pipe(fds) != 0) return f;
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    return f;
-  }
-  if (pid == 0) {
-    dup2(fds[1], 1);
-    dup2(fds[1], 2);
-    close(fds[0]);
-    close(fds[1]);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    std::fprintf(stderr, "%s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
-  }
-  close(fds[1]);
-  char buf[4096];
-  ssize_t n;
-  while ((n = read(fds[0], buf, sizeof buf)) > 0 || (n < 0 && errno == EINTR)) {
-    if (n > 0) f.output.append(buf, static_cast<std::size_t>(n));
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  f.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  return f;
 }
 
 }  // namespace
@@ -118,7 +73,7 @@ std::string submit_slurm(const SweepSpec& spec, const std::string& dir, const st
   std::vector<std::string> argv = {"sbatch", "--parsable", "--array=" + slurm_array_list(shards)};
   if (wait) argv.push_back("--wait");
   argv.push_back(script);
-  const Finished f = run(argv);
+  const ProgramRun f = run_program(argv, "", 0, true);
   if (f.status == 127 || f.status < 0) {
     throw InputError("", 0, "--engine", "slurm: cannot run sbatch (Debian package slurm-client): " + f.output);
   }
@@ -144,7 +99,7 @@ std::optional<std::string> recorded_slurm_job(const std::string& dir) {
 std::optional<int> active_slurm_tasks(const std::string& id) {
   // One line per task not yet ended, its state (PENDING, RUNNING, COMPLETING, ...); an
   // ended job is not listed (squeue exits 0 with no lines, or 1 for an id it has dropped).
-  const Finished f = run({"squeue", "-h", "-r", "-j", id, "-o", "%T"});
+  const ProgramRun f = run_program({"squeue", "-h", "-r", "-j", id, "-o", "%T"}, "", 0, true);
   if (f.status != 0) {
     if (f.status == 1 && f.output.find("Invalid job id") != std::string::npos) return 0;
     return std::nullopt;

@@ -1,0 +1,242 @@
+// Robots as their makers publish them (tests/data/robots/: ur_description's UR5e and
+// kuka_kr6_support's KR 6 R900 sixx, their .xacro files, YAML and collision meshes as
+// published): expanded by xacro-parser, the analytic solvers' parameters and frames
+// derived from the URDF, each configuration checked by KDL's forward kinematics.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <kdl/chainfksolverpos_recursive.hpp>
+
+#include "cellplan/cell_loader.h"
+#include "cellplan/error.h"
+#include "cellplan/forward_kinematics.h"
+#include "cellplan/ik_solver.h"
+#include "cellplan/pipeline.h"
+#include "cellplan/random.h"
+#include "cellplan/xacro.h"
+#include "kdl_support.h"
+#include "test_support.h"
+
+namespace cellplan {
+namespace {
+
+using namespace cellplan::testing;
+
+const std::string kRobots = "tests/data/robots/";
+
+/// The guided frame's pose by KDL along the group's chain (independent of cellplan's kinematics).
+Pose kdl_flange(const Cell& cell, const Eigen::VectorXd& q) {
+  const KDL::Chain chain = testing::to_kdl(cell.robot, cell.group);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::JntArray jq(chain.getNrOfJoints());
+  for (int i = 0; i < q.size(); ++i) jq(static_cast<unsigned>(i)) = q[i];
+  KDL::Frame f;
+  EXPECT_GE(fk.JntToCart(jq, f), 0);
+  Pose X = Pose::Identity();
+  for (int r = 0; r < 3; ++r) {
+    X.translation()[r] = f.p[r];
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = f.M(r, c);
+  }
+  return X;
+}
+
+/// Every configuration of every support point reaches its pose by KDL's kinematics to 1e-6.
+void expect_configurations_reach_their_poses(const Cell& cell, const Plan& plan) {
+  int checked = 0;
+  for (const SupportPointResult& p : plan.points) {
+    ASSERT_TRUE(p.point.target.R_WT.has_value());
+    for (const Configuration& c : p.ik.configurations) {
+      const Pose X = kdl_flange(cell, c.q);  // the model's tree holds the base pose and the tool
+      EXPECT_LT((X.translation() - p.point.target.p_WT).norm(), 1e-6) << p.point.label;
+      EXPECT_LT((X.linear() - *p.point.target.R_WT).cwiseAbs().maxCoeff(), 1e-6) << p.point.label;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(PublishedRobots, Ur5eFromItsXacroPlansWithUrParametersAndFramesDerivedFromTheUrdf) {
+  const Cell cell = load_cell(source_path(kRobots + "cells/ur5e_xacro_pick_place.yaml"));
+  // The expansion read the xacro, its includes and ur_description's YAML files.
+  EXPECT_GE(cell.description_files.size(), 8u);
+  EXPECT_EQ(cell.group.dof(), 6);
+  // The YAML's !degrees 180 (shoulder_pan max_velocity) and its effort.
+  EXPECT_NEAR(cell.group.limits.velocity()[0], M_PI, 1e-12);
+  EXPECT_EQ(cell.group.limits.names()[0], "shoulder_pan_joint");
+  EXPECT_NEAR(cell.group.limits.effort()[0], 150, 1e-12);
+  const auto* ur = dynamic_cast<const UrIkSolver*>(cell.ik_solver.get());
+  ASSERT_NE(ur, nullptr) << cell.ik_solver->name();
+  // The UR5e data sheet's DH parameters, and ur_description's base_link turned by π
+  // about axis 1 against the controller's base.
+  const UrParameters& u = ur->parameters();
+  EXPECT_NEAR(u.d1, 0.1625, 1e-9);
+  EXPECT_NEAR(u.a2, -0.425, 1e-9);
+  EXPECT_NEAR(u.a3, -0.3922, 1e-9);
+  EXPECT_NEAR(u.d4, 0.1333, 1e-9);
+  EXPECT_NEAR(u.d5, 0.0997, 1e-9);
+  EXPECT_NEAR(u.d6, 0.0996, 1e-9);
+  EXPECT_NEAR(Eigen::AngleAxisd(ur->frames().X_BS.linear()).angle(), M_PI, 1e-9);
+  EXPECT_LT(ur->frames().X_EF.matrix().cwiseAbs().maxCoeff() - 1, 1e-9);
+
+  const Plan plan = plan_with_checks(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.front());
+  expect_configurations_reach_their_poses(cell, plan);
+  // The closed form gives every branch within the narrowed ranges: more than one per point.
+  for (const SupportPointResult& p : plan.points) EXPECT_GE(p.ik.configurations.size(), 2u) << p.point.label;
+}
+
+TEST(PublishedRobots, Kr6FromItsXacroSolvesEveryPoseWithOpwParametersDerivedFromTheUrdf) {
+  const Cell cell = load_cell(source_path(kRobots + "cells/kr6r900_xacro_pick_place.yaml"));
+  const auto* opw = dynamic_cast<const OpwIkSolver*>(cell.ik_solver.get());
+  ASSERT_NE(opw, nullptr) << cell.ik_solver->name();
+  // kuka_kr6_support's own opw_parameters for the R900 sixx: c2 0.455, c3 0.420.
+  EXPECT_NEAR(opw->parameters().c2, 0.455, 1e-9);
+  EXPECT_NEAR(opw->parameters().c3, 0.420, 1e-9);
+  // Poses of sampled configurations: each is among the solutions, and every solution
+  // reaches the pose by KDL.
+  Rng rng(7);
+  IkOptions options;
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::VectorXd q(6);
+    for (int a = 0; a < 6; ++a) q[a] = rng.uniform(std::max(cell.group.limits.lower()[a], -M_PI), std::min(cell.group.limits.upper()[a], M_PI));
+    const Pose X = tool_pose(cell.robot, cell.group, q);
+    PoseTarget target;
+    target.p_WT = X.translation();
+    target.R_WT = X.linear();
+    const IkResult r = cell.ik_solver->solve(cell.robot, cell.group, target, options, {}, rng);
+    bool found = false;
+    for (const Configuration& s : r.configurations) {
+      const Pose Y = kdl_flange(cell, s.q);
+      EXPECT_LT((Y.matrix() - X.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+      found = found || (s.q - q).cwiseAbs().maxCoeff() < 1e-6;
+    }
+    EXPECT_TRUE(found) << "trial " << trial;
+  }
+}
+
+TEST(PublishedRobots, AChainThatIsNoUrArmIsRefusedNamingTheTestThatFailed) {
+  const std::string dir = make_temp_dir();
+  std::string text = read_file(source_path(kRobots + "cells/kr6r900_xacro_pick_place.yaml"));
+  const std::string from = "ik: {solver: opw}";
+  text.replace(text.find(from), from.size(), "ik: {solver: ur}");
+  text = std::regex_replace(text, std::regex("\\.\\./kuka_kr6_support"), source_path(kRobots + "kuka_kr6_support"));
+  std::ofstream(dir + "/kr6.yaml") << text;
+  try {
+    (void)load_cell(dir + "/kr6.yaml");
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.field(), "robot.ik");
+    EXPECT_NE(what.find("axes 3 and 4 are not parallel"), std::string::npos) << what;
+    EXPECT_NE(what.find("solver: numeric"), std::string::npos) << what;
+  }
+}
+
+
+/// ur_description copied into a fresh folder (its meshes with it), for breaking it.
+std::string copy_of_ur_description() {
+  const std::string dir = make_temp_dir();
+  std::filesystem::copy(source_path(kRobots + "ur_description"), dir + "/ur_description", std::filesystem::copy_options::recursive);
+  return dir + "/ur_description";
+}
+
+void replace_in(const std::string& file, const std::string& from, const std::string& to) {
+  std::string text = read_file(file);
+  ASSERT_NE(text.find(from), std::string::npos) << from;
+  text.replace(text.find(from), from.size(), to);
+  std::ofstream(file) << text;
+}
+
+TEST(Xacro, AnErrorNamesTheXacroFileAndLineWhereItStands) {
+  const std::string pkg = copy_of_ur_description();
+  replace_in(pkg + "/urdf/inc/ur_common.xacro", "sec_limits['shoulder_pan']['min_position']", "sec_limits['shoulder_pan']['min_pos']");
+  try {
+    (void)load_robot_description(pkg + "/urdf/ur5e.xacro");
+    FAIL() << "expanded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), pkg + "/urdf/inc/ur_common.xacro") << e.what();
+    EXPECT_EQ(e.line(), 46) << e.what();
+    EXPECT_EQ(e.field(), "xacro");
+    // The expression as the file writes it, and what is wrong with it.
+    EXPECT_NE(std::string(e.what()).find("sec_limits['shoulder_pan']['min_pos']"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no key"), std::string::npos) << e.what();
+  }
+  // An unknown macro, at the line that calls it; the command line says the same, exit 2.
+  const std::string top = pkg + "/urdf/ur5e.xacro";
+  std::ofstream(pkg + "/urdf/typo.xacro") << std::regex_replace(read_file(top), std::regex("xacro:ur5e_robot "), "xacro:ur5e_robt ");
+  std::string out;
+  EXPECT_EQ(run_command(std::string(CELLPLAN_BINARY) + " urdf " + pkg + "/urdf/typo.xacro", &out), 2) << out;
+  EXPECT_NE(out.find(pkg + "/urdf/typo.xacro:21: xacro: Cannot find macro \"ur5e_robt\""), std::string::npos) << out;
+}
+
+TEST(Xacro, ReadsNoFileOutsideTheDescriptionsPackagesAndFolder) {
+  const std::string pkg = copy_of_ur_description();
+  const std::string outside = make_temp_dir() + "/secret.xacro";
+  std::ofstream(outside) << "<robot xmlns:xacro=\"http://wiki.ros.org/xacro\"><link name=\"secret\"/></robot>\n";
+  replace_in(pkg + "/urdf/ur5e.xacro", "$(find ur_description)/urdf/inc/ur5e_macro.xacro", outside);
+  try {
+    (void)load_robot_description(pkg + "/urdf/ur5e.xacro");
+    FAIL() << "expanded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 20) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the folders a description may read"), std::string::npos) << e.what();
+  }
+  // A package that is nowhere: named, with where it was looked for.
+  std::ofstream(make_temp_dir() + "/x.xacro");
+  const std::string lone = make_temp_dir() + "/lone.xacro";
+  std::ofstream(lone) << "<robot xmlns:xacro=\"http://wiki.ros.org/xacro\" name=\"r\">\n"
+                         "  <xacro:include filename=\"$(find no_such_pkg)/urdf/x.xacro\"/>\n</robot>\n";
+  try {
+    (void)load_robot_description(lone);
+    FAIL() << "expanded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2) << e.what();
+    EXPECT_NE(std::string(e.what()).find("package 'no_such_pkg' not found"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Xacro, ArgumentsReachTheExpansionAndUrdfPrintsIt) {
+  const std::string dir = make_temp_dir();
+  std::ofstream(dir + "/arm.urdf.xacro")
+      << "<?xml version=\"1.0\"?>\n<robot xmlns:xacro=\"http://wiki.ros.org/xacro\" name=\"arm\">\n"
+         "  <xacro:arg name=\"prefix\" default=\"left_\"/>\n  <xacro:property name=\"p\" value=\"$(arg prefix)\"/>\n"
+         "  <xacro:macro name=\"arm\" params=\"prefix length:=0.5\">\n"
+         "    <link name=\"${prefix}base\"/>\n    <link name=\"${prefix}tip\"/>\n"
+         "    <joint name=\"${prefix}j1\" type=\"revolute\"><parent link=\"${prefix}base\"/><child link=\"${prefix}tip\"/>\n"
+         "      <origin xyz=\"0 0 ${length}\" rpy=\"0 0 ${radians(90)}\"/><axis xyz=\"0 0 1\"/>\n"
+         "      <limit lower=\"${-pi/2}\" upper=\"${pi/2}\" effort=\"10\" velocity=\"1\"/></joint>\n"
+         "  </xacro:macro>\n  <xacro:arm prefix=\"${p}\" length=\"0.25\"/>\n</robot>\n";
+  const RobotModel left = load_robot_description(dir + "/arm.urdf.xacro");
+  EXPECT_GE(left.link_index("left_tip"), 0);
+  const RobotModel right = load_robot_description(dir + "/arm.urdf.xacro", {{"prefix", "right_"}});
+  ASSERT_GE(right.link_index("right_tip"), 0);
+  ASSERT_EQ(right.joints.size(), 1u);
+  EXPECT_NEAR(right.joints[0].X_PJ.translation().z(), 0.25, 1e-15);
+  EXPECT_NEAR(Eigen::AngleAxisd(right.joints[0].X_PJ.linear()).angle(), M_PI / 2, 1e-12);
+  // The command line prints the same expansion; --arg passes an argument.
+  std::string out;
+  ASSERT_EQ(run_command(std::string(CELLPLAN_BINARY) + " urdf " + dir + "/arm.urdf.xacro --arg prefix:=right_ 2>/dev/null", &out), 0) << out;
+  EXPECT_EQ(out, expand_xacro(dir + "/arm.urdf.xacro", {{"prefix", "right_"}}).text);
+  // A cell passes robot.xacro_args; on a plain URDF they are refused at their line.
+  const std::string cell = dir + "/cell.yaml";
+  std::ofstream(cell) << "cellplan: 1\nrobot:\n  urdf: arm.urdf.xacro\n  xacro_args: {prefix: right_}\n  tool_link: right_tip\n"
+                         "task:\n  coordinates: cartesian\n  orientation: none\n  points:\n    - {x: 0, y: 0, z: 0.25}\n";
+  ASSERT_EQ(run_command(std::string(CELLPLAN_BINARY) + " urdf " + cell + " 2>/dev/null", &out), 0) << out;
+  EXPECT_NE(out.find("<link name=\"right_tip\"/>"), std::string::npos) << out;
+  std::ofstream(dir + "/arm.urdf") << expand_xacro(dir + "/arm.urdf.xacro").text;
+  std::ofstream(dir + "/plain.yaml") << std::regex_replace(read_file(cell), std::regex("arm.urdf.xacro"), "arm.urdf");
+  try {
+    (void)load_cell(dir + "/plain.yaml");
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "robot.xacro_args");
+    EXPECT_EQ(e.line(), 4);
+  }
+}
+
+}  // namespace
+}  // namespace cellplan
