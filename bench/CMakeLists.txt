@@ -63,3 +63,8 @@ if(CELLPLAN_OPW_KINEMATICS_INCLUDE)
   target_include_directories(peer_compare SYSTEM PRIVATE ${CELLPLAN_OPW_KINEMATICS_INCLUDE})
   target_compile_definitions(peer_compare PRIVATE CELLPLAN_WITH_OPW_KINEMATICS)
 endif()
+
+add_executable(redundancy_study redundancy_study.cpp)
+target_link_libraries(redundancy_study PRIVATE cellplan_io cellplan_pipeline)
+target_compile_definitions(redundancy_study PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(redundancy_study)

@@ -152,6 +152,13 @@ CLAIMS = [
                 r.check("cells/kr6_machine_tending.yaml")["cycle_time"]]),
     ("README.md", "`ur5e_pick_place` {:.4f} s, `irb2400_pick_place` {:.4f} s, `kr6_pick_place` {:.4f} s",
      lambda r: [r.check(f"cells/{c}.yaml")["cycle_time"] for c in ("ur5e_pick_place", "irb2400_pick_place", "kr6_pick_place")]),
+    # The makers' packages (tests/data/robots/cells/): the KR 6's meshes take a minute.
+    ("docs/robots.md", "`tests/data/robots/cells/ur5e_xacro_pick_place.yaml` plans a pick and place over a box in 2.6 s, cycle time {:.4f} s",
+     lambda r: [r.check("tests/data/robots/cells/ur5e_xacro_pick_place.yaml")["cycle_time"]]),
+    ("docs/robots.md", "`tests/data/robots/cells/iiwa14_xacro_pick_place.yaml` plans in 5 s with the sampled self-motion, cycle time {:.4f} s",
+     lambda r: [r.check("tests/data/robots/cells/iiwa14_xacro_pick_place.yaml")["cycle_time"]]),
+    ("docs/robots.md", "`tests/data/robots/cells/kr6r900_xacro_pick_place.yaml` plans, cycle time {:.4f} s",
+     lambda r: [r.check("tests/data/robots/cells/kr6r900_xacro_pick_place.yaml")["cycle_time"]], False),
     # The sweeps.
     ("docs/sweep.md", "{}", lambda r: [sweep_line(r, "cells/sweeps/paper_obstacle.yaml")]),
     ("docs/sweep.md", "Every deployable variant keeps the paper's {:.4f} s",

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -14,9 +15,11 @@
 #include "cellplan/cell_loader.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
+#include "cellplan/ik_all_solutions.h"
 #include "cellplan/ik_solver.h"
 #include "cellplan/pipeline.h"
 #include "cellplan/random.h"
+#include "cellplan/urdf_loader.h"
 #include "cellplan/xacro.h"
 #include "kdl_support.h"
 #include "test_support.h"
@@ -59,6 +62,29 @@ void expect_configurations_reach_their_poses(const Cell& cell, const Plan& plan)
   EXPECT_GT(checked, 0);
 }
 
+/// Poses of sampled configurations: each is among the closed form's solutions, and
+/// every solution reaches the pose by KDL.
+void expect_every_pose_solved(const Cell& cell, std::uint64_t seed) {
+  Rng rng(seed);
+  IkOptions options;
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::VectorXd q(6);
+    for (int a = 0; a < 6; ++a) q[a] = rng.uniform(std::max(cell.group.limits.lower()[a], -M_PI), std::min(cell.group.limits.upper()[a], M_PI));
+    const Pose X = tool_pose(cell.robot, cell.group, q);
+    PoseTarget target;
+    target.p_WT = X.translation();
+    target.R_WT = X.linear();
+    const IkResult r = cell.ik_solver->solve(cell.robot, cell.group, target, options, {}, rng);
+    bool found = false;
+    for (const Configuration& s : r.configurations) {
+      const Pose Y = kdl_flange(cell, s.q);
+      EXPECT_LT((Y.matrix() - X.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+      found = found || (s.q - q).cwiseAbs().maxCoeff() < 1e-6;
+    }
+    EXPECT_TRUE(found) << "trial " << trial;
+  }
+}
+
 TEST(PublishedRobots, Ur5eFromItsXacroPlansWithUrParametersAndFramesDerivedFromTheUrdf) {
   const Cell cell = load_cell(source_path(kRobots + "cells/ur5e_xacro_pick_place.yaml"));
   // The expansion read the xacro, its includes and ur_description's YAML files.
@@ -96,26 +122,23 @@ TEST(PublishedRobots, Kr6FromItsXacroSolvesEveryPoseWithOpwParametersDerivedFrom
   // kuka_kr6_support's own opw_parameters for the R900 sixx: c2 0.455, c3 0.420.
   EXPECT_NEAR(opw->parameters().c2, 0.455, 1e-9);
   EXPECT_NEAR(opw->parameters().c3, 0.420, 1e-9);
-  // Poses of sampled configurations: each is among the solutions, and every solution
-  // reaches the pose by KDL.
-  Rng rng(7);
-  IkOptions options;
-  for (int trial = 0; trial < 100; ++trial) {
-    Eigen::VectorXd q(6);
-    for (int a = 0; a < 6; ++a) q[a] = rng.uniform(std::max(cell.group.limits.lower()[a], -M_PI), std::min(cell.group.limits.upper()[a], M_PI));
-    const Pose X = tool_pose(cell.robot, cell.group, q);
-    PoseTarget target;
-    target.p_WT = X.translation();
-    target.R_WT = X.linear();
-    const IkResult r = cell.ik_solver->solve(cell.robot, cell.group, target, options, {}, rng);
-    bool found = false;
-    for (const Configuration& s : r.configurations) {
-      const Pose Y = kdl_flange(cell, s.q);
-      EXPECT_LT((Y.matrix() - X.matrix()).cwiseAbs().maxCoeff(), 1e-6);
-      found = found || (s.q - q).cwiseAbs().maxCoeff() < 1e-6;
-    }
-    EXPECT_TRUE(found) << "trial " << trial;
-  }
+  EXPECT_TRUE(opw->frames().identity());
+  expect_every_pose_solved(cell, 7);
+}
+
+TEST(PublishedRobots, AFlangeLinkThatIsNotTheOpwFlangeIsSolvedThroughFixedFrames) {
+  // The KR 6's last link (link_6: x along the last axis, tool0 turned by π/2 from it) as
+  // the flange, as a package without tool0 leaves it.
+  const std::string dir = make_temp_dir();
+  std::string text = read_file(source_path(kRobots + "cells/kr6r900_xacro_pick_place.yaml"));
+  text = std::regex_replace(text, std::regex("\\.\\./kuka_kr6_support"), source_path(kRobots + "kuka_kr6_support"));
+  std::ofstream(dir + "/link6.yaml") << std::regex_replace(text, std::regex("tool_link: tool0"), "tool_link: link_6");
+  const Cell cell = load_cell(dir + "/link6.yaml");
+  const auto* opw = dynamic_cast<const OpwIkSolver*>(cell.ik_solver.get());
+  ASSERT_NE(opw, nullptr) << cell.ik_solver->name();
+  EXPECT_FALSE(opw->frames().identity());
+  EXPECT_NEAR(opw->parameters().c2, 0.455, 1e-9);
+  expect_every_pose_solved(cell, 8);
 }
 
 TEST(PublishedRobots, AChainThatIsNoUrArmIsRefusedNamingTheTestThatFailed) {
@@ -235,6 +258,139 @@ TEST(Xacro, ArgumentsReachTheExpansionAndUrdfPrintsIt) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "robot.xacro_args");
     EXPECT_EQ(e.line(), 4);
+  }
+}
+
+
+// ---- seven joints: the self-motion sampled (planner.ik.redundancy) ----
+
+TEST(Redundancy, ASevenJointArmsConfigurationsLieAtEvenlySpacedValuesOfItsParameterJoint) {
+  // kuka_lbr_iiwa_support's own URDF (the one it generates from its xacro).
+  const RobotModel model = load_urdf(source_path(kRobots + "kuka_lbr_iiwa_support/urdf/lbr_iiwa_14_r820.urdf"));
+  const PlanningGroup group = *make_planning_group(model, "tool0");
+  ASSERT_EQ(group.dof(), 7);
+  IkOptions options;
+  options.redundancy_samples = 16;
+  options.redundancy_joint = 2;
+  const double lo = group.limits.lower()[2], hi = group.limits.upper()[2], spacing = (hi - lo) / 16;
+  Rng rng(11), search_rng(12);
+  std::vector<Eigen::VectorXd> seeds;
+  for (int trial = 0; trial < 12; ++trial) {
+    Eigen::VectorXd q(7);
+    for (int a = 0; a < 7; ++a) q[a] = rng.uniform(0.8 * group.limits.lower()[a], 0.8 * group.limits.upper()[a]);
+    const Pose X = tool_pose(model, group, q);
+    PoseTarget target;
+    target.p_WT = X.translation();
+    target.R_WT = X.linear();
+    // Every other trial continues from the last one's configurations (the seeds ELMO
+    // passes from the previous support point).
+    const IkResult r = ik_all_solutions(model, group, target, options, trial % 2 ? seeds : std::vector<Eigen::VectorXd>{}, search_rng);
+    ASSERT_FALSE(r.configurations.empty()) << "trial " << trial;
+    // Bounded: at most samples × the 16 branches a six-joint chain can have.
+    EXPECT_LE(r.configurations.size(), 16u * 16u);
+    std::set<int> values;
+    for (const Configuration& c : r.configurations) {
+      const double k = (c.q[2] - lo) / spacing - 0.5;
+      EXPECT_NEAR(k, std::round(k), 1e-9) << "q3 = " << c.q[2] << " is not a sample value";
+      values.insert(static_cast<int>(std::round(k)));
+      const Pose Y = tool_pose(model, group, c.q);
+      EXPECT_LT((Y.matrix() - X.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+      for (int a = 0; a < 7; ++a) {
+        EXPECT_GE(c.q[a], group.limits.lower()[a]);
+        EXPECT_LE(c.q[a], group.limits.upper()[a]);
+      }
+    }
+    // The curve is sampled along its length, not at one place.
+    EXPECT_GE(values.size(), 4u) << "trial " << trial;
+    seeds.clear();
+    for (const Configuration& c : r.configurations) seeds.push_back(c.q);
+  }
+  // Without sampling the same search returns the distinct zeros the starts reached: no
+  // two on one grid.
+  options.redundancy_samples = 0;
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(7, 0.3);
+  const Pose X = tool_pose(model, group, q);
+  PoseTarget target{X.translation(), Eigen::Matrix3d(X.linear())};
+  EXPECT_FALSE(ik_all_solutions(model, group, target, options, {}, search_rng).configurations.empty());
+}
+
+TEST(Redundancy, TheIiwaFromItsXacroPlansAPickAndPlaceWithSampledConfigurations) {
+  const Cell cell = load_cell(source_path(kRobots + "cells/iiwa14_xacro_pick_place.yaml"));
+  EXPECT_EQ(cell.planner.ik.redundancy_samples, kDefaultRedundancySamples);
+  EXPECT_EQ(cell.planner.ik.redundancy_joint, 2);
+  const Plan plan = plan_with_checks(cell);
+  ASSERT_EQ(plan.status, PlanStatus::kSuccess) << (plan.diagnosis.empty() ? "" : plan.diagnosis.front());
+  expect_configurations_reach_their_poses(cell, plan);
+  for (const SupportPointResult& p : plan.points) {
+    EXPECT_GE(p.ik.configurations.size(), 2u) << p.point.label;
+    EXPECT_LE(p.ik.configurations.size(), static_cast<std::size_t>(16 * kDefaultRedundancySamples)) << p.point.label;
+  }
+}
+
+TEST(Redundancy, TheXacroExpandsToThePackagesOwnUrdf) {
+  // kuka_lbr_iiwa_support ships the URDF ROS's xacro made of its xacro: xacro-parser's
+  // expansion gives the same robot.
+  const RobotModel x = load_robot_description(source_path(kRobots + "kuka_lbr_iiwa_support/urdf/lbr_iiwa_14_r820.xacro"));
+  const RobotModel u = load_urdf(source_path(kRobots + "kuka_lbr_iiwa_support/urdf/lbr_iiwa_14_r820.urdf"));
+  ASSERT_EQ(x.joints.size(), u.joints.size());
+  ASSERT_EQ(x.links.size(), u.links.size());
+  for (std::size_t j = 0; j < x.joints.size(); ++j) {
+    const Joint& a = x.joints[j];
+    const Joint& b = u.joints[j];  // both in the same breadth-first order from the root
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.type, b.type) << a.name;
+    EXPECT_LT((a.X_PJ.matrix() - b.X_PJ.matrix()).cwiseAbs().maxCoeff(), 1e-12) << a.name;
+    EXPECT_LT((a.axis - b.axis).norm(), 1e-12) << a.name;
+  }
+  EXPECT_EQ(x.limits.names(), u.limits.names());
+  EXPECT_EQ(x.limits.lower(), u.limits.lower());
+  EXPECT_EQ(x.limits.upper(), u.limits.upper());
+  EXPECT_EQ(x.limits.velocity(), u.limits.velocity());
+  for (const Link& l : x.links) {
+    const int k = u.link_index(l.name);
+    ASSERT_GE(k, 0) << l.name;
+    ASSERT_EQ(l.collision.size(), u.links[static_cast<std::size_t>(k)].collision.size()) << l.name;
+    for (std::size_t g = 0; g < l.collision.size(); ++g) EXPECT_EQ(l.collision[g].mesh_path, u.links[static_cast<std::size_t>(k)].collision[g].mesh_path);
+  }
+}
+
+
+TEST(Redundancy, TheCellSaysHowManySamplesAndWhichJointAndIsCheckedAtItsLine) {
+  const std::string dir = make_temp_dir();
+  const std::string text = std::regex_replace(read_file(source_path(kRobots + "cells/iiwa14_xacro_pick_place.yaml")),
+                                              std::regex("\\.\\./kuka_lbr_iiwa_support"), source_path(kRobots + "kuka_lbr_iiwa_support"));
+  const auto with = [&](const std::string& ik) {
+    std::ofstream(dir + "/c.yaml") << std::regex_replace(text, std::regex("  metric: time\n"), "  metric: time\n  ik: " + ik + "\n");
+    return dir + "/c.yaml";
+  };
+  const Cell c = load_cell(with("{redundancy: {samples: 8, parameter: joint joint_a7}}"));
+  EXPECT_EQ(c.planner.ik.redundancy_samples, 8);
+  EXPECT_EQ(c.planner.ik.redundancy_joint, 6);
+  EXPECT_EQ(load_cell(with("{redundancy: {samples: 0}}")).planner.ik.redundancy_samples, 0);
+  const auto refused = [&](const std::string& ik, const std::string& field, const std::string& says) {
+    try {
+      (void)load_cell(with(ik));
+      ADD_FAILURE() << ik;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused("{redundancy: {parameter: joint elbow}}", "planner.ik.redundancy.parameter", "joint_a1, joint_a2");
+  refused("{redundancy: {parameter: arm_angle}}", "planner.ik.redundancy.parameter", "expected joint NAME");
+  refused("{redundancy: {samples: -1}}", "planner.ik.redundancy.samples", "");
+  refused("{redundancy: {density: 3}}", "planner.ik.redundancy.density", "unknown");
+  // A six-joint arm has nothing to sample.
+  std::string kr6 = read_file(source_path(kRobots + "cells/kr6r900_xacro_pick_place.yaml"));
+  kr6 = std::regex_replace(kr6, std::regex("\\.\\./kuka_kr6_support"), source_path(kRobots + "kuka_kr6_support"));
+  std::ofstream(dir + "/kr6.yaml") << std::regex_replace(kr6, std::regex("  metric: time\n"), "  metric: time\n  ik: {redundancy: {samples: 8}}\n");
+  try {
+    (void)load_cell(dir + "/kr6.yaml");
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "planner.ik.redundancy") << e.what();
+    EXPECT_NE(std::string(e.what()).find("this chain has 6 joints"), std::string::npos) << e.what();
   }
 }
 

@@ -16,7 +16,8 @@
 //
 // A revolute joint whose range exceeds 2π yields every in-range 2π copy of each
 // solution, each listed separately. An infinite solution set (redundant arm) comes
-// back as a sample: the distinct points the starts converged to.
+// back as a sample: at evenly spaced values of one joint (IkOptions::redundancy_*), or
+// else the distinct points the starts converged to.
 #pragma once
 
 #include <array>
@@ -31,6 +32,10 @@
 #include "cellplan/support_points.h"
 
 namespace cellplan {
+
+/// planner.ik.redundancy.samples when a cell does not say: enough that doubling it moves
+/// a seven-joint pick and place's cycle time by less than 2 % (bench/, redundancy).
+inline constexpr int kDefaultRedundancySamples = 32;
 
 struct IkOptions {
   int regions_per_joint = 2;   ///< the paper's K#, per joint (grid of sub-regions)
@@ -58,6 +63,14 @@ struct IkOptions {
   /// the weakest direction of JᵀJ: near a singularity the zeros sit in a narrow, curved
   /// valley of F that Levenberg–Marquardt crosses only in tiny steps.
   double valley_below = 1e-6;
+  /// A redundant arm (seven joints at an oriented target: the paper's dim L_λ = 1) has a
+  /// curve of configurations at every pose. With redundancy_samples > 0 ELMO samples it:
+  /// joint redundancy_joint (group index) held at that many values evenly spaced over its
+  /// range, the other six solved for every branch at each value, so that a point has at
+  /// most samples × branches configurations (planner.ik.redundancy). 0: the starts'
+  /// distinct zeros, unbounded.
+  int redundancy_samples = 0;
+  int redundancy_joint = -1;
 };
 
 /// One configuration q_j(k).

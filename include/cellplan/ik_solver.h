@@ -70,7 +70,8 @@ class ClosedFormIkSolver : public IkSolver {
 /// The OPW closed form (opw_kinematics.h).
 class OpwIkSolver final : public ClosedFormIkSolver {
  public:
-  explicit OpwIkSolver(const OpwParameters& parameters) : parameters_(parameters) {}
+  explicit OpwIkSolver(const OpwParameters& parameters, const SolverFrames& frames = {})
+      : ClosedFormIkSolver(frames), parameters_(parameters) {}
   std::string name() const override { return "opw"; }
   const OpwParameters& parameters() const { return parameters_; }
 

@@ -56,4 +56,19 @@ inline constexpr double kAnalyticModelTolerance = 1e-6;
 std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, const PlanningGroup& group,
                                                    std::string* why_not);
 
+/// An OPW arm as a URDF describes it: the parameters and where the URDF's flange link
+/// sits in the OPW end frame (the base is the URDF's).
+struct OpwModel {
+  OpwParameters parameters;
+  SolverFrames frames;
+};
+
+/// derive_opw_parameters, and where it fails because the URDF's flange link is not the
+/// OPW flange frame (a package without tool0: its last link's frame has x, not z, along
+/// the last axis, or sits off it), the fit again with the end frame's offset across the
+/// last axis and its rotation free: the flange position is then the wrist centre + c4 ·
+/// the last axis + the offset (linear in all of them), the rotation read off one sample
+/// and checked on all. Frames are the identity when the first succeeds.
+std::optional<OpwModel> derive_opw_model(const RobotModel& model, const PlanningGroup& group, std::string* why_not);
+
 }  // namespace cellplan

@@ -15,6 +15,7 @@
 //    joins them with bare commas and then does not substitute d.
 //  - A property set with scope="parent" is visible in the macro that set it (xacro-parser
 //    copies the parent's properties when a macro starts).
+//  - A macro parameter's default ^ (the caller's property of the same name).
 import fs from 'fs';
 import path from 'path';
 import YAML from 'yaml';
@@ -44,7 +45,11 @@ function readAllowed(file) {
 
 const key = String.raw`\[\s*('[^']*'|"[^"]*"|-?\d+)\s*\]`;
 const access = new RegExp(String.raw`([A-Za-z_][\w.]*)((?:${key})+)`, 'g');
-const rewrite = text => text.replace(/\$\{[^{}]*\}/g, expr => expr.replace(access, (m, name, keys) => {
+// A macro parameter's default ^ (the caller's property of that name) written as
+// ${name}: xacro-parser evaluates defaults in the caller's scope, and refuses ^.
+const passThrough = text => text.replace(/\bparams\s*=\s*("[^"]*"|'[^']*')/g,
+    params => params.replace(/(^|[\s"'])([A-Za-z_]\w*):=\^(?=[\s"']|$)/g, (m, lead, name) => `${lead}${name}:=\${${name}}`));
+const rewrite = text => passThrough(text).replace(/\$\{[^{}]*\}/g, expr => expr.replace(access, (m, name, keys) => {
     const ks = [...keys.matchAll(new RegExp(key, 'g'))].map(k => k[1]);
     return `__read_property__( ${name} , ${ks.join(' , ')} )`;
 }));
@@ -153,6 +158,11 @@ function fail(e) {
     if (refused && message.includes('Cannot run rospack command')) message = refused[0];
     if (message.includes('Could not load included file') && readFailure) message = `cannot include ${readFailure}`;
     message = unrewrite(message);
+    if (/parse error|is not a function|undefined variable: (if|else|for|in|split|join)\b/.test(message)) {
+        message += ' (xacro-parser evaluates arithmetic, comparisons, pi and the math functions, not Python: no '
+            + "'a if c else b', no methods such as .split(), no comprehensions; expand this file where ROS is installed "
+            + '(xacro FILE > robot.urdf, or CELLPLAN_XACRO=xacro) and name the .urdf)';
+    }
     process.stdout.write(JSON.stringify({ error: { file: where.file, line: where.line, message } }));
     process.exit(2);
 }

@@ -498,16 +498,19 @@ IkResult closed_form_solutions(const RobotModel& model, const PlanningGroup& gro
   return result;
 }
 
-IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
-                          const PoseTarget& target, const IkOptions& options,
-                          const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
+namespace detail {
+namespace {
+
+/// ELMO's local searches over D_q as `coords` give it: the seeds, the Monte-Carlo starts
+/// of the sub-regions, then the branches' flips. Distinct zeros of F are appended to
+/// `found` (canonical representatives, one 2π window). `closure`: explore the flips of
+/// the flips' branches too, until no new one appears (a finite solution set).
+void search_domain(const RobotModel& model, const PlanningGroup& group, const PoseTarget& target, const IkOptions& options,
+                   const std::vector<Coordinate>& coords, const std::vector<Eigen::VectorXd>& seeds, bool closure, Rng& rng,
+                   IkResult& result, std::vector<Configuration>& found) {
   using namespace detail;
-  const auto coords = make_coordinates(model, group, options.respect_joint_limits);
   const int n = group.dof();
   Search search(model, group, target, options, coords);
-  IkResult result;
-  result.best_residual = HUGE_VAL;
-  std::vector<Configuration> found;  // canonical representatives (one 2π window)
 
   Eigen::VectorXd q(n);
   auto run = [&](const Eigen::VectorXd& start) {
@@ -572,7 +575,7 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
     // A finite set (six joints) is explored to closure: from the branches exploration
     // found as well, until no new one appears. A redundant arm's sample gets one pass.
     std::size_t from = 0;
-    for (int round = 0; from < found.size() && (round == 0 || n == 6); ++round) {
+    for (int round = 0; from < found.size() && (round == 0 || closure); ++round) {
       const std::size_t to = found.size();
       for (std::size_t i = from; i < to; ++i) {
         // A singular solution may lie on a continuum of them (a wrist at q5 = 0 turns
@@ -600,6 +603,52 @@ IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
       }
       from = to;
     }
+  }
+}
+
+}  // namespace
+}  // namespace detail
+
+IkResult ik_all_solutions(const RobotModel& model, const PlanningGroup& group,
+                          const PoseTarget& target, const IkOptions& options,
+                          const std::vector<Eigen::VectorXd>& seeds, Rng& rng) {
+  using namespace detail;
+  auto coords = make_coordinates(model, group, options.respect_joint_limits);
+  const int n = group.dof();
+  IkResult result;
+  result.best_residual = HUGE_VAL;
+  std::vector<Configuration> found;  // canonical representatives (one 2π window)
+  const int p = options.redundancy_joint;
+  if (options.redundancy_samples > 0 && target.R_WT && n == 7 && p >= 0 && p < n) {
+    // The self-motion sampled at values of joint p over its range (one turn where it is
+    // unbounded); at each the remaining six joints have finitely many solutions, all
+    // searched to closure. The joint is held by bounds [v, v] (the search's active set
+    // keeps it there) and takes no part in the flips.
+    const auto k = static_cast<std::size_t>(p);
+    const double lo = std::isfinite(group.limits.lower()[p]) ? group.limits.lower()[p] : -M_PI;
+    const double hi = std::isfinite(group.limits.upper()[p]) ? std::min(group.limits.upper()[p], lo + kTwoPi) : lo + kTwoPi;
+    const int samples = options.redundancy_samples;
+    const double spacing = (hi - lo) / samples;
+    const Coordinate free = coords[k];
+    for (int i = 0; i < samples; ++i) {
+      const double v = lo + (i + 0.5) * spacing;
+      coords[k] = Coordinate{};
+      coords[k].domain = Domain::kBounded;
+      coords[k].lo = coords[k].hi = coords[k].start_lo = coords[k].start_hi = v;
+      coords[k].periodic = false;
+      // The previous point's configurations at (about) this value continue here.
+      std::vector<Eigen::VectorXd> near;
+      for (const Eigen::VectorXd& s : seeds) {
+        if (std::abs(s[p] - v) <= 0.5 * spacing) {
+          near.push_back(s);
+          near.back()[p] = v;
+        }
+      }
+      search_domain(model, group, target, options, coords, near, true, rng, result, found);
+    }
+    coords[k] = free;
+  } else {
+    search_domain(model, group, target, options, coords, seeds, n == 6, rng, result, found);
   }
   for (const Configuration& c : found) add_copies(coords, c, result.configurations);
   std::sort(result.configurations.begin(), result.configurations.end(),

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include <Eigen/QR>
+#include <Eigen/Dense>
 
 #include "cellplan/forward_kinematics.h"
 #include "cellplan/random.h"
@@ -151,6 +151,36 @@ bool for_each_choice(F&& f) {
   return false;
 }
 
+/// The flange position's columns for a1, a2, b, c1, c2, c3 (the wrist centre, linear in
+/// them) at q, joints 1–3 with the given signs and offsets.
+Eigen::Matrix<double, 3, 6> wrist_columns(const Eigen::VectorXd& q, const std::array<double, 3>& s13, const std::array<double, 3>& o13) {
+  double th[3];
+  for (int i = 0; i < 3; ++i) th[i] = q[i] * s13[static_cast<std::size_t>(i)] - o13[static_cast<std::size_t>(i)];
+  const double c1 = std::cos(th[0]), s1 = std::sin(th[0]), s2 = std::sin(th[1]), c2 = std::cos(th[1]);
+  const double s23 = std::sin(th[1] + th[2]), c23 = std::cos(th[1] + th[2]);
+  Eigen::Matrix<double, 3, 6> W;
+  W << c1, c1 * c23, -s1, 0, c1 * s2, c1 * s23,  //
+      s1, s1 * c23, c1, 0, s1 * s2, s1 * s23,    //
+      0, -s23, 0, 1, c2, c23;
+  return W;
+}
+
+/// OPW parameters from the fitted lengths L (a1, a2, b, c1, c2, c3, c4) and joints 1–3's
+/// choice; std::nullopt when the upper arm or forearm has no length.
+std::optional<OpwParameters> fitted_parameters(Eigen::VectorXd L, const std::array<double, 3>& s13, const std::array<double, 3>& o13) {
+  for (Eigen::Index i = 0; i < L.size(); ++i) {
+    if (std::abs(L[i]) < 1e-12) L[i] = 0;
+  }
+  if (L[4] <= 0 || L[5] * L[5] + L[1] * L[1] <= 0) return std::nullopt;  // upper arm and forearm have length
+  OpwParameters p;
+  p.a1 = L[0], p.a2 = L[1], p.b = L[2], p.c1 = L[3], p.c2 = L[4], p.c3 = L[5], p.c4 = L[6];
+  for (int i = 0; i < 3; ++i) {
+    p.signs[static_cast<std::size_t>(i)] = s13[static_cast<std::size_t>(i)];
+    p.offsets[static_cast<std::size_t>(i)] = o13[static_cast<std::size_t>(i)];
+  }
+  return p;
+}
+
 bool inverse_recovers(const OpwParameters& p, const std::vector<Eigen::VectorXd>& qs, const std::vector<Pose>& poses) {
   for (std::size_t t = 0; t < qs.size(); ++t) {
     bool found = false;
@@ -196,30 +226,17 @@ std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, cons
     // Flange position = wrist centre (linear in a1, a2, b, c1, c2, c3) + c4 · tool z axis.
     Eigen::MatrixXd A(rows, 7);
     for (std::size_t t = 0; t < qs.size(); ++t) {
-      double th[3];
-      for (int i = 0; i < 3; ++i) th[i] = qs[t][i] * s13[static_cast<std::size_t>(i)] - o13[static_cast<std::size_t>(i)];
-      const double c1 = std::cos(th[0]), s1 = std::sin(th[0]), s2 = std::sin(th[1]), c2 = std::cos(th[1]);
-      const double s23 = std::sin(th[1] + th[2]), c23 = std::cos(th[1] + th[2]);
-      const Eigen::Vector3d z = poses[t].linear().col(2);
       const int r = 3 * static_cast<int>(t);
-      A.row(r) << c1, c1 * c23, -s1, 0, c1 * s2, c1 * s23, z.x();
-      A.row(r + 1) << s1, s1 * c23, c1, 0, s1 * s2, s1 * s23, z.y();
-      A.row(r + 2) << 0, -s23, 0, 1, c2, c23, z.z();
+      A.block<3, 6>(r, 0) = wrist_columns(qs[t], s13, o13);
+      A.block<3, 1>(r, 6) = poses[t].linear().col(2);
     }
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
     if (qr.rank() < 7) return false;
-    Eigen::VectorXd L = qr.solve(rhs);
+    const Eigen::VectorXd L = qr.solve(rhs);
     if ((A * L - rhs).cwiseAbs().maxCoeff() > kAnalyticModelTolerance) return false;
-    for (int i = 0; i < 7; ++i) {
-      if (std::abs(L[i]) < 1e-12) L[i] = 0;
-    }
-    if (L[4] <= 0 || L[5] * L[5] + L[1] * L[1] <= 0) return false;  // upper arm and forearm have length
-    OpwParameters p;
-    p.a1 = L[0], p.a2 = L[1], p.b = L[2], p.c1 = L[3], p.c2 = L[4], p.c3 = L[5], p.c4 = L[6];
-    for (int i = 0; i < 3; ++i) {
-      p.signs[static_cast<std::size_t>(i)] = s13[static_cast<std::size_t>(i)];
-      p.offsets[static_cast<std::size_t>(i)] = o13[static_cast<std::size_t>(i)];
-    }
+    std::optional<OpwParameters> fitted = fitted_parameters(L, s13, o13);
+    if (!fitted) return false;
+    OpwParameters& p = *fitted;
     return for_each_choice([&](const std::array<double, 3>& s46, const std::array<double, 3>& o46) {
       for (int i = 0; i < 3; ++i) {
         p.signs[static_cast<std::size_t>(i + 3)] = s46[static_cast<std::size_t>(i)];
@@ -239,6 +256,81 @@ std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, cons
     return refuse("no OPW parameters reproduce the URDF's forward kinematics (the chain is not ortho-parallel with a "
                   "spherical wrist, its zero is not a multiple of 90 degrees from the OPW zero, or the tool frame is "
                   "not the flange frame with z along the last axis)");
+  }
+  return result;
+}
+
+std::optional<OpwModel> derive_opw_model(const RobotModel& model, const PlanningGroup& group, std::string* why_not) {
+  std::string why;
+  if (const std::optional<OpwParameters> direct = derive_opw_parameters(model, group, &why)) return OpwModel{*direct, {}};
+  if (group.dof() != 6) {
+    if (why_not) *why_not = why;
+    return std::nullopt;
+  }
+  Rng rng(seed_stream::kOpwDerivation);
+  std::vector<Eigen::VectorXd> qs;
+  std::vector<Pose> poses;
+  std::vector<Eigen::Vector3d> axis6;
+  Eigen::Matrix<double, 6, 6> J;
+  for (int t = 0; t < 24; ++t) {
+    Eigen::VectorXd q(6);
+    for (int a = 0; a < 6; ++a) q[a] = rng.uniform(std::max(group.limits.lower()[a], -M_PI), std::min(group.limits.upper()[a], M_PI));
+    Pose X;
+    tool_pose_and_jacobian(model, group, q, X, J);
+    qs.push_back(q);
+    poses.push_back(X);
+    axis6.push_back(J.col(5).tail<3>().normalized());
+  }
+  // The last axis in the flange link's frame (fixed there), and two directions across it.
+  const Eigen::Vector3d u = poses[0].linear().transpose() * axis6[0];
+  const Eigen::Vector3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
+  const int rows = 3 * static_cast<int>(qs.size());
+  Eigen::VectorXd rhs(rows);
+  for (std::size_t t = 0; t < qs.size(); ++t) rhs.segment<3>(3 * static_cast<int>(t)) = poses[t].translation();
+  std::optional<OpwModel> result;
+  for_each_choice([&](const std::array<double, 3>& s13, const std::array<double, 3>& o13) {
+    Eigen::MatrixXd A(rows, 9);
+    for (std::size_t t = 0; t < qs.size(); ++t) {
+      const int r = 3 * static_cast<int>(t);
+      A.block<3, 6>(r, 0) = wrist_columns(qs[t], s13, o13);
+      A.block<3, 1>(r, 6) = axis6[t];
+      A.block<3, 1>(r, 7) = poses[t].linear() * e1;
+      A.block<3, 1>(r, 8) = poses[t].linear() * e2;
+    }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    if (qr.rank() < 9) return false;
+    const Eigen::VectorXd L = qr.solve(rhs);
+    if ((A * L - rhs).cwiseAbs().maxCoeff() > kAnalyticModelTolerance) return false;
+    std::optional<OpwParameters> fitted = fitted_parameters(L.head<7>(), s13, o13);
+    if (!fitted) return false;
+    OpwParameters& p = *fitted;
+    return for_each_choice([&](const std::array<double, 3>& s46, const std::array<double, 3>& o46) {
+      if (o46[2] != 0.0) return false;  // joint 6's offset is the end frame's turn about its axis
+      for (int i = 0; i < 3; ++i) {
+        p.signs[static_cast<std::size_t>(i + 3)] = s46[static_cast<std::size_t>(i)];
+        p.offsets[static_cast<std::size_t>(i + 3)] = o46[static_cast<std::size_t>(i)];
+      }
+      SolverFrames frames;
+      frames.X_EF = opw_forward(p, qs[0].data()).inverse(Eigen::Isometry) * poses[0];
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(frames.X_EF.linear(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+      frames.X_EF.linear() = svd.matrixU() * svd.matrixV().transpose();
+      std::vector<Pose> at_end;
+      for (std::size_t t = 0; t < qs.size(); ++t) {
+        const Pose Y = opw_forward(p, qs[t].data()) * frames.X_EF;
+        if ((Y.matrix() - poses[t].matrix()).cwiseAbs().maxCoeff() > kAnalyticModelTolerance) return false;
+        at_end.push_back(poses[t] * frames.X_EF.inverse(Eigen::Isometry));
+      }
+      if (!inverse_recovers(p, qs, at_end)) return false;
+      result = OpwModel{p, frames};
+      return true;
+    });
+  });
+  if (!result) {
+    if (why_not) {
+      *why_not = why + "; nor with the flange link's frame fixed anywhere on the last axis' end (its offset across the "
+                       "axis and its rotation free)";
+    }
+    return std::nullopt;
   }
   return result;
 }

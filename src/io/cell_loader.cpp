@@ -847,6 +847,12 @@ class CellReader {
     PlannerOptions& p = cell.planner;
     p.velocity_limits = cell.group.limits.velocity();
     p.energy_coefficients = Eigen::VectorXd::Ones(n);
+    if (n == 7) {
+      // A seven-joint arm: its self-motion sampled at the third joint's values by default
+      // (the upper arm's roll of the SRS arms: iiwa, Panda, Gen3).
+      p.ik.redundancy_samples = kDefaultRedundancySamples;
+      p.ik.redundancy_joint = 2;
+    }
     if (pl) {
       check_keys(pl, "planner", {"metric", "velocity_limits", "energy_coefficients", "seed",
                                  "continuation", "ik", "selection", "candidates",
@@ -874,7 +880,7 @@ class CellReader {
       if (pl["time_budget"]) p.time_budget = bounded(pl["time_budget"], "planner.time_budget", 0.001, 1e6);
       if (pl["joint_margin"]) p.joint_margin = bounded(pl["joint_margin"], "planner.joint_margin", 0.0, 90.0) * M_PI / 180.0;
       if (pl["threads"]) p.threads = static_cast<int>(bounded_integer(pl["threads"], "planner.threads", 0, 256));
-      if (pl["ik"]) read_ik(pl["ik"], p.ik);
+      if (pl["ik"]) read_ik(pl["ik"], p.ik, cell);
       if (pl["selection"]) {
         const std::string v = text(pl["selection"], "planner.selection");
         if (v == "timed") p.selection = Selection::kTimed;
@@ -1247,13 +1253,13 @@ class CellReader {
     if (!numbers) {
       // No parameters given: read them off the URDF.
       std::string why;
-      const std::optional<OpwParameters> derived = derive_opw_parameters(cell.robot, cell.group, &why);
+      const std::optional<OpwModel> derived = derive_opw_model(cell.robot, cell.group, &why);
       if (!derived) fail(node, f, "cannot derive OPW parameters of '" + cell.robot.name + "': " + why + "; solver: numeric works for any chain");
       // Measured as given ones are (the derivation fits to kAnalyticModelTolerance): a
       // URDF's rounding is said in the warnings.
       check_against_urdf(node, f, cell, "OPW", seed_stream::kOpwParameterCheck, false,
-                         [&](const Eigen::VectorXd& q) { return opw_forward(*derived, q.data()); });
-      cell.ik_solver = std::make_shared<OpwIkSolver>(*derived);
+                         [&](const Eigen::VectorXd& q) { return opw_forward(derived->parameters, q.data()) * derived->frames.X_EF; });
+      cell.ik_solver = std::make_shared<OpwIkSolver>(derived->parameters, derived->frames);
       return;
     }
     OpwParameters p;
@@ -1357,10 +1363,11 @@ class CellReader {
     }
   }
 
-  void read_ik(const YAML::Node& node, IkOptions& ik) const {
+  void read_ik(const YAML::Node& node, IkOptions& ik, const Cell& cell) const {
     const std::string f = "planner.ik";
     check_keys(node, f, {"regions_per_joint", "max_regions", "starts_per_region",
-                         "starts_per_region_continued", "tolerance", "max_iterations"});
+                         "starts_per_region_continued", "tolerance", "max_iterations", "redundancy"});
+    if (node["redundancy"]) read_redundancy(node["redundancy"], ik, cell);
     auto count = [&](const char* key, int& out, int min) {
       if (!node[key]) return;
       const long long v = integer(node[key], join(f, key));
@@ -1375,6 +1382,32 @@ class CellReader {
     count("starts_per_region_continued", ik.starts_per_region_continued, 0);
     count("max_iterations", ik.max_iterations, 1);
     if (node["tolerance"]) ik.tolerance = bounded(node["tolerance"], join(f, "tolerance"), 1e-40, 1e-6);
+  }
+
+  /// planner.ik.redundancy: {samples: N, parameter: joint NAME} — how ELMO samples a
+  /// seven-joint arm's configurations at a pose (IkOptions::redundancy_*); samples: 0 turns
+  /// the sampling off (the starts' distinct zeros, unbounded).
+  void read_redundancy(const YAML::Node& node, IkOptions& ik, const Cell& cell) const {
+    const std::string f = "planner.ik.redundancy";
+    check_keys(node, f, {"samples", "parameter"});
+    const int n = cell.group.dof();
+    if (n != 7) {
+      fail(node, f, "samples the one redundant degree of freedom of a seven-joint arm; this chain has " + std::to_string(n) +
+                        " joints" + (n < 7 ? " (a finite set of configurations per pose: nothing to sample)" : ""));
+    }
+    if (node["samples"]) ik.redundancy_samples = static_cast<int>(bounded_integer(node["samples"], join(f, "samples"), 0, 4096));
+    if (node["parameter"]) {
+      const std::string v = text(node["parameter"], join(f, "parameter"));
+      const std::string name = v.rfind("joint ", 0) == 0 ? v.substr(6) : "";
+      const std::vector<std::string>& names = cell.group.limits.names();
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it == names.end()) {
+        std::string list;
+        for (const std::string& j : names) list += (list.empty() ? "" : ", ") + j;
+        fail(node["parameter"], join(f, "parameter"), "expected joint NAME with NAME one of the group's joints (" + list + "), got " + excerpt(v));
+      }
+      ik.redundancy_joint = static_cast<int>(it - names.begin());
+    }
   }
 
  private:

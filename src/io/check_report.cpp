@@ -181,6 +181,7 @@ std::string ik_description(const Cell& cell) {
     out << "] rad; signs [";
     for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << static_cast<int>(o.signs[i]);
     out << "]";
+    if (!opw->frames().identity()) out << "; the URDF's flange link fixed to the OPW end frame (not the OPW flange)";
   } else if (const auto* ur = dynamic_cast<const UrIkSolver*>(cell.ik_solver.get())) {
     const UrParameters& u = ur->parameters();
     out << "analytic UR, d1 " << u.d1 << ", a2 " << u.a2 << ", a3 " << u.a3 << ", d4 " << u.d4 << ", d5 " << u.d5 << ", d6 "
