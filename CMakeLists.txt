@@ -129,6 +129,7 @@ add_library(cellplan_io
   src/io/urdf_loader.cpp
   src/io/srdf.cpp
   src/io/xacro.cpp
+  src/io/robot_dynamics_file.cpp
   src/io/subprocess.cpp
   src/io/opw_parameters_file.cpp
   src/io/cell_loader.cpp

@@ -394,5 +394,63 @@ TEST(Redundancy, TheCellSaysHowManySamplesAndWhichJointAndIsCheckedAtItsLine) {
   }
 }
 
+
+// ---- robot.dynamics: masses and efforts where the URDF gives none ----
+
+TEST(RobotDynamics, AFileSuppliesTheMassesAndEffortsTheUrdfLacksAndThePlanSaysWhich) {
+  const std::string dir = make_temp_dir();
+  std::string text = read_file(source_path(kRobots + "cells/iiwa14_xacro_pick_place.yaml"));
+  text = std::regex_replace(text, std::regex("\\.\\./kuka_lbr_iiwa_support"), source_path(kRobots + "kuka_lbr_iiwa_support"));
+  const std::string with = std::regex_replace(text, std::regex("  tool_link: tool0\n"),
+                                              "  tool_link: tool0\n  dynamics: " + source_path(kRobots + "cells/iiwa14_dynamics.yaml") + "\n");
+  std::ofstream(dir + "/with.yaml") << with;
+  std::ofstream(dir + "/without.yaml") << text;
+  const Cell plain = load_cell(dir + "/without.yaml");
+  EXPECT_FALSE(plain.robot.dynamics_known);
+  EXPECT_EQ(plain.link_dynamics_source.at("link_1"), "none");
+  EXPECT_EQ(plain.joint_effort_source.at("joint_a1"), "none");
+  const Cell cell = load_cell(dir + "/with.yaml");
+  EXPECT_TRUE(cell.robot.dynamics_known);
+  EXPECT_EQ(cell.link_dynamics_source.size(), 7u);
+  for (const auto& [link, source] : cell.link_dynamics_source) EXPECT_EQ(source, "dynamics file") << link;
+  for (const auto& [joint, source] : cell.joint_effort_source) EXPECT_EQ(source, "dynamics file") << joint;
+  EXPECT_EQ(cell.group.limits.effort()[0], 320);
+  EXPECT_EQ(cell.group.limits.effort()[6], 40);
+  const Link& l2 = cell.robot.links[static_cast<std::size_t>(cell.robot.link_index("link_2"))];
+  EXPECT_EQ(l2.inertial.mass, 4.0);
+  EXPECT_NEAR(l2.inertial.p_LCom.y(), 0.059, 1e-15);
+  EXPECT_NEAR(l2.inertial.I_Com_L(1, 1), 0.018, 1e-15);
+  // No "unknown effort" or "no <inertial>" warning is left.
+  for (const std::string& w : cell.robot.warnings) {
+    EXPECT_EQ(w.find("effort=\"0\""), std::string::npos) << w;
+    EXPECT_EQ(w.find("no <inertial>"), std::string::npos) << w;
+  }
+  // The torque limits are the file's efforts (the URDF's route: effort over gear ratio 1).
+  ASSERT_TRUE(cell.planner.dynamics.drive_moment_limits.has_value());
+  EXPECT_EQ((*cell.planner.dynamics.drive_moment_limits)[2], 176);
+
+  // A link the URDF lacks, and an inertia no body has: the file's line and field.
+  const auto refused = [&](const std::string& from, const std::string& to, const std::string& field, int line, const std::string& says) {
+    std::string d = read_file(source_path(kRobots + "cells/iiwa14_dynamics.yaml"));
+    ASSERT_NE(d.find(from), std::string::npos) << from;
+    d.replace(d.find(from), from.size(), to);
+    std::ofstream(dir + "/bad_dynamics.yaml") << d;
+    std::ofstream(dir + "/bad.yaml") << std::regex_replace(with, std::regex("dynamics: .*\n"), "dynamics: bad_dynamics.yaml\n");
+    try {
+      (void)load_cell(dir + "/bad.yaml");
+      ADD_FAILURE() << to;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), dir + "/bad_dynamics.yaml") << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused("  link_7:", "  link_8:", "links.link_8", 14, "has no link 'link_8'");
+  refused("inertia: [0.10, 0.09, 0.02", "inertia: [0.10, 0.01, 0.02", "links.link_1.inertia", 8, "triangle inequality");
+  refused("joint_a7: {effort: 40}", "joint_a7: {effort: -40}", "joints.joint_a7.effort", 22, "from 0 to");
+  refused("  link_1: {mass: 4.0,", "  link_1: {weight: 4.0,", "links.link_1.weight", 8, "unknown key");
+}
+
 }  // namespace
 }  // namespace cellplan

@@ -193,6 +193,9 @@ struct Cell {
   /// the loader verified against the URDF. Immutable; copies of the cell share it.
   std::shared_ptr<const IkSolver> ik_solver = numeric_ik_solver();
   std::string urdf_path;                      ///< robot.urdf: a URDF or a xacro file
+  /// Where each moving link's mass and inertia and each group joint's effort came from:
+  /// "urdf", "dynamics file" (robot.dynamics) or "none" (plan.json dynamics_sources).
+  std::map<std::string, std::string> link_dynamics_source, joint_effort_source;
   std::vector<std::string> description_files;  ///< a xacro's files read: itself, its includes, YAML (empty for a URDF)
   Pose base_pose = Pose::Identity();   ///< robot.pose: the URDF root link in the world
   std::optional<ToolDescription> tool;  ///< the cell's tool (its TCP is the guided frame)

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "cellplan/robot_model.h"
 
 namespace cellplan {
@@ -34,6 +36,11 @@ RobotModel load_urdf(const std::string& path, const PackagePaths& packages = {},
 /// of a name wins, as in the lookup). For xacro's $(find NAME), which names packages only
 /// as it expands.
 PackagePaths known_packages(const std::string& description_path, const PackagePaths& packages);
+
+/// The URDF's rule for a body's inertia about its centre of mass (symmetric positive
+/// semi-definite, principal moments obeying I1 + I2 >= I3, to 1 % of the largest), for
+/// other files that give one. Throws InputError(path, line, field).
+void require_body_inertia(const Eigen::Matrix3d& I, const std::string& path, int line, const std::string& field);
 
 /// Same, from a string; `path` is used for messages and relative mesh paths.
 RobotModel parse_urdf(const std::string& xml, const std::string& path, const PackagePaths& packages = {},

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cellplan/robot_dynamics_file.h"
 #include "cellplan/robot_model.h"
 #include "cellplan/urdf_loader.h"
 
@@ -36,7 +37,10 @@ ExpandedDescription expand_xacro(const std::string& path, const XacroArgs& args 
 /// errors. An error in the expanded text names the xacro file, the line of the expanded
 /// URDF and how to print it (`cellplan urdf`). `files`, if given, receives every file a xacro's
 /// expansion read, the xacro first (none for a URDF).
+/// `dynamics` (robot.dynamics), if given, writes its inertials and efforts into the
+/// description before it is read.
 RobotModel load_robot_description(const std::string& path, const XacroArgs& args = {}, const PackagePaths& packages = {},
-                                  const std::vector<std::string>& folders = {}, std::vector<std::string>* files = nullptr);
+                                  const std::vector<std::string>& folders = {}, std::vector<std::string>* files = nullptr,
+                                  const RobotDynamicsFile* dynamics = nullptr);
 
 }  // namespace cellplan

@@ -23,6 +23,7 @@
 #include "cellplan/mesh_loader.h"
 #include "cellplan/opw_parameters_file.h"
 #include "cellplan/urdf_loader.h"
+#include "cellplan/robot_dynamics_file.h"
 #include "cellplan/xacro.h"
 
 namespace cellplan {
@@ -502,13 +503,16 @@ class CellReader {
 
   void read_robot(const YAML::Node& robot, const YAML::Node& tool_node, Cell& cell) {
     check_keys(robot, "robot", {"urdf", "tool_link", "ik", "pose", "packages", "joint_limits", "controller", "rated_payload",
-                                "limit_sources", "srdf", "xacro_args"});
+                                "limit_sources", "srdf", "xacro_args", "dynamics"});
     if (robot["rated_payload"]) cell.rated_payload = bounded(robot["rated_payload"], "robot.rated_payload", 0.0, kMaxMass);
     read_limit_sources(robot["limit_sources"], cell);
     const RobotDescriptionSource d = description_source(robot);
     cell.urdf_path = d.path;
-    cell.robot = load_robot_description(d.path, d.args, d.packages, d.folders, &cell.description_files);
+    std::optional<RobotDynamicsFile> dynamics;
+    if (robot["dynamics"]) dynamics = read_robot_dynamics_file(file_path(robot["dynamics"], "robot.dynamics", "dynamics file"));
+    cell.robot = load_robot_description(d.path, d.args, d.packages, d.folders, &cell.description_files, dynamics ? &*dynamics : nullptr);
     read_guided_frame(robot, tool_node, cell);
+    record_dynamics_sources(dynamics ? &*dynamics : nullptr, cell);
     if (robot["srdf"]) {
       // MoveIt's disable_collisions pairs, left out as the cell's own allowed pairs are.
       const std::string srdf = file_path(robot["srdf"], "robot.srdf", "SRDF file");
@@ -533,6 +537,22 @@ class CellReader {
       const std::string v = text(kv.second, field);
       if (v != "data sheet" && v != "estimate") fail(kv.second, field, "must be \"data sheet\" or \"estimate\", got " + excerpt(v));
       cell.limit_provenance[kind] = v;
+    }
+  }
+
+  /// Where the group's links' masses and joints' efforts came from (plan.json
+  /// dynamics_sources): the dynamics file where it names them, else the URDF where it
+  /// gives them (a mass, a nonzero effort), else none.
+  static void record_dynamics_sources(const RobotDynamicsFile* file, Cell& cell) {
+    for (int j : cell.group.chain_joints) {
+      const Joint& joint = cell.robot.joints[static_cast<std::size_t>(j)];
+      if (joint.q_index < 0) continue;
+      const Link& link = cell.robot.links[static_cast<std::size_t>(joint.child_link)];
+      const bool link_in_file = file && file->links.count(link.name);
+      cell.link_dynamics_source[link.name] = link_in_file ? "dynamics file" : link.inertial.mass > 0 ? "urdf" : "none";
+      const bool effort_in_file = file && file->efforts.count(joint.name);
+      cell.joint_effort_source[joint.name] =
+          effort_in_file ? "dynamics file" : std::isfinite(cell.robot.limits.effort()[joint.q_index]) ? "urdf" : "none";
     }
   }
 

@@ -340,6 +340,7 @@ Json plan_to_json(const Cell& cell, const Plan& plan, const CheckVerdict& verdic
   j["metric"] = to_string(cell.planner.metric);
   j["velocity_limits"] = Json(cell.planner.velocity_limits);
   j["limit_sources"] = limit_sources(cell);
+  j["dynamics_sources"] = {{"links", cell.link_dynamics_source}, {"joints", cell.joint_effort_source}};
   j["max_deviation"] = cell.planner.max_deviation;  // null: unbounded
   if (cell.planner.metric == Metric::kEnergy) {
     j["energy_coefficients"] = Json(cell.planner.energy_coefficients);

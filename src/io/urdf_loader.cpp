@@ -356,8 +356,6 @@ std::string resolve_mesh(const std::string& filename, const std::string& urdf_pa
 // that no robot has (a joint range of 1e308 rad, a negative inertia) is refused before
 // any stage sizes its work by it.
 constexpr double kMaxRevoluteRange = 100.0;  // rad, |lower|, |upper| of a revolute joint
-constexpr double kMaxLinkMass = 1e5;         // kg
-constexpr double kMaxLinkInertia = 1e5;      // kg·m², an entry of a link's inertia tensor
 constexpr double kMaxMeshScale = 1e3;
 
 void require_range(double x, double lo, double hi, const std::string& path, int line, const std::string& field, const char* unit) {
@@ -635,6 +633,10 @@ RobotModel parse_urdf(const std::string& text, const std::string& path, const Pa
     throw InputError(path, 0, "", e.message());
   }
   return model;
+}
+
+void require_body_inertia(const Eigen::Matrix3d& I, const std::string& path, int line, const std::string& field) {
+  require_inertia(I, path, line, field);
 }
 
 PackagePaths known_packages(const std::string& description_path, const PackagePaths& packages) {

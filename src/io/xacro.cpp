@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cellplan/error.h"
+#include "cellplan/resource_limits.h"
 #include "cellplan/subprocess.h"
 
 #ifndef CELLPLAN_XACRO_SCRIPT
@@ -93,15 +94,19 @@ ExpandedDescription expand_xacro(const std::string& path, const XacroArgs& args,
 }
 
 RobotModel load_robot_description(const std::string& path, const XacroArgs& args, const PackagePaths& packages,
-                                  const std::vector<std::string>& folders, std::vector<std::string>* files) {
+                                  const std::vector<std::string>& folders, std::vector<std::string>* files,
+                                  const RobotDynamicsFile* dynamics) {
   if (!is_xacro(path)) {
     if (files) files->clear();
-    return load_urdf(path, packages, folders);
+    if (!dynamics) return load_urdf(path, packages, folders);
+    const std::string text = read_input_file(path, kMaxUrdfBytes, "URDF file");
+    return parse_urdf(supplement_urdf(text, path, *dynamics), path, packages, folders);
   }
   const ExpandedDescription d = expand_xacro(path, args, packages, folders);
   if (files) *files = d.files;
+  const std::string urdf = dynamics ? supplement_urdf(d.text, path, *dynamics) : d.text;
   try {
-    return parse_urdf(d.text, path, packages, folders);
+    return parse_urdf(urdf, path, packages, folders);
   } catch (const InputError& e) {
     throw InputError(e.file(), 0, e.field(),
                      e.message() + (e.line() > 0 ? " (line " + std::to_string(e.line()) + " of the URDF expanded from it;" : " (in the URDF expanded from it;") +
