@@ -6,8 +6,9 @@
 // ratio of the two cycle times (the sample is dense enough when doubling it changes the
 // cycle by little). Prints JSON.
 //   build/bench/redundancy_study [repetitions (default 3)] [CELL ...]
-// Without cells: tests/data/robots/cells/iiwa14_xacro_pick_place.yaml (the iiwa 14 as
-// kuka_lbr_iiwa_support publishes it).
+// Without cells: tests/data/robots/cells/iiwa14_xacro_pick_place.yaml and
+// sia5d_xacro_pick_place.yaml (the iiwa 14 and the SIA5D as their support packages
+// publish them).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -62,7 +63,11 @@ int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   std::vector<std::string> cells;
   for (int i = 2; i < argc; ++i) cells.emplace_back(argv[i]);
-  if (cells.empty()) cells.push_back(std::string(CELLPLAN_SOURCE_DIR) + "/tests/data/robots/cells/iiwa14_xacro_pick_place.yaml");
+  if (cells.empty()) {
+    for (const char* c : {"iiwa14_xacro_pick_place.yaml", "sia5d_xacro_pick_place.yaml"}) {
+      cells.push_back(std::string(CELLPLAN_SOURCE_DIR) + "/tests/data/robots/cells/" + c);
+    }
+  }
   Json out = Json::array();
   for (const std::string& path : cells) {
     const Cell cell = load_cell(path);

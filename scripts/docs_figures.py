@@ -159,6 +159,8 @@ CLAIMS = [
      lambda r: [r.check("tests/data/robots/cells/iiwa14_xacro_pick_place.yaml")["cycle_time"]]),
     ("docs/robots.md", "`tests/data/robots/cells/kr6r900_xacro_pick_place.yaml` plans, cycle time {:.4f} s",
      lambda r: [r.check("tests/data/robots/cells/kr6r900_xacro_pick_place.yaml")["cycle_time"]], False),
+    ("docs/robots.md", "`tests/data/robots/cells/sia5d_xacro_pick_place.yaml` plans in 17 s (its meshes), cycle time {:.4f} s",
+     lambda r: [r.check("tests/data/robots/cells/sia5d_xacro_pick_place.yaml")["cycle_time"]], False),
     # The sweeps.
     ("docs/sweep.md", "{}", lambda r: [sweep_line(r, "cells/sweeps/paper_obstacle.yaml")]),
     ("docs/sweep.md", "Every deployable variant keeps the paper's {:.4f} s",
