@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -60,6 +61,8 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::string& 
   }
   // Feed stdin and drain both outputs together: a child that fills one pipe while we
   // wait on the other would never finish.
+  // A child that exits before reading all its input must not kill this process with
+  // SIGPIPE: the write fails with EPIPE instead (as Python's runtime also sets it).
   signal(SIGPIPE, SIG_IGN);
   fcntl(in[1], F_SETFL, O_NONBLOCK);
   std::size_t written = 0;
