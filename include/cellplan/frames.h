@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 namespace cellplan {
 
@@ -44,6 +45,13 @@ inline Pose pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d&
   X.linear() = rotation_from_rpy(rpy.x(), rpy.y(), rpy.z());
   X.translation() = xyz;
   return X;
+}
+
+/// The rotation nearest to M (M's polar factor): a rotation read off rounded numbers,
+/// orthonormal again.
+inline Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
 }
 
 /// Where a closed form's own frames sit on the URDF's chain: its base S in the URDF's

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,10 @@ std::array<OpwSolution, 8> opw_inverse(const OpwParameters& p, const Pose& X);
 /// URDF's own kinematics (closed_form_solutions), so FK(IK(x)) = x holds on the URDF to
 /// the numeric solver's precision; a larger difference is a wrong model, refused.
 inline constexpr double kAnalyticModelTolerance = 1e-6;
+
+/// The configurations the analytic models are derived on: `count` seeded ones inside the
+/// group's limits, ranges wider than one turn clamped to (−π, π).
+std::vector<Eigen::VectorXd> derivation_configurations(const PlanningGroup& group, std::uint64_t seed, int count = 24);
 
 /// OPW parameters of a six-joint chain, read off its forward kinematics: for every choice
 /// of signs and of offsets in {0, ±π/2, π} of joints 1–3 the flange position is linear in

@@ -197,6 +197,20 @@ bool inverse_recovers(const OpwParameters& p, const std::vector<Eigen::VectorXd>
 
 }  // namespace
 
+std::vector<Eigen::VectorXd> derivation_configurations(const PlanningGroup& group, std::uint64_t seed, int count) {
+  Rng rng(seed);
+  std::vector<Eigen::VectorXd> qs;
+  for (int t = 0; t < count; ++t) {
+    Eigen::VectorXd q(group.dof());
+    for (int a = 0; a < group.dof(); ++a) {
+      const double lo = std::max(group.limits.lower()[a], -M_PI), hi = std::min(group.limits.upper()[a], M_PI);
+      q[a] = rng.uniform(lo, hi);
+    }
+    qs.push_back(q);
+  }
+  return qs;
+}
+
 std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, const PlanningGroup& group,
                                                    std::string* why_not) {
   auto refuse = [&](const std::string& why) -> std::optional<OpwParameters> {
@@ -204,19 +218,9 @@ std::optional<OpwParameters> derive_opw_parameters(const RobotModel& model, cons
     return std::nullopt;
   };
   if (group.dof() != 6) return refuse("OPW needs a six-axis chain, this one has " + std::to_string(group.dof()));
-  // Seeded sample configurations inside the limits (wide ranges clamped to one turn).
-  Rng rng(seed_stream::kOpwDerivation);
-  std::vector<Eigen::VectorXd> qs;
+  const std::vector<Eigen::VectorXd> qs = derivation_configurations(group, seed_stream::kOpwDerivation);
   std::vector<Pose> poses;
-  for (int t = 0; t < 24; ++t) {
-    Eigen::VectorXd q(6);
-    for (int a = 0; a < 6; ++a) {
-      const double lo = std::max(group.limits.lower()[a], -M_PI), hi = std::min(group.limits.upper()[a], M_PI);
-      q[a] = rng.uniform(lo, hi);
-    }
-    qs.push_back(q);
-    poses.push_back(tool_pose(model, group, q));
-  }
+  for (const Eigen::VectorXd& q : qs) poses.push_back(tool_pose(model, group, q));
   const int rows = 3 * static_cast<int>(qs.size());
   Eigen::VectorXd rhs(rows);
   for (std::size_t t = 0; t < qs.size(); ++t) rhs.segment<3>(3 * static_cast<int>(t)) = poses[t].translation();
@@ -267,17 +271,13 @@ std::optional<OpwModel> derive_opw_model(const RobotModel& model, const Planning
     if (why_not) *why_not = why;
     return std::nullopt;
   }
-  Rng rng(seed_stream::kOpwDerivation);
-  std::vector<Eigen::VectorXd> qs;
+  const std::vector<Eigen::VectorXd> qs = derivation_configurations(group, seed_stream::kOpwDerivation);
   std::vector<Pose> poses;
   std::vector<Eigen::Vector3d> axis6;
   Eigen::Matrix<double, 6, 6> J;
-  for (int t = 0; t < 24; ++t) {
-    Eigen::VectorXd q(6);
-    for (int a = 0; a < 6; ++a) q[a] = rng.uniform(std::max(group.limits.lower()[a], -M_PI), std::min(group.limits.upper()[a], M_PI));
+  for (const Eigen::VectorXd& q : qs) {
     Pose X;
     tool_pose_and_jacobian(model, group, q, X, J);
-    qs.push_back(q);
     poses.push_back(X);
     axis6.push_back(J.col(5).tail<3>().normalized());
   }
@@ -312,8 +312,7 @@ std::optional<OpwModel> derive_opw_model(const RobotModel& model, const Planning
       }
       SolverFrames frames;
       frames.X_EF = opw_forward(p, qs[0].data()).inverse(Eigen::Isometry) * poses[0];
-      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(frames.X_EF.linear(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-      frames.X_EF.linear() = svd.matrixU() * svd.matrixV().transpose();
+      frames.X_EF.linear() = nearest_rotation(frames.X_EF.linear());
       std::vector<Pose> at_end;
       for (std::size_t t = 0; t < qs.size(); ++t) {
         const Pose Y = opw_forward(p, qs[t].data()) * frames.X_EF;

@@ -148,16 +148,9 @@ std::optional<UrModel> derive_ur_model(const RobotModel& model, const PlanningGr
                     "° at the zero configuration, as a UR arm's are)");
     }
   }
-  // Seeded sample configurations inside the limits (within one turn).
-  Rng rng(seed_stream::kUrDerivation);
-  std::vector<Eigen::VectorXd> qs;
+  const std::vector<Eigen::VectorXd> qs = derivation_configurations(group, seed_stream::kUrDerivation);
   std::vector<Pose> poses;
-  for (int t = 0; t < 24; ++t) {
-    Eigen::VectorXd q(6);
-    for (int a = 0; a < 6; ++a) q[a] = rng.uniform(std::max(group.limits.lower()[a], -M_PI), std::min(group.limits.upper()[a], M_PI));
-    qs.push_back(q);
-    poses.push_back(tool_pose(model, group, q));
-  }
+  for (const Eigen::VectorXd& q : qs) poses.push_back(tool_pose(model, group, q));
   // For a base rotation R0 the flange position is linear in the six lengths, the base
   // offset (x, y in the solver's base; along axis 1 it is d1's) and the flange offset
   // (x, y in the end frame; along axis 6 it is d6's).
@@ -201,9 +194,7 @@ std::optional<UrModel> derive_ur_model(const RobotModel& model, const PlanningGr
     const Pose X_SE0 = ur_forward(m.parameters, qs[0].data());
     m.frames.X_EF.translation() = Eigen::Vector3d(L[8], L[9], 0);
     m.frames.X_EF.linear() = (R0 * X_SE0.linear()).transpose() * poses[0].linear();
-    // Orthonormal again after the rounding of one sample.
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m.frames.X_EF.linear(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-    m.frames.X_EF.linear() = svd.matrixU() * svd.matrixV().transpose();
+    m.frames.X_EF.linear() = nearest_rotation(m.frames.X_EF.linear());  // after the rounding of one sample
     bool fits = true;
     for (std::size_t t = 0; t < qs.size() && fits; ++t) {
       const Pose Y = m.frames.X_BS * ur_forward(m.parameters, qs[t].data()) * m.frames.X_EF;
