@@ -29,6 +29,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+# qhull (Debian's libqhull-dev): the reentrant C library, for the convex covers.
+find_library(QHULL_R_LIBRARY NAMES qhull_r REQUIRED)
+find_path(QHULL_R_INCLUDE_DIR libqhull_r/libqhull_r.h REQUIRED)
 
 # Warnings on our own targets only.
 function(cellplan_warnings target)
@@ -165,6 +168,7 @@ cellplan_fuzz_coverage(cellplan_io)
 # ---- collision: FCL ------------------------------------------------------
 add_library(cellplan_collision
   src/collision/collision_scene.cpp
+  src/collision/convex_cover.cpp
   src/collision/convex_distance.cpp
 )
 add_library(cellplan::collision ALIAS cellplan_collision)
@@ -172,7 +176,7 @@ target_compile_features(cellplan_collision PUBLIC cxx_std_17)
 target_include_directories(cellplan_collision PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(cellplan_collision PUBLIC cellplan_core PRIVATE fcl)
+target_link_libraries(cellplan_collision PUBLIC cellplan_core PRIVATE fcl cellplan_io ${QHULL_R_LIBRARY})
 cellplan_warnings(cellplan_collision)
 
 # ---- support curves: OMPL ------------------------------------------------

@@ -68,3 +68,8 @@ add_executable(redundancy_study redundancy_study.cpp)
 target_link_libraries(redundancy_study PRIVATE cellplan_io cellplan_pipeline)
 target_compile_definitions(redundancy_study PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cellplan_warnings(redundancy_study)
+
+add_executable(real_meshes real_meshes.cpp)
+target_link_libraries(real_meshes PRIVATE cellplan_io cellplan_pipeline)
+target_compile_definitions(real_meshes PRIVATE CELLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cellplan_warnings(real_meshes)

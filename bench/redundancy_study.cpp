@@ -19,6 +19,7 @@
 #include "cellplan/cell_loader.h"
 #include "cellplan/json.h"
 #include "cellplan/pipeline.h"
+#include "timed_plan.h"
 
 using namespace cellplan;
 
@@ -27,14 +28,8 @@ namespace {
 Json run(const Cell& loaded, int samples, int repetitions) {
   Cell cell = loaded;
   cell.planner.ik.redundancy_samples = samples;
-  std::vector<double> wall;
-  Plan plan;
-  for (int r = 0; r < repetitions; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    plan = plan_with_checks(cell);
-    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(wall.begin(), wall.end());
+  double median_s = 0;
+  const Plan plan = bench::timed_plan(cell, repetitions, median_s);
   std::size_t most = 0, all = 0;
   for (const SupportPointResult& p : plan.points) {
     most = std::max(most, p.ik.configurations.size());
@@ -43,7 +38,7 @@ Json run(const Cell& loaded, int samples, int repetitions) {
   Json j;
   j["samples"] = samples;
   j["planned"] = plan.status == PlanStatus::kSuccess;
-  j["wall_s_median"] = wall[wall.size() / 2];
+  j["wall_s_median"] = median_s;
   j["support_points"] = plan.points.size();
   j["configurations_per_point_max"] = most;
   j["configurations_per_point_mean"] = plan.points.empty() ? 0.0 : static_cast<double>(all) / static_cast<double>(plan.points.size());

@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev
   libyaml-cpp-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml-dev
-  libfcl-dev libccd-dev
+  libfcl-dev libccd-dev libqhull-dev
   libassimp-dev
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libginac-dev

@@ -47,12 +47,15 @@ set(CELLPLAN_TESTS
   sweep_test
   stage_test
   published_robots_test
+  convex_cover_test
 )
 foreach(t ${CELLPLAN_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE cellplan_test_support GTest::gtest_main)
   cellplan_warnings(${t})
-  gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
+  # The meshes' convex covers cached in the build tree, not in the user's ~/.cache.
+  gtest_discover_tests(${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30
+                       PROPERTIES ENVIRONMENT "CELLPLAN_CACHE_DIR=${CMAKE_BINARY_DIR}/test_cache")
 endforeach()
 add_dependencies(cli_test cellplan)
 target_link_libraries(stage_test PRIVATE cellplan_pipeline)
@@ -88,6 +91,7 @@ target_include_directories(cell_model_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(cell_model_test PRIVATE cellplan_pipeline ${orocos_kdl_LIBRARIES})
 target_include_directories(published_robots_test PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(published_robots_test PRIVATE cellplan_pipeline ${orocos_kdl_LIBRARIES})
+target_link_libraries(convex_cover_test PRIVATE cellplan_pipeline)
 
 # No function in src/ over 150 lines (generated code aside): each one job (issue 33).
 add_test(NAME Style.NoFunctionOver150Lines COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py ${PROJECT_SOURCE_DIR})
@@ -109,12 +113,14 @@ if(NOT CELLPLAN_SANITIZE AND NOT CELLPLAN_FUZZ)
   # refactoring changes none; a change meant to alter plans updates the file.
   add_test(NAME Golden.ShippedCellsPlanAsStored
            COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/golden_plans.py --cellplan $<TARGET_FILE:cellplan>)
-  set_tests_properties(Golden.ShippedCellsPlanAsStored PROPERTIES TIMEOUT 600)
+  set_tests_properties(Golden.ShippedCellsPlanAsStored PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "CELLPLAN_CACHE_DIR=${CMAKE_BINARY_DIR}/test_cache")
   if(CELLPLAN_BUILD_BENCHMARKS)
     add_test(NAME Docs.QuotedFiguresMatchARun
              COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/docs_figures.py --quick
                      --cellplan $<TARGET_FILE:cellplan> --bench-dir ${CMAKE_BINARY_DIR}/bench)
-    set_tests_properties(Docs.QuotedFiguresMatchARun PROPERTIES TIMEOUT 600)
+    set_tests_properties(Docs.QuotedFiguresMatchARun PROPERTIES TIMEOUT 600
+                         ENVIRONMENT "CELLPLAN_CACHE_DIR=${CMAKE_BINARY_DIR}/test_cache")
   endif()
 endif()
 if(CELLPLAN_PYTHON)

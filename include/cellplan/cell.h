@@ -91,6 +91,9 @@ struct AllowedCollision {
   std::string reason = "declared";
 };
 
+/// What the search measures large concave meshes on (CollisionOptions::geometry).
+enum class CollisionGeometry { kHulls, kMesh };
+
 /// What the collision checks count as a collision and which pairs of bodies they leave
 /// out: the cell file's planner.clearance, self_collision, skip_never_touching and
 /// allowed_collisions (collision_scene.h builds the scene from them).
@@ -119,6 +122,15 @@ struct CollisionOptions {
   /// certified lower bound (convex_distance.h) instead of FCL's triangle-pair BVH
   /// distance: the same answer within 1e-9 m, several times faster. Off: FCL everywhere.
   bool convex_distance = true;
+  /// What the search measures meshes on (planner.collision.geometry): hulls — a concave
+  /// mesh of over 512 triangles as convex hulls that contain it (convex_cover.h), the
+  /// delivered motion verified on the meshes — or mesh.
+  CollisionGeometry geometry = CollisionGeometry::kHulls;
+  double hull_excess = 0.005;  ///< m: a cover's parts are cut until their hulls exceed them by less
+  int max_hulls = 32;          ///< hulls per mesh at most
+  /// Covers are kept in this folder by content hash; unset: default_cache_dir()
+  /// ($CELLPLAN_CACHE_DIR, ...); "": none kept.
+  std::optional<std::string> cache_dir;
 };
 
 struct PlannerOptions {

@@ -45,6 +45,17 @@ struct SceneData;
 struct CheckerData;
 }  // namespace detail
 
+/// The covers the search measures on (planner.collision.geometry hulls): how many
+/// meshes have one, their hulls, the largest excess of a hull over its part (m), how
+/// many came from the disk cache, and the triangles they stand for.
+struct CoverSummary {
+  int meshes = 0;
+  int hulls = 0;
+  double max_excess = 0.0;
+  int cached = 0;
+  long long triangles = 0;
+};
+
 /// Why a pair of bodies is not checked.
 struct AllowedPair {
   std::string a, b;
@@ -68,6 +79,7 @@ class CollisionScene {
   int num_checked_pairs() const;  ///< without the carried part's pairs
   int num_part_pairs() const;     ///< the carried part against objects and links
   double clearance() const;
+  CoverSummary cover_summary() const;
 
  private:
   friend class CollisionChecker;
@@ -99,6 +111,9 @@ class CollisionChecker : public FeasibilityChecker {
 
   std::unique_ptr<FeasibilityChecker> fork() const override;
   void absorb(const FeasibilityChecker& fork) override;
+  /// On a scene with covers: a checker measuring the exact meshes (made once, kept);
+  /// else this one.
+  FeasibilityChecker& verifier() override;
 
   long long configuration_checks() const;
   long long distance_queries() const;
@@ -107,6 +122,7 @@ class CollisionChecker : public FeasibilityChecker {
   explicit CollisionChecker(std::shared_ptr<const detail::SceneData> scene);
   std::shared_ptr<const detail::SceneData> scene_;
   std::unique_ptr<detail::CheckerData> data_;
+  std::unique_ptr<CollisionChecker> exact_;  ///< verifier(), once asked for
 };
 
 }  // namespace cellplan

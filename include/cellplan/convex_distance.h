@@ -22,6 +22,10 @@ namespace cellplan {
 /// A convex polytope as the convex hull of its vertices, in its own frame.
 struct ConvexHull {
   std::vector<Eigen::Vector3d> vertices;
+  /// Per vertex, the vertices it shares an edge (or a facet) with; when given, the
+  /// support point is found by climbing along them instead of scanning every vertex (on a
+  /// convex polytope a vertex no neighbour beats is a maximum). Empty: scanned.
+  std::vector<std::vector<int>> neighbors;
 };
 
 /// Meshes with more vertices (as stored: an STL repeats them per facet) are not tested.

@@ -102,6 +102,10 @@ class FeasibilityChecker {
   virtual std::unique_ptr<FeasibilityChecker> fork() const { return nullptr; }
   /// Adds the counters of a fork to this checker's.
   virtual void absorb(const FeasibilityChecker& fork) { (void)fork; }
+  /// The checker for the verdict on a delivered motion: where the search measures on
+  /// geometry that contains the exact one (convex covers of meshes), one that measures
+  /// the exact geometry; else this one.
+  virtual FeasibilityChecker& verifier() { return *this; }
 };
 
 }  // namespace cellplan

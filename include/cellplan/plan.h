@@ -85,6 +85,16 @@ struct CollisionSummary {
   /// The pairs closest to their clearance along the planned motion (at most
   /// kReportedApproaches), least margin first: what check lists and warns of.
   std::vector<ClosestApproach> closest_approaches;
+  /// What the search measured on: "hulls" (meshes as the convex hulls that contain them;
+  /// the clearances above are measured on the meshes) or "mesh".
+  std::string geometry = "mesh";
+  int hull_meshes = 0;            ///< meshes the search measured as hulls
+  int hulls = 0;                  ///< their hulls
+  long long hull_triangles = 0;   ///< the triangles those hulls stand for
+  double max_hull_excess = 0.0;   ///< m, the largest excess of a hull over its part
+  int hulls_cached = 0;           ///< meshes whose hulls came from the disk cache
+  /// Why the search ended on the meshes though it began on hulls ("" when it did not).
+  std::string geometry_note;
 };
 
 inline constexpr std::size_t kReportedApproaches = 5;

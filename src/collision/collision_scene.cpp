@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "cellplan/convex_cover.h"
 #include "cellplan/convex_distance.h"
 #include "cellplan/error.h"
 #include "cellplan/forward_kinematics.h"
@@ -22,6 +24,8 @@ using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
 /// Concave meshes of more triangles stay with FCL's BVH (its traversal is logarithmic).
 constexpr std::size_t kMaxTrianglePieces = 512;
+/// A cover's hulls of more vertices find GJK's support point by climbing their edges.
+constexpr std::size_t kClimbingSupport = 24;
 
 struct Geom {
   std::shared_ptr<Bvh> bvh;
@@ -42,6 +46,15 @@ struct Geom {
   };
   std::vector<Piece> pieces;
   bool pieces_are_solids = false;  ///< then GJK's 0 inside a piece is the containment test
+  /// planner.collision.geometry hulls: a concave mesh FCL would measure (over
+  /// kMaxTrianglePieces triangles), as the hulls that contain it (convex_cover.h), for
+  /// the search's checks.
+  std::vector<Piece> cover;
+  std::vector<double> cover_excess;
+  /// What the search measures where any geometry has a cover: the cover, the hull of a
+  /// convex mesh, or the solids a mesh is made of (each exact).
+  std::vector<Piece> search_parts;
+  bool cover_cached = false;
   Pose X_BG = Pose::Identity();     ///< geometry in its body frame (link frame, or world for objects)
   // Bounding capsule in G (segment a–b, radius r): a cheap, tight lower bound of
   // distances for elongated links; exact FCL queries only where it cannot decide.
@@ -81,6 +94,7 @@ struct SceneData {
   double clearance = 0.0;  ///< objects and the carried part (each pair holds its own)
   long long max_steps = 10000000;
   bool convex_distance = true;
+  bool hulls = false;  ///< some geometry has a cover: the search measures on it
 };
 
 struct CheckerData {
@@ -90,6 +104,9 @@ struct CheckerData {
   std::vector<Eigen::Vector3d> axis_W, origin_W;  ///< per group coordinate
   std::vector<const Pair*> active;  ///< the pairs of the current check
   std::vector<std::pair<double, int>> piece_order;  ///< scratch of pieces_distance
+  std::vector<std::tuple<double, int, int>> part_order;  ///< scratch of cover_distance
+  /// Measure on the exact meshes (the verdict) rather than on the covers (the search).
+  bool exact = false;
   long long configuration_checks = 0, distance_queries = 0;
 };
 
@@ -108,23 +125,25 @@ std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh) {
   return bvh;
 }
 
-Geom make_geom(const Geometry& g, const Pose& X_BG) {
+void bounding_ball(const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d& c, double& r) {
+  Eigen::Vector3d lo = pts.front(), hi = lo;
+  for (const auto& v : pts) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  c = 0.5 * (lo + hi);
+  r = 0;
+  for (const auto& v : pts) r = std::max(r, (v - c).norm());
+}
+
+Geom make_geom(const Geometry& g, const Pose& X_BG, const CollisionOptions& options) {
   Geom out;
   out.mesh = geometry_mesh(g);
   out.inside_index = make_ray_parity_index(out.mesh);
   if (out.mesh.empty()) throw InputError("", 0, "", "collision geometry without triangles");
   out.bvh = make_bvh(out.mesh);
   out.hull = convex_hull_of(out.mesh);
-  const auto ball = [](const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d& c, double& r) {
-    Eigen::Vector3d lo = pts.front(), hi = lo;
-    for (const auto& v : pts) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-    }
-    c = 0.5 * (lo + hi);
-    r = 0;
-    for (const auto& v : pts) r = std::max(r, (v - c).norm());
-  };
+  const auto ball = bounding_ball;
   if (!out.hull.vertices.empty()) {
     ball(out.hull.vertices, out.hull_center, out.hull_radius);
   } else if (out.mesh.triangles.size() <= kMaxTrianglePieces) {
@@ -142,6 +161,28 @@ Geom make_geom(const Geometry& g, const Pose& X_BG) {
       ball(piece.hull.vertices, piece.center, piece.radius);
       out.pieces.push_back(std::move(piece));
     }
+  }
+  // A mesh FCL would measure (concave, over kMaxTrianglePieces triangles) gets a cover;
+  // smaller ones are measured exactly by GJK on their pieces already.
+  if (options.geometry == CollisionGeometry::kHulls && out.hull.vertices.empty() && out.pieces.empty()) {
+    ConvexCover cover = cached_convex_cover(out.mesh, {options.hull_excess, options.max_hulls},
+                                            options.cache_dir ? *options.cache_dir : default_cache_dir());
+    out.cover_cached = cover.from_cache;
+    out.cover_excess = std::move(cover.excess);
+    for (ConvexHull& hull : cover.hulls) {
+      Geom::Piece piece;
+      piece.hull = std::move(hull);
+      if (piece.hull.vertices.size() > kClimbingSupport) add_adjacency(piece.hull);
+      ball(piece.hull.vertices, piece.center, piece.radius);
+      out.cover.push_back(std::move(piece));
+    }
+  }
+  if (!out.cover.empty()) {
+    out.search_parts = out.cover;
+  } else if (!out.hull.vertices.empty()) {
+    out.search_parts.push_back({out.hull, out.hull_center, out.hull_radius});
+  } else if (out.pieces_are_solids) {
+    out.search_parts = out.pieces;
   }
   out.X_BG = X_BG;
   Eigen::Vector3d lo = out.mesh.vertices.front(), hi = lo;
@@ -201,6 +242,26 @@ int movable_joints_between(const RobotModel& m, int a, int b) {
   for (int j : pa) count += m.joints[static_cast<std::size_t>(j)].q_index >= 0 ? 1 : 0;
   for (int j : pb) count += m.joints[static_cast<std::size_t>(j)].q_index >= 0 ? 1 : 0;
   return count;
+}
+
+/// Per group coordinate: is its joint on the path from the root to both links?
+std::vector<bool> common_joints(const RobotModel& m, const PlanningGroup& g, int a, int b) {
+  const auto ancestors = [&](int l) {
+    std::set<int> q;
+    while (l >= 0 && m.links[static_cast<std::size_t>(l)].parent_joint >= 0) {
+      const Joint& j = m.joints[static_cast<std::size_t>(m.links[static_cast<std::size_t>(l)].parent_joint)];
+      if (j.q_index >= 0) q.insert(j.q_index);
+      l = j.parent_link;
+    }
+    return q;
+  };
+  const std::set<int> qa = ancestors(a), qb = ancestors(b);
+  std::vector<bool> out(static_cast<std::size_t>(g.dof()), false);
+  for (int k = 0; k < g.dof(); ++k) {
+    const int q = g.q_indices[static_cast<std::size_t>(k)];
+    out[static_cast<std::size_t>(k)] = qa.count(q) > 0 && qb.count(q) > 0;
+  }
+  return out;
 }
 
 /// R_a for a robot body: joint a's origin to the link origin is at most the sum of
@@ -332,12 +393,52 @@ double pieces_distance(const Geom& convex, const Pose& Xc, const Geom& concave, 
   return best;
 }
 
+/// Distance between two geometries as their search parts (a cover's hulls, a convex
+/// hull, solids), or a value ≥ `known` when none comes closer: the pairs of parts whose
+/// balls could beat the best so far, by GJK, nearest bound first.
+double cover_distance(const Geom& ga, const Pose& Xa, const Geom& gb, const Pose& Xb, double known, CheckerData& d) {
+  auto& order = d.part_order;
+  order.clear();
+  for (std::size_t i = 0; i < ga.search_parts.size(); ++i) {
+    const Eigen::Vector3d ca = Xa * ga.search_parts[i].center;
+    for (std::size_t j = 0; j < gb.search_parts.size(); ++j) {
+      const double lb = (ca - Xb * gb.search_parts[j].center).norm() - ga.search_parts[i].radius - gb.search_parts[j].radius;
+      if (lb < known) order.emplace_back(lb, static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+  std::sort(order.begin(), order.end());
+  double best = known;
+  for (const auto& [lb, i, j] : order) {
+    if (lb >= best) break;
+    best = std::min(best, convex_distance(ga.search_parts[static_cast<std::size_t>(i)].hull, Xa,
+                                          gb.search_parts[static_cast<std::size_t>(j)].hull, Xb).lower);
+    if (best <= 0) break;
+  }
+  return best;
+}
+
 /// One closed mesh wholly inside the other: a vertex of either inside the other (the
 /// surfaces do not meet, so one vertex decides).
 bool one_inside_other(const Geom& ga, const Pose& Xa, const Geom& gb, const Pose& Xb) {
   const Eigen::Vector3d va = Xb.inverse() * (Xa * ga.mesh.vertices.front());
   const Eigen::Vector3d vb = Xa.inverse() * (Xb * gb.mesh.vertices.front());
   return point_inside(gb.mesh, gb.inside_index, va) || point_inside(ga.mesh, ga.inside_index, vb);
+}
+
+/// A lower bound of a pair's exact distance from the covers (the geometries' search
+/// parts, which contain them), at least `lb`: where the verdict is measured on the meshes,
+/// what decides most queries without them.
+double cover_bound(const SceneData& s, CheckerData& d, const Pair& p, double lb) {
+  const Body &A = s.bodies[static_cast<std::size_t>(p.a)], &B = s.bodies[static_cast<std::size_t>(p.b)];
+  double best = HUGE_VAL;
+  for (std::size_t i = 0; i < A.geoms.size(); ++i) {
+    for (std::size_t j = 0; j < B.geoms.size(); ++j) {
+      const Geom &ga = A.geoms[i], &gb = B.geoms[j];
+      if (ga.search_parts.empty() || gb.search_parts.empty()) return lb;
+      best = std::min(best, cover_distance(ga, d.X_WG[static_cast<std::size_t>(p.a)][i], gb, d.X_WG[static_cast<std::size_t>(p.b)][j], best, d));
+    }
+  }
+  return std::max(lb, best);
 }
 
 /// Exact distance of a pair (0 when touching or intersecting); with `containment`,
@@ -350,6 +451,13 @@ double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool con
       const Pose& Xa = d.X_WG[static_cast<std::size_t>(p.a)][i];
       const Pose& Xb = d.X_WG[static_cast<std::size_t>(p.b)][j];
       const Geom &ga = A.geoms[i], &gb = B.geoms[j];
+      if (!d.exact && (!ga.cover.empty() || !gb.cover.empty()) && !ga.search_parts.empty() && !gb.search_parts.empty()) {
+        // The search on a cover: it contains the mesh (and its closed shells' insides),
+        // so its distance is never more than the mesh's, 0 inside included.
+        ++d.distance_queries;
+        best = std::min(best, cover_distance(ga, Xa, gb, Xb, best, d));
+        continue;
+      }
       if (s.convex_distance && !ga.hull.vertices.empty() && !gb.hull.vertices.empty()) {
         // Both convex: GJK's certified lower bound (0 when they meet, containment included).
         ++d.distance_queries;
@@ -395,7 +503,7 @@ double safe_step(const SceneData& s, const CheckerData& d, const Pair& p, const 
     if (body.link < 0) continue;
     for (std::size_t a = 0; a < s.group_joint.size(); ++a) {
       const double Da = D[static_cast<Eigen::Index>(a)];
-      if (Da <= 0 || body.reach[a] <= 0) continue;  // not moving, or not moving this body
+      if (Da <= 0 || body.reach[a] <= 0 || p.reach[a] <= 0) continue;  // not moving this body, or both alike
       if (s.group_prismatic[a]) {
         linear += Da;
         continue;
@@ -435,6 +543,7 @@ std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std:
   const RobotModel& model = *scene.model;
   const PlanningGroup& group = *scene.group;
   CheckerData scratch(model);
+  scratch.exact = true;  // the pairs left out are chosen on the meshes themselves
   scratch.X_WG.resize(scene.bodies.size());
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) scratch.X_WG[b].resize(scene.bodies[b].geoms.size());
   Rng rng(derive_seed(seed, seed_stream::kPairSampling));
@@ -448,7 +557,9 @@ std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std:
     update_poses(scene, scratch, q);
     for (std::size_t p = 0; p < self.size(); ++p) {
       Pair pair{self[p].first, self[p].second, {}};
-      if (sphere_bound(scene, scratch, pair) > 0) continue;
+      const double lb = sphere_bound(scene, scratch, pair);
+      if (lb > 0) continue;
+      if (scene.hulls && cover_bound(scene, scratch, pair, lb) > 0) continue;  // apart on the covers: apart
       if (pair_distance(scene, scratch, pair, false) <= 0) ++hits[p];
     }
   }
@@ -486,14 +597,14 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     Body b;
     b.name = link.name;
     b.link = static_cast<int>(l);
-    for (const Geometry& g : link.collision) b.geoms.push_back(make_geom(g, g.X_LG));
+    for (const Geometry& g : link.collision) b.geoms.push_back(make_geom(g, g.X_LG, options));
     data->bodies.push_back(std::move(b));
   }
   const int robot_bodies = static_cast<int>(data->bodies.size());
   for (const WorldObject& o : objects) {
     Body b;
     b.name = o.name;
-    b.geoms.push_back(make_geom(o.geometry, o.X_WO));
+    b.geoms.push_back(make_geom(o.geometry, o.X_WO, options));
     data->bodies.push_back(std::move(b));
   }
   const bool has_part = !part.shapes.empty() && part.link >= 0;
@@ -501,11 +612,14 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
     Body b;
     b.name = part.name;
     b.link = part.link;
-    for (const Geometry& g : part.shapes) b.geoms.push_back(make_geom(g, g.X_LG));
+    for (const Geometry& g : part.shapes) b.geoms.push_back(make_geom(g, g.X_LG, options));
     data->part_body = static_cast<int>(data->bodies.size());
     data->bodies.push_back(std::move(b));
   }
   for (Body& b : data->bodies) b.reach = body_reach(model, group, b);
+  for (const Body& b : data->bodies) {
+    for (const Geom& g : b.geoms) data->hulls |= !g.cover.empty();
+  }
 
   auto find_link_body = [&](const std::string& name) {
     for (int i = 0; i < robot_bodies; ++i) {
@@ -591,8 +705,12 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
         data->allowed.push_back({A.name, B.name, "never in contact (sampled)"});
         continue;
       }
+      // Two links move relative to each other only by the joints between them: a joint
+      // both hang from turns them together, and distances do not change under a common
+      // rigid motion (so the pair's motion bound leaves it out).
+      const std::vector<bool> common = common_joints(model, group, A.link, B.link);
       std::vector<double> reach(A.reach.size());
-      for (std::size_t a = 0; a < reach.size(); ++a) reach[a] = A.reach[a] + B.reach[a];
+      for (std::size_t a = 0; a < reach.size(); ++a) reach[a] = common[a] ? 0.0 : A.reach[a] + B.reach[a];
       // The carried part keeps the object clearance from the arm as well: it is not the
       // robot's own geometry, and its size is the cell's estimate.
       if (p >= part_from) {
@@ -630,6 +748,21 @@ int CollisionScene::num_checked_pairs() const { return static_cast<int>(data_->p
 int CollisionScene::num_part_pairs() const { return static_cast<int>(data_->part_pairs.size()); }
 double CollisionScene::clearance() const { return data_->clearance; }
 
+CoverSummary CollisionScene::cover_summary() const {
+  CoverSummary out;
+  for (const detail::Body& b : data_->bodies) {
+    for (const detail::Geom& g : b.geoms) {
+      if (g.cover.empty()) continue;
+      ++out.meshes;
+      out.hulls += static_cast<int>(g.cover.size());
+      out.cached += g.cover_cached ? 1 : 0;
+      for (double e : g.cover_excess) out.max_excess = std::max(out.max_excess, e);
+      out.triangles += static_cast<long long>(g.mesh.triangles.size());
+    }
+  }
+  return out;
+}
+
 CollisionChecker::CollisionChecker(const CollisionScene& scene) : CollisionChecker(scene.data_) {}
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const detail::SceneData> scene)
@@ -639,19 +772,33 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const detail::SceneData> scen
 }
 
 std::unique_ptr<FeasibilityChecker> CollisionChecker::fork() const {
-  return std::unique_ptr<FeasibilityChecker>(new CollisionChecker(scene_));
+  auto out = std::unique_ptr<CollisionChecker>(new CollisionChecker(scene_));
+  out->data_->exact = data_->exact;
+  return out;
 }
 
 void CollisionChecker::absorb(const FeasibilityChecker& fork) {
   if (const auto* c = dynamic_cast<const CollisionChecker*>(&fork)) {
     data_->configuration_checks += c->data_->configuration_checks;
     data_->distance_queries += c->data_->distance_queries;
+    if (c->exact_) absorb(*c->exact_);
   }
 }
 
+FeasibilityChecker& CollisionChecker::verifier() {
+  if (!scene_->hulls || data_->exact) return *this;
+  if (!exact_) {
+    exact_ = std::unique_ptr<CollisionChecker>(new CollisionChecker(scene_));
+    exact_->data_->exact = true;
+  }
+  return *exact_;
+}
+
 CollisionChecker::~CollisionChecker() = default;
-long long CollisionChecker::configuration_checks() const { return data_->configuration_checks; }
-long long CollisionChecker::distance_queries() const { return data_->distance_queries; }
+long long CollisionChecker::configuration_checks() const {
+  return data_->configuration_checks + (exact_ ? exact_->configuration_checks() : 0);
+}
+long long CollisionChecker::distance_queries() const { return data_->distance_queries + (exact_ ? exact_->distance_queries() : 0); }
 
 namespace detail {
 namespace {
@@ -677,8 +824,11 @@ ContactReport CollisionChecker::check_configuration(const Eigen::VectorXd& q, co
   using namespace detail;
   ++data_->configuration_checks;
   update_poses(*scene_, *data_, q);
+  const bool tiered = data_->exact && scene_->hulls;
   for (const Pair* p : active_pairs(*scene_, *data_, holding)) {
-    if (sphere_bound(*scene_, *data_, *p) > p->clearance + kContactTolerance) continue;
+    const double lb = sphere_bound(*scene_, *data_, *p);
+    if (lb > p->clearance + kContactTolerance) continue;
+    if (tiered && cover_bound(*scene_, *data_, *p, lb) > p->clearance + kContactTolerance) continue;
     const double d = pair_distance(*scene_, *data_, *p, true);
     if (d <= p->clearance + kContactTolerance) return contact(*scene_, *p, d, true);
   }
@@ -694,8 +844,10 @@ ContactReport CollisionChecker::proximity(const Eigen::VectorXd& q, const Holdin
   std::vector<std::pair<double, std::size_t>> order;
   for (std::size_t i = 0; i < pairs.size(); ++i) order.emplace_back(sphere_bound(*scene_, *data_, *pairs[i]), i);
   std::sort(order.begin(), order.end());
+  const bool tiered = data_->exact && scene_->hulls;
   for (const auto& [lb, i] : order) {
     if (lb >= best.distance) break;
+    if (tiered && cover_bound(*scene_, *data_, *pairs[i], lb) >= best.distance) continue;
     const double d = pair_distance(*scene_, *data_, *pairs[i], true);
     if (d < best.distance) best = contact(*scene_, *pairs[i], d, d <= pairs[i]->clearance + kContactTolerance);
   }
@@ -718,6 +870,8 @@ std::vector<std::string> CollisionChecker::part_contacts(const Eigen::VectorXd& 
   using namespace detail;
   std::vector<std::string> out;
   if (scene_->part_body < 0) return out;
+  // What the part rests on becomes what it may touch: decided on the exact meshes.
+  if (&verifier() != this) return verifier().part_contacts(q);
   update_poses(*scene_, *data_, q);
   for (const Pair& p : scene_->part_pairs) {
     const Body& other = scene_->bodies[static_cast<std::size_t>(p.b)];
@@ -743,6 +897,7 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
     report.queries = static_cast<int>(data_->distance_queries - queries0);
     return report;
   }
+  const bool tiered = data_->exact && scene_->hulls;
   // Conservative advancement per pair: pair p, measured at s_p with distance d_p, is
   // safe up to s_p + safe_step(d_p − c). Advance to the earliest horizon and re-measure
   // only the pair that set it, so far pairs are measured once.
@@ -760,11 +915,25 @@ MotionReport CollisionChecker::check_path(const std::function<Eigen::VectorXd(do
   auto measure = [&](std::size_t i, double s) -> bool {
     const Pair& p = *pairs[i];
     const double c = p.clearance;
-    const double lb = sphere_bound(*scene_, *data_, p);
+    double lb = sphere_bound(*scene_, *data_, p);
     double d = lb;
-    const bool close = approach_resolution > 0 && lb < p.band;  // its approach is recorded
+    // Its approach is recorded (to within approach_resolution) inside its near-miss band,
+    // and wherever it could be the motion's closest approach.
+    const auto recorded = [&](double bound) {
+      return approach_resolution > 0 &&
+             (bound < p.band || (std::isfinite(report.contact.distance) && bound < report.contact.distance + approach_resolution));
+    };
+    bool close = recorded(lb);
     // The capsule bound alone is enough while it allows a step over the rest of the path.
-    if (close || lb - c <= kContactTolerance || s + safe_step(*scene_, *data_, p, speed_bound, lb - c) < 1.0) {
+    bool exact = close || lb - c <= kContactTolerance || s + safe_step(*scene_, *data_, p, speed_bound, lb - c) < 1.0;
+    if (exact && tiered) {
+      // On the meshes, the covers' bound steps the advancement wherever it keeps the pair
+      // out of its clearance and its near-miss band; the meshes are measured only there.
+      d = lb = cover_bound(*scene_, *data_, p, lb);
+      close = recorded(lb);
+      exact = close || lb - c <= kContactTolerance;
+    }
+    if (exact) {
       d = pair_distance(*scene_, *data_, p, false);
       if (d < nearest[i].contact.distance) nearest[i] = {contact(*scene_, p, d, false), s};
       if (d < report.contact.distance) {

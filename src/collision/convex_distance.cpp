@@ -78,8 +78,27 @@ std::vector<ConvexHull> convex_parts_of(const TriangleMesh& mesh, double toleran
 namespace {
 
 /// The vertex of `h` (posed at X) farthest along the world direction d, in the world.
-Eigen::Vector3d support(const ConvexHull& h, const Eigen::Isometry3d& X, const Eigen::Vector3d& d) {
+/// `hint`: where the climb along the neighbours starts and, after, the vertex found
+/// (GJK's next direction is near this one).
+Eigen::Vector3d support(const ConvexHull& h, const Eigen::Isometry3d& X, const Eigen::Vector3d& d, std::size_t& hint) {
   const Eigen::Vector3d local = X.linear().transpose() * d;
+  if (!h.neighbors.empty()) {
+    std::size_t at = hint < h.vertices.size() ? hint : 0;
+    double at_dot = h.vertices[at].dot(local);
+    for (bool climbed = true; climbed;) {
+      climbed = false;
+      for (int j : h.neighbors[at]) {
+        const double s = h.vertices[static_cast<std::size_t>(j)].dot(local);
+        if (s > at_dot) {
+          at_dot = s;
+          at = static_cast<std::size_t>(j);
+          climbed = true;
+        }
+      }
+    }
+    hint = at;
+    return X * h.vertices[at];
+  }
   std::size_t best = 0;
   double best_dot = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < h.vertices.size(); ++i) {
@@ -198,6 +217,7 @@ ConvexDistance convex_distance(const ConvexHull& a, const Eigen::Isometry3d& X_W
   Eigen::Vector3d v = X_Wa * a.vertices.front() - X_Wb * b.vertices.front();
   Simplex simplex;
   double lower = 0;
+  std::size_t hint_a = 0, hint_b = 0;
   for (int it = 0; it < max_iterations; ++it) {
     out.iterations = it + 1;
     const double vn = v.norm();
@@ -206,7 +226,7 @@ ConvexDistance convex_distance(const ConvexHull& a, const Eigen::Isometry3d& X_W
       out.lower = 0;
       return out;
     }
-    const Eigen::Vector3d w = support(a, X_Wa, -v) - support(b, X_Wb, v);
+    const Eigen::Vector3d w = support(a, X_Wa, -v, hint_a) - support(b, X_Wb, v, hint_b);
     // All of D lies on v·x ≥ v·w: the origin is at least v·w / |v| away.
     lower = std::max(lower, v.dot(w) / vn);
     out.upper = vn;

@@ -120,13 +120,27 @@ void finish_delivered(const PlanningProblem& problem, Plan& plan, MotionCheckRes
   plan.warnings = plan_warnings(problem, plan);
   clock.report(plan.timings, {"dynamics"});
   if (checker) {
+    // The verdict is measured on the exact geometry, whatever the search measured on.
+    FeasibilityChecker& exact = checker->verifier();
+    const bool other_geometry = &exact != checker;
     clock.time("clearance", [&] {
       // The final plan's closest approaches, each to within kApproachResolution: the
       // delivered motion checked once more, measuring its close pairs densely.
-      if (opt.report_approaches) motion = check_delivered_motion(problem, plan.points, *plan.timing, checker, kApproachResolution);
-      minimum_clearance(plan, motion, *checker, plan.collision);
+      // (Not for a run inside the pick and place, whose clearances are not reported: the
+      // assembled plan's is.)
+      if (opt.report_approaches) motion = check_delivered_motion(problem, plan.points, *plan.timing, &exact, kApproachResolution);
+      minimum_clearance(plan, motion, exact, plan.collision);
     });
     clock.report(plan.timings, {"clearance"});
+    if (other_geometry && opt.report_approaches && motion.failed_stretch >= 0) {
+      // A cover contains its mesh, so only a motion not proven free (the advancement's cap)
+      // can fail here: said, not delivered.
+      plan.status = PlanStatus::kNoSequence;
+      plan.diagnosis = {motion_check_failed(plan.points, motion.failed_stretch, "on the exact meshes: " + describe_failure(motion))};
+      plan.timing.reset();
+      plan.path = {};
+      return;
+    }
   }
   // The invariant of a delivered plan: finite numbers, every claimed limit met.
   if (std::vector<std::string> v = delivery_violations(problem, plan); !v.empty()) {

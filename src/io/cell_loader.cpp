@@ -1055,7 +1055,7 @@ class CellReader {
   void read_collision(const YAML::Node& node, Cell& cell) const {
     const std::string f = "planner.collision";
     check_keys(node, f, {"enabled", "self_collision", "self_clearance", "near_miss_factor", "allowed", "lazy_edges",
-                         "skip_never_touching"});
+                         "skip_never_touching", "geometry", "hull_excess", "max_hulls"});
     PlannerOptions& p = cell.planner;
     if (node["self_clearance"]) p.collision.self_clearance = bounded(node["self_clearance"], join(f, "self_clearance"), 0.0, 1.0);
     if (node["near_miss_factor"]) {
@@ -1066,6 +1066,16 @@ class CellReader {
     if (node["lazy_edges"]) p.lazy_edges = boolean(node["lazy_edges"], join(f, "lazy_edges"));
     if (node["skip_never_touching"]) {
       p.collision.skip_never_touching = boolean(node["skip_never_touching"], join(f, "skip_never_touching"));
+    }
+    if (node["geometry"]) {
+      const std::string v = text(node["geometry"], join(f, "geometry"));
+      if (v == "hulls") p.collision.geometry = CollisionGeometry::kHulls;
+      else if (v == "mesh") p.collision.geometry = CollisionGeometry::kMesh;
+      else fail(node["geometry"], join(f, "geometry"), "expected hulls or mesh, got " + excerpt(v));
+    }
+    if (node["hull_excess"]) p.collision.hull_excess = bounded(node["hull_excess"], join(f, "hull_excess"), 1e-5, 1.0);
+    if (node["max_hulls"]) {
+      p.collision.max_hulls = static_cast<int>(bounded_integer(node["max_hulls"], join(f, "max_hulls"), 1, 1000));
     }
     if (node["allowed"]) {
       const YAML::Node a = node["allowed"];

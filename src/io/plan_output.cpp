@@ -254,6 +254,17 @@ Json collision_json(const Cell& cell, const Plan& plan) {
     Json approaches = Json::array();
     for (const ClosestApproach& a : cs.closest_approaches) approaches.push_back(closest_approach_to_json(a.contact, a.time));
     col["closest_approaches"] = approaches;
+    // What the search measured on; the clearances above are always the meshes'.
+    col["geometry"] = cs.geometry;
+    if (cs.geometry == "hulls") {
+      Json hulls = Json::object();
+      hulls["meshes"] = cs.hull_meshes;
+      hulls["hulls"] = cs.hulls;
+      hulls["triangles"] = cs.hull_triangles;
+      hulls["max_excess"] = cs.max_hull_excess;
+      col["hulls"] = hulls;
+    }
+    if (!cs.geometry_note.empty()) col["geometry_note"] = cs.geometry_note;
   }
   return col;
 }
@@ -554,6 +565,11 @@ std::string plan_summary(const Cell& cell, const Plan& plan, const CheckVerdict&
           << c.min_clearance.body_b << ", t = " << c.min_clearance_time << " s)";
     }
     out << "\n";
+    if (c.geometry == "hulls") {
+      out << "collision geometry: the search on " << c.hulls << " convex hulls of " << c.hull_meshes << " meshes ("
+          << c.hull_triangles << " triangles, largest excess " << c.max_hull_excess * 1000 << " mm); clearances measured on the meshes\n";
+    }
+    if (!c.geometry_note.empty()) out << "collision geometry: " << c.geometry_note << "\n";
   }
   for (const StretchReport& r : plan.stretches) {
     out << "stretch " << r.from << " -> " << r.to << ": " << (r.proposed ? "proposed by " + r.planner : std::string("given"))
