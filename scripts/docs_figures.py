@@ -152,15 +152,23 @@ CLAIMS = [
                 r.check("cells/kr6_machine_tending.yaml")["cycle_time"]]),
     ("README.md", "`ur5e_pick_place` {:.4f} s, `irb2400_pick_place` {:.4f} s, `kr6_pick_place` {:.4f} s",
      lambda r: [r.check(f"cells/{c}.yaml")["cycle_time"] for c in ("ur5e_pick_place", "irb2400_pick_place", "kr6_pick_place")]),
-    # The makers' packages (tests/data/robots/cells/): the KR 6's meshes take a minute.
+    # The makers' packages (tests/data/robots/cells/): full runs, the KR 6's take seconds.
     ("docs/robots.md", "`tests/data/robots/cells/ur5e_xacro_pick_place.yaml` plans a pick and place over a box in 2.6 s, cycle time {:.4f} s",
      lambda r: [r.check("tests/data/robots/cells/ur5e_xacro_pick_place.yaml")["cycle_time"]]),
     ("docs/robots.md", "`tests/data/robots/cells/iiwa14_xacro_pick_place.yaml` plans in 5 s with the sampled self-motion, cycle time {:.4f} s",
      lambda r: [r.check("tests/data/robots/cells/iiwa14_xacro_pick_place.yaml")["cycle_time"]]),
     ("docs/robots.md", "`tests/data/robots/cells/kr6r900_xacro_pick_place.yaml` plans, cycle time {:.4f} s",
-     lambda r: [r.check("tests/data/robots/cells/kr6r900_xacro_pick_place.yaml")["cycle_time"]], False),
-    ("docs/robots.md", "`tests/data/robots/cells/sia5d_xacro_pick_place.yaml` plans in 17 s (its meshes), cycle time {:.4f} s",
-     lambda r: [r.check("tests/data/robots/cells/sia5d_xacro_pick_place.yaml")["cycle_time"]], False),
+     lambda r: [r.check("tests/data/robots/cells/kr6r900_xacro_pick_place.yaml")["cycle_time"]]),
+    ("docs/robots.md", "`tests/data/robots/cells/sia5d_xacro_pick_place.yaml` plans in 2.5 s (13 s on its meshes alone), cycle time {:.4f} s",
+     lambda r: [r.check("tests/data/robots/cells/sia5d_xacro_pick_place.yaml")["cycle_time"]]),
+    # The real-meshes bench's cells, on hulls (the default) and on the meshes alone (full runs:
+    # the KR 6 on its meshes takes half a minute).
+    ("docs/benchmarks.md", "Cycle times on hulls and on the meshes alone: KR 6 {:.4f} / {:.4f} s, UR5e {:.4f} / {:.4f} s, SIA5D {:.4f} / {:.4f} s.",
+     lambda r: [r.plan(f"tests/data/robots/cells/{c}.yaml", edit)["duration"]
+                for c, mesh in (("kr6r900_xacro_pick_place", (r"^planner:$", "planner:\n  collision: {geometry: mesh}")),
+                                ("ur5e_xacro_pick_place", (r"collision: \{", "collision: {geometry: mesh, ")),
+                                ("sia5d_xacro_pick_place", (r"^planner:$", "planner:\n  collision: {geometry: mesh}")))
+                for edit in (None, mesh)], False),
     # The sweeps.
     ("docs/sweep.md", "{}", lambda r: [sweep_line(r, "cells/sweeps/paper_obstacle.yaml")]),
     ("docs/sweep.md", "Every deployable variant keeps the paper's {:.4f} s",

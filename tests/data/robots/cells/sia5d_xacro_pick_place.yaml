@@ -1,6 +1,6 @@
 # The Motoman SIA5D as ROS-Industrial's motoman_sia5d_support publishes it (its .xacro and
 # collision meshes): seven joints, the self-motion sampled (planner.ik.redundancy). Used
-# by bench/redundancy_study; about 17 s to plan (its meshes: the real-meshes issue).
+# by bench/redundancy_study; a few seconds to plan (its meshes searched on their hulls).
 cellplan: 1
 name: sia5d-xacro-pick-place
 robot:
