@@ -2,6 +2,8 @@
 // diagnosis, lazy against eager edge checking, support-point insertion.
 #include <cmath>
 
+#include <optional>
+
 #include <gtest/gtest.h>
 
 #include "cellplan/elmo.h"
@@ -103,6 +105,39 @@ TEST(MotionCheckStage, ReportsTheFirstFailingStretchAndWhy) {
   EXPECT_EQ(hit.contact.body_b, "intruder");
   EXPECT_EQ(describe_failure(hit).rfind("collision: ", 0), 0u) << describe_failure(hit);
   EXPECT_NE(describe_failure(hit).find("intruder"), std::string::npos) << describe_failure(hit);
+  // The stretches are checked on the run's threads and merged in order: the same first
+  // failure, contact, deviation, approaches and query counts on any number of threads,
+  // for the blocked motion and the free one.
+  for (const Cell* c : std::vector<const Cell*>{&blocked, &cell}) {
+    std::optional<MotionCheckResult> first;
+    std::optional<long long> first_queries;
+    const CollisionScene s(*c);
+    for (int threads : {1, 2, 3}) {
+      PlanningProblem problem(*c);
+      problem.planner.threads = threads;
+      CollisionChecker ch(s);
+      const MotionCheckResult r = check_delivered_motion(problem, plan.points, timing, &ch, kApproachResolution);
+      if (!first) {
+        first = r;
+        first_queries = ch.distance_queries();
+        continue;
+      }
+      EXPECT_EQ(r.failed_stretch, first->failed_stretch) << threads;
+      EXPECT_EQ(r.failure, first->failure) << threads;
+      EXPECT_EQ(r.contact.distance, first->contact.distance) << threads;
+      EXPECT_EQ(r.closest.distance, first->closest.distance) << threads;
+      EXPECT_EQ(r.closest_time, first->closest_time) << threads;
+      EXPECT_EQ(r.deviation.position, first->deviation.position) << threads;
+      EXPECT_EQ(r.collision_checks, first->collision_checks) << threads;
+      ASSERT_EQ(r.approaches.size(), first->approaches.size()) << threads;
+      for (std::size_t i = 0; i < r.approaches.size(); ++i) {
+        EXPECT_EQ(r.approaches[i].contact.distance, first->approaches[i].contact.distance) << threads;
+        EXPECT_EQ(r.approaches[i].time, first->approaches[i].time) << threads;
+      }
+      EXPECT_EQ(ch.distance_queries(), *first_queries) << threads;
+    }
+    EXPECT_EQ(first->failed_stretch >= 0, c == &blocked);
+  }
 }
 
 TEST(CollisionPlanning, DirectMoveFromP2ToP10CollidesWithTheObstacle) {

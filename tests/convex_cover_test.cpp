@@ -147,6 +147,8 @@ TEST(ConvexCover, TheDiskCacheReturnsTheSameCoverAndNeverAStaleOne) {
   ASSERT_EQ(again.hulls.size(), fresh.hulls.size());
   for (std::size_t h = 0; h < fresh.hulls.size(); ++h) {
     EXPECT_EQ(again.hulls[h].vertices, fresh.hulls[h].vertices);  // bit for bit
+    EXPECT_EQ(again.hulls[h].neighbors, fresh.hulls[h].neighbors);  // GJK's climb, cached with it
+    if (fresh.hulls[h].vertices.size() >= 4) EXPECT_EQ(fresh.hulls[h].neighbors.size(), fresh.hulls[h].vertices.size());
     EXPECT_EQ(again.excess[h], fresh.excess[h]);
   }
   // Another option is another key.
@@ -243,6 +245,30 @@ TEST_F(PublishedMeshes, DistancesOnTheHullsNeverExceedTheMeshesAndFreeMotionsAre
   EXPECT_GT(free_motions, motions / 4);
   // The hulls are close: few motions free on the meshes are blocked on them.
   EXPECT_LE(blocked_on_hulls_only, free_motions);
+}
+
+TEST_F(PublishedMeshes, AMeshDistanceStartedFromTheLastNearestTrianglesIsTheColdOneBitForBit) {
+  // FCL's traversal starts from the triangles nearest at the pair's last query; the
+  // distance must be what a checker that never measured before finds, to the bit (the
+  // plans are the same on any number of threads, whose checkers have other histories).
+  CollisionOptions on_meshes = cell_->planner.collision;
+  on_meshes.geometry = CollisionGeometry::kMesh;
+  const CollisionScene scene(*cell_, on_meshes);
+  CollisionChecker warm(scene);
+  Rng rng(5);
+  const Eigen::VectorXd qa = random_configuration(cell_->group, rng);
+  const Eigen::VectorXd qb = qa + 0.5 * (random_configuration(cell_->group, rng) - qa);
+  int measured = 0;
+  for (int k = 0; k <= 20; ++k) {
+    const Eigen::VectorXd q = qa + (k / 20.0) * (qb - qa);
+    const ContactReport w = warm.proximity(q);
+    CollisionChecker cold(scene);
+    const ContactReport c = cold.proximity(q);
+    EXPECT_EQ(w.distance, c.distance) << k;
+    EXPECT_EQ(w.body_a + "/" + w.body_b, c.body_a + "/" + c.body_b) << k;
+    measured += std::isfinite(w.distance) ? 1 : 0;
+  }
+  EXPECT_EQ(measured, 21);
 }
 
 TEST_F(PublishedMeshes, TheCellPlansOnHullsAndItsVerdictIsMeasuredOnTheMeshes) {

@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <set>
 #include <tuple>
 
 #include <Eigen/Eigenvalues>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "cellplan/convex_cover.h"
@@ -27,8 +31,15 @@ constexpr std::size_t kMaxTrianglePieces = 512;
 /// A cover's hulls of more vertices find GJK's support point by climbing their edges.
 constexpr std::size_t kClimbingSupport = 24;
 
-struct Geom {
+/// FCL's BVH of a mesh, built at its first exact query: the search on covers needs none,
+/// and on vendors' meshes building all of them was a third of the scene's construction.
+struct LazyBvh {
+  std::once_flag built;
   std::shared_ptr<Bvh> bvh;
+};
+
+struct Geom {
+  std::shared_ptr<LazyBvh> bvh = std::make_shared<LazyBvh>();  ///< see bvh_of
   TriangleMesh mesh;                ///< in the geometry frame (containment tests)
   RayParityIndex inside_index;      ///< of `mesh`, for constant-time containment
   ConvexHull hull;                  ///< `mesh` as a convex polytope, when it is one (else empty)
@@ -105,6 +116,9 @@ struct CheckerData {
   std::vector<const Pair*> active;  ///< the pairs of the current check
   std::vector<std::pair<double, int>> piece_order;  ///< scratch of pieces_distance
   std::vector<std::tuple<double, int, int>> part_order;  ///< scratch of cover_distance
+  /// Per pair of meshes FCL measures: the triangles nearest at its last query, the next
+  /// one's first bound (warm_mesh_distance).
+  std::map<std::pair<const void*, const void*>, std::pair<int, int>> witness;
   /// Measure on the exact meshes (the verdict) rather than on the covers (the search).
   bool exact = false;
   long long configuration_checks = 0, distance_queries = 0;
@@ -141,7 +155,6 @@ Geom make_geom(const Geometry& g, const Pose& X_BG, const CollisionOptions& opti
   out.mesh = geometry_mesh(g);
   out.inside_index = make_ray_parity_index(out.mesh);
   if (out.mesh.empty()) throw InputError("", 0, "", "collision geometry without triangles");
-  out.bvh = make_bvh(out.mesh);
   out.hull = convex_hull_of(out.mesh);
   const auto ball = bounding_ball;
   if (!out.hull.vertices.empty()) {
@@ -172,7 +185,11 @@ Geom make_geom(const Geometry& g, const Pose& X_BG, const CollisionOptions& opti
     for (ConvexHull& hull : cover.hulls) {
       Geom::Piece piece;
       piece.hull = std::move(hull);
-      if (piece.hull.vertices.size() > kClimbingSupport) add_adjacency(piece.hull);
+      if (piece.hull.vertices.size() <= kClimbingSupport) {
+        piece.hull.neighbors.clear();  // a scan is faster on a small hull
+      } else if (piece.hull.neighbors.empty()) {
+        add_adjacency(piece.hull);
+      }
       ball(piece.hull.vertices, piece.center, piece.radius);
       out.cover.push_back(std::move(piece));
     }
@@ -406,9 +423,15 @@ double cover_distance(const Geom& ga, const Pose& Xa, const Geom& gb, const Pose
       if (lb < known) order.emplace_back(lb, static_cast<int>(i), static_cast<int>(j));
     }
   }
-  std::sort(order.begin(), order.end());
+  // Nearest bound first from a heap: the search mostly stops after a few of the up to
+  // max_hulls² pairs, which a full sort would have ordered (a sixth of a plan's time).
+  const auto later = [](const std::tuple<double, int, int>& x, const std::tuple<double, int, int>& y) { return x > y; };
+  std::make_heap(order.begin(), order.end(), later);
   double best = known;
-  for (const auto& [lb, i, j] : order) {
+  while (!order.empty()) {
+    std::pop_heap(order.begin(), order.end(), later);
+    const auto [lb, i, j] = order.back();
+    order.pop_back();
     if (lb >= best) break;
     best = std::min(best, convex_distance(ga.search_parts[static_cast<std::size_t>(i)].hull, Xa,
                                           gb.search_parts[static_cast<std::size_t>(j)].hull, Xb).lower);
@@ -428,9 +451,9 @@ bool one_inside_other(const Geom& ga, const Pose& Xa, const Geom& gb, const Pose
 /// A lower bound of a pair's exact distance from the covers (the geometries' search
 /// parts, which contain them), at least `lb`: where the verdict is measured on the meshes,
 /// what decides most queries without them.
-double cover_bound(const SceneData& s, CheckerData& d, const Pair& p, double lb) {
+double cover_bound(const SceneData& s, CheckerData& d, const Pair& p, double lb, double known = HUGE_VAL) {
   const Body &A = s.bodies[static_cast<std::size_t>(p.a)], &B = s.bodies[static_cast<std::size_t>(p.b)];
-  double best = HUGE_VAL;
+  double best = known;
   for (std::size_t i = 0; i < A.geoms.size(); ++i) {
     for (std::size_t j = 0; j < B.geoms.size(); ++j) {
       const Geom &ga = A.geoms[i], &gb = B.geoms[j];
@@ -441,6 +464,79 @@ double cover_bound(const SceneData& s, CheckerData& d, const Pair& p, double lb)
   return std::max(lb, best);
 }
 
+/// The geometry's BVH (thread-safe: the scene is shared by the checker's forks).
+const Bvh& bvh_of(const Geom& g) {
+  std::call_once(g.bvh->built, [&] { g.bvh->bvh = make_bvh(g.mesh); });
+  return *g.bvh->bvh;
+}
+
+/// FCL's distance of two meshes, started from the triangles nearest at this pair's last
+/// query: their distance now is the traversal's first bound, so it prunes from the start
+/// (along a motion the nearest triangles change little; on vendors' meshes of 10³
+/// triangles this halves a query). Still the least over all triangle pairs, computed as
+/// FCL's leaves compute it (the same relative transform, the same triDistance).
+double warm_mesh_distance(const Geom& ga, const Pose& Xa, const Geom& gb, const Pose& Xb, CheckerData& d) {
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;  // fresh per call (FCL keeps state in results)
+  const auto key = std::make_pair(static_cast<const void*>(&ga), static_cast<const void*>(&gb));
+  const auto it = d.witness.find(key);
+  const Bvh &a = bvh_of(ga), &b = bvh_of(gb);
+  if (it != d.witness.end()) {
+    const Pose X_ab = Xa.inverse(Eigen::Isometry) * Xb;
+    const fcl::Triangle& ta = a.tri_indices[it->second.first];
+    const fcl::Triangle& tb = b.tri_indices[it->second.second];
+    const fcl::Vector3d* va = a.vertices;
+    const fcl::Vector3d* vb = b.vertices;
+    fcl::Vector3d p, q;
+    const double warm = fcl::detail::TriangleDistance<double>::triDistance(va[ta[0]], va[ta[1]], va[ta[2]], vb[tb[0]], vb[tb[1]],
+                                                                           vb[tb[2]], X_ab.linear(), X_ab.translation(), p, q);
+    result.update(warm, &a, &b, it->second.first, it->second.second);
+  }
+  fcl::distance(&a, Xa, &b, Xb, request, result);
+  if (result.b1 >= 0 && result.b2 >= 0) d.witness[key] = {static_cast<int>(result.b1), static_cast<int>(result.b2)};
+  return result.min_distance;
+}
+
+/// Whether the pair of geometries is measured by FCL on its meshes (no cover, hull or
+/// pieces path applies).
+bool measured_by_fcl(const SceneData& s, const CheckerData& d, const Geom& ga, const Geom& gb) {
+  if (!d.exact && (!ga.cover.empty() || !gb.cover.empty()) && !ga.search_parts.empty() && !gb.search_parts.empty()) return false;
+  if (!s.convex_distance) return true;
+  const bool a_convex = !ga.hull.vertices.empty(), b_convex = !gb.hull.vertices.empty();
+  return !(a_convex && b_convex) && !(a_convex && !gb.pieces.empty()) && !(b_convex && !ga.pieces.empty());
+}
+
+/// The distance of two of a pair's geometries (0 when touching or intersecting), or a
+/// value ≥ `known` when they are not closer than that.
+double geom_distance(const SceneData& s, CheckerData& d, const Geom& ga, const Pose& Xa, const Geom& gb, const Pose& Xb,
+                     bool containment, double known) {
+  ++d.distance_queries;
+  if (!d.exact && (!ga.cover.empty() || !gb.cover.empty()) && !ga.search_parts.empty() && !gb.search_parts.empty()) {
+    // The search on a cover: it contains the mesh (and its closed shells' insides),
+    // so its distance is never more than the mesh's, 0 inside included.
+    return cover_distance(ga, Xa, gb, Xb, known, d);
+  }
+  if (s.convex_distance && !ga.hull.vertices.empty() && !gb.hull.vertices.empty()) {
+    // Both convex: GJK's certified lower bound (0 when they meet, containment included).
+    return convex_distance(ga.hull, Xa, gb.hull, Xb).lower;
+  }
+  if (s.convex_distance && ((!ga.hull.vertices.empty() && !gb.pieces.empty()) ||
+                            (!gb.hull.vertices.empty() && !ga.pieces.empty()))) {
+    // A convex shape and a concave mesh: the least over the mesh's triangles.
+    const bool a_convex = !ga.hull.vertices.empty();
+    const Geom& convex = a_convex ? ga : gb;
+    const Geom& concave = a_convex ? gb : ga;
+    const Pose& Xc = a_convex ? Xa : Xb;
+    const Pose& Xm = a_convex ? Xb : Xa;
+    double dist = pieces_distance(convex, Xc, concave, Xm, known, d);
+    if (containment && dist > 0 && !concave.pieces_are_solids && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
+    return dist;
+  }
+  double dist = std::max(0.0, warm_mesh_distance(ga, Xa, gb, Xb, d));
+  if (containment && dist > 0 && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
+  return dist;
+}
+
 /// Exact distance of a pair (0 when touching or intersecting); with `containment`,
 /// a body wholly inside the other's closed mesh also gives 0.
 double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool containment) {
@@ -448,46 +544,38 @@ double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool con
   const Body &A = s.bodies[static_cast<std::size_t>(p.a)], &B = s.bodies[static_cast<std::size_t>(p.b)];
   for (std::size_t i = 0; i < A.geoms.size(); ++i) {
     for (std::size_t j = 0; j < B.geoms.size(); ++j) {
-      const Pose& Xa = d.X_WG[static_cast<std::size_t>(p.a)][i];
-      const Pose& Xb = d.X_WG[static_cast<std::size_t>(p.b)][j];
-      const Geom &ga = A.geoms[i], &gb = B.geoms[j];
-      if (!d.exact && (!ga.cover.empty() || !gb.cover.empty()) && !ga.search_parts.empty() && !gb.search_parts.empty()) {
-        // The search on a cover: it contains the mesh (and its closed shells' insides),
-        // so its distance is never more than the mesh's, 0 inside included.
-        ++d.distance_queries;
-        best = std::min(best, cover_distance(ga, Xa, gb, Xb, best, d));
-        continue;
-      }
-      if (s.convex_distance && !ga.hull.vertices.empty() && !gb.hull.vertices.empty()) {
-        // Both convex: GJK's certified lower bound (0 when they meet, containment included).
-        ++d.distance_queries;
-        best = std::min(best, convex_distance(ga.hull, Xa, gb.hull, Xb).lower);
-        continue;
-      }
-      if (s.convex_distance && ((!ga.hull.vertices.empty() && !gb.pieces.empty()) ||
-                                (!gb.hull.vertices.empty() && !ga.pieces.empty()))) {
-        // A convex shape and a concave mesh: the least over the mesh's triangles.
-        ++d.distance_queries;
-        const bool a_convex = !ga.hull.vertices.empty();
-        const Geom& convex = a_convex ? ga : gb;
-        const Geom& concave = a_convex ? gb : ga;
-        const Pose& Xc = a_convex ? Xa : Xb;
-        const Pose& Xm = a_convex ? Xb : Xa;
-        double dist = pieces_distance(convex, Xc, concave, Xm, best, d);
-        if (containment && dist > 0 && !concave.pieces_are_solids && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
-        best = std::min(best, dist);
-        continue;
-      }
-      fcl::DistanceRequestd request;
-      fcl::DistanceResultd result;  // fresh per call (FCL keeps state in results)
-      fcl::distance(ga.bvh.get(), Xa, gb.bvh.get(), Xb, request, result);
-      ++d.distance_queries;
-      double dist = std::max(0.0, result.min_distance);
-      if (containment && dist > 0 && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
-      best = std::min(best, dist);
+      best = std::min(best, geom_distance(s, d, A.geoms[i], d.X_WG[static_cast<std::size_t>(p.a)][i], B.geoms[j],
+                                          d.X_WG[static_cast<std::size_t>(p.b)][j], containment, best));
     }
   }
   return best;
+}
+
+/// m: a contact test measures only the parts that may be this close (any positive value
+/// proves a pair apart).
+constexpr double kTouch = 1e-9;
+
+/// Whether a pair touches (pair_distance 0, without containment): where FCL measures the
+/// meshes, its collision test, which stops at the first intersecting triangles instead of
+/// finding the nearest (the pair sampling's contact test; 0.1 s of a vendor cell's load).
+bool pair_touches(const SceneData& s, CheckerData& d, const Pair& p) {
+  const Body &A = s.bodies[static_cast<std::size_t>(p.a)], &B = s.bodies[static_cast<std::size_t>(p.b)];
+  for (std::size_t i = 0; i < A.geoms.size(); ++i) {
+    for (std::size_t j = 0; j < B.geoms.size(); ++j) {
+      const Geom &ga = A.geoms[i], &gb = B.geoms[j];
+      const Pose& Xa = d.X_WG[static_cast<std::size_t>(p.a)][i];
+      const Pose& Xb = d.X_WG[static_cast<std::size_t>(p.b)][j];
+      if (!measured_by_fcl(s, d, ga, gb)) {
+        if (geom_distance(s, d, ga, Xa, gb, Xb, false, kTouch) <= 0) return true;
+        continue;
+      }
+      ++d.distance_queries;
+      fcl::CollisionRequestd request;
+      fcl::CollisionResultd result;
+      if (fcl::collide(&bvh_of(ga), Xa, &bvh_of(gb), Xb, request, result) > 0) return true;
+    }
+  }
+  return false;
 }
 
 /// The largest step Δs along a path with |dq_a/ds| ≤ D_a over which the pair's
@@ -535,10 +623,12 @@ ContactReport contact(const SceneData& s, const Pair& p, double dist, bool colli
 }
 
 /// In how many of `sampling` random configurations (within the joint limits) each pair
-/// of bodies is in contact.
+/// of bodies is in contact, as far as it decides "in every one" (== sampling) and, with
+/// `need_never`, "in none" (== 0): a pair decided is no longer measured.
 std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std::pair<int, int>>& self, int sampling,
-                                  std::uint64_t seed) {
+                                  bool need_never, std::uint64_t seed) {
   std::vector<int> hits(self.size(), 0);
+  std::vector<bool> apart(self.size(), false);
   if (self.empty() || sampling <= 0) return hits;
   const RobotModel& model = *scene.model;
   const PlanningGroup& group = *scene.group;
@@ -548,7 +638,11 @@ std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std:
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) scratch.X_WG[b].resize(scene.bodies[b].geoms.size());
   Rng rng(derive_seed(seed, seed_stream::kPairSampling));
   Eigen::VectorXd q(group.dof());
+  const auto decided = [&](std::size_t p) { return apart[p] && (hits[p] > 0 || !need_never); };
   for (int s = 0; s < sampling; ++s) {
+    bool all = true;
+    for (std::size_t p = 0; p < self.size() && all; ++p) all = decided(p);
+    if (all) break;
     for (int a = 0; a < group.dof(); ++a) {
       const double lo = std::isfinite(group.limits.lower()[a]) ? group.limits.lower()[a] : -M_PI;
       const double hi = std::isfinite(group.limits.upper()[a]) ? group.limits.upper()[a] : M_PI;
@@ -557,10 +651,24 @@ std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std:
     update_poses(scene, scratch, q);
     for (std::size_t p = 0; p < self.size(); ++p) {
       Pair pair{self[p].first, self[p].second, {}};
+      // Decided once seen apart (not always in contact) and, where never-touching pairs
+      // are asked for, touching once: the meshes' tests are the costly part.
+      if (decided(p)) continue;
       const double lb = sphere_bound(scene, scratch, pair);
-      if (lb > 0) continue;
-      if (scene.hulls && cover_bound(scene, scratch, pair, lb) > 0) continue;  // apart on the covers: apart
-      if (pair_distance(scene, scratch, pair, false) <= 0) ++hits[p];
+      if (lb > 0) {
+        apart[p] = true;
+        continue;
+      }
+      // Apart on the covers: apart (only hulls whose balls meet are measured, kTouch).
+      if (scene.hulls && cover_bound(scene, scratch, pair, lb, kTouch) > 0) {
+        apart[p] = true;
+        continue;
+      }
+      if (pair_touches(scene, scratch, pair)) {
+        ++hits[p];
+      } else {
+        apart[p] = true;
+      }
     }
   }
   return hits;
@@ -694,7 +802,7 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
         self.emplace_back(i, data->part_body);
       }
     }
-    const std::vector<int> hits = sampled_contacts(*data, self, options.sampling, seed);
+    const std::vector<int> hits = sampled_contacts(*data, self, options.sampling, options.skip_never_touching, seed);
     for (std::size_t p = 0; p < self.size(); ++p) {
       const Body &A = data->bodies[static_cast<std::size_t>(self[p].first)], &B = data->bodies[static_cast<std::size_t>(self[p].second)];
       if (options.sampling > 0 && hits[p] == options.sampling) {

@@ -432,13 +432,14 @@ ConvexCover convex_cover(const TriangleMesh& mesh, const ConvexCoverOptions& opt
   for (Part& p : parts) {
     cover.hulls.push_back(std::move(p.hull));
     cover.excess.push_back(p.excess);
+    add_adjacency(cover.hulls.back());  // cached with the hull: qhull again at each load was half of it
   }
   return cover;
 }
 
 namespace {
 
-constexpr char kCacheMagic[] = "cellplan-hulls-2";
+constexpr char kCacheMagic[] = "cellplan-hulls-3";
 
 std::string cover_key(const TriangleMesh& mesh, const ConvexCoverOptions& options) {
   std::string bytes(kCacheMagic);
@@ -470,7 +471,22 @@ bool read_cover(const std::string& path, std::size_t vertices, std::size_t trian
     ConvexHull hull;
     hull.vertices.resize(n);
     for (auto& v : hull.vertices) in.read(reinterpret_cast<char*>(v.data()), 3 * sizeof(double));
-    if (!in) return false;
+    std::uint64_t lists = 0;  // the vertices' neighbours: none, or one list per vertex
+    in.read(reinterpret_cast<char*>(&lists), sizeof lists);
+    if (!in || (lists != 0 && lists != n)) return false;
+    hull.neighbors.resize(lists);
+    for (std::vector<int>& list : hull.neighbors) {
+      std::uint32_t m = 0;
+      in.read(reinterpret_cast<char*>(&m), sizeof m);
+      if (!in || m >= n) return false;
+      list.resize(m);
+      for (int& j : list) {
+        std::uint32_t id = 0;
+        in.read(reinterpret_cast<char*>(&id), sizeof id);
+        if (!in || id >= n) return false;
+        j = static_cast<int>(id);
+      }
+    }
     c.hulls.push_back(std::move(hull));
     c.excess.push_back(excess);
   }
@@ -492,6 +508,16 @@ std::string cover_bytes(const ConvexCover& cover, std::size_t vertices, std::siz
     add(&n, sizeof n);
     add(&cover.excess[h], sizeof(double));
     for (const auto& v : cover.hulls[h].vertices) add(v.data(), 3 * sizeof(double));
+    const std::uint64_t lists = cover.hulls[h].neighbors.size();
+    add(&lists, sizeof lists);
+    for (const std::vector<int>& list : cover.hulls[h].neighbors) {
+      const std::uint32_t m = static_cast<std::uint32_t>(list.size());
+      add(&m, sizeof m);
+      for (int j : list) {
+        const std::uint32_t id = static_cast<std::uint32_t>(j);
+        add(&id, sizeof id);
+      }
+    }
   }
   return out;
 }

@@ -126,9 +126,10 @@ void finish_delivered(const PlanningProblem& problem, Plan& plan, MotionCheckRes
     clock.time("clearance", [&] {
       // The final plan's closest approaches, each to within kApproachResolution: the
       // delivered motion checked once more, measuring its close pairs densely.
-      // (Not for a run inside the pick and place, whose clearances are not reported: the
-      // assembled plan's is.)
-      if (opt.report_approaches) motion = check_delivered_motion(problem, plan.points, *plan.timing, &exact, kApproachResolution);
+      // Not for a run inside the pick and place, whose clearances are not reported (the
+      // assembled plan's are): on vendors' meshes this was a third of its time.
+      if (!opt.report_approaches) return;
+      motion = check_delivered_motion(problem, plan.points, *plan.timing, &exact, kApproachResolution);
       minimum_clearance(plan, motion, exact, plan.collision);
     });
     clock.report(plan.timings, {"clearance"});

@@ -1,8 +1,8 @@
 # The KUKA KR 6 R900 sixx as ROS-Industrial's kuka_kr6_support publishes it (its .xacro
 # and collision meshes, expanded by cellplan; the OPW parameters derived from the URDF):
 # pick from a table, place on a fixture beside it. (Its 32 000-triangle meshes are
-# searched on the convex hulls that contain them, docs/collision.md: a few seconds, where
-# planning on the meshes alone takes about half a minute.)
+# searched on the convex hulls that contain them, docs/collision.md: about a second,
+# where planning on the meshes alone takes some 20 s.)
 cellplan: 1
 name: kr6r900-xacro-pick-place
 robot:
