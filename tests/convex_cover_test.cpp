@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +14,7 @@
 #include "cellplan/collision_scene.h"
 #include "cellplan/convex_cover.h"
 #include "cellplan/error.h"
+#include "cellplan/holding.h"
 #include "cellplan/mesh_loader.h"
 #include "cellplan/pipeline.h"
 #include "cellplan/random.h"
@@ -269,6 +272,61 @@ TEST_F(PublishedMeshes, AMeshDistanceStartedFromTheLastNearestTrianglesIsTheCold
     measured += std::isfinite(w.distance) ? 1 : 0;
   }
   EXPECT_EQ(measured, 21);
+}
+
+TEST_F(PublishedMeshes, ThePairSamplingDecidesAsMeasuringEverySampleOnTheMeshesWould) {
+  // The sampling decides most pairs on the capsules and covers and tests the meshes only
+  // where those cannot tell, until the pair is decided. The reference measures every
+  // sample on the meshes alone (the same seeded configurations, no pair left out).
+  CollisionOptions o = cell_->planner.collision;
+  o.self_collision = true;
+  o.skip_never_touching = true;
+  o.sampling = 60;
+  const CollisionScene scene(*cell_, o);
+  CollisionOptions ref = o;
+  ref.sampling = 0;
+  ref.geometry = CollisionGeometry::kMesh;
+  const CollisionScene all(*cell_, ref);
+  CollisionChecker mesh(all);
+  std::set<std::string> links;
+  for (const Link& l : cell_->robot.links) {
+    if (!l.collision.empty()) links.insert(l.name);
+  }
+  std::map<std::pair<std::string, std::string>, int> touches;
+  Rng rng(derive_seed(cell_->planner.seed, seed_stream::kPairSampling));
+  const PlanningGroup& g = cell_->group;
+  for (int k = 0; k < o.sampling; ++k) {
+    Eigen::VectorXd q(g.dof());
+    for (int a = 0; a < g.dof(); ++a) {
+      q[a] = rng.uniform(std::isfinite(g.limits.lower()[a]) ? g.limits.lower()[a] : -M_PI,
+                         std::isfinite(g.limits.upper()[a]) ? g.limits.upper()[a] : M_PI);
+    }
+    for (const ContactReport& c : mesh.colliding_pairs(q, Holding{})) {
+      if (links.count(c.body_a) && links.count(c.body_b)) ++touches[std::minmax(c.body_a, c.body_b)];
+    }
+  }
+  std::map<std::pair<std::string, std::string>, std::string> allowed;
+  for (const AllowedPair& p : scene.allowed_pairs()) allowed[std::minmax(p.a, p.b)] = p.reason;
+  int never = 0, checked = 0;
+  for (auto a = links.begin(); a != links.end(); ++a) {
+    for (auto b = std::next(a); b != links.end(); ++b) {
+      const auto key = std::minmax(*a, *b);
+      const int n = touches.count(key) ? touches.at(key) : 0;
+      const std::string reason = allowed.count(key) ? allowed.at(key) : "checked";
+      if (reason == "always in contact (sampled)") {
+        EXPECT_EQ(n, o.sampling) << key.first << "/" << key.second;
+      } else if (reason == "never in contact (sampled)") {
+        ++never;
+        EXPECT_EQ(n, 0) << key.first << "/" << key.second;
+      } else if (reason == "checked") {  // not adjacent, declared or from the SRDF
+        ++checked;
+        EXPECT_GT(n, 0) << key.first << "/" << key.second << " is checked but never touched";
+        EXPECT_LT(n, o.sampling) << key.first << "/" << key.second << " is checked but always touched";
+      }
+    }
+  }
+  EXPECT_GT(never, 0);  // the sampling left pairs out on this arm ...
+  EXPECT_GT(checked, 0);  // ... and kept others
 }
 
 TEST_F(PublishedMeshes, TheCellPlansOnHullsAndItsVerdictIsMeasuredOnTheMeshes) {

@@ -538,9 +538,10 @@ double geom_distance(const SceneData& s, CheckerData& d, const Geom& ga, const P
 }
 
 /// Exact distance of a pair (0 when touching or intersecting); with `containment`,
-/// a body wholly inside the other's closed mesh also gives 0.
-double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool containment) {
-  double best = HUGE_VAL;
+/// a body wholly inside the other's closed mesh also gives 0. Below `known` the exact
+/// distance; else a value ≥ `known` (parts no nearer are not measured).
+double pair_distance(const SceneData& s, CheckerData& d, const Pair& p, bool containment, double known = HUGE_VAL) {
+  double best = known;
   const Body &A = s.bodies[static_cast<std::size_t>(p.a)], &B = s.bodies[static_cast<std::size_t>(p.b)];
   for (std::size_t i = 0; i < A.geoms.size(); ++i) {
     for (std::size_t j = 0; j < B.geoms.size(); ++j) {
@@ -622,14 +623,23 @@ ContactReport contact(const SceneData& s, const Pair& p, double dist, bool colli
   return r;
 }
 
-/// In how many of `sampling` random configurations (within the joint limits) each pair
-/// of bodies is in contact, as far as it decides "in every one" (== sampling) and, with
-/// `need_never`, "in none" (== 0): a pair decided is no longer measured.
-std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std::pair<int, int>>& self, int sampling,
-                                  bool need_never, std::uint64_t seed) {
-  std::vector<int> hits(self.size(), 0);
-  std::vector<bool> apart(self.size(), false);
-  if (self.empty() || sampling <= 0) return hits;
+/// What the sampling found of a pair: in contact in every sampled configuration, or in
+/// none (found only with `need_never`; else false).
+struct SampledContact {
+  bool always = false;
+  bool never = false;
+};
+
+/// Each pair's contacts in `sampling` random configurations (within the joint limits),
+/// as far as "in every one" and, with `need_never`, "in none" need. First every sample
+/// on the cheap bounds (the capsules, then the covers): a pair apart on them in one
+/// sample is not always in contact, whatever the meshes say elsewhere. Only the samples
+/// where the bounds cannot tell are then tested on the meshes (FCL's collision test,
+/// which stops at the first intersecting triangles), and only until the pair is decided.
+std::vector<SampledContact> sampled_contacts(const SceneData& scene, const std::vector<std::pair<int, int>>& self,
+                                             int sampling, bool need_never, std::uint64_t seed) {
+  std::vector<SampledContact> out(self.size());
+  if (self.empty() || sampling <= 0) return out;
   const RobotModel& model = *scene.model;
   const PlanningGroup& group = *scene.group;
   CheckerData scratch(model);
@@ -637,41 +647,50 @@ std::vector<int> sampled_contacts(const SceneData& scene, const std::vector<std:
   scratch.X_WG.resize(scene.bodies.size());
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) scratch.X_WG[b].resize(scene.bodies[b].geoms.size());
   Rng rng(derive_seed(seed, seed_stream::kPairSampling));
-  Eigen::VectorXd q(group.dof());
-  const auto decided = [&](std::size_t p) { return apart[p] && (hits[p] > 0 || !need_never); };
-  for (int s = 0; s < sampling; ++s) {
-    bool all = true;
-    for (std::size_t p = 0; p < self.size() && all; ++p) all = decided(p);
-    if (all) break;
+  std::vector<Eigen::VectorXd> samples(static_cast<std::size_t>(sampling), Eigen::VectorXd(group.dof()));
+  for (Eigen::VectorXd& q : samples) {
     for (int a = 0; a < group.dof(); ++a) {
       const double lo = std::isfinite(group.limits.lower()[a]) ? group.limits.lower()[a] : -M_PI;
       const double hi = std::isfinite(group.limits.upper()[a]) ? group.limits.upper()[a] : M_PI;
       q[a] = rng.uniform(lo, hi);
     }
-    update_poses(scene, scratch, q);
+  }
+  // Pass 1, the bounds: per pair, whether it was seen apart, and the samples left to the meshes.
+  std::vector<bool> apart(self.size(), false);
+  std::vector<std::vector<int>> undecided(self.size());
+  for (int k = 0; k < sampling; ++k) {
+    update_poses(scene, scratch, samples[static_cast<std::size_t>(k)]);
     for (std::size_t p = 0; p < self.size(); ++p) {
-      Pair pair{self[p].first, self[p].second, {}};
-      // Decided once seen apart (not always in contact) and, where never-touching pairs
-      // are asked for, touching once: the meshes' tests are the costly part.
-      if (decided(p)) continue;
+      if (apart[p] && !need_never) continue;  // decided: not always in contact
+      const Pair pair{self[p].first, self[p].second, {}};
       const double lb = sphere_bound(scene, scratch, pair);
-      if (lb > 0) {
-        apart[p] = true;
-        continue;
-      }
       // Apart on the covers: apart (only hulls whose balls meet are measured, kTouch).
-      if (scene.hulls && cover_bound(scene, scratch, pair, lb, kTouch) > 0) {
+      if (lb > 0 || (scene.hulls && cover_bound(scene, scratch, pair, lb, kTouch) > 0)) {
         apart[p] = true;
-        continue;
-      }
-      if (pair_touches(scene, scratch, pair)) {
-        ++hits[p];
       } else {
-        apart[p] = true;
+        undecided[p].push_back(k);
       }
     }
   }
-  return hits;
+  // Pass 2, the meshes, in sample order, until the pair is decided.
+  for (std::size_t p = 0; p < self.size(); ++p) {
+    if (apart[p] && !need_never) continue;
+    const Pair pair{self[p].first, self[p].second, {}};
+    bool touched = false;
+    for (int k : undecided[p]) {
+      update_poses(scene, scratch, samples[static_cast<std::size_t>(k)]);
+      if (pair_touches(scene, scratch, pair)) {
+        touched = true;
+        if (apart[p]) break;  // seen both ways
+      } else {
+        apart[p] = true;
+        if (touched || !need_never) break;
+      }
+    }
+    out[p].always = !apart[p];
+    out[p].never = need_never && !touched;
+  }
+  return out;
 }
 
 constexpr double kContactTolerance = 1e-5;  // m: within 10 µm of the clearance is contact
@@ -802,14 +821,14 @@ CollisionScene::CollisionScene(const RobotModel& model, const PlanningGroup& gro
         self.emplace_back(i, data->part_body);
       }
     }
-    const std::vector<int> hits = sampled_contacts(*data, self, options.sampling, options.skip_never_touching, seed);
+    const std::vector<SampledContact> sampled = sampled_contacts(*data, self, options.sampling, options.skip_never_touching, seed);
     for (std::size_t p = 0; p < self.size(); ++p) {
       const Body &A = data->bodies[static_cast<std::size_t>(self[p].first)], &B = data->bodies[static_cast<std::size_t>(self[p].second)];
-      if (options.sampling > 0 && hits[p] == options.sampling) {
+      if (options.sampling > 0 && sampled[p].always) {
         data->allowed.push_back({A.name, B.name, "always in contact (sampled)"});
         continue;
       }
-      if (options.sampling > 0 && options.skip_never_touching && hits[p] == 0) {
+      if (options.sampling > 0 && options.skip_never_touching && sampled[p].never) {
         data->allowed.push_back({A.name, B.name, "never in contact (sampled)"});
         continue;
       }
@@ -934,11 +953,15 @@ ContactReport CollisionChecker::check_configuration(const Eigen::VectorXd& q, co
   update_poses(*scene_, *data_, q);
   const bool tiered = data_->exact && scene_->hulls;
   for (const Pair* p : active_pairs(*scene_, *data_, holding)) {
+    const double limit = p->clearance + kContactTolerance;
     const double lb = sphere_bound(*scene_, *data_, *p);
-    if (lb > p->clearance + kContactTolerance) continue;
-    if (tiered && cover_bound(*scene_, *data_, *p, lb) > p->clearance + kContactTolerance) continue;
-    const double d = pair_distance(*scene_, *data_, *p, true);
-    if (d <= p->clearance + kContactTolerance) return contact(*scene_, *p, d, true);
+    if (lb > limit) continue;
+    // Only whether the pair is within its clearance matters here: the hulls and pieces
+    // no nearer than twice the tolerance beyond it are not measured.
+    const double known = limit + kContactTolerance;
+    if (tiered && cover_bound(*scene_, *data_, *p, lb, known) > limit) continue;
+    const double d = pair_distance(*scene_, *data_, *p, true, known);
+    if (d <= limit) return contact(*scene_, *p, d, true);
   }
   return ContactReport{};
 }
