@@ -140,6 +140,7 @@ add_library(cellplan_io
   src/io/plan_output.cpp
   src/io/output_records.cpp
   src/io/atomic_file.cpp
+  src/io/disk_cache.cpp
   src/io/output_folder.cpp
   src/io/resource_limits.cpp
   src/io/mesh_loader.cpp

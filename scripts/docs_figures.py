@@ -153,7 +153,7 @@ CLAIMS = [
     ("README.md", "`ur5e_pick_place` {:.4f} s, `irb2400_pick_place` {:.4f} s, `kr6_pick_place` {:.4f} s",
      lambda r: [r.check(f"cells/{c}.yaml")["cycle_time"] for c in ("ur5e_pick_place", "irb2400_pick_place", "kr6_pick_place")]),
     # The makers' packages (tests/data/robots/cells/): full runs, the KR 6's take seconds.
-    ("docs/robots.md", "`tests/data/robots/cells/ur5e_xacro_pick_place.yaml` plans a pick and place over a box in 2.6 s, cycle time {:.4f} s",
+    ("docs/robots.md", "`tests/data/robots/cells/ur5e_xacro_pick_place.yaml` plans a pick and place over a box in 0.1 s (docs/benchmarks.md, Real meshes), cycle time {:.4f} s",
      lambda r: [r.check("tests/data/robots/cells/ur5e_xacro_pick_place.yaml")["cycle_time"]]),
     ("docs/robots.md", "`tests/data/robots/cells/iiwa14_xacro_pick_place.yaml` plans in 5 s with the sampled self-motion, cycle time {:.4f} s",
      lambda r: [r.check("tests/data/robots/cells/iiwa14_xacro_pick_place.yaml")["cycle_time"]]),

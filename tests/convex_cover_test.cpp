@@ -151,7 +151,9 @@ TEST(ConvexCover, TheDiskCacheReturnsTheSameCoverAndNeverAStaleOne) {
   for (std::size_t h = 0; h < fresh.hulls.size(); ++h) {
     EXPECT_EQ(again.hulls[h].vertices, fresh.hulls[h].vertices);  // bit for bit
     EXPECT_EQ(again.hulls[h].neighbors, fresh.hulls[h].neighbors);  // GJK's climb, cached with it
-    if (fresh.hulls[h].vertices.size() >= 4) EXPECT_EQ(fresh.hulls[h].neighbors.size(), fresh.hulls[h].vertices.size());
+    if (fresh.hulls[h].vertices.size() >= 4) {
+      EXPECT_EQ(fresh.hulls[h].neighbors.size(), fresh.hulls[h].vertices.size());
+    }
     EXPECT_EQ(again.excess[h], fresh.excess[h]);
   }
   // Another option is another key.

@@ -3,12 +3,14 @@
 // published): expanded by xacro-parser, the analytic solvers' parameters and frames
 // derived from the URDF, each configuration checked by KDL's forward kinematics.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
 #include <string>
 
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <kdl/chainfksolverpos_recursive.hpp>
 
@@ -194,6 +196,48 @@ TEST(Xacro, AnErrorNamesTheXacroFileAndLineWhereItStands) {
   std::string out;
   EXPECT_EQ(run_command(std::string(CELLPLAN_BINARY) + " urdf " + pkg + "/urdf/typo.xacro", &out), 2) << out;
   EXPECT_NE(out.find(pkg + "/urdf/typo.xacro:21: xacro: Cannot find macro \"ur5e_robt\""), std::string::npos) << out;
+}
+
+TEST(Xacro, AnExpansionIsKeptWhileEveryFileItReadIsUnchanged) {
+  const std::string cache = make_temp_dir();
+  const char* before = std::getenv("CELLPLAN_CACHE_DIR");
+  const std::string saved = before ? before : "";
+  ::setenv("CELLPLAN_CACHE_DIR", cache.c_str(), 1);
+  const std::string pkg = copy_of_ur_description();
+  const std::string top = pkg + "/urdf/ur5e.xacro";
+  const ExpandedDescription fresh = expand_xacro(top);
+  EXPECT_FALSE(fresh.from_cache);
+  const ExpandedDescription again = expand_xacro(top);
+  EXPECT_TRUE(again.from_cache);
+  EXPECT_EQ(again.text, fresh.text);
+  EXPECT_EQ(again.files, fresh.files);
+  EXPECT_GT(fresh.files.size(), 3u);  // the xacro, its includes and UR's yaml files
+  // Another argument is another expansion.
+  EXPECT_FALSE(expand_xacro(top, {{"name", "other"}}).from_cache);
+  // A file the expansion read (not the xacro itself) changed: expanded anew, and the
+  // change is in the URDF.
+  replace_in(pkg + "/config/ur5e/physical_parameters.yaml", "upper_arm_mass: 8.3930", "upper_arm_mass: 8.5");
+  const ExpandedDescription changed = expand_xacro(top);
+  EXPECT_FALSE(changed.from_cache);
+  EXPECT_NE(changed.text, fresh.text);
+  EXPECT_NE(changed.text.find("value=\"8.5\""), std::string::npos);
+  EXPECT_TRUE(expand_xacro(top).from_cache);
+  // A damaged entry is not read, and is written anew.
+  for (const auto& f : std::filesystem::directory_iterator(cache + "/xacro")) {
+    std::ofstream(f.path(), std::ios::trunc) << "{\"version\": \"cellplan-xacro-1\", \"urdf\": ";
+  }
+  const ExpandedDescription repaired = expand_xacro(top);
+  EXPECT_FALSE(repaired.from_cache);
+  EXPECT_EQ(repaired.text, changed.text);
+  EXPECT_TRUE(expand_xacro(top).from_cache);
+  // A broken file read by the expansion is no cached success: it fails, each time.
+  replace_in(pkg + "/urdf/inc/ur_common.xacro", "sec_limits['shoulder_pan']['min_position']", "sec_limits['shoulder_pan']['min_pos']");
+  for (int i = 0; i < 2; ++i) EXPECT_THROW((void)expand_xacro(top), InputError) << i;
+  if (before) {
+    ::setenv("CELLPLAN_CACHE_DIR", saved.c_str(), 1);
+  } else {
+    ::unsetenv("CELLPLAN_CACHE_DIR");
+  }
 }
 
 TEST(Xacro, ReadsNoFileOutsideTheDescriptionsPackagesAndFolder) {

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "cellplan/convex_distance.h"
+#include "cellplan/disk_cache.h"  // default_cache_dir
 #include "cellplan/triangle_mesh.h"
 
 namespace cellplan {
@@ -68,9 +69,5 @@ std::vector<Eigen::Vector4d> hull_planes(const ConvexHull& hull);
 /// changed in any vertex gets a new key, so a stale cover is never read. An empty
 /// `cache_dir`, a cache that cannot be written or a damaged file: computed anew.
 ConvexCover cached_convex_cover(const TriangleMesh& mesh, const ConvexCoverOptions& options, const std::string& cache_dir);
-
-/// The cache folder: $CELLPLAN_CACHE_DIR, else $XDG_CACHE_HOME/cellplan, else
-/// $HOME/.cache/cellplan; "" (no cache) when none is set or CELLPLAN_CACHE_DIR is "off".
-std::string default_cache_dir();
 
 }  // namespace cellplan

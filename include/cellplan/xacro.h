@@ -23,6 +23,7 @@ bool is_xacro(const std::string& path);
 struct ExpandedDescription {
   std::string text;                ///< the URDF (or SRDF) text
   std::vector<std::string> files;  ///< every file the expansion read, the xacro first
+  bool from_cache = false;         ///< taken from the disk cache, not expanded anew
 };
 
 /// Expands the xacro file at `path`. $(find NAME) resolves as package:// does
@@ -30,6 +31,10 @@ struct ExpandedDescription {
 /// cell's) and the packages' folders. Throws InputError naming the xacro file (or the
 /// included one) and its line where the error can be placed; a missing node or
 /// xacro-parser is an InputError saying what to install.
+/// An expansion by xacro-parser is kept in the disk cache (default_cache_dir()/xacro,
+/// keyed by the request and the expander) with every file it read and a hash of each;
+/// it is used again only while every one of them still has that content (node takes
+/// some 0.4 s to expand a maker's arm, the cache a millisecond). Errors are not kept.
 ExpandedDescription expand_xacro(const std::string& path, const XacroArgs& args = {}, const PackagePaths& packages = {},
                                  const std::vector<std::string>& folders = {});
 

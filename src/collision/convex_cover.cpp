@@ -14,7 +14,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <sys/stat.h>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -532,31 +531,12 @@ ConvexCover cached_convex_cover(const TriangleMesh& mesh, const ConvexCoverOptio
   if (read_cover(path, mesh.vertices.size(), mesh.triangles.size(), cover)) return cover;
   cover = convex_cover(mesh, options);
   try {
-    std::string made;
-    for (std::size_t i = 1; i <= folder.size(); ++i) {  // mkdir -p
-      if (i == folder.size() || folder[i] == '/') {
-        made = folder.substr(0, i);
-        (void)::mkdir(made.c_str(), 0755);
-      }
-    }
+    if (!make_folders(folder)) return cover;
     write_file_atomically(path, cover_bytes(cover, mesh.vertices.size(), mesh.triangles.size()), "hull cache");
   } catch (const std::exception&) {
     // A cache that cannot be written costs time, never correctness.
   }
   return cover;
-}
-
-std::string default_cache_dir() {
-  const auto env = [](const char* name) -> std::string {
-    const char* v = std::getenv(name);
-    return v ? v : "";
-  };
-  const std::string own = env("CELLPLAN_CACHE_DIR");
-  if (own == "off") return "";
-  if (!own.empty()) return own;
-  if (const std::string xdg = env("XDG_CACHE_HOME"); !xdg.empty()) return xdg + "/cellplan";
-  if (const std::string home = env("HOME"); !home.empty()) return home + "/.cache/cellplan";
-  return "";
 }
 
 }  // namespace cellplan

@@ -2,9 +2,15 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "cellplan/atomic_file.h"
+#include "cellplan/disk_cache.h"
 #include "cellplan/error.h"
+#include "cellplan/fingerprint.h"
 #include "cellplan/resource_limits.h"
 #include "cellplan/subprocess.h"
 
@@ -43,6 +49,72 @@ ExpandedDescription expand_with_program(const std::string& program, const std::s
   return {r.output, {absolute(path)}};
 }
 
+/// A file's content, or nullopt when it cannot be read (or is larger than a description
+/// file may be: the cache entry names the files, and is only a cache).
+std::optional<std::string> contents(const std::string& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec || size > kMaxUrdfBytes) return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+constexpr char kCacheVersion[] = "cellplan-xacro-1";
+
+/// The cache entry of a request: named by a hash of the request and of the expander (its
+/// script and the npm packages' lock), so another xacro-parser is another key.
+std::string cache_entry(const std::string& cache_dir, const nlohmann::json& request, const std::string& script) {
+  std::string key = std::string(kCacheVersion) + request.dump();
+  for (const std::string& f : {script, (fs::path(script).parent_path() / "package-lock.json").string()}) {
+    key += '\0' + contents(f).value_or("");
+  }
+  return cache_dir + "/xacro/" + fnv1a_hex(key) + ".json";
+}
+
+/// The cached expansion, when the entry is whole and every file it read still has the
+/// content it had.
+std::optional<ExpandedDescription> cached_expansion(const std::string& entry) {
+  const std::optional<std::string> text = contents(entry);
+  if (!text) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(*text);
+    if (j.value("version", std::string()) != kCacheVersion) return std::nullopt;
+    ExpandedDescription out;
+    out.text = j.at("urdf").get<std::string>();
+    for (const nlohmann::json& f : j.at("files")) {
+      const std::string path = f.at("path").get<std::string>();
+      const std::optional<std::string> now = contents(path);
+      if (!now || fnv1a_hex(*now) != f.at("hash").get<std::string>()) return std::nullopt;
+      out.files.push_back(path);
+    }
+    if (out.files.empty()) return std::nullopt;
+    out.from_cache = true;
+    return out;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;  // damaged: expanded anew
+  }
+}
+
+void store_expansion(const std::string& entry, const ExpandedDescription& d) {
+  nlohmann::json j;
+  j["version"] = kCacheVersion;
+  j["urdf"] = d.text;
+  j["files"] = nlohmann::json::array();
+  for (const std::string& path : d.files) {
+    const std::optional<std::string> now = contents(path);
+    if (!now) return;  // gone since: nothing to vouch for
+    j["files"].push_back({{"path", path}, {"hash", fnv1a_hex(*now)}});
+  }
+  try {
+    if (make_folders(fs::path(entry).parent_path().string())) write_file_atomically(entry, j.dump(), "xacro cache");
+  } catch (const std::exception&) {
+    // A cache that cannot be written costs time, never correctness.
+  }
+}
+
 }  // namespace
 
 bool is_xacro(const std::string& path) { return ends_with(path, ".xacro"); }
@@ -68,6 +140,11 @@ ExpandedDescription expand_xacro(const std::string& path, const XacroArgs& args,
   const std::string install = "; scripts/setup.sh installs Node.js (Debian's nodejs, npm) and xacro-parser "
                               "(npm ci in scripts/xacro), or expand it where ROS is installed "
                               "(xacro FILE > robot.urdf) and name the .urdf";
+  const std::string cache_dir = default_cache_dir();
+  const std::string entry = cache_dir.empty() ? std::string() : cache_entry(cache_dir, request, script);
+  if (!entry.empty()) {
+    if (std::optional<ExpandedDescription> cached = cached_expansion(entry)) return *cached;
+  }
   if (!fs::is_directory(fs::path(script).parent_path() / "node_modules" / "xacro-parser", ec)) {
     throw InputError(path, 0, "robot.urdf", "expanding xacro needs the npm package xacro-parser next to " + script + install);
   }
@@ -90,6 +167,7 @@ ExpandedDescription expand_xacro(const std::string& path, const XacroArgs& args,
   ExpandedDescription out;
   out.text = answer.value("urdf", std::string());
   for (const auto& f : answer.value("files", nlohmann::json::array())) out.files.push_back(f.get<std::string>());
+  if (!entry.empty() && !out.files.empty()) store_expansion(entry, out);
   return out;
 }
 
