@@ -497,13 +497,17 @@ double warm_mesh_distance(const Geom& ga, const Pose& Xa, const Geom& gb, const 
   return result.min_distance;
 }
 
-/// Whether the pair of geometries is measured by FCL on its meshes (no cover, hull or
-/// pieces path applies).
-bool measured_by_fcl(const SceneData& s, const CheckerData& d, const Geom& ga, const Geom& gb) {
-  if (!d.exact && (!ga.cover.empty() || !gb.cover.empty()) && !ga.search_parts.empty() && !gb.search_parts.empty()) return false;
-  if (!s.convex_distance) return true;
+/// How a pair of geometries is measured: on the covers (the search), by GJK on both
+/// hulls, by GJK on a convex shape against a concave mesh's pieces, or by FCL on the meshes.
+enum class Measure { kCovers, kHulls, kPieces, kMeshes };
+
+Measure how_measured(const SceneData& s, const CheckerData& d, const Geom& ga, const Geom& gb) {
+  if (!d.exact && (!ga.cover.empty() || !gb.cover.empty()) && !ga.search_parts.empty() && !gb.search_parts.empty()) return Measure::kCovers;
+  if (!s.convex_distance) return Measure::kMeshes;
   const bool a_convex = !ga.hull.vertices.empty(), b_convex = !gb.hull.vertices.empty();
-  return !(a_convex && b_convex) && !(a_convex && !gb.pieces.empty()) && !(b_convex && !ga.pieces.empty());
+  if (a_convex && b_convex) return Measure::kHulls;
+  if ((a_convex && !gb.pieces.empty()) || (b_convex && !ga.pieces.empty())) return Measure::kPieces;
+  return Measure::kMeshes;
 }
 
 /// The distance of two of a pair's geometries (0 when touching or intersecting), or a
@@ -511,26 +515,27 @@ bool measured_by_fcl(const SceneData& s, const CheckerData& d, const Geom& ga, c
 double geom_distance(const SceneData& s, CheckerData& d, const Geom& ga, const Pose& Xa, const Geom& gb, const Pose& Xb,
                      bool containment, double known) {
   ++d.distance_queries;
-  if (!d.exact && (!ga.cover.empty() || !gb.cover.empty()) && !ga.search_parts.empty() && !gb.search_parts.empty()) {
-    // The search on a cover: it contains the mesh (and its closed shells' insides),
-    // so its distance is never more than the mesh's, 0 inside included.
-    return cover_distance(ga, Xa, gb, Xb, known, d);
-  }
-  if (s.convex_distance && !ga.hull.vertices.empty() && !gb.hull.vertices.empty()) {
-    // Both convex: GJK's certified lower bound (0 when they meet, containment included).
-    return convex_distance(ga.hull, Xa, gb.hull, Xb).lower;
-  }
-  if (s.convex_distance && ((!ga.hull.vertices.empty() && !gb.pieces.empty()) ||
-                            (!gb.hull.vertices.empty() && !ga.pieces.empty()))) {
-    // A convex shape and a concave mesh: the least over the mesh's triangles.
-    const bool a_convex = !ga.hull.vertices.empty();
-    const Geom& convex = a_convex ? ga : gb;
-    const Geom& concave = a_convex ? gb : ga;
-    const Pose& Xc = a_convex ? Xa : Xb;
-    const Pose& Xm = a_convex ? Xb : Xa;
-    double dist = pieces_distance(convex, Xc, concave, Xm, known, d);
-    if (containment && dist > 0 && !concave.pieces_are_solids && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
-    return dist;
+  switch (how_measured(s, d, ga, gb)) {
+    case Measure::kCovers:
+      // The search on a cover: it contains the mesh (and its closed shells' insides),
+      // so its distance is never more than the mesh's, 0 inside included.
+      return cover_distance(ga, Xa, gb, Xb, known, d);
+    case Measure::kHulls:
+      // Both convex: GJK's certified lower bound (0 when they meet, containment included).
+      return convex_distance(ga.hull, Xa, gb.hull, Xb).lower;
+    case Measure::kPieces: {
+      // A convex shape and a concave mesh: the least over the mesh's triangles.
+      const bool a_convex = !ga.hull.vertices.empty();
+      const Geom& convex = a_convex ? ga : gb;
+      const Geom& concave = a_convex ? gb : ga;
+      const Pose& Xc = a_convex ? Xa : Xb;
+      const Pose& Xm = a_convex ? Xb : Xa;
+      double dist = pieces_distance(convex, Xc, concave, Xm, known, d);
+      if (containment && dist > 0 && !concave.pieces_are_solids && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
+      return dist;
+    }
+    case Measure::kMeshes:
+      break;
   }
   double dist = std::max(0.0, warm_mesh_distance(ga, Xa, gb, Xb, d));
   if (containment && dist > 0 && one_inside_other(ga, Xa, gb, Xb)) dist = 0;
@@ -566,7 +571,7 @@ bool pair_touches(const SceneData& s, CheckerData& d, const Pair& p) {
       const Geom &ga = A.geoms[i], &gb = B.geoms[j];
       const Pose& Xa = d.X_WG[static_cast<std::size_t>(p.a)][i];
       const Pose& Xb = d.X_WG[static_cast<std::size_t>(p.b)][j];
-      if (!measured_by_fcl(s, d, ga, gb)) {
+      if (how_measured(s, d, ga, gb) != Measure::kMeshes) {
         if (geom_distance(s, d, ga, Xa, gb, Xb, false, kTouch) <= 0) return true;
         continue;
       }

@@ -2,9 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cellplan/atomic_file.h"
@@ -49,17 +47,14 @@ ExpandedDescription expand_with_program(const std::string& program, const std::s
   return {r.output, {absolute(path)}};
 }
 
-/// A file's content, or nullopt when it cannot be read (or is larger than a description
-/// file may be: the cache entry names the files, and is only a cache).
+/// A file's content (read_input_file's cap for a URDF), or nullopt when it cannot be
+/// read: the cache names the files, and a cache entry that cannot be checked is not used.
 std::optional<std::string> contents(const std::string& path) {
-  std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  if (ec || size > kMaxUrdfBytes) return std::nullopt;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  try {
+    return read_input_file(path, kMaxUrdfBytes, "file");
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
 constexpr char kCacheVersion[] = "cellplan-xacro-1";
